@@ -1,0 +1,87 @@
+//! # isd-spec
+//!
+//! The spec file of `isd` (JSON, SI units): its types, its JSON Schema, and
+//! its validation into the [`isd_tf`] model. Every error names the file and
+//! the field by its path, e.g. `designs[1].inerter.pitch must be positive`.
+//!
+//! ```
+//! let text = r#"{"name": "demo",
+//!   "vehicle": {"sprung_mass": 118, "unsprung_mass": 30, "tyre_stiffness": 2e5},
+//!   "designs": [{"name": "passive", "spring": 1e5, "damper": 1e3}]}"#;
+//! let model = isd_spec::parse("demo.json", text).unwrap();
+//! assert_eq!(model.designs[0].suspension.inertance, 0.0);
+//! assert_eq!(model.road.speed, 25.0);
+//!
+//! let bad = text.replace("damper", "dampr");
+//! let err = isd_spec::parse("demo.json", &bad).unwrap_err();
+//! assert!(err.to_string().contains("designs[0]") && err.to_string().contains("dampr"));
+//! ```
+
+mod model;
+mod raw;
+
+pub use model::{Design, InerterGeometry, Model};
+pub use raw::{DesignSpec, FlywheelShapeSpec, InerterSpec, RoadSpec, Spec, StepSpec, VehicleSpec};
+
+use std::fmt;
+use std::path::Path;
+
+/// A spec that cannot be used, with where and why.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub struct SpecError {
+    /// The file the spec came from.
+    pub file: String,
+    /// Where in the file: a field path (`designs[1].inerter.pitch`) or a
+    /// line and column for malformed JSON.
+    pub location: String,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl fmt::Display for SpecError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}: {} {}", self.file, self.location, self.message)
+    }
+}
+
+/// Reads and validates a spec file.
+pub fn load(path: &Path) -> Result<Model, SpecError> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| SpecError {
+        file: file.clone(),
+        location: "(file)".into(),
+        message: format!("cannot be read: {e}"),
+    })?;
+    parse(&file, &text)
+}
+
+/// Parses and validates spec text; `file` names it in errors.
+pub fn parse(file: &str, text: &str) -> Result<Model, SpecError> {
+    let de = &mut serde_json::Deserializer::from_str(text);
+    let spec: Spec = serde_path_to_error::deserialize(de).map_err(|e| {
+        let inner = e.inner();
+        let location = match inner.classify() {
+            serde_json::error::Category::Syntax | serde_json::error::Category::Eof => {
+                format!("line {} column {}:", inner.line(), inner.column())
+            }
+            _ => format!("{}:", e.path()),
+        };
+        // serde_json appends " at line L column C"; the path says where.
+        let message = inner.to_string();
+        let message = match message.rfind(" at line ") {
+            Some(i) => message[..i].to_string(),
+            None => message,
+        };
+        SpecError { file: file.to_string(), location, message }
+    })?;
+    spec.validate().map_err(|(location, message)| SpecError {
+        file: file.to_string(),
+        location,
+        message,
+    })
+}
+
+/// The JSON Schema of the spec, for editors.
+pub fn schema() -> serde_json::Value {
+    serde_json::to_value(schemars::schema_for!(Spec)).expect("a schema serialises")
+}

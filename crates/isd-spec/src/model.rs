@@ -1,0 +1,185 @@
+//! Validation: from the spec as written to the model isd-tf computes on.
+
+use crate::raw::{DesignSpec, FlywheelShapeSpec, InerterSpec, Spec};
+use isd_tf::{FlywheelShape, ParallelIsd, Road, StepInput, Vehicle, ball_screw_inertance};
+
+/// A validated spec.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Model {
+    /// Name of the study.
+    pub name: String,
+    /// The vehicle.
+    pub vehicle: Vehicle,
+    /// The designs, in spec order.
+    pub designs: Vec<Design>,
+    /// Random road.
+    pub road: Road,
+    /// Road step.
+    pub step: StepInput,
+}
+
+/// A validated design.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Design {
+    /// Unique name.
+    pub name: String,
+    /// Spring, damper and inertance in parallel.
+    pub suspension: ParallelIsd,
+    /// The ball screw behind the inertance, when the spec gave one.
+    pub geometry: Option<InerterGeometry>,
+}
+
+/// A ball-screw inerter's geometry.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct InerterGeometry {
+    /// Screw pitch (m).
+    pub pitch: f64,
+    /// Flywheel moment of inertia (kg·m²).
+    pub flywheel_inertia: f64,
+    /// Flywheel mass (kg) and radius (m), when given.
+    pub flywheel: Option<(f64, f64, FlywheelShape)>,
+}
+
+impl Model {
+    /// The design called `name`.
+    pub fn design(&self, name: &str) -> Option<&Design> {
+        self.designs.iter().find(|d| d.name == name)
+    }
+}
+
+type Invalid = (String, String);
+
+fn positive(path: &str, v: f64) -> Result<f64, Invalid> {
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err((path.to_string(), format!("must be positive (got {v})")))
+    }
+}
+
+fn non_negative(path: &str, v: f64) -> Result<f64, Invalid> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(v)
+    } else {
+        Err((path.to_string(), format!("must not be negative (got {v})")))
+    }
+}
+
+impl Spec {
+    /// Checks every field; the error names the field by its path.
+    pub fn validate(&self) -> Result<Model, Invalid> {
+        let v = &self.vehicle;
+        let vehicle = Vehicle {
+            sprung_mass: positive("vehicle.sprung_mass", v.sprung_mass)?,
+            unsprung_mass: positive("vehicle.unsprung_mass", v.unsprung_mass)?,
+            tyre_stiffness: positive("vehicle.tyre_stiffness", v.tyre_stiffness)?,
+            tyre_damping: non_negative("vehicle.tyre_damping", v.tyre_damping)?,
+        };
+        if self.designs.is_empty() {
+            return Err(("designs".into(), "must list at least one design".into()));
+        }
+        let mut designs = Vec::with_capacity(self.designs.len());
+        for (i, d) in self.designs.iter().enumerate() {
+            let design = d.validate(&format!("designs[{i}]"))?;
+            if let Some(j) = self.designs[..i].iter().position(|e| e.name == d.name) {
+                return Err((
+                    format!("designs[{i}].name"),
+                    format!("repeats the name {:?} of designs[{j}]", d.name),
+                ));
+            }
+            designs.push(design);
+        }
+        let r = self.road.clone().unwrap_or_default();
+        let road = Road {
+            roughness: positive("road.roughness", r.roughness)?,
+            speed: positive("road.speed", r.speed)?,
+        };
+        let s = self.step.clone().unwrap_or_default();
+        if !(s.height.is_finite() && s.height != 0.0) {
+            return Err(("step.height".into(), format!("must be a non-zero number (got {})", s.height)));
+        }
+        let step = StepInput {
+            height: s.height,
+            duration: positive("step.duration", s.duration)?,
+            rise_time: non_negative("step.rise_time", s.rise_time)?,
+        };
+        Ok(Model { name: self.name.clone(), vehicle, designs, road, step })
+    }
+}
+
+impl DesignSpec {
+    fn validate(&self, at: &str) -> Result<Design, Invalid> {
+        if self.name.trim().is_empty() {
+            return Err((format!("{at}.name"), "must not be empty".into()));
+        }
+        let spring = positive(&format!("{at}.spring"), self.spring)?;
+        let damper = non_negative(&format!("{at}.damper"), self.damper)?;
+        let (inertance, geometry) = match &self.inerter {
+            None => (0.0, None),
+            Some(inerter) => inerter.validate(&format!("{at}.inerter"))?,
+        };
+        Ok(Design {
+            name: self.name.clone(),
+            suspension: ParallelIsd { spring, damper, inertance },
+            geometry,
+        })
+    }
+}
+
+impl InerterSpec {
+    fn validate(&self, at: &str) -> Result<(f64, Option<InerterGeometry>), Invalid> {
+        let field = |name: &str| format!("{at}.{name}");
+        let geometric = [
+            ("pitch", self.pitch),
+            ("flywheel_mass", self.flywheel_mass),
+            ("flywheel_radius", self.flywheel_radius),
+            ("flywheel_inertia", self.flywheel_inertia),
+        ];
+        if let Some(b) = self.inertance {
+            if let Some((name, _)) = geometric.iter().find(|(_, v)| v.is_some()) {
+                return Err((
+                    field(name),
+                    "cannot be given together with inertance: give the inertance or the ball screw, not both".into(),
+                ));
+            }
+            if self.flywheel_shape.is_some() {
+                return Err((field("flywheel_shape"), "applies only to a ball screw, not to a given inertance".into()));
+            }
+            return Ok((non_negative(&field("inertance"), b)?, None));
+        }
+        let Some(pitch) = self.pitch else {
+            return Err((
+                at.to_string(),
+                "needs inertance, or pitch with flywheel_mass and flywheel_radius, or pitch with flywheel_inertia".into(),
+            ));
+        };
+        let pitch = positive(&field("pitch"), pitch)?;
+        let (inertia, flywheel) = match (self.flywheel_inertia, self.flywheel_mass, self.flywheel_radius) {
+            (Some(i), None, None) => {
+                if self.flywheel_shape.is_some() {
+                    return Err((field("flywheel_shape"), "applies only with flywheel_mass and flywheel_radius".into()));
+                }
+                (positive(&field("flywheel_inertia"), i)?, None)
+            }
+            (Some(_), _, _) => {
+                return Err((
+                    field("flywheel_inertia"),
+                    "cannot be given together with flywheel_mass or flywheel_radius".into(),
+                ));
+            }
+            (None, Some(m), Some(r)) => {
+                let m = positive(&field("flywheel_mass"), m)?;
+                let r = positive(&field("flywheel_radius"), r)?;
+                let shape = match self.flywheel_shape.unwrap_or(FlywheelShapeSpec::Disc) {
+                    FlywheelShapeSpec::Disc => FlywheelShape::Disc,
+                    FlywheelShapeSpec::Ring => FlywheelShape::Ring,
+                };
+                (shape.inertia(m, r), Some((m, r, shape)))
+            }
+            (None, None, _) => return Err((field("flywheel_mass"), "is required with pitch (or give flywheel_inertia)".into())),
+            (None, Some(_), None) => return Err((field("flywheel_radius"), "is required with flywheel_mass".into())),
+        };
+        let geometry = InerterGeometry { pitch, flywheel_inertia: inertia, flywheel };
+        Ok((ball_screw_inertance(pitch, inertia), Some(geometry)))
+    }
+}

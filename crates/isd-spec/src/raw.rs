@@ -1,0 +1,133 @@
+//! The spec as written in JSON: every key, unknown keys refused.
+
+use schemars::JsonSchema;
+use serde::Deserialize;
+
+/// A spec file: a vehicle, the designs to compare, the road and the step.
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Spec {
+    /// Name of the study.
+    pub name: String,
+    /// The quarter-car vehicle.
+    pub vehicle: VehicleSpec,
+    /// Suspension designs, compared against each other.
+    pub designs: Vec<DesignSpec>,
+    /// Random road for the r.m.s. measures (default κ = 5e-7 m³/cycle, V = 25 m/s).
+    #[serde(default)]
+    pub road: Option<RoadSpec>,
+    /// Road step for the step response (default 0.11 m over 3 s).
+    #[serde(default)]
+    pub step: Option<StepSpec>,
+}
+
+/// Masses and tyre (SI units).
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct VehicleSpec {
+    /// Quarter body mass (kg), > 0.
+    pub sprung_mass: f64,
+    /// Wheel mass (kg), > 0.
+    pub unsprung_mass: f64,
+    /// Tyre stiffness (N/m), > 0.
+    pub tyre_stiffness: f64,
+    /// Tyre damping (N·s/m), ≥ 0; default 0.
+    #[serde(default)]
+    pub tyre_damping: f64,
+}
+
+/// One design: spring and damper in parallel, optionally an inerter too.
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct DesignSpec {
+    /// Unique name.
+    pub name: String,
+    /// Suspension spring stiffness (N/m), > 0.
+    pub spring: f64,
+    /// Suspension damping (N·s/m), ≥ 0.
+    pub damper: f64,
+    /// Inerter in parallel with spring and damper.
+    #[serde(default)]
+    pub inerter: Option<InerterSpec>,
+}
+
+/// An inerter: `inertance`, or `pitch` with `flywheel_mass` + `flywheel_radius`
+/// (optional `flywheel_shape`), or `pitch` with `flywheel_inertia`.
+#[derive(Debug, Clone, Default, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct InerterSpec {
+    /// Inertance b (kg), ≥ 0.
+    pub inertance: Option<f64>,
+    /// Ball-screw pitch (m of travel per revolution), > 0.
+    pub pitch: Option<f64>,
+    /// Flywheel mass (kg), > 0.
+    pub flywheel_mass: Option<f64>,
+    /// Flywheel radius (m), > 0.
+    pub flywheel_radius: Option<f64>,
+    /// Mass distribution of the flywheel; default "disc".
+    pub flywheel_shape: Option<FlywheelShapeSpec>,
+    /// Flywheel moment of inertia (kg·m²), > 0, instead of mass and radius.
+    pub flywheel_inertia: Option<f64>,
+}
+
+/// Flywheel mass distribution.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, JsonSchema)]
+#[serde(rename_all = "lowercase")]
+pub enum FlywheelShapeSpec {
+    /// Solid disc, I = ½ m r².
+    Disc,
+    /// Thin ring, I = m r².
+    Ring,
+}
+
+/// White-velocity random road.
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RoadSpec {
+    /// Roughness κ (m³/cycle), > 0; default 5e-7.
+    #[serde(default = "default_roughness")]
+    pub roughness: f64,
+    /// Vehicle speed (m/s), > 0; default 25.
+    #[serde(default = "default_speed")]
+    pub speed: f64,
+}
+
+/// Road step input.
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct StepSpec {
+    /// Step height (m), ≠ 0; default 0.11.
+    #[serde(default = "default_height")]
+    pub height: f64,
+    /// Window over which peaks are taken (s), > 0; default 3.
+    #[serde(default = "default_duration")]
+    pub duration: f64,
+    /// Rise time of a road ramp (s), ≥ 0; default 0 (ideal step).
+    #[serde(default)]
+    pub rise_time: f64,
+}
+
+fn default_roughness() -> f64 {
+    5e-7
+}
+fn default_speed() -> f64 {
+    25.0
+}
+fn default_height() -> f64 {
+    0.11
+}
+fn default_duration() -> f64 {
+    3.0
+}
+
+impl Default for RoadSpec {
+    fn default() -> Self {
+        Self { roughness: default_roughness(), speed: default_speed() }
+    }
+}
+
+impl Default for StepSpec {
+    fn default() -> Self {
+        Self { height: default_height(), duration: default_duration(), rise_time: 0.0 }
+    }
+}

@@ -1,0 +1,112 @@
+//! The r.m.s. performance measures of Smith & Wang (2004) for a random road.
+
+use crate::h2::{Road, Unbounded, h2_squared, h2_squared_rational};
+use crate::multipoly::{MultiPoly, Rational};
+use crate::quarter_car::{Output, QuarterCar};
+
+/// A named r.m.s. measure.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Measure {
+    /// r.m.s. body acceleration (m/s²).
+    Comfort,
+    /// r.m.s. dynamic tyre load `k_t (z_u − z_r)` (N).
+    TyreLoad,
+    /// r.m.s. suspension travel `z_s − z_u` (m).
+    Travel,
+}
+
+impl Measure {
+    /// Every measure, in a fixed order.
+    pub const ALL: [Measure; 3] = [Measure::Comfort, Measure::TyreLoad, Measure::Travel];
+
+    /// The output whose r.m.s. this is.
+    pub fn output(self) -> Output {
+        match self {
+            Measure::Comfort => Output::BodyAcceleration,
+            Measure::TyreLoad => Output::TyreLoad,
+            Measure::Travel => Output::SuspensionTravel,
+        }
+    }
+
+    /// Snake-case name used in specs and JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            Measure::Comfort => "comfort",
+            Measure::TyreLoad => "tyre_load",
+            Measure::Travel => "travel",
+        }
+    }
+
+    /// SI unit.
+    pub fn unit(self) -> &'static str {
+        match self {
+            Measure::Comfort => "m/s²",
+            Measure::TyreLoad => "N",
+            Measure::Travel => "m",
+        }
+    }
+}
+
+/// The three measures of one design; each is finite or says why not.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RmsMeasures {
+    /// r.m.s. body acceleration (m/s²).
+    pub comfort: Result<f64, Unbounded>,
+    /// r.m.s. dynamic tyre load (N).
+    pub tyre_load: Result<f64, Unbounded>,
+    /// r.m.s. suspension travel (m).
+    pub travel: Result<f64, Unbounded>,
+}
+
+impl RmsMeasures {
+    /// The value of one measure.
+    pub fn get(&self, measure: Measure) -> Result<f64, Unbounded> {
+        match measure {
+            Measure::Comfort => self.comfort,
+            Measure::TyreLoad => self.tyre_load,
+            Measure::Travel => self.travel,
+        }
+    }
+}
+
+impl QuarterCar {
+    /// r.m.s. of one measure on `road`.
+    pub fn rms(&self, measure: Measure, road: &Road) -> Result<f64, Unbounded> {
+        road.rms(&self.velocity_tf(measure.output()))
+    }
+
+    /// All three measures on `road`, in closed form.
+    pub fn rms_measures(&self, road: &Road) -> RmsMeasures {
+        RmsMeasures {
+            comfort: self.rms(Measure::Comfort, road),
+            tyre_load: self.rms(Measure::TyreLoad, road),
+            travel: self.rms(Measure::Travel, road),
+        }
+    }
+
+    /// Squared H2 norm of an output from road velocity (no road factor).
+    pub fn h2_squared(&self, output: Output) -> Result<f64, Unbounded> {
+        h2_squared(&self.velocity_tf(output))
+    }
+}
+
+impl QuarterCar<MultiPoly> {
+    /// The squared r.m.s. measure on `road` as an exact rational function of
+    /// the symbolic parameters.
+    ///
+    /// ```
+    /// use isd_tf::{Measure, ParallelIsd, Parameter, QuarterCar, Road, Vehicle};
+    /// let v = Vehicle { sprung_mass: 250.0, unsprung_mass: 35.0, tyre_stiffness: 150e3, tyre_damping: 0.0 };
+    /// let d = ParallelIsd { spring: 50e3, damper: 3e3, inertance: 100.0 };
+    /// let sym = QuarterCar::with_ring(&v, &d.symbolic_admittance(&[Parameter::Damper, Parameter::Inertance]));
+    /// let f = sym.squared_rms_rational(Measure::Comfort, &Road::SMITH_WANG).unwrap();
+    /// let exact = QuarterCar::new(&v, &d.admittance()).rms(Measure::Comfort, &Road::SMITH_WANG).unwrap();
+    /// assert!((f.eval(&[3e3, 100.0]).sqrt() / exact - 1.0).abs() < 1e-10);
+    /// ```
+    pub fn squared_rms_rational(&self, measure: Measure, road: &Road) -> Result<Rational, Unbounded> {
+        let mut r = h2_squared_rational(&self.velocity_tf(measure.output()))?;
+        let f = road.rms_factor();
+        r.num = r.num * &<MultiPoly as crate::Ring>::constant(f * f);
+        Ok(r)
+    }
+}

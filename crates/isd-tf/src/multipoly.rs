@@ -1,0 +1,240 @@
+//! Exact polynomials in the design parameters, so that transfer-function
+//! coefficients and squared H2 measures are available as explicit rational
+//! functions for the optimiser.
+
+use crate::ring::Ring;
+use std::collections::BTreeMap;
+use std::fmt;
+use std::ops::{Add, Mul, Neg, Sub};
+
+/// Exponents of one monomial, variable `i` at position `i`, trailing zeros removed.
+pub type Monomial = Vec<u8>;
+
+/// A sparse polynomial `Σ c·x₀^e₀·x₁^e₁…` in design parameters with real coefficients.
+///
+/// Variables are numbered; which number means which parameter is decided by
+/// the caller (see [`crate::Parameter`]).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct MultiPoly {
+    terms: BTreeMap<Monomial, f64>,
+}
+
+fn trim(mut m: Monomial) -> Monomial {
+    while m.last() == Some(&0) {
+        m.pop();
+    }
+    m
+}
+
+impl MultiPoly {
+    /// The variable `x_index`.
+    pub fn var(index: usize) -> Self {
+        let mut m = vec![0u8; index + 1];
+        m[index] = 1;
+        Self::from_terms([(m, 1.0)])
+    }
+
+    /// From `(exponents, coefficient)` pairs; like terms are added.
+    pub fn from_terms(terms: impl IntoIterator<Item = (Monomial, f64)>) -> Self {
+        let mut p = Self::default();
+        for (m, c) in terms {
+            p.add_term(trim(m), c);
+        }
+        p
+    }
+
+    fn add_term(&mut self, m: Monomial, c: f64) {
+        use std::collections::btree_map::Entry;
+        match self.terms.entry(m) {
+            Entry::Occupied(mut e) => {
+                *e.get_mut() += c;
+                if *e.get() == 0.0 {
+                    e.remove();
+                }
+            }
+            Entry::Vacant(e) => {
+                if c != 0.0 {
+                    e.insert(c);
+                }
+            }
+        }
+    }
+
+    /// The terms, in a fixed (lexicographic) order.
+    pub fn terms(&self) -> impl Iterator<Item = (&Monomial, f64)> {
+        self.terms.iter().map(|(m, &c)| (m, c))
+    }
+
+    /// Number of terms.
+    pub fn len(&self) -> usize {
+        self.terms.len()
+    }
+
+    /// `true` for the zero polynomial.
+    pub fn is_empty(&self) -> bool {
+        self.terms.is_empty()
+    }
+
+    /// Highest power of variable `index`.
+    pub fn degree_in(&self, index: usize) -> u32 {
+        self.terms
+            .keys()
+            .map(|m| m.get(index).copied().unwrap_or(0) as u32)
+            .max()
+            .unwrap_or(0)
+    }
+
+    /// Number of variables that appear (one more than the highest index).
+    pub fn num_vars(&self) -> usize {
+        self.terms.keys().map(Vec::len).max().unwrap_or(0)
+    }
+
+    /// Value at `x` (`x.len()` at least [`MultiPoly::num_vars`]).
+    pub fn eval(&self, x: &[f64]) -> f64 {
+        self.terms
+            .iter()
+            .map(|(m, &c)| {
+                m.iter()
+                    .zip(x)
+                    .fold(c, |acc, (&e, &xi)| acc * xi.powi(e as i32))
+            })
+            .sum()
+    }
+
+    /// Substitutes numbers for some variables (`None` keeps a variable).
+    pub fn substitute(&self, values: &[Option<f64>]) -> Self {
+        Self::from_terms(self.terms.iter().map(|(m, &c)| {
+            let mut coef = c;
+            let mut rest = m.clone();
+            for (i, e) in m.iter().enumerate() {
+                if let Some(Some(v)) = values.get(i) {
+                    coef *= v.powi(*e as i32);
+                    rest[i] = 0;
+                }
+            }
+            (rest, coef)
+        }))
+    }
+
+    /// Partial derivative with respect to variable `index`.
+    pub fn partial(&self, index: usize) -> Self {
+        Self::from_terms(self.terms.iter().filter_map(|(m, &c)| {
+            let e = *m.get(index)?;
+            (e > 0).then(|| {
+                let mut d = m.clone();
+                d[index] -= 1;
+                (d, c * e as f64)
+            })
+        }))
+    }
+}
+
+impl Ring for MultiPoly {
+    fn zero() -> Self {
+        Self::default()
+    }
+    fn constant(value: f64) -> Self {
+        Self::from_terms([(Vec::new(), value)])
+    }
+    fn is_zero(&self) -> bool {
+        self.terms.is_empty()
+    }
+}
+
+impl Add<&MultiPoly> for MultiPoly {
+    type Output = MultiPoly;
+    fn add(mut self, rhs: &MultiPoly) -> MultiPoly {
+        for (m, &c) in &rhs.terms {
+            self.add_term(m.clone(), c);
+        }
+        self
+    }
+}
+
+impl Add for MultiPoly {
+    type Output = MultiPoly;
+    fn add(self, rhs: MultiPoly) -> MultiPoly {
+        self + &rhs
+    }
+}
+
+impl Sub for MultiPoly {
+    type Output = MultiPoly;
+    fn sub(self, rhs: MultiPoly) -> MultiPoly {
+        self + &(-rhs)
+    }
+}
+
+impl Neg for MultiPoly {
+    type Output = MultiPoly;
+    fn neg(mut self) -> MultiPoly {
+        for c in self.terms.values_mut() {
+            *c = -*c;
+        }
+        self
+    }
+}
+
+impl Mul<&MultiPoly> for MultiPoly {
+    type Output = MultiPoly;
+    fn mul(self, rhs: &MultiPoly) -> MultiPoly {
+        let mut out = MultiPoly::default();
+        for (a, &ca) in &self.terms {
+            for (b, &cb) in &rhs.terms {
+                let n = a.len().max(b.len());
+                let m: Monomial = (0..n)
+                    .map(|i| a.get(i).copied().unwrap_or(0) + b.get(i).copied().unwrap_or(0))
+                    .collect();
+                out.add_term(m, ca * cb);
+            }
+        }
+        out
+    }
+}
+
+impl Mul for MultiPoly {
+    type Output = MultiPoly;
+    fn mul(self, rhs: MultiPoly) -> MultiPoly {
+        self * &rhs
+    }
+}
+
+impl fmt::Display for MultiPoly {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.terms.is_empty() {
+            return f.write_str("0");
+        }
+        for (k, (m, c)) in self.terms.iter().rev().enumerate() {
+            if k > 0 {
+                f.write_str(if *c < 0.0 { " - " } else { " + " })?;
+            } else if *c < 0.0 {
+                f.write_str("-")?;
+            }
+            write!(f, "{}", c.abs())?;
+            for (i, &e) in m.iter().enumerate() {
+                match e {
+                    0 => {}
+                    1 => write!(f, "·x{i}")?,
+                    _ => write!(f, "·x{i}^{e}")?,
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A ratio of two parameter polynomials, `num / den`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Rational {
+    /// Numerator.
+    pub num: MultiPoly,
+    /// Denominator.
+    pub den: MultiPoly,
+}
+
+impl Rational {
+    /// Value at `x`.
+    pub fn eval(&self, x: &[f64]) -> f64 {
+        self.num.eval(x) / self.den.eval(x)
+    }
+}

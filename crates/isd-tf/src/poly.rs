@@ -1,0 +1,246 @@
+//! Univariate polynomials in the Laplace variable `s`, with coefficients in a [`Ring`].
+
+use crate::ring::Ring;
+use num_complex::Complex64;
+use smallvec::{SmallVec, smallvec};
+use std::ops::{Add, Mul, Neg, Sub};
+
+/// A polynomial `c[0] + c[1] s + c[2] s² + …` (ascending powers).
+///
+/// Trailing coefficients that are exactly zero are removed, so [`Poly::degree`]
+/// is the exact degree: a parameter that is exactly zero (no inerter) lowers it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Poly<R: Ring = f64> {
+    coeffs: Coeffs<R>,
+}
+
+/// Inline storage: quarter-car polynomials stay on the stack (no allocation
+/// on the numeric hot paths).
+type Coeffs<R> = SmallVec<[R; 12]>;
+
+impl<R: Ring> Poly<R> {
+    /// From ascending coefficients.
+    pub fn new(coeffs: impl IntoIterator<Item = R>) -> Self {
+        let mut coeffs: Coeffs<R> = coeffs.into_iter().collect();
+        while coeffs.last().is_some_and(Ring::is_zero) {
+            coeffs.pop();
+        }
+        Self { coeffs }
+    }
+
+    /// The zero polynomial.
+    pub fn zero() -> Self {
+        Self { coeffs: SmallVec::new() }
+    }
+
+    /// A constant polynomial.
+    pub fn constant(c: R) -> Self {
+        Self::new([c])
+    }
+
+    /// Ascending coefficients, without trailing zeros.
+    pub fn coeffs(&self) -> &[R] {
+        &self.coeffs
+    }
+
+    /// Coefficient of `s^i` (zero beyond the degree).
+    pub fn coeff(&self, i: usize) -> R {
+        self.coeffs.get(i).cloned().unwrap_or_else(R::zero)
+    }
+
+    /// Exact degree; `None` for the zero polynomial.
+    pub fn degree(&self) -> Option<usize> {
+        self.coeffs.len().checked_sub(1)
+    }
+
+    /// `true` for the zero polynomial.
+    pub fn is_zero(&self) -> bool {
+        self.coeffs.is_empty()
+    }
+
+    /// Multiplies by `s^k` (exact: only shifts coefficients).
+    pub fn shift(&self, k: usize) -> Self {
+        if self.is_zero() {
+            return Self::zero();
+        }
+        let mut c: Coeffs<R> = smallvec![R::zero(); k];
+        c.extend(self.coeffs.iter().cloned());
+        Self { coeffs: c }
+    }
+
+    /// Divides by `s^k`, which must be an exact factor.
+    ///
+    /// # Panics
+    /// If one of the `k` lowest coefficients is not exactly zero; callers build
+    /// such factors by [`Poly::shift`], so that never happens on valid models.
+    pub fn unshift(&self, k: usize) -> Self {
+        assert!(
+            self.coeffs.iter().take(k).all(Ring::is_zero),
+            "s^{k} is not an exact factor"
+        );
+        Self::new(self.coeffs.iter().skip(k).cloned())
+    }
+
+    /// Multiplies every coefficient by `c`.
+    pub fn scale(&self, c: &R) -> Self {
+        Self::new(self.coeffs.iter().map(|a| a.clone() * c))
+    }
+
+    /// Maps the coefficients into another ring (for example evaluates
+    /// parameter polynomials at a point).
+    pub fn map<S: Ring>(&self, f: impl Fn(&R) -> S) -> Poly<S> {
+        Poly::new(self.coeffs.iter().map(f))
+    }
+
+    /// The polynomial in `-s`.
+    pub fn reflect(&self) -> Self {
+        Self::new(
+            self.coeffs
+                .iter()
+                .enumerate()
+                .map(|(i, a)| if i % 2 == 1 { -a.clone() } else { a.clone() }),
+        )
+    }
+}
+
+impl Poly<f64> {
+    /// Value at a real point (Horner).
+    pub fn eval(&self, x: f64) -> f64 {
+        self.coeffs.iter().rev().fold(0.0, |acc, &c| acc * x + c)
+    }
+
+    /// Value at a complex point (Horner).
+    pub fn eval_complex(&self, z: Complex64) -> Complex64 {
+        self.coeffs
+            .iter()
+            .rev()
+            .fold(Complex64::new(0.0, 0.0), |acc, &c| acc * z + c)
+    }
+
+    /// Value on the imaginary axis, `p(jω)`, from the even and odd parts in
+    /// `ω²` (two real Horner passes: cheaper than complex arithmetic).
+    pub fn eval_jw(&self, omega: f64) -> Complex64 {
+        let w2 = -omega * omega;
+        let (mut even, mut odd) = (0.0, 0.0);
+        for (i, &c) in self.coeffs.iter().enumerate().rev() {
+            if i % 2 == 0 {
+                even = even * w2 + c;
+            } else {
+                odd = odd * w2 + c;
+            }
+        }
+        Complex64::new(even, odd * omega)
+    }
+
+    /// The derivative `dp/ds`.
+    pub fn derivative(&self) -> Self {
+        Self::new(
+            self.coeffs
+                .iter()
+                .enumerate()
+                .skip(1)
+                .map(|(i, &c)| c * i as f64),
+        )
+    }
+
+    /// Largest absolute coefficient (for relative tolerances).
+    pub fn max_abs_coeff(&self) -> f64 {
+        self.coeffs.iter().fold(0.0, |m, c| m.max(c.abs()))
+    }
+}
+
+impl<R: Ring> Add for &Poly<R> {
+    type Output = Poly<R>;
+    fn add(self, rhs: &Poly<R>) -> Poly<R> {
+        let n = self.coeffs.len().max(rhs.coeffs.len());
+        Poly::new((0..n).map(|i| self.coeff(i) + rhs.coeff(i)))
+    }
+}
+
+impl<R: Ring> Sub for &Poly<R> {
+    type Output = Poly<R>;
+    fn sub(self, rhs: &Poly<R>) -> Poly<R> {
+        let n = self.coeffs.len().max(rhs.coeffs.len());
+        Poly::new((0..n).map(|i| self.coeff(i) - rhs.coeff(i)))
+    }
+}
+
+impl<R: Ring> Mul for &Poly<R> {
+    type Output = Poly<R>;
+    fn mul(self, rhs: &Poly<R>) -> Poly<R> {
+        if self.is_zero() || rhs.is_zero() {
+            return Poly::zero();
+        }
+        let mut c: Coeffs<R> = smallvec![R::zero(); self.coeffs.len() + rhs.coeffs.len() - 1];
+        for (i, a) in self.coeffs.iter().enumerate() {
+            for (j, b) in rhs.coeffs.iter().enumerate() {
+                c[i + j] = c[i + j].clone() + a.clone() * b;
+            }
+        }
+        Poly::new(c)
+    }
+}
+
+impl<R: Ring> Neg for &Poly<R> {
+    type Output = Poly<R>;
+    fn neg(self) -> Poly<R> {
+        Poly::new(self.coeffs.iter().map(|a| -a.clone()))
+    }
+}
+
+impl Poly<f64> {
+    /// All complex roots, from the eigenvalues of the balanced companion
+    /// matrix (faer), each polished by Newton's method on the polynomial.
+    ///
+    /// The variable is scaled first (`s = ω₀σ` with `ω₀ = |c₀/cₙ|^(1/n)`) so
+    /// that the companion matrix is well balanced; exact zero roots (a zero
+    /// constant term) are returned exactly.
+    pub fn roots(&self) -> Vec<Complex64> {
+        let Some(n) = self.degree() else {
+            return Vec::new();
+        };
+        let zeros = self.coeffs.iter().take_while(|c| **c == 0.0).count();
+        let mut roots = vec![Complex64::new(0.0, 0.0); zeros];
+        let reduced = self.unshift(zeros);
+        let m = n - zeros;
+        if m == 0 {
+            return roots;
+        }
+        let c = reduced.coeffs();
+        let w0 = (c[0] / c[m]).abs().powf(1.0 / m as f64);
+        // monic scaled polynomial: σ^m + Σ d_i σ^i, d_i = c_i ω₀^(i-m) / c_m
+        let d: Vec<f64> = (0..m)
+            .map(|i| c[i] / c[m] * w0.powi(i as i32 - m as i32))
+            .collect();
+        let companion = faer::Mat::<f64>::from_fn(m, m, |i, j| {
+            if j == m - 1 {
+                -d[i]
+            } else if i == j + 1 {
+                1.0
+            } else {
+                0.0
+            }
+        });
+        let eig = companion
+            .eigenvalues()
+            .expect("eigenvalues of a finite companion matrix");
+        let dp = reduced.derivative();
+        for z in eig {
+            let mut z = Complex64::new(z.re, z.im) * w0;
+            for _ in 0..3 {
+                let f = reduced.eval_complex(z);
+                let g = dp.eval_complex(z);
+                if g.norm() == 0.0 {
+                    break;
+                }
+                let step = f / g;
+                if !step.is_finite() || step.norm() > 1e-3 * z.norm().max(w0) {
+                    break;
+                }
+                z -= step;
+            }
+            roots.push(z);
+        }
+        roots
+    }
+}

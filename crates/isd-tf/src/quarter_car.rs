@@ -1,0 +1,192 @@
+//! The two-mass quarter car (seed eqs. 1–4) on a general suspension
+//! admittance, and its closed-form transfer functions from the road.
+
+use crate::network::Admittance;
+use crate::poly::Poly;
+use crate::ring::Ring;
+use crate::tf::Tf;
+
+/// The vehicle: masses and tyre (SI units).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Vehicle {
+    /// Quarter of the body mass `m_s` (kg).
+    pub sprung_mass: f64,
+    /// Wheel, tyre and hub mass `m_u` (kg).
+    pub unsprung_mass: f64,
+    /// Tyre vertical stiffness `k_t` (N/m).
+    pub tyre_stiffness: f64,
+    /// Tyre damping `c_t` (N·s/m); fed by the road velocity, as in seed eq. 2.
+    pub tyre_damping: f64,
+}
+
+/// A response of the quarter car to the road displacement `z_r`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Output {
+    /// Body (sprung-mass) displacement `z_s`.
+    SprungDisplacement,
+    /// Wheel (unsprung-mass) displacement `z_u`.
+    UnsprungDisplacement,
+    /// Body acceleration `s² z_s`.
+    BodyAcceleration,
+    /// Wheel acceleration `s² z_u`.
+    UnsprungAcceleration,
+    /// Suspension travel `z_s − z_u`.
+    SuspensionTravel,
+    /// Dynamic tyre load `k_t (z_u − z_r)`.
+    TyreLoad,
+}
+
+impl Output {
+    /// Every output, in a fixed order.
+    pub const ALL: [Output; 6] = [
+        Output::SprungDisplacement,
+        Output::UnsprungDisplacement,
+        Output::BodyAcceleration,
+        Output::UnsprungAcceleration,
+        Output::SuspensionTravel,
+        Output::TyreLoad,
+    ];
+
+    /// Snake-case name used in JSON and CSV.
+    pub fn name(self) -> &'static str {
+        match self {
+            Output::SprungDisplacement => "sprung_displacement",
+            Output::UnsprungDisplacement => "unsprung_displacement",
+            Output::BodyAcceleration => "body_acceleration",
+            Output::UnsprungAcceleration => "unsprung_acceleration",
+            Output::SuspensionTravel => "suspension_travel",
+            Output::TyreLoad => "tyre_load",
+        }
+    }
+
+    /// SI unit of the output per metre of road displacement.
+    pub fn unit_per_metre(self) -> &'static str {
+        match self {
+            Output::SprungDisplacement
+            | Output::UnsprungDisplacement
+            | Output::SuspensionTravel => "m/m",
+            Output::BodyAcceleration | Output::UnsprungAcceleration => "(m/s²)/m",
+            Output::TyreLoad => "N/m",
+        }
+    }
+}
+
+/// The quarter car: vehicle plus suspension dynamic stiffness `s·Y(s) = P/Q`.
+///
+/// Generic over the coefficient ring, so that the same derivation gives
+/// numbers (`f64`) and exact polynomials in design parameters
+/// ([`MultiPoly`](crate::MultiPoly)).
+///
+/// With `T = k_t + c_t s` and `A = m_s s² Q + P`, eliminating the body from
+/// seed eqs. 3–4 gives the characteristic polynomial
+/// `Δ = m_s m_u s⁴ Q + (m_s + m_u) s² P + T·A` and, per unit road displacement,
+/// `z_s = T P / Δ`, `z_u = T A / Δ`, `z_s − z_u = −m_s s² T Q / Δ`,
+/// `k_t (z_u − z_r) = −k_t s² (m_s m_u s² Q + (m_s + m_u) P) / Δ`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct QuarterCar<R: Ring = f64> {
+    sprung_mass: R,
+    unsprung_mass: R,
+    tyre_stiffness: R,
+    /// `T = k_t + c_t s`.
+    tyre: Poly<R>,
+    /// Numerator of the suspension dynamic stiffness.
+    p: Poly<R>,
+    /// Denominator of the suspension dynamic stiffness.
+    q: Poly<R>,
+    /// `A = m_s s² Q + P`.
+    a: Poly<R>,
+    /// Characteristic polynomial `Δ`.
+    delta: Poly<R>,
+}
+
+impl<R: Ring> QuarterCar<R> {
+    /// Builds the quarter car from the vehicle (converted into the ring) and
+    /// the suspension admittance.
+    pub fn with_ring(vehicle: &Vehicle, suspension: &Admittance<R>) -> Self {
+        let (p, q) = suspension.dynamic_stiffness();
+        let ms = R::constant(vehicle.sprung_mass);
+        let mu = R::constant(vehicle.unsprung_mass);
+        let kt = R::constant(vehicle.tyre_stiffness);
+        let tyre = Poly::new([kt.clone(), R::constant(vehicle.tyre_damping)]);
+        let a = &q.scale(&ms).shift(2) + &p;
+        let delta = &(&q.scale(&(ms.clone() * &mu)).shift(4)
+            + &p.scale(&(ms.clone() + &mu)).shift(2))
+            + &(&tyre * &a);
+        Self {
+            sprung_mass: ms,
+            unsprung_mass: mu,
+            tyre_stiffness: kt,
+            tyre,
+            p,
+            q,
+            a,
+            delta,
+        }
+    }
+
+    /// The characteristic polynomial `Δ(s)`.
+    pub fn characteristic(&self) -> &Poly<R> {
+        &self.delta
+    }
+
+    /// Transfer function from road displacement to `output`.
+    pub fn tf(&self, output: Output) -> Tf<R> {
+        Tf::new(self.numerator(output, 0), self.delta.clone())
+    }
+
+    /// Transfer function from road *velocity* to `output` (the white-noise
+    /// road model): the displacement transfer function divided by `s`, with
+    /// the factor `s` cancelled exactly where the output vanishes at DC.
+    pub fn velocity_tf(&self, output: Output) -> Tf<R> {
+        match output {
+            Output::SprungDisplacement | Output::UnsprungDisplacement => {
+                Tf::new(self.numerator(output, 0), self.delta.shift(1))
+            }
+            _ => Tf::new(self.numerator(output, 1), self.delta.clone()),
+        }
+    }
+
+    /// Numerator of `output / z_r`, divided by `s^drop` (only for outputs
+    /// that carry the explicit factor `s²`: accelerations, travel, tyre load).
+    fn numerator(&self, output: Output, drop: usize) -> Poly<R> {
+        let s2 = 2 - drop;
+        match output {
+            Output::SprungDisplacement => &self.tyre * &self.p,
+            Output::UnsprungDisplacement => &self.tyre * &self.a,
+            Output::BodyAcceleration => (&self.tyre * &self.p).shift(s2),
+            Output::UnsprungAcceleration => (&self.tyre * &self.a).shift(s2),
+            Output::SuspensionTravel => (-&(&self.tyre * &self.q))
+                .scale(&self.sprung_mass)
+                .shift(s2),
+            Output::TyreLoad => {
+                let ms = self.sprung_mass.clone();
+                let mu = self.unsprung_mass.clone();
+                let inner = &self.q.scale(&(ms.clone() * &mu)).shift(2) + &self.p.scale(&(ms + &mu));
+                (-&inner).scale(&self.tyre_stiffness).shift(s2)
+            }
+        }
+    }
+
+    /// `A = m_s s² Q + P`: the wheel-to-body amplitude ratio at a pole `p` is
+    /// `P(p)/A(p)` (from the body's equation of motion).
+    pub(crate) fn body_polys(&self) -> (&Poly<R>, &Poly<R>) {
+        (&self.p, &self.a)
+    }
+}
+
+impl QuarterCar<f64> {
+    /// The numeric quarter car.
+    ///
+    /// ```
+    /// use isd_tf::{ParallelIsd, QuarterCar, Vehicle, Output};
+    /// let vehicle = Vehicle { sprung_mass: 118.0, unsprung_mass: 30.0,
+    ///                         tyre_stiffness: 2e5, tyre_damping: 0.0 };
+    /// let design = ParallelIsd { spring: 1e5, damper: 1e3, inertance: 250.0 };
+    /// let car = QuarterCar::new(&vehicle, &design.admittance());
+    /// // a static road offset moves the body by the same amount
+    /// assert!((car.tf(Output::SprungDisplacement).dc_gain() - 1.0).abs() < 1e-12);
+    /// ```
+    pub fn new(vehicle: &Vehicle, suspension: &Admittance) -> Self {
+        Self::with_ring(vehicle, suspension)
+    }
+}

@@ -1,0 +1,392 @@
+//! Every closed form against an independent method, on random physical
+//! parameter sets: the equations of motion solved directly at each frequency,
+//! a Lyapunov equation solved with faer, adaptive quadrature of |T(jω)|², and
+//! fine RK4 time stepping of the two-mass ODE.
+
+use approx::assert_relative_eq;
+use faer::Mat;
+use faer::linalg::solvers::Solve;
+use isd_tf::*;
+use num_complex::Complex64;
+use proptest::prelude::*;
+
+/// A physical vehicle and parallel ISD design.
+fn physical() -> impl Strategy<Value = (Vehicle, ParallelIsd)> {
+    (
+        50.0..2000.0f64,
+        10.0..200.0f64,
+        5e4..1e6f64,
+        prop_oneof![Just(0.0), 0.0..5000.0f64],
+        5e3..3e5f64,
+        200.0..1e4f64,
+        prop_oneof![Just(0.0), 0.0..1000.0f64],
+    )
+        .prop_map(|(ms, mu, kt, ct, k, c, b)| {
+            (
+                Vehicle { sprung_mass: ms, unsprung_mass: mu, tyre_stiffness: kt, tyre_damping: ct },
+                ParallelIsd { spring: k, damper: c, inertance: b },
+            )
+        })
+}
+
+/// Equations of motion (seed eqs. 3–4) solved at one complex `s`, per unit
+/// road displacement: returns (z_s, z_u).
+fn direct(v: &Vehicle, d: &ParallelIsd, s: Complex64) -> (Complex64, Complex64) {
+    let ksus = d.spring + d.damper * s + d.inertance * s * s;
+    let tyre = v.tyre_stiffness + v.tyre_damping * s;
+    let a11 = v.sprung_mass * s * s + ksus;
+    let a12 = -ksus;
+    let a22 = v.unsprung_mass * s * s + ksus + tyre;
+    let det = a11 * a22 - a12 * a12;
+    // [a11 a12; a12 a22] [zs; zu] = [0; tyre]
+    let zs = -a12 * tyre / det;
+    let zu = a11 * tyre / det;
+    (zs, zu)
+}
+
+fn direct_output(v: &Vehicle, d: &ParallelIsd, o: Output, s: Complex64) -> Complex64 {
+    let (zs, zu) = direct(v, d, s);
+    match o {
+        Output::SprungDisplacement => zs,
+        Output::UnsprungDisplacement => zu,
+        Output::BodyAcceleration => s * s * zs,
+        Output::UnsprungAcceleration => s * s * zu,
+        Output::SuspensionTravel | Output::TyreLoad => {
+            // in coordinates relative to the road, free of cancellation at
+            // low frequency: (M s² + C s + K) x = −M s² z_r
+            let ksus = d.spring + d.damper * s + d.inertance * s * s;
+            let tyre = v.tyre_stiffness + v.tyre_damping * s;
+            let a11 = v.sprung_mass * s * s + ksus;
+            let a22 = v.unsprung_mass * s * s + ksus + tyre;
+            let det = a11 * a22 - ksus * ksus;
+            let (r1, r2) = (-v.sprung_mass * s * s, -v.unsprung_mass * s * s);
+            let xs = (a22 * r1 + ksus * r2) / det;
+            let xu = (ksus * r1 + a11 * r2) / det;
+            if o == Output::TyreLoad { v.tyre_stiffness * xu } else { xs - xu }
+        }
+    }
+}
+
+/// ‖B/A‖₂² from the controllability Gramian: A_c P + P A_cᵀ + B Bᵀ = 0,
+/// solved as a Kronecker linear system with faer's LU.
+fn lyapunov_h2(tf: &Tf) -> f64 {
+    let a = tf.den.coeffs();
+    let n = a.len() - 1;
+    let lead = a[n];
+    // controllable canonical form of the strictly proper B/A
+    let ac = Mat::<f64>::from_fn(n, n, |i, j| {
+        if i == n - 1 {
+            -a[j] / lead
+        } else if j == i + 1 {
+            1.0
+        } else {
+            0.0
+        }
+    });
+    let cvec: Vec<f64> = (0..n).map(|j| tf.num.coeff(j) / lead).collect();
+    // (I ⊗ A + A ⊗ I) vec(P) = −vec(B Bᵀ), B = e_n
+    let big = Mat::<f64>::from_fn(n * n, n * n, |r, c| {
+        let (i, j) = (r % n, r / n);
+        let (k, l) = (c % n, c / n);
+        let mut v = 0.0;
+        if j == l {
+            v += ac[(i, k)];
+        }
+        if i == k {
+            v += ac[(j, l)];
+        }
+        v
+    });
+    let rhs = Mat::<f64>::from_fn(n * n, 1, |r, _| if r == n * n - 1 { -1.0 } else { 0.0 });
+    let p = big.partial_piv_lu().solve(&rhs);
+    let mut s = 0.0;
+    for i in 0..n {
+        for j in 0..n {
+            s += cvec[i] * p[(i + j * n, 0)] * cvec[j];
+        }
+    }
+    s
+}
+
+/// Adaptive Gauss–Kronrod (7–15) of `f` on `[a, b]`.
+fn gk15(f: &dyn Fn(f64) -> f64, a: f64, b: f64, tol: f64, depth: u32) -> f64 {
+    const XK: [f64; 8] = [
+        0.991455371120812639, 0.949107912342758525, 0.864864423359769073, 0.741531185599394440,
+        0.586087235467691130, 0.405845151377397167, 0.207784955007898468, 0.0,
+    ];
+    const WK: [f64; 8] = [
+        0.022935322010529225, 0.063092092629978553, 0.104790010322250184, 0.140653259715525919,
+        0.169004726639267903, 0.190350578064785410, 0.204432940075298892, 0.209482141084727828,
+    ];
+    const WG: [f64; 4] = [0.129484966168869693, 0.279705391489276668, 0.381830050505118945, 0.417959183673469388];
+    let c = 0.5 * (a + b);
+    let h = 0.5 * (b - a);
+    let fc = f(c);
+    let (mut k, mut g) = (WK[7] * fc, WG[3] * fc);
+    for i in 0..7 {
+        let s = f(c - h * XK[i]) + f(c + h * XK[i]);
+        k += WK[i] * s;
+        if i % 2 == 1 {
+            g += WG[i / 2] * s;
+        }
+    }
+    let (k, g) = (k * h, g * h);
+    // `tol` is an error density (per unit length), so that splitting does
+    // not tighten it; roundoff sets a floor.
+    if (k - g).abs() <= tol * (b - a) || (k - g).abs() <= 1e-14 * k.abs() || depth == 0 {
+        k
+    } else {
+        gk15(f, a, c, tol, depth - 1) + gk15(f, c, b, tol, depth - 1)
+    }
+}
+
+/// (1/π) ∫₀^∞ |T(jω)|² dω with ω = ω₀ tan θ; T from the direct solve.
+fn quadrature_h2(v: &Vehicle, d: &ParallelIsd, o: Output, scale_hint: f64) -> f64 {
+    let w0 = (v.tyre_stiffness / v.unsprung_mass).sqrt();
+    let f = |theta: f64| {
+        let w = w0 * theta.tan();
+        let s = Complex64::new(0.0, w);
+        let t = direct_output(v, d, o, s) / s; // from road velocity
+        t.norm_sqr() * w0 / theta.cos().powi(2)
+    };
+    // split at the modes so that every resonance is resolved
+    let mut cuts = vec![1e-12, std::f64::consts::FRAC_PI_2 - 1e-12];
+    for m in QuarterCar::new(v, &d.admittance()).modes().unwrap().all {
+        let th = (m.pole.norm() / w0).atan();
+        for k in [-2.0, -1.0, 0.0, 1.0, 2.0] {
+            let th2 = ((m.pole.norm() + k * m.pole.re.abs()) / w0).atan();
+            if th2 > 1e-12 && th2 < cuts[1] {
+                cuts.push(th2);
+            }
+        }
+        cuts.push(th);
+    }
+    cuts.sort_by(f64::total_cmp);
+    cuts.windows(2)
+        .map(|w| gk15(&f, w[0], w[1], 1e-12 * scale_hint, 30))
+        .sum::<f64>()
+        / std::f64::consts::PI
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    /// The closed-form transfer functions equal the direct solve of the
+    /// equations of motion.
+    #[test]
+    fn transfer_functions_match_equations_of_motion((v, d) in physical(), re in -50.0..50.0f64, im in 0.1..500.0f64) {
+        let car = QuarterCar::new(&v, &d.admittance());
+        let s = Complex64::new(re, im);
+        for o in Output::ALL {
+            let a = car.tf(o).eval(s);
+            let b = direct_output(&v, &d, o, s);
+            prop_assert!((a - b).norm() <= 1e-10 * b.norm().max(1e-300), "{o:?}: {a} vs {b}");
+        }
+    }
+
+    /// Closed-form H2 equals the Lyapunov solution (faer) to 1e-9 relative.
+    #[test]
+    fn h2_matches_lyapunov((v, d) in physical()) {
+        let car = QuarterCar::new(&v, &d.admittance());
+        for o in [Output::BodyAcceleration, Output::SuspensionTravel, Output::TyreLoad] {
+            let tf = car.velocity_tf(o);
+            match h2_squared(&tf) {
+                Ok(x) => {
+                    let y = lyapunov_h2(&tf);
+                    prop_assert!((x - y).abs() <= 1e-9 * y, "{o:?}: {x} vs {y}");
+                }
+                Err(Unbounded::DirectFeedthrough) => {
+                    prop_assert!(o == Output::BodyAcceleration && v.tyre_damping > 0.0 && d.inertance > 0.0);
+                }
+                Err(e) => prop_assert!(false, "{o:?} unexpectedly unbounded: {e}"),
+            }
+        }
+    }
+
+    /// The exact rational function of (k, c, b) agrees with the numeric value.
+    #[test]
+    fn rational_in_parameters_matches((v, d) in physical()) {
+        let vars = [Parameter::Spring, Parameter::Damper, Parameter::Inertance];
+        let sym = QuarterCar::with_ring(&v, &d.symbolic_admittance(&vars));
+        let car = QuarterCar::new(&v, &d.admittance());
+        let x = [d.spring, d.damper, d.inertance];
+        for m in [Measure::TyreLoad, Measure::Travel] {
+            let r = sym.squared_rms_rational(m, &Road::SMITH_WANG).unwrap();
+            let exact = car.rms(m, &Road::SMITH_WANG).unwrap();
+            prop_assert!((r.eval(&x).sqrt() / exact - 1.0).abs() < 1e-9);
+        }
+        // comfort: a rational function only when it has no direct feedthrough
+        // for generic parameters, i.e. without tyre damping
+        let comfort = sym.squared_rms_rational(Measure::Comfort, &Road::SMITH_WANG);
+        if v.tyre_damping > 0.0 {
+            prop_assert_eq!(comfort, Err(Unbounded::DirectFeedthrough));
+        } else {
+            let exact = car.rms(Measure::Comfort, &Road::SMITH_WANG).unwrap();
+            prop_assert!((comfort.unwrap().eval(&x).sqrt() / exact - 1.0).abs() < 1e-9);
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(100))]
+
+    /// Closed-form H2 equals adaptive quadrature of |T(jω)|² computed from
+    /// the equations of motion (end to end: derivation and norm).
+    #[test]
+    fn h2_matches_quadrature((v, d) in physical()) {
+        let car = QuarterCar::new(&v, &d.admittance());
+        for o in [Output::BodyAcceleration, Output::SuspensionTravel, Output::TyreLoad] {
+            if let Ok(x) = car.h2_squared(o) {
+                let y = quadrature_h2(&v, &d, o, x);
+                prop_assert!((x - y).abs() <= 1e-9 * x, "{o:?}: {x} vs {y}");
+            }
+        }
+    }
+}
+
+/// RK4 on the physical ODE `M q̈ + C q̇ + K q = f`, with the tyre-damper
+/// impulse `c_t h` as the initial velocity; returns max |·| of
+/// (z_s, z̈_s, z_u, z̈_u), refined by a parabola through the three samples
+/// around each sampled maximum.
+fn rk4_peaks(v: &Vehicle, d: &ParallelIsd, h: f64, t_end: f64, dt: f64) -> [f64; 4] {
+    let (ms, mu, b) = (v.sprung_mass, v.unsprung_mass, d.inertance);
+    let det = (ms + b) * (mu + b) - b * b;
+    let minv = [[(mu + b) / det, b / det], [b / det, (ms + b) / det]];
+    let force = |q: [f64; 4]| -> [f64; 2] {
+        let (zs, zu, vs, vu) = (q[0], q[1], q[2], q[3]);
+        let fsus = d.spring * (zu - zs) + d.damper * (vu - vs);
+        let ftyre = v.tyre_stiffness * (h - zu) + v.tyre_damping * (0.0 - vu);
+        [fsus, -fsus + ftyre]
+    };
+    let acc = |q: [f64; 4]| {
+        let f = force(q);
+        [minv[0][0] * f[0] + minv[0][1] * f[1], minv[1][0] * f[0] + minv[1][1] * f[1]]
+    };
+    let rhs = |q: [f64; 4]| {
+        let a = acc(q);
+        [q[2], q[3], a[0], a[1]]
+    };
+    let imp = v.tyre_damping * h;
+    let mut q = [0.0, 0.0, minv[0][1] * imp, minv[1][1] * imp];
+    let sig = |q: [f64; 4]| {
+        let a = acc(q);
+        [q[0], a[0], q[1], a[1]]
+    };
+    let steps = (t_end / dt).round() as usize;
+    let mut hist: Vec<[f64; 4]> = Vec::with_capacity(steps + 1);
+    hist.push(sig(q));
+    for _ in 0..steps {
+        let k1 = rhs(q);
+        let k2 = rhs(std::array::from_fn(|i| q[i] + 0.5 * dt * k1[i]));
+        let k3 = rhs(std::array::from_fn(|i| q[i] + 0.5 * dt * k2[i]));
+        let k4 = rhs(std::array::from_fn(|i| q[i] + dt * k3[i]));
+        q = std::array::from_fn(|i| q[i] + dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
+        hist.push(sig(q));
+    }
+    std::array::from_fn(|j| {
+        let (k, _) = hist
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1[j].abs().total_cmp(&b.1[j].abs()))
+            .unwrap();
+        // parabola through three samples around the sampled maximum (the
+        // first three when it is the first sample: the peak may lie just
+        // after t = 0⁺)
+        let c = k.clamp(1, hist.len() - 2);
+        let (ym, y0, yp) = (hist[c - 1][j].abs(), hist[c][j].abs(), hist[c + 1][j].abs());
+        let den = ym - 2.0 * y0 + yp;
+        let sampled = hist[k][j].abs();
+        if den >= 0.0 {
+            return sampled;
+        }
+        let x = 0.5 * (ym - yp) / den; // vertex offset in steps from c
+        if c - 1 == 0 && x < -1.0 {
+            return sampled;
+        }
+        sampled.max(y0 - 0.125 * (yp - ym).powi(2) / den)
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(40))]
+
+    /// Exact step peaks equal a fine RK4 simulation to 1e-6 relative.
+    #[test]
+    fn step_peaks_match_time_stepping((v, d) in physical(), h in 0.01..0.2f64) {
+        let car = QuarterCar::new(&v, &d.admittance());
+        let t_end = 1.5;
+        let peaks = car.step_peaks(&StepInput { height: h, duration: t_end, rise_time: 0.0 }).unwrap();
+        let wmax = car.characteristic().roots().iter().map(|p| p.norm()).fold(0.0, f64::max);
+        let dt = 0.002 / wmax;
+        let reference = rk4_peaks(&v, &d, h, t_end, dt);
+        let exact = [peaks.sprung_displacement.value, peaks.sprung_acceleration.value,
+                     peaks.unsprung_displacement.value, peaks.unsprung_acceleration.value];
+        for j in 0..4 {
+            prop_assert!((exact[j] - reference[j]).abs() <= 1e-6 * reference[j], "{j}: {} vs {}", exact[j], reference[j]);
+        }
+    }
+}
+
+#[test]
+fn seed_inertance_from_ball_screw() {
+    let disc = ball_screw_inertance(0.02, FlywheelShape::Disc.inertia(1.5, 0.059));
+    assert_relative_eq!(disc, 257.67, max_relative = 1e-4);
+    // with the paper's 11.8 cm read as the radius the inertance is four times larger
+    let r = ball_screw_inertance(0.02, FlywheelShape::Disc.inertia(1.5, 0.118));
+    assert_relative_eq!(r, 4.0 * disc, max_relative = 1e-12);
+    assert_relative_eq!(FlywheelShape::Ring.inertia(2.0, 0.1), 0.02);
+}
+
+#[test]
+fn unbounded_measures_say_why() {
+    let v = Vehicle { sprung_mass: 118.0, unsprung_mass: 30.0, tyre_stiffness: 2e5, tyre_damping: 2000.0 };
+    let d = ParallelIsd { spring: 1e5, damper: 1e3, inertance: 250.0 };
+    let car = QuarterCar::new(&v, &d.admittance());
+    let m = car.rms_measures(&Road::SMITH_WANG);
+    assert_eq!(m.comfort, Err(Unbounded::DirectFeedthrough));
+    assert!(m.tyre_load.is_ok() && m.travel.is_ok());
+    // displacement under white road velocity drifts
+    assert_eq!(car.h2_squared(Output::SprungDisplacement), Err(Unbounded::PoleAtOrigin));
+    // passive with tyre damping: body acceleration is finite
+    let passive = QuarterCar::new(&v, &ParallelIsd { inertance: 0.0, ..d }.admittance());
+    assert!(passive.rms(Measure::Comfort, &Road::SMITH_WANG).is_ok());
+}
+
+#[test]
+fn routh_test_classifies() {
+    assert!(is_hurwitz(&[2.0, 3.0, 1.0])); // (s+1)(s+2)
+    assert!(!is_hurwitz(&[-2.0, 1.0, 1.0])); // (s+2)(s-1)
+    assert!(!is_hurwitz(&[1.0, 0.0, 1.0])); // s²+1, marginal
+    // s³ + s² + 2s + 8: all coefficients positive but unstable
+    assert!(!is_hurwitz(&[8.0, 2.0, 1.0, 1.0]));
+    assert!(is_hurwitz(&[6.0, 11.0, 6.0, 1.0]));
+    let t = Tf::new(Poly::new([1.0]), Poly::new([1.0, 0.0, 1.0]));
+    assert_eq!(h2_squared(&t), Err(Unbounded::NotAsymptoticallyStable));
+}
+
+#[test]
+fn modes_are_body_and_wheel_hop() {
+    let v = Vehicle { sprung_mass: 118.0, unsprung_mass: 30.0, tyre_stiffness: 2e5, tyre_damping: 2000.0 };
+    let car = QuarterCar::new(&v, &ParallelIsd { spring: 1e5, damper: 1e3, inertance: 0.0 }.admittance());
+    let modes = car.modes().unwrap();
+    assert_eq!(modes.all.len(), 2);
+    assert!(modes.body().natural_frequency_hz < modes.wheel_hop().natural_frequency_hz);
+    // near the uncoupled estimates √(k k_t/(k+k_t)/m_s) and √((k+k_t)/m_u)
+    let body = (1e5 * 2e5 / 3e5 / 118.0f64).sqrt() / std::f64::consts::TAU;
+    let wheel = (3e5 / 30.0f64).sqrt() / std::f64::consts::TAU;
+    assert!((modes.body().natural_frequency_hz / body - 1.0).abs() < 0.2);
+    assert!((modes.wheel_hop().natural_frequency_hz / wheel - 1.0).abs() < 0.2);
+}
+
+#[test]
+fn ramp_tends_to_step() {
+    let v = Vehicle { sprung_mass: 118.0, unsprung_mass: 30.0, tyre_stiffness: 2e5, tyre_damping: 0.0 };
+    let car = QuarterCar::new(&v, &ParallelIsd { spring: 1e5, damper: 1e3, inertance: 250.0 }.admittance());
+    let step = car.step_peaks(&StepInput { height: 0.11, duration: 3.0, rise_time: 0.0 }).unwrap();
+    let ramp = car.step_peaks(&StepInput { height: 0.11, duration: 3.0, rise_time: 1e-7 }).unwrap();
+    assert_relative_eq!(step.sprung_displacement.value, ramp.sprung_displacement.value, max_relative = 1e-5);
+    assert_relative_eq!(step.unsprung_acceleration.value, ramp.unsprung_acceleration.value, max_relative = 1e-4);
+    // a slow ramp barely excites the body: overshoot small
+    let slow = car.step_peaks(&StepInput { height: 0.11, duration: 3.0, rise_time: 2.0 }).unwrap();
+    assert!(slow.sprung_displacement.value < step.sprung_displacement.value);
+}
