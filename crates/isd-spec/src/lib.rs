@@ -72,7 +72,11 @@ pub fn parse(file: &str, text: &str) -> Result<Model, SpecError> {
             Some(i) => message[..i].to_string(),
             None => message,
         };
-        SpecError { file: file.to_string(), location, message }
+        SpecError {
+            file: file.to_string(),
+            location,
+            message,
+        }
     })?;
     spec.validate().map_err(|(location, message)| SpecError {
         file: file.to_string(),

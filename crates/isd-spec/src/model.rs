@@ -96,14 +96,23 @@ impl Spec {
         };
         let s = self.step.clone().unwrap_or_default();
         if !(s.height.is_finite() && s.height != 0.0) {
-            return Err(("step.height".into(), format!("must be a non-zero number (got {})", s.height)));
+            return Err((
+                "step.height".into(),
+                format!("must be a non-zero number (got {})", s.height),
+            ));
         }
         let step = StepInput {
             height: s.height,
             duration: positive("step.duration", s.duration)?,
             rise_time: non_negative("step.rise_time", s.rise_time)?,
         };
-        Ok(Model { name: self.name.clone(), vehicle, designs, road, step })
+        Ok(Model {
+            name: self.name.clone(),
+            vehicle,
+            designs,
+            road,
+            step,
+        })
     }
 }
 
@@ -120,7 +129,11 @@ impl DesignSpec {
         };
         Ok(Design {
             name: self.name.clone(),
-            suspension: ParallelIsd { spring, damper, inertance },
+            suspension: ParallelIsd {
+                spring,
+                damper,
+                inertance,
+            },
             geometry,
         })
     }
@@ -143,7 +156,10 @@ impl InerterSpec {
                 ));
             }
             if self.flywheel_shape.is_some() {
-                return Err((field("flywheel_shape"), "applies only to a ball screw, not to a given inertance".into()));
+                return Err((
+                    field("flywheel_shape"),
+                    "applies only to a ball screw, not to a given inertance".into(),
+                ));
             }
             return Ok((non_negative(&field("inertance"), b)?, None));
         }
@@ -154,10 +170,17 @@ impl InerterSpec {
             ));
         };
         let pitch = positive(&field("pitch"), pitch)?;
-        let (inertia, flywheel) = match (self.flywheel_inertia, self.flywheel_mass, self.flywheel_radius) {
+        let (inertia, flywheel) = match (
+            self.flywheel_inertia,
+            self.flywheel_mass,
+            self.flywheel_radius,
+        ) {
             (Some(i), None, None) => {
                 if self.flywheel_shape.is_some() {
-                    return Err((field("flywheel_shape"), "applies only with flywheel_mass and flywheel_radius".into()));
+                    return Err((
+                        field("flywheel_shape"),
+                        "applies only with flywheel_mass and flywheel_radius".into(),
+                    ));
                 }
                 (positive(&field("flywheel_inertia"), i)?, None)
             }
@@ -176,10 +199,24 @@ impl InerterSpec {
                 };
                 (shape.inertia(m, r), Some((m, r, shape)))
             }
-            (None, None, _) => return Err((field("flywheel_mass"), "is required with pitch (or give flywheel_inertia)".into())),
-            (None, Some(_), None) => return Err((field("flywheel_radius"), "is required with flywheel_mass".into())),
+            (None, None, _) => {
+                return Err((
+                    field("flywheel_mass"),
+                    "is required with pitch (or give flywheel_inertia)".into(),
+                ));
+            }
+            (None, Some(_), None) => {
+                return Err((
+                    field("flywheel_radius"),
+                    "is required with flywheel_mass".into(),
+                ));
+            }
         };
-        let geometry = InerterGeometry { pitch, flywheel_inertia: inertia, flywheel };
+        let geometry = InerterGeometry {
+            pitch,
+            flywheel_inertia: inertia,
+            flywheel,
+        };
         Ok((ball_screw_inertance(pitch, inertia), Some(geometry)))
     }
 }

@@ -122,12 +122,19 @@ fn default_duration() -> f64 {
 
 impl Default for RoadSpec {
     fn default() -> Self {
-        Self { roughness: default_roughness(), speed: default_speed() }
+        Self {
+            roughness: default_roughness(),
+            speed: default_speed(),
+        }
     }
 }
 
 impl Default for StepSpec {
     fn default() -> Self {
-        Self { height: default_height(), duration: default_duration(), rise_time: 0.0 }
+        Self {
+            height: default_height(),
+            duration: default_duration(),
+            rise_time: 0.0,
+        }
     }
 }

@@ -29,7 +29,9 @@ mod ring;
 mod step;
 mod tf;
 
-pub use h2::{MAX_ORDER, Road, Unbounded, determinant, h2_squared, h2_squared_rational, is_hurwitz};
+pub use h2::{
+    MAX_ORDER, Road, Unbounded, determinant, h2_squared, h2_squared_rational, is_hurwitz,
+};
 pub use measures::{Measure, RmsMeasures};
 pub use modes::{Mode, Modes};
 pub use multipoly::{Monomial, MultiPoly, Rational};

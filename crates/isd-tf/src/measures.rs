@@ -103,7 +103,11 @@ impl QuarterCar<MultiPoly> {
     /// let exact = QuarterCar::new(&v, &d.admittance()).rms(Measure::Comfort, &Road::SMITH_WANG).unwrap();
     /// assert!((f.eval(&[3e3, 100.0]).sqrt() / exact - 1.0).abs() < 1e-10);
     /// ```
-    pub fn squared_rms_rational(&self, measure: Measure, road: &Road) -> Result<Rational, Unbounded> {
+    pub fn squared_rms_rational(
+        &self,
+        measure: Measure,
+        road: &Road,
+    ) -> Result<Rational, Unbounded> {
         let mut r = h2_squared_rational(&self.velocity_tf(measure.output()))?;
         let f = road.rms_factor();
         r.num = r.num * &<MultiPoly as crate::Ring>::constant(f * f);

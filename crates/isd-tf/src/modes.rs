@@ -46,9 +46,9 @@ impl Modes {
 }
 
 impl QuarterCar {
-    /// Modes from the poles of `Δ(s)`; `None` when `Δ` has no root.
+    /// Modes from the poles of `Δ(s)`; `None` when they cannot be found.
     pub fn modes(&self) -> Option<Modes> {
-        self.modes_from_poles(&self.characteristic().roots())
+        self.modes_from_poles(&self.characteristic().roots()?)
     }
 
     /// Modes from poles already computed (one pair member per mode kept).
@@ -73,10 +73,15 @@ impl QuarterCar {
             return None;
         }
         all.sort_by(|x, y| x.natural_frequency_hz.total_cmp(&y.natural_frequency_hz));
-        let by_ratio = |x: &&Mode, y: &&Mode| x.body_to_wheel_ratio.total_cmp(&y.body_to_wheel_ratio);
+        let by_ratio =
+            |x: &&Mode, y: &&Mode| x.body_to_wheel_ratio.total_cmp(&y.body_to_wheel_ratio);
         let index = |m: &Mode| all.iter().position(|x| x == m).unwrap_or(0);
         let body = index(all.iter().max_by(by_ratio)?);
         let wheel_hop = index(all.iter().min_by(by_ratio)?);
-        Some(Modes { all, body, wheel_hop })
+        Some(Modes {
+            all,
+            body,
+            wheel_hop,
+        })
     }
 }

@@ -30,7 +30,9 @@ impl<R: Ring> Poly<R> {
 
     /// The zero polynomial.
     pub fn zero() -> Self {
-        Self { coeffs: SmallVec::new() }
+        Self {
+            coeffs: SmallVec::new(),
+        }
     }
 
     /// A constant polynomial.
@@ -194,17 +196,19 @@ impl Poly<f64> {
     ///
     /// The variable is scaled first (`s = ω₀σ` with `ω₀ = |c₀/cₙ|^(1/n)`) so
     /// that the companion matrix is well balanced; exact zero roots (a zero
-    /// constant term) are returned exactly.
-    pub fn roots(&self) -> Vec<Complex64> {
+    /// constant term) are returned exactly. `None` when the eigenvalue
+    /// iteration does not converge (coefficients spanning hundreds of orders
+    /// of magnitude).
+    pub fn roots(&self) -> Option<Vec<Complex64>> {
         let Some(n) = self.degree() else {
-            return Vec::new();
+            return Some(Vec::new());
         };
         let zeros = self.coeffs.iter().take_while(|c| **c == 0.0).count();
         let mut roots = vec![Complex64::new(0.0, 0.0); zeros];
         let reduced = self.unshift(zeros);
         let m = n - zeros;
         if m == 0 {
-            return roots;
+            return Some(roots);
         }
         let c = reduced.coeffs();
         let w0 = (c[0] / c[m]).abs().powf(1.0 / m as f64);
@@ -221,9 +225,7 @@ impl Poly<f64> {
                 0.0
             }
         });
-        let eig = companion
-            .eigenvalues()
-            .expect("eigenvalues of a finite companion matrix");
+        let eig = companion.eigenvalues().ok()?;
         let dp = reduced.derivative();
         for z in eig {
             let mut z = Complex64::new(z.re, z.im) * w0;
@@ -241,6 +243,6 @@ impl Poly<f64> {
             }
             roots.push(z);
         }
-        roots
+        roots.iter().all(|z| z.is_finite()).then_some(roots)
     }
 }

@@ -161,7 +161,8 @@ impl<R: Ring> QuarterCar<R> {
             Output::TyreLoad => {
                 let ms = self.sprung_mass.clone();
                 let mu = self.unsprung_mass.clone();
-                let inner = &self.q.scale(&(ms.clone() * &mu)).shift(2) + &self.p.scale(&(ms + &mu));
+                let inner =
+                    &self.q.scale(&(ms.clone() * &mu)).shift(2) + &self.p.scale(&(ms + &mu));
                 (-&inner).scale(&self.tyre_stiffness).shift(s2)
             }
         }

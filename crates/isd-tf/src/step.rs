@@ -31,6 +31,8 @@ pub enum StepError {
     ClusteredPoles(f64),
     /// Resolving every oscillation would take more than the sample budget.
     TooManyOscillations,
+    /// The poles could not be computed (eigenvalue iteration failed).
+    NoPoles,
 }
 
 impl fmt::Display for StepError {
@@ -40,8 +42,11 @@ impl fmt::Display for StepError {
                 f,
                 "two poles coincide to a relative distance of {d:.1e}: the modal step response is ill-conditioned"
             ),
-            StepError::TooManyOscillations => f.write_str(
-                "the window holds too many oscillations to resolve every extremum",
+            StepError::TooManyOscillations => {
+                f.write_str("the window holds too many oscillations to resolve every extremum")
+            }
+            StepError::NoPoles => f.write_str(
+                "the poles could not be computed (coefficients span too many orders of magnitude)",
             ),
         }
     }
@@ -124,7 +129,7 @@ impl QuarterCar {
         input: &StepInput,
     ) -> Result<StepResponse, StepError> {
         let delta = self.characteristic();
-        let roots = delta.roots();
+        let roots = delta.roots().ok_or(StepError::NoPoles)?;
         check_separation(&roots)?;
         let d_delta = delta.derivative();
         let poles: Vec<(Complex64, f64)> = roots
@@ -148,7 +153,10 @@ impl QuarterCar {
                     .map(|tf| Piece {
                         a: h * tf.dc_gain(),
                         b: 0.0,
-                        c: poles.iter().map(|&(p, _)| h * residue(&tf.num, p, 1)).collect(),
+                        c: poles
+                            .iter()
+                            .map(|&(p, _)| h * residue(&tf.num, p, 1))
+                            .collect(),
                     })
                     .collect(),
             }]
@@ -158,11 +166,15 @@ impl QuarterCar {
                 .iter()
                 .map(|tf| {
                     let (n0, d0) = (tf.num.eval(0.0), delta.eval(0.0));
-                    let g1 = (tf.num.derivative().eval(0.0) * d0 - n0 * d_delta.eval(0.0)) / (d0 * d0);
+                    let g1 =
+                        (tf.num.derivative().eval(0.0) * d0 - n0 * d_delta.eval(0.0)) / (d0 * d0);
                     Piece {
                         a: slope * g1,
                         b: slope * tf.dc_gain(),
-                        c: poles.iter().map(|&(p, _)| slope * residue(&tf.num, p, 2)).collect(),
+                        c: poles
+                            .iter()
+                            .map(|&(p, _)| slope * residue(&tf.num, p, 2))
+                            .collect(),
                     }
                 })
                 .collect();
@@ -177,13 +189,26 @@ impl QuarterCar {
                         .collect(),
                 })
                 .collect();
-            let mut segs = vec![Segment { start: 0.0, end: tau.min(input.duration), pieces: rise }];
+            let mut segs = vec![Segment {
+                start: 0.0,
+                end: tau.min(input.duration),
+                pieces: rise,
+            }];
             if tau < input.duration {
-                segs.push(Segment { start: tau, end: input.duration, pieces: settle });
+                segs.push(Segment {
+                    start: tau,
+                    end: input.duration,
+                    pieces: settle,
+                });
             }
             segs
         };
-        Ok(StepResponse { outputs: outputs.to_vec(), poles, segments, duration: input.duration })
+        Ok(StepResponse {
+            outputs: outputs.to_vec(),
+            poles,
+            segments,
+            duration: input.duration,
+        })
     }
 
     /// Peaks of body and wheel displacement and acceleration (seed §6).
@@ -217,7 +242,11 @@ fn check_separation(roots: &[Complex64]) -> Result<(), StepError> {
             }
         }
     }
-    if worst < CLUSTER_TOL { Err(StepError::ClusteredPoles(worst)) } else { Ok(()) }
+    if worst < CLUSTER_TOL {
+        Err(StepError::ClusteredPoles(worst))
+    } else {
+        Ok(())
+    }
 }
 
 impl Piece {
@@ -255,7 +284,10 @@ impl StepResponse {
             .unwrap_or(&self.segments[0]);
         let u = t - seg.start;
         let e = self.exponentials(u);
-        seg.pieces.iter().map(|p| p.eval(u, &self.poles, &e)[0]).collect()
+        seg.pieces
+            .iter()
+            .map(|p| p.eval(u, &self.poles, &e)[0])
+            .collect()
     }
 
     fn exponentials(&self, u: f64) -> Vec<Complex64> {
@@ -268,7 +300,11 @@ impl StepResponse {
         let mut best: Vec<Peak> = self
             .outputs
             .iter()
-            .map(|_| Peak { value: -1.0, time: 0.0, signed_value: 0.0 })
+            .map(|_| Peak {
+                value: -1.0,
+                time: 0.0,
+                signed_value: 0.0,
+            })
             .collect();
         let n = self.poles.len();
         let mut e = vec![Complex64::new(0.0, 0.0); n];
@@ -338,7 +374,11 @@ impl StepResponse {
 
 fn consider(best: &mut Peak, t: f64, y: f64) {
     if y.abs() > best.value {
-        *best = Peak { value: y.abs(), time: t, signed_value: y };
+        *best = Peak {
+            value: y.abs(),
+            time: t,
+            signed_value: y,
+        };
     }
 }
 
@@ -366,7 +406,11 @@ fn refine(piece: &Piece, poles: &[(Complex64, f64)], lo: f64, hi: f64, d_lo: f64
             hi = u
         }
         let newton = u - y[1] / y[2];
-        let next = if newton > lo && newton < hi { newton } else { 0.5 * (lo + hi) };
+        let next = if newton > lo && newton < hi {
+            newton
+        } else {
+            0.5 * (lo + hi)
+        };
         let converged = (next - u).abs() <= 2.0 * f64::EPSILON * u.abs().max(f64::MIN_POSITIVE);
         u = next;
         if converged || hi - lo <= 2.0 * f64::EPSILON * hi.abs() {

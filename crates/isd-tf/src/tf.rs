@@ -68,13 +68,13 @@ impl Tf<f64> {
         BodePoint::from_gain(self.eval_jw(2.0 * std::f64::consts::PI * frequency_hz))
     }
 
-    /// Poles: roots of the denominator.
-    pub fn poles(&self) -> Vec<Complex64> {
+    /// Poles: roots of the denominator (`None` if root finding fails).
+    pub fn poles(&self) -> Option<Vec<Complex64>> {
         self.den.roots()
     }
 
-    /// Zeros: roots of the numerator.
-    pub fn zeros(&self) -> Vec<Complex64> {
+    /// Zeros: roots of the numerator (`None` if root finding fails).
+    pub fn zeros(&self) -> Option<Vec<Complex64>> {
         self.num.roots()
     }
 }

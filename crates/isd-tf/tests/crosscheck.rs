@@ -23,8 +23,17 @@ fn physical() -> impl Strategy<Value = (Vehicle, ParallelIsd)> {
     )
         .prop_map(|(ms, mu, kt, ct, k, c, b)| {
             (
-                Vehicle { sprung_mass: ms, unsprung_mass: mu, tyre_stiffness: kt, tyre_damping: ct },
-                ParallelIsd { spring: k, damper: c, inertance: b },
+                Vehicle {
+                    sprung_mass: ms,
+                    unsprung_mass: mu,
+                    tyre_stiffness: kt,
+                    tyre_damping: ct,
+                },
+                ParallelIsd {
+                    spring: k,
+                    damper: c,
+                    inertance: b,
+                },
             )
         })
 }
@@ -62,7 +71,11 @@ fn direct_output(v: &Vehicle, d: &ParallelIsd, o: Output, s: Complex64) -> Compl
             let (r1, r2) = (-v.sprung_mass * s * s, -v.unsprung_mass * s * s);
             let xs = (a22 * r1 + ksus * r2) / det;
             let xu = (ksus * r1 + a11 * r2) / det;
-            if o == Output::TyreLoad { v.tyre_stiffness * xu } else { xs - xu }
+            if o == Output::TyreLoad {
+                v.tyre_stiffness * xu
+            } else {
+                xs - xu
+            }
         }
     }
 }
@@ -111,14 +124,31 @@ fn lyapunov_h2(tf: &Tf) -> f64 {
 /// Adaptive Gauss–Kronrod (7–15) of `f` on `[a, b]`.
 fn gk15(f: &dyn Fn(f64) -> f64, a: f64, b: f64, tol: f64, depth: u32) -> f64 {
     const XK: [f64; 8] = [
-        0.991455371120812639, 0.949107912342758525, 0.864864423359769073, 0.741531185599394440,
-        0.586087235467691130, 0.405845151377397167, 0.207784955007898468, 0.0,
+        0.991455371120812639,
+        0.949107912342758525,
+        0.864864423359769073,
+        0.741531185599394440,
+        0.586087235467691130,
+        0.405845151377397167,
+        0.207784955007898468,
+        0.0,
     ];
     const WK: [f64; 8] = [
-        0.022935322010529225, 0.063092092629978553, 0.104790010322250184, 0.140653259715525919,
-        0.169004726639267903, 0.190350578064785410, 0.204432940075298892, 0.209482141084727828,
+        0.022935322010529225,
+        0.063092092629978553,
+        0.104790010322250184,
+        0.140653259715525919,
+        0.169004726639267903,
+        0.190350578064785410,
+        0.204432940075298892,
+        0.209482141084727828,
     ];
-    const WG: [f64; 4] = [0.129484966168869693, 0.279705391489276668, 0.381830050505118945, 0.417959183673469388];
+    const WG: [f64; 4] = [
+        0.129484966168869693,
+        0.279705391489276668,
+        0.381830050505118945,
+        0.417959183673469388,
+    ];
     let c = 0.5 * (a + b);
     let h = 0.5 * (b - a);
     let fc = f(c);
@@ -260,7 +290,10 @@ fn rk4_peaks(v: &Vehicle, d: &ParallelIsd, h: f64, t_end: f64, dt: f64) -> [f64;
     };
     let acc = |q: [f64; 4]| {
         let f = force(q);
-        [minv[0][0] * f[0] + minv[0][1] * f[1], minv[1][0] * f[0] + minv[1][1] * f[1]]
+        [
+            minv[0][0] * f[0] + minv[0][1] * f[1],
+            minv[1][0] * f[0] + minv[1][1] * f[1],
+        ]
     };
     let rhs = |q: [f64; 4]| {
         let a = acc(q);
@@ -316,7 +349,7 @@ proptest! {
         let car = QuarterCar::new(&v, &d.admittance());
         let t_end = 1.5;
         let peaks = car.step_peaks(&StepInput { height: h, duration: t_end, rise_time: 0.0 }).unwrap();
-        let wmax = car.characteristic().roots().iter().map(|p| p.norm()).fold(0.0, f64::max);
+        let wmax = car.characteristic().roots().unwrap().iter().map(|p| p.norm()).fold(0.0, f64::max);
         let dt = 0.002 / wmax;
         let reference = rk4_peaks(&v, &d, h, t_end, dt);
         let exact = [peaks.sprung_displacement.value, peaks.sprung_acceleration.value,
@@ -339,16 +372,35 @@ fn seed_inertance_from_ball_screw() {
 
 #[test]
 fn unbounded_measures_say_why() {
-    let v = Vehicle { sprung_mass: 118.0, unsprung_mass: 30.0, tyre_stiffness: 2e5, tyre_damping: 2000.0 };
-    let d = ParallelIsd { spring: 1e5, damper: 1e3, inertance: 250.0 };
+    let v = Vehicle {
+        sprung_mass: 118.0,
+        unsprung_mass: 30.0,
+        tyre_stiffness: 2e5,
+        tyre_damping: 2000.0,
+    };
+    let d = ParallelIsd {
+        spring: 1e5,
+        damper: 1e3,
+        inertance: 250.0,
+    };
     let car = QuarterCar::new(&v, &d.admittance());
     let m = car.rms_measures(&Road::SMITH_WANG);
     assert_eq!(m.comfort, Err(Unbounded::DirectFeedthrough));
     assert!(m.tyre_load.is_ok() && m.travel.is_ok());
     // displacement under white road velocity drifts
-    assert_eq!(car.h2_squared(Output::SprungDisplacement), Err(Unbounded::PoleAtOrigin));
+    assert_eq!(
+        car.h2_squared(Output::SprungDisplacement),
+        Err(Unbounded::PoleAtOrigin)
+    );
     // passive with tyre damping: body acceleration is finite
-    let passive = QuarterCar::new(&v, &ParallelIsd { inertance: 0.0, ..d }.admittance());
+    let passive = QuarterCar::new(
+        &v,
+        &ParallelIsd {
+            inertance: 0.0,
+            ..d
+        }
+        .admittance(),
+    );
     assert!(passive.rms(Measure::Comfort, &Road::SMITH_WANG).is_ok());
 }
 
@@ -366,8 +418,21 @@ fn routh_test_classifies() {
 
 #[test]
 fn modes_are_body_and_wheel_hop() {
-    let v = Vehicle { sprung_mass: 118.0, unsprung_mass: 30.0, tyre_stiffness: 2e5, tyre_damping: 2000.0 };
-    let car = QuarterCar::new(&v, &ParallelIsd { spring: 1e5, damper: 1e3, inertance: 0.0 }.admittance());
+    let v = Vehicle {
+        sprung_mass: 118.0,
+        unsprung_mass: 30.0,
+        tyre_stiffness: 2e5,
+        tyre_damping: 2000.0,
+    };
+    let car = QuarterCar::new(
+        &v,
+        &ParallelIsd {
+            spring: 1e5,
+            damper: 1e3,
+            inertance: 0.0,
+        }
+        .admittance(),
+    );
     let modes = car.modes().unwrap();
     assert_eq!(modes.all.len(), 2);
     assert!(modes.body().natural_frequency_hz < modes.wheel_hop().natural_frequency_hz);
@@ -380,13 +445,52 @@ fn modes_are_body_and_wheel_hop() {
 
 #[test]
 fn ramp_tends_to_step() {
-    let v = Vehicle { sprung_mass: 118.0, unsprung_mass: 30.0, tyre_stiffness: 2e5, tyre_damping: 0.0 };
-    let car = QuarterCar::new(&v, &ParallelIsd { spring: 1e5, damper: 1e3, inertance: 250.0 }.admittance());
-    let step = car.step_peaks(&StepInput { height: 0.11, duration: 3.0, rise_time: 0.0 }).unwrap();
-    let ramp = car.step_peaks(&StepInput { height: 0.11, duration: 3.0, rise_time: 1e-7 }).unwrap();
-    assert_relative_eq!(step.sprung_displacement.value, ramp.sprung_displacement.value, max_relative = 1e-5);
-    assert_relative_eq!(step.unsprung_acceleration.value, ramp.unsprung_acceleration.value, max_relative = 1e-4);
+    let v = Vehicle {
+        sprung_mass: 118.0,
+        unsprung_mass: 30.0,
+        tyre_stiffness: 2e5,
+        tyre_damping: 0.0,
+    };
+    let car = QuarterCar::new(
+        &v,
+        &ParallelIsd {
+            spring: 1e5,
+            damper: 1e3,
+            inertance: 250.0,
+        }
+        .admittance(),
+    );
+    let step = car
+        .step_peaks(&StepInput {
+            height: 0.11,
+            duration: 3.0,
+            rise_time: 0.0,
+        })
+        .unwrap();
+    let ramp = car
+        .step_peaks(&StepInput {
+            height: 0.11,
+            duration: 3.0,
+            rise_time: 1e-7,
+        })
+        .unwrap();
+    assert_relative_eq!(
+        step.sprung_displacement.value,
+        ramp.sprung_displacement.value,
+        max_relative = 1e-5
+    );
+    assert_relative_eq!(
+        step.unsprung_acceleration.value,
+        ramp.unsprung_acceleration.value,
+        max_relative = 1e-4
+    );
     // a slow ramp barely excites the body: overshoot small
-    let slow = car.step_peaks(&StepInput { height: 0.11, duration: 3.0, rise_time: 2.0 }).unwrap();
+    let slow = car
+        .step_peaks(&StepInput {
+            height: 0.11,
+            duration: 3.0,
+            rise_time: 2.0,
+        })
+        .unwrap();
     assert!(slow.sprung_displacement.value < step.sprung_displacement.value);
 }

@@ -1,0 +1,61 @@
+//! # isd-report
+//!
+//! Turns a validated spec ([`isd_spec::Model`]) into the documents the `isd`
+//! commands print: serialisable structs for JSON, plus CSV and plain text for
+//! people. Unbounded quantities are `None` (JSON `null`) with a warning that
+//! says why — never NaN or a huge number.
+
+mod bode;
+mod norms;
+mod step;
+mod tf;
+
+pub use bode::{BodeDesign, BodeDoc, FrequencyGrid, Response, bode};
+pub use norms::{NormsDesign, NormsDoc, norms};
+pub use step::{StepDesign, StepDoc, step};
+pub use tf::{ModeDoc, ModesDoc, TfDesign, TfDoc, TfPair, tf};
+
+use isd_spec::Design;
+use serde::Serialize;
+
+/// What every per-design entry says about the design itself.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DesignInfo {
+    /// Design name.
+    pub name: String,
+    /// Spring stiffness (N/m).
+    pub spring: f64,
+    /// Damping (N·s/m).
+    pub damper: f64,
+    /// Inertance (kg); 0 without an inerter.
+    pub inertance: f64,
+    /// Ball-screw pitch (m), when the spec gave one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pitch: Option<f64>,
+    /// Flywheel moment of inertia (kg·m²), when the spec gave a ball screw.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub flywheel_inertia: Option<f64>,
+    /// Flywheel mass (kg), when given.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub flywheel_mass: Option<f64>,
+    /// Flywheel radius (m), when given.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub flywheel_radius: Option<f64>,
+}
+
+impl DesignInfo {
+    /// From a validated design.
+    pub fn of(d: &Design) -> Self {
+        let g = d.geometry;
+        Self {
+            name: d.name.clone(),
+            spring: d.suspension.spring,
+            damper: d.suspension.damper,
+            inertance: d.suspension.inertance,
+            pitch: g.map(|g| g.pitch),
+            flywheel_inertia: g.map(|g| g.flywheel_inertia),
+            flywheel_mass: g.and_then(|g| g.flywheel.map(|f| f.0)),
+            flywheel_radius: g.and_then(|g| g.flywheel.map(|f| f.1)),
+        }
+    }
+}

@@ -1,0 +1,188 @@
+//! `isd tf`: each design's transfer functions, poles and modes.
+
+use crate::DesignInfo;
+use isd_spec::Model;
+use isd_tf::{Mode, Output, Poly, QuarterCar, Tf};
+use serde::Serialize;
+
+/// Numerator and denominator, coefficients in descending powers of `s`
+/// (python-control's `tf(num, den)` convention).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TfPair {
+    /// Numerator, highest power first.
+    pub num: Vec<f64>,
+    /// Denominator, highest power first.
+    pub den: Vec<f64>,
+}
+
+impl TfPair {
+    fn of(tf: &Tf) -> Self {
+        Self {
+            num: descending(&tf.num),
+            den: descending(&tf.den),
+        }
+    }
+}
+
+fn descending(p: &Poly) -> Vec<f64> {
+    p.coeffs().iter().rev().copied().collect()
+}
+
+/// One mode.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ModeDoc {
+    /// Undamped natural frequency (Hz).
+    pub frequency_hz: f64,
+    /// Damping ratio.
+    pub damping_ratio: f64,
+    /// Pole real part (1/s).
+    pub pole_re: f64,
+    /// Pole imaginary part (rad/s), ≥ 0.
+    pub pole_im: f64,
+    /// |z_s / z_u| in the mode shape.
+    pub body_to_wheel_ratio: f64,
+}
+
+impl From<&Mode> for ModeDoc {
+    fn from(m: &Mode) -> Self {
+        Self {
+            frequency_hz: m.natural_frequency_hz,
+            damping_ratio: m.damping_ratio,
+            pole_re: m.pole.re,
+            pole_im: m.pole.im,
+            body_to_wheel_ratio: m.body_to_wheel_ratio,
+        }
+    }
+}
+
+/// The modes of one design.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ModesDoc {
+    /// The body (heave) mode.
+    pub body: ModeDoc,
+    /// The wheel-hop mode.
+    pub wheel_hop: ModeDoc,
+    /// Every mode by increasing frequency.
+    pub all: Vec<ModeDoc>,
+}
+
+/// One design's transfer functions.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TfDesign {
+    /// The design.
+    #[serde(flatten)]
+    pub design: DesignInfo,
+    /// Characteristic polynomial Δ(s), highest power first.
+    pub characteristic: Vec<f64>,
+    /// From road displacement to each output.
+    pub transfer_functions: std::collections::BTreeMap<&'static str, TfPair>,
+    /// The modes; `null` when the poles could not be computed.
+    pub modes: Option<ModesDoc>,
+}
+
+/// The `isd tf --json` document.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TfDoc {
+    /// Spec name.
+    pub spec: String,
+    /// One entry per design.
+    pub designs: Vec<TfDesign>,
+    /// Why a value is `null`.
+    pub warnings: Vec<String>,
+}
+
+/// Computes the `tf` document.
+pub fn tf(model: &Model) -> TfDoc {
+    let mut warnings = Vec::new();
+    let designs = model
+        .designs
+        .iter()
+        .map(|d| {
+            let car = QuarterCar::new(&model.vehicle, &d.suspension.admittance());
+            let modes = car.modes();
+            if modes.is_none() {
+                warnings.push(format!(
+                    "design {:?}: the poles could not be computed",
+                    d.name
+                ));
+            }
+            TfDesign {
+                design: DesignInfo::of(d),
+                characteristic: descending(car.characteristic()),
+                transfer_functions: Output::ALL
+                    .iter()
+                    .map(|&o| (o.name(), TfPair::of(&car.tf(o))))
+                    .collect(),
+                modes: modes.map(|m| ModesDoc {
+                    body: m.body().into(),
+                    wheel_hop: m.wheel_hop().into(),
+                    all: m.all.iter().map(Into::into).collect(),
+                }),
+            }
+        })
+        .collect();
+    TfDoc {
+        spec: model.name.clone(),
+        designs,
+        warnings,
+    }
+}
+
+fn poly_text(c: &[f64]) -> String {
+    let n = c.len();
+    let terms: Vec<String> = c
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| **v != 0.0)
+        .map(|(i, v)| match n - 1 - i {
+            0 => format!("{v:.6e}"),
+            1 => format!("{v:.6e} s"),
+            p => format!("{v:.6e} s^{p}"),
+        })
+        .collect();
+    if terms.is_empty() {
+        "0".into()
+    } else {
+        terms.join(" + ").replace("+ -", "- ")
+    }
+}
+
+impl TfDoc {
+    /// For people: every transfer function and mode.
+    pub fn to_text(&self) -> String {
+        let mut s = format!(
+            "{}: transfer functions from road displacement z_r\n",
+            self.spec
+        );
+        for d in &self.designs {
+            let i = &d.design;
+            s += &format!(
+                "\n== {} — spring {} N/m, damper {} N·s/m, inertance {:.4} kg\n",
+                i.name, i.spring, i.damper, i.inertance
+            );
+            if let (Some(p), Some(j)) = (i.pitch, i.flywheel_inertia) {
+                s += &format!(
+                    "   ball screw: pitch {} mm, flywheel inertia {:.6e} kg·m²\n",
+                    p * 1e3,
+                    j
+                );
+            }
+            s += &format!("   Δ(s) = {}\n", poly_text(&d.characteristic));
+            for (name, pair) in &d.transfer_functions {
+                s += &format!("   {name:<22} num = {}\n", poly_text(&pair.num));
+            }
+            let Some(modes) = &d.modes else {
+                s += "   modes: the poles could not be computed\n";
+                continue;
+            };
+            s += "   modes:\n";
+            for (label, m) in [("body", &modes.body), ("wheel hop", &modes.wheel_hop)] {
+                s += &format!(
+                    "     {label:<10} {:>8.4} Hz  ζ = {:.4}  pole {:.4} ± {:.4}j\n",
+                    m.frequency_hz, m.damping_ratio, m.pole_re, m.pole_im
+                );
+            }
+        }
+        s
+    }
+}

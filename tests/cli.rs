@@ -1,0 +1,365 @@
+//! End-to-end tests of the `isd` binary on the specs in `specs/`.
+
+use serde_json::Value;
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn spec(name: &str) -> String {
+    root().join("specs").join(name).display().to_string()
+}
+
+fn isd(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_isd"))
+        .args(args)
+        .output()
+        .expect("isd runs")
+}
+
+fn json(args: &[&str]) -> Value {
+    let out = isd(args);
+    assert!(
+        out.status.success(),
+        "isd {args:?} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("one JSON document")
+}
+
+/// Writes `text` to a temporary spec file and runs `isd <command> FILE --json`.
+fn with_spec(command: &str, text: &str) -> (Output, String) {
+    let dir = std::env::temp_dir().join(format!("isd-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    static COUNTER: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let k = COUNTER.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+    let path = dir.join(format!("spec-{k}.json"));
+    std::fs::write(&path, text).unwrap();
+    let p = path.display().to_string();
+    (isd(&[command, &p, "--json"]), p)
+}
+
+const GOOD: &str = r#"{"name": "t",
+  "vehicle": {"sprung_mass": 118.0, "unsprung_mass": 30.0, "tyre_stiffness": 200000.0},
+  "designs": [
+    {"name": "passive", "spring": 100000.0, "damper": 1000.0},
+    {"name": "b", "spring": 100000.0, "damper": 1000.0, "inerter": {"pitch": 0.02, "flywheel_mass": 1.5, "flywheel_radius": 0.059}}]}"#;
+
+fn expect_error(text: &str, needles: &[&str]) {
+    for command in ["norms", "step", "bode", "tf"] {
+        let (out, path) = with_spec(command, text);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(
+            out.status.code(),
+            Some(2),
+            "{command}: exit status for {text}: {err}"
+        );
+        assert!(out.stdout.is_empty(), "nothing on stdout on error");
+        assert!(err.contains(&path), "message names the file: {err}");
+        for n in needles {
+            assert!(err.contains(n), "message {err:?} should contain {n:?}");
+        }
+    }
+}
+
+#[test]
+fn norms_of_the_seed_vehicle() {
+    let doc = json(&["norms", &spec("paper-2022.json"), "--json"]);
+    let designs = doc["designs"].as_array().unwrap();
+    let passive = &designs[0];
+    assert_eq!(passive["name"], "passive");
+    assert_eq!(passive["inertance"], 0.0);
+    for key in ["comfort", "tyre_load", "travel"] {
+        assert!(passive[key].as_f64().unwrap() > 0.0, "{key}");
+    }
+    // tyre damping plus inerter: comfort is unbounded, reported as null with a reason
+    let isd = &designs[1];
+    assert_eq!(isd["name"], "isd");
+    assert!(isd["comfort"].is_null());
+    assert!(isd["tyre_load"].as_f64().unwrap() > passive["tyre_load"].as_f64().unwrap());
+    let warnings: Vec<&str> = doc["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|w| w.as_str().unwrap())
+        .collect();
+    assert!(
+        warnings
+            .iter()
+            .any(|w| w.contains("\"isd\"") && w.contains("comfort") && w.contains("feedthrough"))
+    );
+    // the ball screw of the contract: 20 mm pitch, 1.5 kg disc of 59 mm radius
+    let bs = &designs[2];
+    assert!((bs["inertance"].as_f64().unwrap() - 257.6707).abs() < 1e-3);
+    assert_eq!(bs["pitch"], 0.02);
+    assert_eq!(bs["flywheel_mass"], 1.5);
+}
+
+#[test]
+fn norms_without_tyre_damping_are_all_finite() {
+    let (out, _) = with_spec("norms", GOOD);
+    assert!(out.status.success());
+    let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
+    for d in doc["designs"].as_array().unwrap() {
+        for key in ["comfort", "tyre_load", "travel"] {
+            assert!(d[key].as_f64().is_some(), "{key} of {}", d["name"]);
+        }
+    }
+    assert!(doc["warnings"].as_array().unwrap().is_empty());
+}
+
+#[test]
+fn step_peaks_of_the_seed_vehicle() {
+    let doc = json(&["step", &spec("paper-2022.json"), "--json"]);
+    assert_eq!(doc["height"], 0.11);
+    for d in doc["designs"].as_array().unwrap() {
+        for key in [
+            "peak_sprung_displacement",
+            "peak_sprung_acceleration",
+            "peak_unsprung_displacement",
+            "peak_unsprung_acceleration",
+        ] {
+            assert!(d[key].as_f64().unwrap() > 0.0, "{key}");
+        }
+        // a step of 0.11 m overshoots
+        assert!(d["peak_sprung_displacement"].as_f64().unwrap() > 0.11);
+    }
+}
+
+/// |body acceleration / road| at f from the equations of motion, in dB.
+fn body_db(ms: f64, mu: f64, kt: f64, ct: f64, k: f64, c: f64, b: f64, f: f64) -> f64 {
+    use num_complex::Complex64 as C;
+    let s = C::new(0.0, std::f64::consts::TAU * f);
+    let ks = k + c * s + b * s * s;
+    let t = kt + ct * s;
+    let a11 = ms * s * s + ks;
+    let a22 = mu * s * s + ks + t;
+    let zs = ks * t / (a11 * a22 - ks * ks);
+    20.0 * (s * s * zs).norm().log10()
+}
+
+#[test]
+fn bode_at_given_frequencies() {
+    let doc = json(&[
+        "bode",
+        &spec("paper-2022.json"),
+        "--json",
+        "--frequencies",
+        "0.5,1,2",
+    ]);
+    let d = &doc["designs"][1];
+    assert_eq!(d["frequency_hz"], serde_json::json!([0.5, 1.0, 2.0]));
+    for (i, f) in [0.5, 1.0, 2.0].iter().enumerate() {
+        let got = d["body_acceleration"]["magnitude_db"][i].as_f64().unwrap();
+        let want = body_db(118.0, 30.0, 2e5, 2000.0, 1e5, 1e3, 250.0, *f);
+        assert!((got - want).abs() < 1e-9, "{got} vs {want}");
+    }
+    for key in ["suspension_travel", "tyre_load"] {
+        assert_eq!(d[key]["phase_deg"].as_array().unwrap().len(), 3);
+    }
+}
+
+#[test]
+fn bode_log_grid_and_csv() {
+    let doc = json(&[
+        "bode",
+        &spec("paper-2022.json"),
+        "--json",
+        "--fmin",
+        "0.1",
+        "--fmax",
+        "10",
+        "--points",
+        "5",
+    ]);
+    let f: Vec<f64> = doc["designs"][0]["frequency_hz"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    assert_eq!(f.len(), 5);
+    assert!(
+        (f[0] - 0.1).abs() < 1e-15 && (f[2] - 1.0).abs() < 1e-12 && (f[4] - 10.0).abs() < 1e-12
+    );
+    let out = isd(&[
+        "bode",
+        &spec("paper-2022.json"),
+        "--csv",
+        "--frequencies",
+        "1,2",
+    ]);
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert!(lines[0].starts_with("design,frequency_hz,body_acceleration_magnitude_db"));
+    assert_eq!(lines.len(), 1 + 2 * 11);
+    assert_eq!(lines[1].split(',').count(), 8);
+}
+
+#[test]
+fn bode_rejects_bad_frequencies() {
+    for args in [
+        vec!["--frequencies", "1,-2"],
+        vec!["--frequencies", "0"],
+        vec!["--fmin", "10", "--fmax", "1"],
+        vec!["--points", "1"],
+        vec!["--frequencies", "abc"],
+    ] {
+        let p = spec("paper-2022.json");
+        let mut a = vec!["bode", p.as_str()];
+        a.extend(args.iter());
+        let out = isd(&a);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        assert!(!out.stderr.is_empty());
+    }
+}
+
+#[test]
+fn tf_prints_python_control_coefficients() {
+    let doc = json(&["tf", &spec("paper-2022.json"), "--json"]);
+    let passive = &doc["designs"][0];
+    // Δ = m_s m_u s⁴ + … + k k_t, highest power first
+    assert_eq!(passive["characteristic"][0], 118.0 * 30.0);
+    assert_eq!(passive["characteristic"][4], 1e5 * 2e5);
+    let body = passive["modes"]["body"]["frequency_hz"].as_f64().unwrap();
+    let wheel = passive["modes"]["wheel_hop"]["frequency_hz"]
+        .as_f64()
+        .unwrap();
+    assert!(body > 1.0 && body < 5.0 && wheel > 10.0 && wheel < 25.0);
+    let tf = &passive["transfer_functions"]["sprung_displacement"];
+    assert_eq!(tf["den"], passive["characteristic"]);
+    let out = isd(&["tf", &spec("paper-2022.json")]);
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("wheel hop") && text.contains("Δ(s)"));
+}
+
+#[test]
+fn schema_describes_the_spec() {
+    let doc = json(&["schema"]);
+    let text = doc.to_string();
+    for key in [
+        "sprung_mass",
+        "tyre_damping",
+        "flywheel_radius",
+        "flywheel_shape",
+        "roughness",
+        "additionalProperties",
+    ] {
+        assert!(text.contains(key), "{key}");
+    }
+}
+
+#[test]
+fn unknown_key_is_an_error() {
+    expect_error(
+        &GOOD.replace("\"damper\": 1000.0}", "\"dampr\": 1000.0}"),
+        &["designs[0]", "dampr"],
+    );
+    expect_error(
+        &GOOD.replace("\"name\": \"t\",", "\"name\": \"t\", \"colour\": 1,"),
+        &["colour"],
+    );
+}
+
+#[test]
+fn invalid_values_name_the_field() {
+    expect_error(
+        &GOOD.replace("\"pitch\": 0.02", "\"pitch\": -0.02"),
+        &["designs[1].inerter.pitch must be positive"],
+    );
+    expect_error(
+        &GOOD.replace("\"sprung_mass\": 118.0", "\"sprung_mass\": 0"),
+        &["vehicle.sprung_mass must be positive"],
+    );
+    expect_error(
+        &GOOD.replace("\"damper\": 1000.0}", "\"damper\": -1}"),
+        &["designs[0].damper must not be negative"],
+    );
+    expect_error(
+        &GOOD.replace("\"flywheel_radius\": 0.059", "\"flywheel_radius\": 0"),
+        &["designs[1].inerter.flywheel_radius"],
+    );
+    expect_error(
+        &GOOD.replace(
+            "\"spring\": 100000.0, \"damper\": 1000.0}",
+            "\"spring\": \"stiff\", \"damper\": 1000.0}",
+        ),
+        &["designs[0].spring", "invalid type"],
+    );
+    expect_error(
+        &GOOD.replace(
+            "\"tyre_stiffness\": 200000.0",
+            "\"tyre_stiffnes\": 200000.0",
+        ),
+        &["vehicle", "tyre_stiffnes"],
+    );
+    expect_error(
+        &GOOD.replace(", \"flywheel_radius\": 0.059", ""),
+        &["designs[1].inerter.flywheel_radius", "required"],
+    );
+    expect_error(
+        &GOOD.replace("\"pitch\": 0.02,", "\"inertance\": 100, \"pitch\": 0.02,"),
+        &["designs[1].inerter.pitch", "not both"],
+    );
+    expect_error(
+        &GOOD.replace("\"name\": \"b\"", "\"name\": \"passive\""),
+        &["designs[1].name", "repeats"],
+    );
+    expect_error(
+        &GOOD.replace(
+            "\"flywheel_radius\": 0.059",
+            "\"flywheel_radius\": 0.059, \"flywheel_shape\": \"cube\"",
+        ),
+        &["designs[1].inerter.flywheel_shape", "cube"],
+    );
+    expect_error(
+        &GOOD.replace("1.5", "1e999"),
+        &["line 5 column", "number out of range"],
+    );
+}
+
+#[test]
+fn missing_and_malformed_input() {
+    expect_error(&GOOD.replace("\"designs\"", "\"design\""), &["design"]);
+    expect_error(
+        "{\"name\": \"t\",\n \"vehicle\": {\"sprung_mass\": 118.0,,}}",
+        &["line 2 column"],
+    );
+    expect_error("", &["line 1 column 0"]);
+    let out = isd(&["norms", "/nonexistent/spec.json"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("/nonexistent/spec.json"));
+}
+
+#[test]
+fn no_input_makes_it_panic() {
+    let texts = [
+        "null",
+        "[]",
+        "{}",
+        "1",
+        "\"x\"",
+        "{\"name\": 1}",
+        "{\"designs\": []}",
+        &GOOD.replace("\"designs\": [", "\"designs\": [], \"x\": ["),
+        &GOOD.replace("118.0", "1e-300"),
+        &GOOD.replace("100000.0", "1e300"),
+        &GOOD.replace("0.02", "1e-200"),
+        &GOOD.replace("\"damper\": 1000.0}", "\"damper\": 0}"),
+    ];
+    for t in texts {
+        for command in ["norms", "step", "bode", "tf"] {
+            let (out, _) = with_spec(command, t);
+            assert_ne!(
+                out.status.code(),
+                Some(101),
+                "{command} panicked on {t}: {}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+            assert!(out.status.code().is_some());
+        }
+    }
+}
