@@ -1,1 +1,97 @@
-fn main() {}
+//! Hot paths of isd-tf: the three r.m.s. measures of one design, frequency
+//! response per point, and the exact step peaks of one design.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use isd_tf::{Output, ParallelIsd, QuarterCar, Road, StepInput, Vehicle};
+use std::hint::black_box;
+
+/// Seed vehicle without tyre damping, so that comfort is finite.
+const VEHICLE: Vehicle = Vehicle {
+    sprung_mass: 118.0,
+    unsprung_mass: 30.0,
+    tyre_stiffness: 2e5,
+    tyre_damping: 0.0,
+};
+const DESIGN: ParallelIsd = ParallelIsd {
+    spring: 1e5,
+    damper: 1e3,
+    inertance: 250.0,
+};
+
+fn measures(c: &mut Criterion) {
+    c.bench_function("rms_measures/one_design_from_parameters", |b| {
+        b.iter(|| {
+            let car = QuarterCar::new(&VEHICLE, &black_box(DESIGN).admittance());
+            black_box(car.rms_measures(&Road::SMITH_WANG))
+        })
+    });
+    let car = QuarterCar::new(&VEHICLE, &DESIGN.admittance());
+    c.bench_function("rms_measures/one_design_prebuilt", |b| {
+        b.iter(|| black_box(&car).rms_measures(&Road::SMITH_WANG))
+    });
+}
+
+fn frequency_response(c: &mut Criterion) {
+    let car = QuarterCar::new(&VEHICLE, &DESIGN.admittance());
+    let tf = car.tf(Output::BodyAcceleration);
+    let omegas: Vec<f64> = (0..1000).map(|i| 0.6 * 1.01f64.powi(i)).collect();
+    let mut group = c.benchmark_group("frequency_response");
+    group.throughput(criterion::Throughput::Elements(omegas.len() as u64));
+    group.bench_function("complex_gain_per_point", |b| {
+        b.iter(|| {
+            omegas
+                .iter()
+                .map(|&w| tf.eval_jw(black_box(w)).re)
+                .sum::<f64>()
+        })
+    });
+    group.bench_function("bode_db_deg_per_point", |b| {
+        b.iter(|| {
+            omegas
+                .iter()
+                .map(|&w| isd_tf::BodePoint::from_gain(tf.eval_jw(black_box(w))).magnitude_db)
+                .sum::<f64>()
+        })
+    });
+    group.finish();
+}
+
+fn step(c: &mut Criterion) {
+    let input = StepInput {
+        height: 0.11,
+        duration: 3.0,
+        rise_time: 0.0,
+    };
+    let seed = Vehicle {
+        tyre_damping: 2000.0,
+        ..VEHICLE
+    };
+    c.bench_function("step_peaks/one_design_3s", |b| {
+        b.iter(|| {
+            let car = QuarterCar::new(&seed, &black_box(DESIGN).admittance());
+            black_box(car.step_peaks(&input).unwrap())
+        })
+    });
+}
+
+criterion_group!(benches, measures, frequency_response, step);
+criterion_main!(benches, p);
+
+fn parts(c: &mut Criterion) {
+    let car = QuarterCar::new(&VEHICLE, &DESIGN.admittance());
+    c.bench_function("parts/new", |b| {
+        b.iter(|| QuarterCar::new(&VEHICLE, &black_box(DESIGN).admittance()))
+    });
+    c.bench_function("parts/velocity_tf", |b| {
+        b.iter(|| black_box(&car).velocity_tf(Output::TyreLoad))
+    });
+    c.bench_function("parts/solver", |b| {
+        b.iter(|| isd_tf::H2Solver::new(black_box(&car).characteristic()).unwrap())
+    });
+    let s = isd_tf::H2Solver::new(car.characteristic()).unwrap();
+    let num = car.velocity_tf(Output::TyreLoad).num;
+    c.bench_function("parts/norm_squared", |b| {
+        b.iter(|| black_box(&s).norm_squared(black_box(&num)))
+    });
+}
+criterion_group!(p, parts);

@@ -9,6 +9,7 @@
 //! determinants when the coefficients are parameter polynomials.
 
 use crate::multipoly::{MultiPoly, Rational};
+use crate::poly::Poly;
 use crate::ring::Ring;
 use crate::tf::Tf;
 use std::fmt;
@@ -54,14 +55,9 @@ impl fmt::Display for Unbounded {
 
 impl std::error::Error for Unbounded {}
 
-/// Builds the `n × n` system `M x = c` whose solution gives `‖B/A‖₂²`.
-/// `a` has `n + 1` coefficients, `b` at most `n`; entries go to `put`.
-fn h2_system<R: Ring>(
-    a: &[R],
-    b: &[R],
-    mut put: impl FnMut(usize, usize, R),
-    mut rhs: impl FnMut(usize, R),
-) {
+/// Fills the `n × n` matrix `M` of the system `M x = c` whose solution gives
+/// `‖B/A‖₂² = x_{n−1}/a_n`: `M[m][j] = 2(−1)^j a_{2m−j}`. It depends on `A` only.
+fn h2_matrix<R: Ring>(a: &[R], mut put: impl FnMut(usize, usize, R)) {
     let n = a.len() - 1;
     for m in 0..n {
         for j in 0..n {
@@ -74,36 +70,20 @@ fn h2_system<R: Ring>(
             };
             put(m, j, v);
         }
-        let mut c = R::zero();
-        for i in 0..b.len().min(2 * m + 1) {
-            let l = 2 * m - i;
-            if l < b.len() {
-                let t = b[i].clone() * &b[l];
-                c = if l % 2 == 1 { c - t } else { c + t };
-            }
-        }
-        rhs(m, c);
     }
 }
 
-/// Classifies the transfer function; `Ok(())` when its H2 norm is finite.
-fn check_bounded(num_degree: Option<usize>, den: &[f64]) -> Result<(), Unbounded> {
-    let n = den.len() - 1;
-    match num_degree {
-        Some(d) if d > n => return Err(Unbounded::Improper),
-        Some(d) if d == n => return Err(Unbounded::DirectFeedthrough),
-        _ => {}
+/// The right-hand side `c_m`: coefficient of `s^{2m}` in `B(s)B(−s)`.
+fn h2_rhs<R: Ring>(b: &[R], m: usize) -> R {
+    let mut c = R::zero();
+    for i in 0..b.len().min(2 * m + 1) {
+        let l = 2 * m - i;
+        if l < b.len() {
+            let t = b[i].clone() * &b[l];
+            c = if l % 2 == 1 { c - t } else { c + t };
+        }
     }
-    if den[0] == 0.0 {
-        return Err(Unbounded::PoleAtOrigin);
-    }
-    if n > MAX_ORDER {
-        return Err(Unbounded::OrderTooHigh);
-    }
-    if !is_hurwitz(den) {
-        return Err(Unbounded::NotAsymptoticallyStable);
-    }
-    Ok(())
+    c
 }
 
 /// Routh's test: `true` when every root of `den` (ascending coefficients) is
@@ -155,69 +135,132 @@ pub fn is_hurwitz(den: &[f64]) -> bool {
 /// assert!((h2_squared(&t).unwrap() - 0.25).abs() < 1e-15);
 /// ```
 pub fn h2_squared(tf: &Tf) -> Result<f64, Unbounded> {
-    let den = tf.den.coeffs();
-    check_bounded(tf.num.degree(), den)?;
-    let num = tf.num.coeffs();
-    if num.is_empty() {
-        return Ok(0.0);
-    }
-    let n = den.len() - 1;
-    // Scale frequency (s = ω₀σ) so that the denominator's end coefficients
-    // balance, and normalise both polynomials.
-    let w0 = (den[0] / den[n]).abs().powf(1.0 / n as f64);
-    let mut a = [0.0; MAX_ORDER + 1];
-    let mut b = [0.0; MAX_ORDER];
-    let mut w = 1.0;
-    let lead = den[n] * w0.powi(n as i32);
-    for i in 0..=n {
-        a[i] = den[i] * w / lead;
-        if i < num.len() {
-            b[i] = num[i] * w / lead;
-        }
-        w *= w0;
-    }
-    let bmax = b[..num.len()].iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    for x in &mut b[..num.len()] {
-        *x /= bmax;
-    }
-    let mut m = [[0.0; MAX_ORDER]; MAX_ORDER];
-    let mut c = [0.0; MAX_ORDER];
-    h2_system(
-        &a[..=n],
-        &b[..num.len()],
-        |i, j, v| m[i][j] = v,
-        |i, v| c[i] = v,
-    );
-    let x = solve_last(&mut m, &mut c, n);
-    Ok(x * w0 * bmax * bmax)
+    H2Solver::new(&tf.den)?.norm_squared(&tf.num)
 }
 
-/// Gaussian elimination with partial pivoting on the leading `n × n` block;
-/// returns the last unknown.
-fn solve_last(m: &mut [[f64; MAX_ORDER]; MAX_ORDER], c: &mut [f64; MAX_ORDER], n: usize) -> f64 {
-    for k in 0..n {
-        let p = (k..n)
-            .max_by(|&i, &j| m[i][k].abs().total_cmp(&m[j][k].abs()))
-            .unwrap_or(k);
-        m.swap(k, p);
-        c.swap(k, p);
-        let d = m[k][k];
-        for i in k + 1..n {
-            let f = m[i][k] / d;
-            if f != 0.0 {
-                for j in k..n {
-                    m[i][j] -= f * m[k][j];
+/// The H2 system of one stable denominator, factored once: each numerator
+/// over it then costs one pair of triangular solves. The quarter car's
+/// measures share `Δ(s)`, so three norms cost little more than one.
+///
+/// The frequency is scaled by a power of two, `s = ω₀σ` (exact in floating
+/// point), so that the end coefficients of the denominator balance.
+#[derive(Clone, Debug)]
+pub struct H2Solver {
+    n: usize,
+    /// Power-of-two frequency scale ω₀.
+    w0: f64,
+    /// `a_n ω₀ⁿ`: the scaled denominator is divided by it (monic).
+    lead: f64,
+    /// LU factors of `M`, row-major with stride `n`.
+    lu: [f64; MAX_ORDER * MAX_ORDER],
+    /// Row permutation of the partial pivoting.
+    perm: [u8; MAX_ORDER],
+}
+
+/// The power of two nearest to `|x|^(1/n)`, from the exponent bits.
+fn pow2_root(x: f64, n: usize) -> f64 {
+    let e = ((x.abs().to_bits() >> 52) & 0x7ff) as i64 - 1023;
+    let k = (e as f64 / n as f64).round() as i64;
+    f64::from_bits(((k.clamp(-1000, 1000) + 1023) as u64) << 52)
+}
+
+impl H2Solver {
+    /// Checks the denominator (no pole at the origin, Hurwitz by Routh's
+    /// test) and factors its system.
+    pub fn new(den: &Poly) -> Result<Self, Unbounded> {
+        let a = den.coeffs();
+        let Some(n) = den.degree() else {
+            return Err(Unbounded::NotAsymptoticallyStable);
+        };
+        if a[0] == 0.0 {
+            return Err(Unbounded::PoleAtOrigin);
+        }
+        if n > MAX_ORDER {
+            return Err(Unbounded::OrderTooHigh);
+        }
+        if !is_hurwitz(a) {
+            return Err(Unbounded::NotAsymptoticallyStable);
+        }
+        let w0 = pow2_root(a[0] / a[n], n);
+        let lead = a[n] * w0.powi(n as i32);
+        let mut scaled = [0.0; MAX_ORDER + 1];
+        let mut w = 1.0 / lead;
+        for (s, &c) in scaled.iter_mut().zip(a) {
+            *s = c * w;
+            w *= w0;
+        }
+        let mut lu = [0.0; MAX_ORDER * MAX_ORDER];
+        h2_matrix(&scaled[..=n], |i, j, v| lu[i * n + j] = v);
+        let mut perm = [0u8; MAX_ORDER];
+        for (i, p) in perm.iter_mut().enumerate().take(n) {
+            *p = i as u8;
+        }
+        for k in 0..n {
+            let p = (k..n)
+                .max_by(|&i, &j| lu[i * n + k].abs().total_cmp(&lu[j * n + k].abs()))
+                .unwrap_or(k);
+            if p != k {
+                for j in 0..n {
+                    lu.swap(k * n + j, p * n + j);
                 }
-                c[i] -= f * c[k];
+                perm.swap(k, p);
+            }
+            let d = lu[k * n + k];
+            for i in k + 1..n {
+                let f = lu[i * n + k] / d;
+                lu[i * n + k] = f;
+                if f != 0.0 {
+                    for j in k + 1..n {
+                        lu[i * n + j] -= f * lu[k * n + j];
+                    }
+                }
             }
         }
+        Ok(Self {
+            n,
+            w0,
+            lead,
+            lu,
+            perm,
+        })
     }
-    let mut x = [0.0; MAX_ORDER];
-    for k in (0..n).rev() {
-        let s: f64 = (k + 1..n).map(|j| m[k][j] * x[j]).sum();
-        x[k] = (c[k] - s) / m[k][k];
+
+    /// `‖num/den‖₂²`, or why it is infinite.
+    pub fn norm_squared(&self, num: &Poly) -> Result<f64, Unbounded> {
+        let n = self.n;
+        match num.degree() {
+            None => return Ok(0.0),
+            Some(d) if d > n => return Err(Unbounded::Improper),
+            Some(d) if d == n => return Err(Unbounded::DirectFeedthrough),
+            _ => {}
+        }
+        let b = num.coeffs();
+        let mut scaled = [0.0; MAX_ORDER];
+        let mut w = 1.0 / self.lead;
+        let mut bmax = 0.0f64;
+        for (s, &c) in scaled.iter_mut().zip(b) {
+            *s = c * w;
+            bmax = bmax.max(s.abs());
+            w *= self.w0;
+        }
+        for s in &mut scaled[..b.len()] {
+            *s /= bmax;
+        }
+        let mut x = [0.0; MAX_ORDER];
+        for (i, xi) in x.iter_mut().enumerate().take(n) {
+            *xi = h2_rhs(&scaled[..b.len()], self.perm[i] as usize);
+        }
+        let lu = &self.lu;
+        for i in 1..n {
+            let s: f64 = (0..i).map(|j| lu[i * n + j] * x[j]).sum();
+            x[i] -= s;
+        }
+        for i in (0..n).rev() {
+            let s: f64 = (i + 1..n).map(|j| lu[i * n + j] * x[j]).sum();
+            x[i] = (x[i] - s) / lu[i * n + i];
+        }
+        Ok(x[n - 1] * self.w0 * bmax * bmax)
     }
-    x[n - 1]
 }
 
 /// Determinant without division (expansion over column subsets, `O(n 2ⁿ)`),
@@ -273,11 +316,10 @@ pub fn h2_squared_rational(tf: &Tf<MultiPoly>) -> Result<Rational, Unbounded> {
         return Err(Unbounded::PoleAtOrigin);
     }
     let mut m = vec![vec![MultiPoly::zero(); n]; n];
-    let mut c = vec![MultiPoly::zero(); n];
-    h2_system(den, tf.num.coeffs(), |i, j, v| m[i][j] = v, |i, v| c[i] = v);
+    h2_matrix(den, |i, j, v| m[i][j] = v);
     let det_m = determinant(&m);
-    for (row, ci) in m.iter_mut().zip(c) {
-        row[n - 1] = ci;
+    for (i, row) in m.iter_mut().enumerate() {
+        row[n - 1] = h2_rhs(tf.num.coeffs(), i);
     }
     Ok(Rational {
         num: determinant(&m),

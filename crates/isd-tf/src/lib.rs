@@ -30,7 +30,7 @@ mod step;
 mod tf;
 
 pub use h2::{
-    MAX_ORDER, Road, Unbounded, determinant, h2_squared, h2_squared_rational, is_hurwitz,
+    H2Solver, MAX_ORDER, Road, Unbounded, determinant, h2_squared, h2_squared_rational, is_hurwitz,
 };
 pub use measures::{Measure, RmsMeasures};
 pub use modes::{Mode, Modes};

@@ -1,6 +1,6 @@
 //! The r.m.s. performance measures of Smith & Wang (2004) for a random road.
 
-use crate::h2::{Road, Unbounded, h2_squared, h2_squared_rational};
+use crate::h2::{H2Solver, Road, Unbounded, h2_squared, h2_squared_rational};
 use crate::multipoly::{MultiPoly, Rational};
 use crate::quarter_car::{Output, QuarterCar};
 
@@ -75,12 +75,19 @@ impl QuarterCar {
         road.rms(&self.velocity_tf(measure.output()))
     }
 
-    /// All three measures on `road`, in closed form.
+    /// All three measures on `road`, in closed form; the shared
+    /// denominator `Δ(s)` is checked and factored once.
     pub fn rms_measures(&self, road: &Road) -> RmsMeasures {
+        let solver = H2Solver::new(self.characteristic());
+        let rms = |m: Measure| {
+            let solver = solver.as_ref().map_err(|e| *e)?;
+            let h2 = solver.norm_squared(&self.velocity_tf(m.output()).num)?;
+            Ok(road.rms_factor() * h2.sqrt())
+        };
         RmsMeasures {
-            comfort: self.rms(Measure::Comfort, road),
-            tyre_load: self.rms(Measure::TyreLoad, road),
-            travel: self.rms(Measure::Travel, road),
+            comfort: rms(Measure::Comfort),
+            tyre_load: rms(Measure::TyreLoad),
+            travel: rms(Measure::Travel),
         }
     }
 
