@@ -2,7 +2,7 @@
 
 use crate::DesignInfo;
 use isd_spec::Model;
-use isd_tf::{Measure, QuarterCar, Unbounded};
+use isd_tf::{ILL_CONDITIONED, Measure, QuarterCar, Unbounded};
 use serde::Serialize;
 
 /// The `isd norms --json` document.
@@ -53,6 +53,13 @@ pub fn norms(model: &Model) -> NormsDoc {
         .map(|d| {
             let car = QuarterCar::new(&model.vehicle, &d.suspension.admittance());
             let m = car.rms_measures(&model.road);
+            if let Some(k) = car.h2_condition_number().filter(|k| k * f64::EPSILON > ILL_CONDITIONED) {
+                warnings.push(format!(
+                    "design {:?}: the r.m.s. measures are ill-conditioned (condition number {k:.1e}): expect a relative error up to {:.0e}",
+                    d.name,
+                    k * f64::EPSILON
+                ));
+            }
             let mut value = |measure: Measure| match m.get(measure) {
                 Ok(v) => Some(v),
                 Err(why) => {

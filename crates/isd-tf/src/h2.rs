@@ -153,8 +153,12 @@ pub struct H2Solver {
     lead: f64,
     /// LU factors of `M`, row-major with stride `n`.
     lu: [f64; MAX_ORDER * MAX_ORDER],
+    /// Reciprocals of the diagonal of `U` (multiplication in the solves).
+    inv_diag: [f64; MAX_ORDER],
     /// Row permutation of the partial pivoting.
     perm: [u8; MAX_ORDER],
+    /// `‖M‖₁`, for the condition estimate.
+    norm1: f64,
 }
 
 /// The power of two nearest to `|x|^(1/n)`, from the exponent bits.
@@ -190,7 +194,12 @@ impl H2Solver {
             w *= w0;
         }
         let mut lu = [0.0; MAX_ORDER * MAX_ORDER];
-        h2_matrix(&scaled[..=n], |i, j, v| lu[i * n + j] = v);
+        let mut col_sums = [0.0; MAX_ORDER];
+        h2_matrix(&scaled[..=n], |i, j, v| {
+            col_sums[j] += v.abs();
+            lu[i * n + j] = v
+        });
+        let norm1 = col_sums.iter().fold(0.0f64, |m, &c| m.max(c));
         let mut perm = [0u8; MAX_ORDER];
         for (i, p) in perm.iter_mut().enumerate().take(n) {
             *p = i as u8;
@@ -216,12 +225,18 @@ impl H2Solver {
                 }
             }
         }
+        let mut inv_diag = [0.0; MAX_ORDER];
+        for (i, d) in inv_diag.iter_mut().enumerate().take(n) {
+            *d = 1.0 / lu[i * n + i];
+        }
         Ok(Self {
             n,
             w0,
             lead,
             lu,
+            inv_diag,
             perm,
+            norm1,
         })
     }
 
@@ -243,12 +258,23 @@ impl H2Solver {
             bmax = bmax.max(s.abs());
             w *= self.w0;
         }
+        let inv = 1.0 / bmax;
         for s in &mut scaled[..b.len()] {
-            *s /= bmax;
+            *s *= inv;
         }
+        let mut c = [0.0; MAX_ORDER];
+        for (m, cm) in c.iter_mut().enumerate().take(n) {
+            *cm = h2_rhs(&scaled[..b.len()], m);
+        }
+        Ok(self.solve(&c)[n - 1] * self.w0 * bmax * bmax)
+    }
+
+    /// Solves `M x = c` with the stored factors.
+    fn solve(&self, c: &[f64; MAX_ORDER]) -> [f64; MAX_ORDER] {
+        let n = self.n;
         let mut x = [0.0; MAX_ORDER];
         for (i, xi) in x.iter_mut().enumerate().take(n) {
-            *xi = h2_rhs(&scaled[..b.len()], self.perm[i] as usize);
+            *xi = c[self.perm[i] as usize];
         }
         let lu = &self.lu;
         for i in 1..n {
@@ -257,11 +283,37 @@ impl H2Solver {
         }
         for i in (0..n).rev() {
             let s: f64 = (i + 1..n).map(|j| lu[i * n + j] * x[j]).sum();
-            x[i] = (x[i] - s) / lu[i * n + i];
+            x[i] = (x[i] - s) * self.inv_diag[i];
         }
-        Ok(x[n - 1] * self.w0 * bmax * bmax)
+        x
+    }
+
+    /// The 1-norm condition number `‖M‖₁‖M⁻¹‖₁` of the H2 system (exact
+    /// `‖M⁻¹‖₁`, by `n` solves). Its product with the unit roundoff bounds
+    /// the relative error of every norm of this denominator: large for
+    /// nearly undamped modes far apart in frequency.
+    pub fn condition_number(&self) -> f64 {
+        let n = self.n;
+        let mut inv_norm = 0.0f64;
+        for j in 0..n {
+            let mut e = [0.0; MAX_ORDER];
+            e[j] = 1.0;
+            let col = self.solve(&e);
+            inv_norm = inv_norm.max(col[..n].iter().map(|x| x.abs()).sum());
+        }
+        self.norm1 * inv_norm
+    }
+
+    /// `true` when [`H2Solver::condition_number`] times the unit roundoff
+    /// exceeds `1e-8`: the norms of this denominator may have fewer than
+    /// eight correct digits.
+    pub fn is_ill_conditioned(&self) -> bool {
+        self.condition_number() * f64::EPSILON > ILL_CONDITIONED
     }
 }
+
+/// Relative error bound above which a result is reported as ill-conditioned.
+pub const ILL_CONDITIONED: f64 = 1e-8;
 
 /// Determinant without division (expansion over column subsets, `O(n 2ⁿ)`),
 /// valid in any [`Ring`].

@@ -30,7 +30,8 @@ mod step;
 mod tf;
 
 pub use h2::{
-    H2Solver, MAX_ORDER, Road, Unbounded, determinant, h2_squared, h2_squared_rational, is_hurwitz,
+    H2Solver, ILL_CONDITIONED, MAX_ORDER, Road, Unbounded, determinant, h2_squared,
+    h2_squared_rational, is_hurwitz,
 };
 pub use measures::{Measure, RmsMeasures};
 pub use modes::{Mode, Modes};

@@ -81,7 +81,7 @@ impl QuarterCar {
         let solver = H2Solver::new(self.characteristic());
         let rms = |m: Measure| {
             let solver = solver.as_ref().map_err(|e| *e)?;
-            let h2 = solver.norm_squared(&self.velocity_tf(m.output()).num)?;
+            let h2 = solver.norm_squared(&self.velocity_numerator(m.output()))?;
             Ok(road.rms_factor() * h2.sqrt())
         };
         RmsMeasures {
@@ -89,6 +89,14 @@ impl QuarterCar {
             tyre_load: rms(Measure::TyreLoad),
             travel: rms(Measure::Travel),
         }
+    }
+
+    /// Condition number of the H2 system of `Δ(s)` (see
+    /// [`H2Solver::condition_number`]); `None` when `Δ` is not stable.
+    pub fn h2_condition_number(&self) -> Option<f64> {
+        H2Solver::new(self.characteristic())
+            .ok()
+            .map(|s| s.condition_number())
     }
 
     /// Squared H2 norm of an output from road velocity (no road factor).

@@ -21,7 +21,10 @@ type Coeffs<R> = SmallVec<[R; 12]>;
 impl<R: Ring> Poly<R> {
     /// From ascending coefficients.
     pub fn new(coeffs: impl IntoIterator<Item = R>) -> Self {
-        let mut coeffs: Coeffs<R> = coeffs.into_iter().collect();
+        Self::trimmed(coeffs.into_iter().collect())
+    }
+
+    fn trimmed(mut coeffs: Coeffs<R>) -> Self {
         while coeffs.last().is_some_and(Ring::is_zero) {
             coeffs.pop();
         }
@@ -85,7 +88,11 @@ impl<R: Ring> Poly<R> {
 
     /// Multiplies every coefficient by `c`.
     pub fn scale(&self, c: &R) -> Self {
-        Self::new(self.coeffs.iter().map(|a| a.clone() * c))
+        let mut out = self.coeffs.clone();
+        for a in &mut out {
+            *a = a.clone() * c;
+        }
+        Self::trimmed(out)
     }
 
     /// Maps the coefficients into another ring (for example evaluates
@@ -154,16 +161,23 @@ impl Poly<f64> {
 impl<R: Ring> Add for &Poly<R> {
     type Output = Poly<R>;
     fn add(self, rhs: &Poly<R>) -> Poly<R> {
-        let n = self.coeffs.len().max(rhs.coeffs.len());
-        Poly::new((0..n).map(|i| self.coeff(i) + rhs.coeff(i)))
+        let (long, short) = if self.coeffs.len() >= rhs.coeffs.len() {
+            (self, rhs)
+        } else {
+            (rhs, self)
+        };
+        let mut c = long.coeffs.clone();
+        for (a, b) in c.iter_mut().zip(&short.coeffs) {
+            *a = a.clone() + b;
+        }
+        Poly::trimmed(c)
     }
 }
 
 impl<R: Ring> Sub for &Poly<R> {
     type Output = Poly<R>;
     fn sub(self, rhs: &Poly<R>) -> Poly<R> {
-        let n = self.coeffs.len().max(rhs.coeffs.len());
-        Poly::new((0..n).map(|i| self.coeff(i) - rhs.coeff(i)))
+        self + &(-rhs)
     }
 }
 
@@ -179,14 +193,18 @@ impl<R: Ring> Mul for &Poly<R> {
                 c[i + j] = c[i + j].clone() + a.clone() * b;
             }
         }
-        Poly::new(c)
+        Poly::trimmed(c)
     }
 }
 
 impl<R: Ring> Neg for &Poly<R> {
     type Output = Poly<R>;
     fn neg(self) -> Poly<R> {
-        Poly::new(self.coeffs.iter().map(|a| -a.clone()))
+        let mut c = self.coeffs.clone();
+        for a in &mut c {
+            *a = -a.clone();
+        }
+        Poly { coeffs: c }
     }
 }
 

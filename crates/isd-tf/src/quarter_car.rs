@@ -142,8 +142,25 @@ impl<R: Ring> QuarterCar<R> {
             Output::SprungDisplacement | Output::UnsprungDisplacement => {
                 Tf::new(self.numerator(output, 0), self.delta.shift(1))
             }
-            _ => Tf::new(self.numerator(output, 1), self.delta.clone()),
+            _ => Tf::new(self.velocity_numerator(output), self.delta.clone()),
         }
+    }
+
+    /// Numerator over `Δ(s)` of `output` per unit road velocity, for the
+    /// outputs that vanish at DC (accelerations, travel, tyre load).
+    ///
+    /// # Panics
+    /// For the displacements, whose velocity transfer function has the
+    /// extra pole `s = 0` (use [`QuarterCar::velocity_tf`]).
+    pub fn velocity_numerator(&self, output: Output) -> Poly<R> {
+        assert!(
+            !matches!(
+                output,
+                Output::SprungDisplacement | Output::UnsprungDisplacement
+            ),
+            "displacements per road velocity have a pole at s = 0"
+        );
+        self.numerator(output, 1)
     }
 
     /// Numerator of `output / z_r`, divided by `s^drop` (only for outputs

@@ -60,7 +60,17 @@ fn direct_output(v: &Vehicle, d: &ParallelIsd, o: Output, s: Complex64) -> Compl
         Output::UnsprungDisplacement => zu,
         Output::BodyAcceleration => s * s * zs,
         Output::UnsprungAcceleration => s * s * zu,
-        Output::SuspensionTravel | Output::TyreLoad => {
+        Output::SuspensionTravel => {
+            // in the coordinates (z_s − z_u, z_u), free of cancellation when
+            // the masses move together:
+            // [m_s s² + K, m_s s²; −K, m_u s² + T] [y; z_u] = [0; T z_r]
+            let ksus = d.spring + d.damper * s + d.inertance * s * s;
+            let tyre = v.tyre_stiffness + v.tyre_damping * s;
+            let (a11, a12) = (v.sprung_mass * s * s + ksus, v.sprung_mass * s * s);
+            let (a21, a22) = (-ksus, v.unsprung_mass * s * s + tyre);
+            -a12 * tyre / (a11 * a22 - a12 * a21)
+        }
+        Output::TyreLoad => {
             // in coordinates relative to the road, free of cancellation at
             // low frequency: (M s² + C s + K) x = −M s² z_r
             let ksus = d.spring + d.damper * s + d.inertance * s * s;
@@ -69,13 +79,7 @@ fn direct_output(v: &Vehicle, d: &ParallelIsd, o: Output, s: Complex64) -> Compl
             let a22 = v.unsprung_mass * s * s + ksus + tyre;
             let det = a11 * a22 - ksus * ksus;
             let (r1, r2) = (-v.sprung_mass * s * s, -v.unsprung_mass * s * s);
-            let xs = (a22 * r1 + ksus * r2) / det;
-            let xu = (ksus * r1 + a11 * r2) / det;
-            if o == Output::TyreLoad {
-                v.tyre_stiffness * xu
-            } else {
-                xs - xu
-            }
+            v.tyre_stiffness * (ksus * r1 + a11 * r2) / det
         }
     }
 }
@@ -119,6 +123,120 @@ fn lyapunov_h2(tf: &Tf) -> f64 {
         }
     }
     s
+}
+
+/// Exact ‖·‖₂² of an output from road velocity: the model's polynomials and
+/// the H2 linear system in rational arithmetic from the exact binary values
+/// of the inputs. On extreme parameters (near-undamped modes six decades
+/// apart) floating-point Lyapunov solvers lose digits; this does not.
+fn exact_h2(v: &Vehicle, d: &ParallelIsd, o: Output) -> Option<f64> {
+    use num_rational::BigRational as Q;
+    use num_traits::{ToPrimitive, Zero};
+    let q = |x: f64| Q::from_float(x).unwrap();
+    let mul = |p: &[Q], r: &[Q]| {
+        let mut out = vec![Q::zero(); p.len() + r.len() - 1];
+        for (i, a) in p.iter().enumerate() {
+            for (j, b) in r.iter().enumerate() {
+                out[i + j] += a * b;
+            }
+        }
+        out
+    };
+    let add = |p: &[Q], r: &[Q]| {
+        (0..p.len().max(r.len()))
+            .map(|i| {
+                p.get(i).cloned().unwrap_or_else(Q::zero)
+                    + r.get(i).cloned().unwrap_or_else(Q::zero)
+            })
+            .collect::<Vec<Q>>()
+    };
+    let trim = |mut p: Vec<Q>| {
+        while p.last().is_some_and(|c| c.is_zero()) {
+            p.pop();
+        }
+        p
+    };
+    let (ms, mu, kt, ct) = (
+        q(v.sprung_mass),
+        q(v.unsprung_mass),
+        q(v.tyre_stiffness),
+        q(v.tyre_damping),
+    );
+    let p = vec![q(d.spring), q(d.damper), q(d.inertance)];
+    let t = vec![kt.clone(), ct];
+    let z = Q::zero;
+    let a = add(&[z(), z(), ms.clone()], &p);
+    let s2p: Vec<Q> = [z(), z()]
+        .into_iter()
+        .chain(p.iter().map(|c| c * (&ms + &mu)))
+        .collect();
+    let den = trim(add(
+        &add(&[z(), z(), z(), z(), &ms * &mu], &s2p),
+        &mul(&t, &a),
+    ));
+    // velocity numerators (one factor s cancelled)
+    let num = trim(match o {
+        Output::SuspensionTravel => [z()]
+            .into_iter()
+            .chain(t.iter().map(|c| -c * &ms))
+            .collect(),
+        Output::TyreLoad => {
+            let inner = add(
+                &[z(), z(), &ms * &mu],
+                &p.iter().map(|c| c * (&ms + &mu)).collect::<Vec<_>>(),
+            );
+            [z()]
+                .into_iter()
+                .chain(inner.iter().map(|c| -c * &kt))
+                .collect()
+        }
+        Output::BodyAcceleration => [z()].into_iter().chain(mul(&t, &p)).collect(),
+        _ => unreachable!(),
+    });
+    let n = den.len() - 1;
+    if num.len() > n {
+        return None;
+    }
+    let mut m = vec![vec![Q::zero(); n]; n];
+    let mut c = vec![Q::zero(); n];
+    for r in 0..n {
+        for j in 0..n {
+            let i = 2 * r as isize - j as isize;
+            if (0..=n as isize).contains(&i) {
+                let e = &den[i as usize] * Q::from_integer(2.into());
+                m[r][j] = if j % 2 == 1 { -e } else { e };
+            }
+        }
+        for i in 0..num.len() {
+            if let Some(l) = (2 * r).checked_sub(i).filter(|l| *l < num.len()) {
+                let t = &num[i] * &num[l];
+                c[r] = if l % 2 == 1 { &c[r] - t } else { &c[r] + t };
+            }
+        }
+    }
+    for k in 0..n {
+        let p = (k..n).find(|&i| !m[i][k].is_zero())?;
+        m.swap(k, p);
+        c.swap(k, p);
+        for i in k + 1..n {
+            let f = &m[i][k] / &m[k][k];
+            for j in k..n {
+                let x = &f * &m[k][j];
+                m[i][j] -= x;
+            }
+            let x = &f * &c[k];
+            c[i] -= x;
+        }
+    }
+    let mut x = vec![Q::zero(); n];
+    for i in (0..n).rev() {
+        let mut s = c[i].clone();
+        for j in i + 1..n {
+            s -= &m[i][j] * &x[j];
+        }
+        x[i] = s / &m[i][i];
+    }
+    (&x[n - 1] / &den[n]).to_f64()
 }
 
 /// Adaptive Gauss–Kronrod (7–15) of `f` on `[a, b]`.
@@ -493,4 +611,71 @@ fn ramp_tends_to_step() {
         })
         .unwrap();
     assert!(slow.sprung_displacement.value < step.sprung_displacement.value);
+}
+
+/// Log-uniform over `[lo, hi]`.
+fn log_uniform(lo: f64, hi: f64) -> impl Strategy<Value = f64> {
+    (lo.ln()..hi.ln()).prop_map(f64::exp)
+}
+
+/// Extreme but valid vehicles: masses 1 kg – 10 t, stiffnesses 1 N/m – 1e9 N/m
+/// (tyre 1e3 – 1e9), dampings 1e-2 – 1e6 N·s/m, inertances 1e-6 – 1e5 kg.
+fn extreme() -> impl Strategy<Value = (Vehicle, ParallelIsd)> {
+    (
+        log_uniform(1.0, 1e4),
+        log_uniform(1.0, 1e4),
+        log_uniform(1e3, 1e9),
+        prop_oneof![Just(0.0), log_uniform(1e-2, 1e6)],
+        log_uniform(1.0, 1e9),
+        log_uniform(1e-2, 1e6),
+        prop_oneof![Just(0.0), log_uniform(1e-6, 1e5)],
+    )
+        .prop_map(|(ms, mu, kt, ct, k, c, b)| {
+            (
+                Vehicle {
+                    sprung_mass: ms,
+                    unsprung_mass: mu,
+                    tyre_stiffness: kt,
+                    tyre_damping: ct,
+                },
+                ParallelIsd {
+                    spring: k,
+                    damper: c,
+                    inertance: b,
+                },
+            )
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(500))]
+
+    /// Over the extreme ranges the closed form still equals the exact
+    /// (rational-arithmetic) value and the frequency response still equals
+    /// the direct solve.
+    #[test]
+    fn extreme_parameters_stay_accurate((v, d) in extreme(), f in log_uniform(1e-3, 1e4)) {
+        let car = QuarterCar::new(&v, &d.admittance());
+        let s = Complex64::new(0.0, std::f64::consts::TAU * f);
+        for o in Output::ALL {
+            let a = car.tf(o).eval_jw(s.im);
+            let b = direct_output(&v, &d, o, s);
+            prop_assert!((a - b).norm() <= 1e-8 * b.norm(), "{o:?} at {f} Hz: {a} vs {b}");
+        }
+        let m = car.rms_measures(&Road::SMITH_WANG);
+        // accurate, or flagged: the error bound says how many digits to trust
+        let bound = car.h2_condition_number().map_or(0.0, |k| k * f64::EPSILON);
+        let tol = 1e-7f64.max(10.0 * bound);
+        for meas in Measure::ALL {
+            let reference = exact_h2(&v, &d, meas.output());
+            match (m.get(meas), reference) {
+                (Ok(x), Some(y)) => {
+                    let y = Road::SMITH_WANG.rms_factor() * y.sqrt();
+                    prop_assert!((x - y).abs() <= tol * y, "{meas:?}: {x} vs {y}, bound {bound:e}");
+                }
+                (Err(Unbounded::DirectFeedthrough), None) => {}
+                (x, y) => prop_assert!(false, "{meas:?}: {x:?} vs {y:?}"),
+            }
+        }
+    }
 }
