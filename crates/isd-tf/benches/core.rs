@@ -2,7 +2,7 @@
 //! response per point, and the exact step peaks of one design.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use isd_tf::{Output, ParallelIsd, QuarterCar, Road, StepInput, Vehicle};
+use isd_tf::{Output, ParallelIsd, Parameter, QuarterCar, RmsFunctions, Road, StepInput, Vehicle};
 use std::hint::black_box;
 
 /// Seed vehicle without tyre damping, so that comfort is finite.
@@ -28,6 +28,19 @@ fn measures(c: &mut Criterion) {
     let car = QuarterCar::new(&VEHICLE, &DESIGN.admittance());
     c.bench_function("rms_measures/one_design_prebuilt", |b| {
         b.iter(|| black_box(&car).rms_measures(&Road::SMITH_WANG))
+    });
+    let vars = [Parameter::Spring, Parameter::Damper, Parameter::Inertance];
+    let f = RmsFunctions::new(&VEHICLE, &DESIGN, &vars, &Road::SMITH_WANG).unwrap();
+    c.bench_function("rms_measures/compiled_rational_k_c_b", |b| {
+        b.iter(|| black_box(&f).eval(black_box(&[1e5, 1e3, 250.0])))
+    });
+    let seed = Vehicle {
+        tyre_damping: 2000.0,
+        ..VEHICLE
+    };
+    let g = RmsFunctions::new(&seed, &DESIGN, &[Parameter::Inertance], &Road::SMITH_WANG).unwrap();
+    c.bench_function("rms_measures/compiled_rational_b_tyre_damped", |b| {
+        b.iter(|| black_box(&g).eval(black_box(&[250.0])))
     });
 }
 

@@ -18,6 +18,7 @@
 //! assert!(comfort > 0.5 && comfort < 3.0); // m/s²
 //! ```
 
+mod compiled;
 mod h2;
 mod measures;
 mod modes;
@@ -29,6 +30,7 @@ mod ring;
 mod step;
 mod tf;
 
+pub use compiled::{CompileError, MAX_VARS, RmsFunctions};
 pub use h2::{
     H2Solver, ILL_CONDITIONED, MAX_ORDER, Road, Unbounded, determinant, h2_squared,
     h2_squared_rational, is_hurwitz,

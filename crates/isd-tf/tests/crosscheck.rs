@@ -280,8 +280,10 @@ fn gk15(f: &dyn Fn(f64) -> f64, a: f64, b: f64, tol: f64, depth: u32) -> f64 {
     }
     let (k, g) = (k * h, g * h);
     // `tol` is an error density (per unit length), so that splitting does
-    // not tighten it; roundoff sets a floor.
-    if (k - g).abs() <= tol * (b - a) || (k - g).abs() <= 1e-14 * k.abs() || depth == 0 {
+    // not tighten it. Roundoff sets a floor: next to a nearly undamped
+    // resonance the direct solve itself cancels to ~1e-12, so asking for
+    // more only recurses to the depth limit.
+    if (k - g).abs() <= tol * (b - a) || (k - g).abs() <= 1e-12 * k.abs() || depth == 0 {
         k
     } else {
         gk15(f, a, c, tol, depth - 1) + gk15(f, c, b, tol, depth - 1)
@@ -311,7 +313,7 @@ fn quadrature_h2(v: &Vehicle, d: &ParallelIsd, o: Output, scale_hint: f64) -> f6
     }
     cuts.sort_by(f64::total_cmp);
     cuts.windows(2)
-        .map(|w| gk15(&f, w[0], w[1], 1e-12 * scale_hint, 30))
+        .map(|w| gk15(&f, w[0], w[1], 1e-12 * scale_hint, 24))
         .sum::<f64>()
         / std::f64::consts::PI
 }
@@ -371,6 +373,39 @@ proptest! {
         } else {
             let exact = car.rms(Measure::Comfort, &Road::SMITH_WANG).unwrap();
             prop_assert!((comfort.unwrap().eval(&x).sqrt() / exact - 1.0).abs() < 1e-9);
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    /// The compiled rational functions give the numeric closed form's values
+    /// (and its verdicts on unboundedness), for every choice of variables.
+    #[test]
+    fn compiled_functions_match((v, d) in physical(), which in 1usize..8) {
+        let all = [Parameter::Spring, Parameter::Damper, Parameter::Inertance];
+        let vars: Vec<Parameter> = (0..3).filter(|i| which & (1 << i) != 0).map(|i| all[i]).collect();
+        let base = ParallelIsd { spring: 1.0, damper: 1.0, inertance: 1.0 };
+        let base = ParallelIsd {
+            spring: if vars.contains(&Parameter::Spring) { base.spring } else { d.spring },
+            damper: if vars.contains(&Parameter::Damper) { base.damper } else { d.damper },
+            inertance: if vars.contains(&Parameter::Inertance) { base.inertance } else { d.inertance },
+        };
+        let f = RmsFunctions::new(&v, &base, &vars, &Road::SMITH_WANG).unwrap();
+        let x: Vec<f64> = vars.iter().map(|p| match p {
+            Parameter::Spring => d.spring,
+            Parameter::Damper => d.damper,
+            Parameter::Inertance => d.inertance,
+        }).collect();
+        prop_assert_eq!(f.design(&x), d);
+        let got = f.eval(&x);
+        let want = QuarterCar::new(&v, &d.admittance()).rms_measures(&Road::SMITH_WANG);
+        for m in Measure::ALL {
+            match (got.get(m), want.get(m)) {
+                (Ok(a), Ok(b)) => prop_assert!((a - b).abs() <= 1e-9 * b, "{m:?}: {a} vs {b}"),
+                (a, b) => prop_assert_eq!(a, b),
+            }
         }
     }
 }
@@ -677,5 +712,32 @@ proptest! {
                 (x, y) => prop_assert!(false, "{meas:?}: {x:?} vs {y:?}"),
             }
         }
+    }
+}
+
+/// A nearly undamped mode (large inertance locking the masses): the
+/// quadrature reference once recursed without end here.
+#[test]
+fn quadrature_regression_nearly_undamped() {
+    let v = Vehicle {
+        sprung_mass: 56.656796246833196,
+        unsprung_mass: 182.44185083622935,
+        tyre_stiffness: 688846.071631412,
+        tyre_damping: 0.0,
+    };
+    let d = ParallelIsd {
+        spring: 5701.574082019264,
+        damper: 5672.258960647723,
+        inertance: 854.6392211683713,
+    };
+    let car = QuarterCar::new(&v, &d.admittance());
+    for o in [
+        Output::BodyAcceleration,
+        Output::SuspensionTravel,
+        Output::TyreLoad,
+    ] {
+        let x = car.h2_squared(o).unwrap();
+        let y = quadrature_h2(&v, &d, o, x);
+        assert!((x - y).abs() <= 1e-9 * x, "{o:?}: {x} vs {y}");
     }
 }

@@ -1,0 +1,238 @@
+//! The r.m.s. measures as exact rational functions of chosen design
+//! parameters, laid out for fast repeated evaluation (sweeps, optimisers).
+
+use crate::h2::{Road, Unbounded, is_hurwitz};
+use crate::measures::{Measure, RmsMeasures};
+use crate::multipoly::MultiPoly;
+use crate::network::{ParallelIsd, Parameter};
+use crate::quarter_car::{QuarterCar, Vehicle};
+
+/// Most variables a compiled function takes.
+pub const MAX_VARS: usize = 4;
+/// Highest power of one variable a compiled polynomial may hold.
+const MAX_POWER: usize = 15;
+
+/// A [`MultiPoly`] flattened for evaluation: coefficients and exponents in
+/// two arrays, evaluated against a table of powers of the variables.
+#[derive(Clone, Debug, PartialEq)]
+struct CompiledPoly {
+    coeffs: Vec<f64>,
+    /// `nvars` exponents per term.
+    exps: Vec<u8>,
+    nvars: usize,
+}
+
+/// Powers `x_v^e` for every variable `v` and `e ≤ MAX_POWER`.
+struct Powers([[f64; MAX_POWER + 1]; MAX_VARS]);
+
+impl Powers {
+    fn new(x: &[f64], max_power: usize) -> Self {
+        let mut p = [[1.0; MAX_POWER + 1]; MAX_VARS];
+        for (row, &xv) in p.iter_mut().zip(x) {
+            for e in 1..=max_power.min(MAX_POWER) {
+                row[e] = row[e - 1] * xv;
+            }
+        }
+        Self(p)
+    }
+}
+
+impl CompiledPoly {
+    fn new(p: &MultiPoly, nvars: usize) -> Self {
+        let nvars = nvars.max(1);
+        let mut coeffs = Vec::with_capacity(p.len());
+        let mut exps = Vec::with_capacity(p.len() * nvars);
+        for (m, c) in p.terms() {
+            coeffs.push(c);
+            exps.extend((0..nvars).map(|i| m.get(i).copied().unwrap_or(0)));
+        }
+        Self {
+            coeffs,
+            exps,
+            nvars,
+        }
+    }
+
+    #[inline]
+    fn eval(&self, pw: &Powers) -> f64 {
+        let mut s = 0.0;
+        for (c, e) in self.coeffs.iter().zip(self.exps.chunks_exact(self.nvars)) {
+            let mut t = *c;
+            for (v, &k) in e.iter().enumerate() {
+                t *= pw.0[v][k as usize];
+            }
+            s += t;
+        }
+        s
+    }
+}
+
+/// How one measure is evaluated.
+#[derive(Clone, Debug, PartialEq)]
+enum Form {
+    /// `num/den` (squared r.m.s., road factor included).
+    Rational(CompiledPoly, CompiledPoly),
+    /// Direct feedthrough for generic parameters: unbounded wherever this
+    /// leading numerator coefficient is non-zero; where it vanishes (an
+    /// inertance of exactly zero) the numeric closed form decides.
+    Feedthrough(CompiledPoly),
+}
+
+/// The three squared r.m.s. measures of one vehicle on one road as exact
+/// rational functions of chosen parameters of a [`ParallelIsd`] design.
+///
+/// Building costs a symbolic derivation (milliseconds); each evaluation is a
+/// few dozen multiply–adds plus Routh's test of `Δ(s)` at the point.
+///
+/// ```
+/// use isd_tf::{Measure, ParallelIsd, Parameter, QuarterCar, Road, RmsFunctions, Vehicle};
+/// let v = Vehicle { sprung_mass: 250.0, unsprung_mass: 35.0, tyre_stiffness: 150e3, tyre_damping: 0.0 };
+/// let base = ParallelIsd { spring: 50e3, damper: 3e3, inertance: 0.0 };
+/// let f = RmsFunctions::new(&v, &base, &[Parameter::Inertance], &Road::SMITH_WANG).unwrap();
+/// let at = f.eval(&[100.0]);
+/// let car = QuarterCar::new(&v, &ParallelIsd { inertance: 100.0, ..base }.admittance());
+/// let exact = car.rms_measures(&Road::SMITH_WANG);
+/// assert!((at.comfort.unwrap() / exact.comfort.unwrap() - 1.0).abs() < 1e-10);
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub struct RmsFunctions {
+    vehicle: Vehicle,
+    base: ParallelIsd,
+    road: Road,
+    variables: Vec<Parameter>,
+    /// Coefficients of `Δ(s)`, ascending powers.
+    delta: Vec<CompiledPoly>,
+    /// Comfort, tyre load, travel.
+    forms: [Form; 3],
+    max_power: usize,
+}
+
+/// Why a set of parameters cannot be compiled.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CompileError {
+    /// More than [`MAX_VARS`] variables, or one listed twice.
+    Variables,
+    /// A polynomial's degree in one variable exceeds the power table.
+    DegreeTooHigh,
+}
+
+impl std::fmt::Display for CompileError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            CompileError::Variables => "at most four distinct variables can be compiled",
+            CompileError::DegreeTooHigh => "a polynomial's degree exceeds the compiled power table",
+        })
+    }
+}
+
+impl std::error::Error for CompileError {}
+
+impl RmsFunctions {
+    /// Derives and compiles the measures, the `variables` free and the
+    /// other parameters fixed at `base`.
+    pub fn new(
+        vehicle: &Vehicle,
+        base: &ParallelIsd,
+        variables: &[Parameter],
+        road: &Road,
+    ) -> Result<Self, CompileError> {
+        let distinct = variables
+            .iter()
+            .enumerate()
+            .all(|(i, v)| !variables[..i].contains(v));
+        if variables.len() > MAX_VARS || !distinct {
+            return Err(CompileError::Variables);
+        }
+        let sym = QuarterCar::with_ring(vehicle, &base.symbolic_admittance(variables));
+        let mut max_power = 0;
+        let mut compile = |p: &MultiPoly| {
+            max_power = (0..variables.len())
+                .map(|i| p.degree_in(i) as usize)
+                .fold(max_power, usize::max);
+            CompiledPoly::new(p, variables.len())
+        };
+        let delta: Vec<CompiledPoly> = sym
+            .characteristic()
+            .coeffs()
+            .iter()
+            .map(&mut compile)
+            .collect();
+        let forms = Measure::ALL.map(|m| match sym.squared_rms_rational(m, road) {
+            Ok(r) => Form::Rational(compile(&r.num), compile(&r.den)),
+            Err(_) => {
+                let num = sym.velocity_numerator(m.output());
+                let lead = num.coeffs().last().cloned().unwrap_or_default();
+                Form::Feedthrough(compile(&lead))
+            }
+        });
+        if max_power > MAX_POWER {
+            return Err(CompileError::DegreeTooHigh);
+        }
+        Ok(Self {
+            vehicle: *vehicle,
+            base: *base,
+            road: *road,
+            variables: variables.to_vec(),
+            delta,
+            forms,
+            max_power,
+        })
+    }
+
+    /// The variables, in the order [`RmsFunctions::eval`] takes them.
+    pub fn variables(&self) -> &[Parameter] {
+        &self.variables
+    }
+
+    /// The design at a point.
+    pub fn design(&self, x: &[f64]) -> ParallelIsd {
+        let mut d = self.base;
+        for (p, &v) in self.variables.iter().zip(x) {
+            match p {
+                Parameter::Spring => d.spring = v,
+                Parameter::Damper => d.damper = v,
+                Parameter::Inertance => d.inertance = v,
+            }
+        }
+        d
+    }
+
+    /// The three measures at `x` (one value per variable): the same values
+    /// as [`QuarterCar::rms_measures`], from the compiled rational functions.
+    pub fn eval(&self, x: &[f64]) -> RmsMeasures {
+        let pw = Powers::new(x, self.max_power);
+        let mut delta = [0.0; crate::MAX_ORDER + 1];
+        for (d, c) in delta.iter_mut().zip(&self.delta) {
+            *d = c.eval(&pw);
+        }
+        let mut n = self.delta.len();
+        while n > 1 && delta[n - 1] == 0.0 {
+            n -= 1;
+        }
+        let stable = if delta[0] == 0.0 {
+            Err(Unbounded::PoleAtOrigin)
+        } else if is_hurwitz(&delta[..n]) {
+            Ok(())
+        } else {
+            Err(Unbounded::NotAsymptoticallyStable)
+        };
+        let value = |k: usize| -> Result<f64, Unbounded> {
+            stable?;
+            match &self.forms[k] {
+                Form::Rational(num, den) => Ok((num.eval(&pw) / den.eval(&pw)).sqrt()),
+                Form::Feedthrough(lead) if lead.eval(&pw) != 0.0 => {
+                    Err(Unbounded::DirectFeedthrough)
+                }
+                Form::Feedthrough(_) => {
+                    let car = QuarterCar::new(&self.vehicle, &self.design(x).admittance());
+                    car.rms(Measure::ALL[k], &self.road)
+                }
+            }
+        };
+        RmsMeasures {
+            comfort: value(0),
+            tyre_load: value(1),
+            travel: value(2),
+        }
+    }
+}
