@@ -363,3 +363,34 @@ fn no_input_makes_it_panic() {
         }
     }
 }
+
+#[test]
+fn transmission_zero_and_undamped_design_are_reported_not_printed_as_numbers() {
+    // c = 0: body acceleration vanishes where k = b ω², i.e. at √(k/b)/2π Hz;
+    // with no damping anywhere the r.m.s. measures are unbounded
+    let text = r#"{"name":"z","vehicle":{"sprung_mass":100,"unsprung_mass":25,"tyre_stiffness":1e5},
+      "designs":[{"name":"undamped-isd","spring":10000,"damper":0,"inerter":{"inertance":100}}]}"#;
+    let (_, path) = with_spec("tf", text);
+    let f0 = (10000.0f64 / 100.0).sqrt() / std::f64::consts::TAU;
+    let doc = json(&["bode", &path, "--json", "--frequencies", &format!("{f0},1")]);
+    let body = &doc["designs"][0]["body_acceleration"];
+    assert!(body["magnitude_db"][0].is_null() && body["phase_deg"][0].is_null());
+    assert!(body["magnitude_db"][1].as_f64().is_some());
+    assert!(
+        doc["warnings"][0]
+            .as_str()
+            .unwrap()
+            .contains("transmission zero")
+    );
+    let norms = json(&["norms", &path, "--json"]);
+    for key in ["comfort", "tyre_load", "travel"] {
+        assert!(norms["designs"][0][key].is_null(), "{key}");
+    }
+    assert_eq!(norms["warnings"].as_array().unwrap().len(), 3);
+    assert!(
+        norms["warnings"][0]
+            .as_str()
+            .unwrap()
+            .contains("not asymptotically stable")
+    );
+}

@@ -134,6 +134,10 @@ fn run(cli: Cli) -> Result<String, Failure> {
             if b.common.json {
                 json(&doc)
             } else if b.csv {
+                // CSV stays data; what is missing is said on stderr
+                for w in &doc.warnings {
+                    eprintln!("isd: warning: {w}");
+                }
                 doc.to_csv()
             } else {
                 doc.to_text()

@@ -40,9 +40,9 @@ impl FrequencyGrid {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Response {
     /// 20 log₁₀ |H| (dB re 1 unit of output per metre of road).
-    pub magnitude_db: Vec<f64>,
+    pub magnitude_db: Vec<Option<f64>>,
     /// arg H (degrees, in (−180, 180]).
-    pub phase_deg: Vec<f64>,
+    pub phase_deg: Vec<Option<f64>>,
 }
 
 /// The frequency response of one design.
@@ -69,6 +69,9 @@ pub struct BodeDoc {
     pub spec: String,
     /// One entry per design, in spec order.
     pub designs: Vec<BodeDesign>,
+    /// Where a value is `null` (a transmission zero exactly on a grid
+    /// frequency: −∞ dB, undefined phase).
+    pub warnings: Vec<String>,
 }
 
 /// The outputs `bode` reports, in column order.
@@ -81,6 +84,7 @@ const OUTPUTS: [Output; 3] = [
 /// Computes the `bode` document.
 pub fn bode(model: &Model, grid: &FrequencyGrid) -> BodeDoc {
     let freqs = grid.frequencies();
+    let mut warnings = Vec::new();
     let designs = model
         .designs
         .iter()
@@ -94,8 +98,16 @@ pub fn bode(model: &Model, grid: &FrequencyGrid) -> BodeDoc {
                 };
                 for &f in &freqs {
                     let p = BodePoint::from_gain(tf.eval_jw(TAU * f));
-                    r.magnitude_db.push(p.magnitude_db);
-                    r.phase_deg.push(p.phase_deg);
+                    if !p.magnitude_db.is_finite() {
+                        warnings.push(format!(
+                            "design {:?}: {} has a transmission zero at {f} Hz: magnitude and phase are null there",
+                            d.name,
+                            o.name()
+                        ));
+                    }
+                    let finite = p.magnitude_db.is_finite();
+                    r.magnitude_db.push(finite.then_some(p.magnitude_db));
+                    r.phase_deg.push(finite.then_some(p.phase_deg));
                 }
                 r
             });
@@ -112,6 +124,7 @@ pub fn bode(model: &Model, grid: &FrequencyGrid) -> BodeDoc {
     BodeDoc {
         spec: model.name.clone(),
         designs,
+        warnings,
     }
 }
 
@@ -126,7 +139,7 @@ impl BodeDoc {
                 let r = [&d.body_acceleration, &d.suspension_travel, &d.tyre_load];
                 s += &format!("{},{f}", csv_field(&d.name));
                 for x in r {
-                    s += &format!(",{},{}", x.magnitude_db[i], x.phase_deg[i]);
+                    s += &format!(",{},{}", cell(x.magnitude_db[i]), cell(x.phase_deg[i]));
                 }
                 s.push('\n');
             }
@@ -150,13 +163,24 @@ impl BodeDoc {
             for (i, f) in d.frequency_hz.iter().enumerate() {
                 s += &format!("{f:>12.4}");
                 for x in [&d.body_acceleration, &d.suspension_travel, &d.tyre_load] {
-                    s += &format!(" {:>12.3} {:>9.2}", x.magnitude_db[i], x.phase_deg[i]);
+                    match (x.magnitude_db[i], x.phase_deg[i]) {
+                        (Some(m), Some(p)) => s += &format!(" {m:>12.3} {p:>9.2}"),
+                        _ => s += &format!(" {:>12} {:>9}", "-inf", "-"),
+                    }
                 }
                 s.push('\n');
             }
         }
+        for w in &self.warnings {
+            s += &format!("\nwarning: {w}\n");
+        }
         s
     }
+}
+
+/// An empty CSV cell for a missing value.
+fn cell(v: Option<f64>) -> String {
+    v.map_or(String::new(), |v| v.to_string())
 }
 
 /// Quotes a CSV field when it needs it (RFC 4180).
