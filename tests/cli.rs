@@ -128,8 +128,10 @@ fn step_peaks_of_the_seed_vehicle() {
     }
 }
 
-/// |body acceleration / road| at f from the equations of motion, in dB.
-fn body_db(ms: f64, mu: f64, kt: f64, ct: f64, k: f64, c: f64, b: f64, f: f64) -> f64 {
+/// |body acceleration / road| at f from the equations of motion, in dB;
+/// `p` = (m_s, m_u, k_t, c_t, k, c, b).
+fn body_db(p: [f64; 7], f: f64) -> f64 {
+    let [ms, mu, kt, ct, k, c, b] = p;
     use num_complex::Complex64 as C;
     let s = C::new(0.0, std::f64::consts::TAU * f);
     let ks = k + c * s + b * s * s;
@@ -153,7 +155,7 @@ fn bode_at_given_frequencies() {
     assert_eq!(d["frequency_hz"], serde_json::json!([0.5, 1.0, 2.0]));
     for (i, f) in [0.5, 1.0, 2.0].iter().enumerate() {
         let got = d["body_acceleration"]["magnitude_db"][i].as_f64().unwrap();
-        let want = body_db(118.0, 30.0, 2e5, 2000.0, 1e5, 1e3, 250.0, *f);
+        let want = body_db([118.0, 30.0, 2e5, 2000.0, 1e5, 1e3, 250.0], *f);
         assert!((got - want).abs() < 1e-9, "{got} vs {want}");
     }
     for key in ["suspension_travel", "tyre_load"] {

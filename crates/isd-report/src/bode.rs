@@ -1,7 +1,7 @@
 //! `isd bode`: frequency response per unit road displacement.
 
 use isd_spec::Model;
-use isd_tf::{BodePoint, Output, QuarterCar};
+use isd_tf::{BodePoint, Output};
 use serde::Serialize;
 use std::f64::consts::TAU;
 
@@ -86,10 +86,8 @@ pub fn bode(model: &Model, grid: &FrequencyGrid) -> BodeDoc {
     let freqs = grid.frequencies();
     let mut warnings = Vec::new();
     let designs = model
-        .designs
-        .iter()
-        .map(|d| {
-            let car = QuarterCar::new(&model.vehicle, &d.suspension.admittance());
+        .quarter_cars()
+        .map(|(d, car)| {
             let [body, travel, tyre] = OUTPUTS.map(|o| {
                 let tf = car.tf(o);
                 let mut r = Response {

@@ -2,7 +2,7 @@
 
 use crate::DesignInfo;
 use isd_spec::Model;
-use isd_tf::{ILL_CONDITIONED, Measure, QuarterCar, Unbounded};
+use isd_tf::{ILL_CONDITIONED, Measure, Unbounded};
 use serde::Serialize;
 
 /// The `isd norms --json` document.
@@ -48,10 +48,8 @@ fn advice(measure: Measure, why: Unbounded) -> &'static str {
 pub fn norms(model: &Model) -> NormsDoc {
     let mut warnings = Vec::new();
     let designs = model
-        .designs
-        .iter()
-        .map(|d| {
-            let car = QuarterCar::new(&model.vehicle, &d.suspension.admittance());
+        .quarter_cars()
+        .map(|(d, car)| {
             let m = car.rms_measures(&model.road);
             if let Some(k) = car.h2_condition_number().filter(|k| k * f64::EPSILON > ILL_CONDITIONED) {
                 warnings.push(format!(

@@ -2,7 +2,7 @@
 
 use crate::DesignInfo;
 use isd_spec::Model;
-use isd_tf::{Peak, QuarterCar};
+use isd_tf::Peak;
 use serde::Serialize;
 
 /// The `isd step --json` document.
@@ -50,10 +50,8 @@ pub struct StepDesign {
 pub fn step(model: &Model) -> StepDoc {
     let mut warnings = Vec::new();
     let designs = model
-        .designs
-        .iter()
-        .map(|d| {
-            let car = QuarterCar::new(&model.vehicle, &d.suspension.admittance());
+        .quarter_cars()
+        .map(|(d, car)| {
             let peaks = match car.step_peaks(&model.step) {
                 Ok(p) => Some(p),
                 Err(e) => {

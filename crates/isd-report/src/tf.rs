@@ -2,7 +2,7 @@
 
 use crate::DesignInfo;
 use isd_spec::Model;
-use isd_tf::{Mode, Output, Poly, QuarterCar, Tf};
+use isd_tf::{Mode, Output, Poly, Tf};
 use serde::Serialize;
 
 /// Numerator and denominator, coefficients in descending powers of `s`
@@ -95,10 +95,8 @@ pub struct TfDoc {
 pub fn tf(model: &Model) -> TfDoc {
     let mut warnings = Vec::new();
     let designs = model
-        .designs
-        .iter()
-        .map(|d| {
-            let car = QuarterCar::new(&model.vehicle, &d.suspension.admittance());
+        .quarter_cars()
+        .map(|(d, car)| {
             let modes = car.modes();
             if modes.is_none() {
                 warnings.push(format!(

@@ -1,7 +1,9 @@
 //! Validation: from the spec as written to the model isd-tf computes on.
 
 use crate::raw::{DesignSpec, FlywheelShapeSpec, InerterSpec, Spec};
-use isd_tf::{FlywheelShape, ParallelIsd, Road, StepInput, Vehicle, ball_screw_inertance};
+use isd_tf::{
+    FlywheelShape, ParallelIsd, QuarterCar, Road, StepInput, Vehicle, ball_screw_inertance,
+};
 
 /// A validated spec.
 #[derive(Debug, Clone, PartialEq)]
@@ -41,6 +43,16 @@ pub struct InerterGeometry {
 }
 
 impl Model {
+    /// Each design with its quarter car, in spec order.
+    pub fn quarter_cars(&self) -> impl Iterator<Item = (&Design, QuarterCar)> + '_ {
+        self.designs.iter().map(|d| {
+            (
+                d,
+                QuarterCar::new(&self.vehicle, &d.suspension.admittance()),
+            )
+        })
+    }
+
     /// The design called `name`.
     pub fn design(&self, name: &str) -> Option<&Design> {
         self.designs.iter().find(|d| d.name == name)

@@ -177,6 +177,8 @@ impl Neg for MultiPoly {
 
 impl Mul<&MultiPoly> for MultiPoly {
     type Output = MultiPoly;
+    // multiplying monomials adds their exponents
+    #[allow(clippy::suspicious_arithmetic_impl)]
     fn mul(self, rhs: &MultiPoly) -> MultiPoly {
         let mut out = MultiPoly::default();
         for (a, &ca) in &self.terms {

@@ -3,6 +3,8 @@
 //! a Lyapunov equation solved with faer, adaptive quadrature of |T(jω)|², and
 //! fine RK4 time stepping of the two-mass ODE.
 
+#![allow(clippy::excessive_precision, clippy::needless_range_loop)]
+
 use approx::assert_relative_eq;
 use faer::Mat;
 use faer::linalg::solvers::Solve;
