@@ -25,8 +25,28 @@ enum Command {
     Bode(BodeArgs),
     /// Transfer functions, poles and modes of each design.
     Tf(Common),
+    /// Pitch × flywheel-mass grid of one design's r.m.s. measures, written to a file.
+    Sweep(SweepArgs),
     /// Print the JSON Schema of spec files.
     Schema,
+}
+
+#[derive(Args)]
+struct SweepArgs {
+    /// The spec file (JSON).
+    spec: PathBuf,
+    /// The design whose inerter is swept (its spring, damper, flywheel radius and shape are kept).
+    #[arg(long)]
+    design: String,
+    /// Pitches MIN:MAX:N in metres, evenly spaced.
+    #[arg(long, allow_hyphen_values = true)]
+    pitch: isd_opt::Range,
+    /// Flywheel masses MIN:MAX:N in kilograms, evenly spaced.
+    #[arg(long, allow_hyphen_values = true)]
+    mass: isd_opt::Range,
+    /// Output file: CSV with a header line, or JSON lines if it ends in .jsonl.
+    #[arg(long)]
+    out: PathBuf,
 }
 
 #[derive(Args)]
@@ -143,8 +163,83 @@ fn run(cli: Cli) -> Result<String, Failure> {
                 doc.to_text()
             }
         }
+        Command::Sweep(a) => sweep(&a)?,
         Command::Schema => json(&isd_spec::schema()),
     })
+}
+
+/// Runs a sweep into `--out` (through a temporary file renamed at the end,
+/// so an interrupted run never leaves a truncated file behind) and returns
+/// the summary for stdout.
+fn sweep(a: &SweepArgs) -> Result<String, Failure> {
+    use std::io::IsTerminal;
+    let model = isd_spec::load(&a.spec).map_err(|e| usage(e.to_string()))?;
+    let file = a.spec.display();
+    let Some(index) = model.designs.iter().position(|d| d.name == a.design) else {
+        let names: Vec<&str> = model.designs.iter().map(|d| d.name.as_str()).collect();
+        return Err(usage(format!(
+            "--design: {file} has no design {:?} (it has {names:?})",
+            a.design
+        )));
+    };
+    let design = &model.designs[index];
+    let Some((_, radius, shape)) = design.geometry.and_then(|g| g.flywheel) else {
+        return Err(usage(format!(
+            "--mass: {file}: designs[{index}].inerter must give flywheel_mass and flywheel_radius to sweep the flywheel mass"
+        )));
+    };
+    let sweep = isd_opt::Sweep::new(
+        &model.vehicle,
+        &design.suspension,
+        (radius, shape),
+        &model.road,
+        a.pitch,
+        a.mass,
+    );
+    let format = isd_report::SweepFormat::for_path(&a.out);
+    let io_error = |e: std::io::Error| Failure {
+        status: 1,
+        message: format!("{}: {e}", a.out.display()),
+    };
+    let partial = a.out.with_extension("partial");
+    let mut w = std::io::BufWriter::new(std::fs::File::create(&partial).map_err(io_error)?);
+    if let Some(h) = format.header() {
+        w.write_all(h.as_bytes()).map_err(io_error)?;
+    }
+    let bar = if std::io::stderr().is_terminal() {
+        indicatif::ProgressBar::new(sweep.len() as u64)
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    let found = sweep
+        .run(
+            |s, p| format.write_row(s, p),
+            |rows, done| {
+                for r in rows {
+                    w.write_all(r.as_bytes())?;
+                }
+                bar.set_position(done as u64);
+                Ok(())
+            },
+        )
+        .map_err(io_error)?;
+    bar.finish_and_clear();
+    w.flush().map_err(io_error)?;
+    drop(w);
+    std::fs::rename(&partial, &a.out).map_err(io_error)?;
+    for (k, name) in ["comfort", "tyre_load", "travel"].iter().enumerate() {
+        if let (n @ 1.., Some(why)) = (found.unbounded[k], found.reason[k]) {
+            eprintln!(
+                "isd: warning: {name} is unbounded at {n} of {} designs (left empty or null): {why}",
+                sweep.len()
+            );
+        }
+    }
+    Ok(format!(
+        "wrote {} designs to {}\n",
+        sweep.len(),
+        a.out.display()
+    ))
 }
 
 fn main() -> ExitCode {

@@ -8,11 +8,13 @@
 mod bode;
 mod norms;
 mod step;
+mod sweep;
 mod tf;
 
 pub use bode::{BodeDesign, BodeDoc, FrequencyGrid, Response, bode};
 pub use norms::{NormsDesign, NormsDoc, norms};
 pub use step::{StepDesign, StepDoc, step};
+pub use sweep::SweepFormat;
 pub use tf::{ModeDoc, ModesDoc, TfDesign, TfDoc, TfPair, tf};
 
 use isd_spec::Design;

@@ -1,0 +1,212 @@
+//! # isd-opt
+//!
+//! Search over inerter designs. This release has the pitch × flywheel-mass
+//! sweep: every grid point's inertance `b = (2π/p)²·I_f(m, r)` goes through
+//! the r.m.s. measures compiled as exact rational functions of `b`
+//! ([`isd_tf::RmsFunctions`]), rows in parallel with rayon, streamed to the
+//! caller in order with bounded memory.
+
+use isd_tf::{
+    FlywheelShape, Measure, ParallelIsd, Parameter, RmsFunctions, RmsMeasures, Road, Unbounded,
+    Vehicle, ball_screw_inertance,
+};
+use rayon::prelude::*;
+use std::str::FromStr;
+
+/// `points` values evenly spaced from `min` to `max`, both included.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Range {
+    /// First value.
+    pub min: f64,
+    /// Last value.
+    pub max: f64,
+    /// Number of values (≥ 1; with 1 only `min`).
+    pub points: usize,
+}
+
+impl Range {
+    /// The `i`-th value.
+    pub fn value(&self, i: usize) -> f64 {
+        if self.points == 1 {
+            self.min
+        } else {
+            self.min + (self.max - self.min) * i as f64 / (self.points - 1) as f64
+        }
+    }
+}
+
+/// Why a range cannot be parsed.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum RangeError {
+    /// Not three fields `MIN:MAX:N`.
+    #[error("expected MIN:MAX:N, e.g. 0.005:0.04:1000")]
+    Form,
+    /// A bound is not a positive number.
+    #[error("{0:?} is not a positive number")]
+    Bound(String),
+    /// `max < min`.
+    #[error("MAX must not be below MIN")]
+    Order,
+    /// `N` is not a whole number ≥ 1.
+    #[error("N must be a whole number of at least 1 (got {0:?})")]
+    Points(String),
+}
+
+impl FromStr for Range {
+    type Err = RangeError;
+    fn from_str(s: &str) -> Result<Self, RangeError> {
+        let parts: Vec<&str> = s.split(':').collect();
+        let [lo, hi, n] = parts[..] else {
+            return Err(RangeError::Form);
+        };
+        let bound = |t: &str| match t.trim().parse::<f64>() {
+            Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+            _ => Err(RangeError::Bound(t.to_string())),
+        };
+        let (min, max) = (bound(lo)?, bound(hi)?);
+        if max < min {
+            return Err(RangeError::Order);
+        }
+        let points = match n.trim().parse::<usize>() {
+            Ok(p) if p >= 1 => p,
+            _ => return Err(RangeError::Points(n.to_string())),
+        };
+        Ok(Range { min, max, points })
+    }
+}
+
+/// One grid point of a sweep.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SweepPoint {
+    /// Screw pitch (m).
+    pub pitch: f64,
+    /// Flywheel mass (kg).
+    pub flywheel_mass: f64,
+    /// Inertance (kg).
+    pub inertance: f64,
+    /// The r.m.s. measures.
+    pub measures: RmsMeasures,
+}
+
+/// A pitch × flywheel-mass sweep of one design: spring and damper fixed,
+/// flywheel radius and shape fixed.
+#[derive(Clone, Debug)]
+pub struct Sweep {
+    functions: RmsFunctions,
+    radius: f64,
+    shape: FlywheelShape,
+    /// Pitches (m), one row each.
+    pub pitch: Range,
+    /// Flywheel masses (kg), the columns.
+    pub mass: Range,
+}
+
+/// What a finished sweep found unbounded, per measure (comfort, tyre load,
+/// travel): how many grid points, and why (the first reason met).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SweepSummary {
+    /// Number of unbounded points per measure, in [`Measure::ALL`] order.
+    pub unbounded: [usize; 3],
+    /// Why, per measure.
+    pub reason: [Option<Unbounded>; 3],
+}
+
+impl SweepSummary {
+    fn add(&mut self, m: &RmsMeasures) {
+        for (k, measure) in Measure::ALL.iter().enumerate() {
+            if let Err(why) = m.get(*measure) {
+                self.unbounded[k] += 1;
+                self.reason[k].get_or_insert(why);
+            }
+        }
+    }
+
+    fn merge(mut self, other: &SweepSummary) -> Self {
+        for k in 0..3 {
+            self.unbounded[k] += other.unbounded[k];
+            self.reason[k] = self.reason[k].or(other.reason[k]);
+        }
+        self
+    }
+}
+
+/// Rows computed in parallel before they are handed on.
+const BLOCK_ROWS: usize = 64;
+
+impl Sweep {
+    /// Compiles the measures of `design` as functions of the inertance.
+    pub fn new(
+        vehicle: &Vehicle,
+        design: &ParallelIsd,
+        flywheel: (f64, FlywheelShape),
+        road: &Road,
+        pitch: Range,
+        mass: Range,
+    ) -> Self {
+        let functions = RmsFunctions::new(vehicle, design, &[Parameter::Inertance], road)
+            .expect("one variable always compiles");
+        Self {
+            functions,
+            radius: flywheel.0,
+            shape: flywheel.1,
+            pitch,
+            mass,
+        }
+    }
+
+    /// Number of grid points.
+    pub fn len(&self) -> usize {
+        self.pitch.points * self.mass.points
+    }
+
+    /// `true` for an empty grid (never: ranges have at least one point).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The grid point (pitch `i`, mass `j`).
+    pub fn point(&self, i: usize, j: usize) -> SweepPoint {
+        let pitch = self.pitch.value(i);
+        let flywheel_mass = self.mass.value(j);
+        let inertance = ball_screw_inertance(pitch, self.shape.inertia(flywheel_mass, self.radius));
+        SweepPoint {
+            pitch,
+            flywheel_mass,
+            inertance,
+            measures: self.functions.eval(&[inertance]),
+        }
+    }
+
+    /// Runs the sweep, pitch-major: `format` turns one pitch row into text
+    /// (in parallel), `sink` receives the rows in order, a block at a time,
+    /// with the number of points done so far. Memory stays bounded by one
+    /// block whatever the grid size.
+    pub fn run<E>(
+        &self,
+        format: impl Fn(&mut String, &SweepPoint) + Sync,
+        mut sink: impl FnMut(&[String], usize) -> Result<(), E>,
+    ) -> Result<SweepSummary, E> {
+        let rows: Vec<usize> = (0..self.pitch.points).collect();
+        let mut done = 0;
+        let mut summary = SweepSummary::default();
+        for block in rows.chunks(BLOCK_ROWS) {
+            let (text, found): (Vec<String>, Vec<SweepSummary>) = block
+                .par_iter()
+                .map(|&i| {
+                    let mut s = String::with_capacity(self.mass.points * 96);
+                    let mut found = SweepSummary::default();
+                    for j in 0..self.mass.points {
+                        let p = self.point(i, j);
+                        found.add(&p.measures);
+                        format(&mut s, &p);
+                    }
+                    (s, found)
+                })
+                .unzip();
+            summary = found.iter().fold(summary, SweepSummary::merge);
+            done += block.len() * self.mass.points;
+            sink(&text, done)?;
+        }
+        Ok(summary)
+    }
+}
