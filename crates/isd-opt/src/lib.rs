@@ -210,3 +210,96 @@ impl Sweep {
         Ok(summary)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use isd_tf::QuarterCar;
+
+    #[test]
+    fn ranges_parse_and_include_both_ends() {
+        let r: Range = "0.005:0.04:8".parse().unwrap();
+        assert_eq!((r.value(0), r.value(7)), (0.005, 0.04));
+        assert_eq!("2:2:1".parse::<Range>().unwrap().value(0), 2.0);
+        assert_eq!("1:2".parse::<Range>(), Err(RangeError::Form));
+        assert_eq!("2:1:3".parse::<Range>(), Err(RangeError::Order));
+        assert!(matches!(
+            "0:1:3".parse::<Range>(),
+            Err(RangeError::Bound(_))
+        ));
+        assert!(matches!(
+            "1:2:2.5".parse::<Range>(),
+            Err(RangeError::Points(_))
+        ));
+    }
+
+    #[test]
+    fn sweep_points_equal_the_numeric_closed_form() {
+        for ct in [0.0, 1500.0] {
+            let v = Vehicle {
+                sprung_mass: 118.0,
+                unsprung_mass: 30.0,
+                tyre_stiffness: 2e5,
+                tyre_damping: ct,
+            };
+            let d = ParallelIsd {
+                spring: 1e5,
+                damper: 1e3,
+                inertance: 0.0,
+            };
+            let pitch = Range {
+                min: 0.005,
+                max: 0.04,
+                points: 7,
+            };
+            let mass = Range {
+                min: 0.2,
+                max: 3.0,
+                points: 5,
+            };
+            let s = Sweep::new(
+                &v,
+                &d,
+                (0.05, FlywheelShape::Ring),
+                &Road::SMITH_WANG,
+                pitch,
+                mass,
+            );
+            let mut expected = SweepSummary::default();
+            for i in 0..7 {
+                for j in 0..5 {
+                    let p = s.point(i, j);
+                    let b = ball_screw_inertance(
+                        pitch.value(i),
+                        FlywheelShape::Ring.inertia(mass.value(j), 0.05),
+                    );
+                    assert_eq!(p.inertance, b);
+                    let car = QuarterCar::new(&v, &ParallelIsd { inertance: b, ..d }.admittance());
+                    let want = car.rms_measures(&Road::SMITH_WANG);
+                    expected.add(&want);
+                    for m in Measure::ALL {
+                        match (p.measures.get(m), want.get(m)) {
+                            (Ok(a), Ok(b)) => {
+                                assert!((a - b).abs() <= 1e-10 * b, "{m:?}: {a} vs {b}")
+                            }
+                            (a, b) => assert_eq!(a, b),
+                        }
+                    }
+                }
+            }
+            let mut rows = 0;
+            let summary = s
+                .run(
+                    |out, p| out.push_str(&format!("{}\n", p.inertance)),
+                    |r, _| {
+                        rows += r.iter().map(|x| x.lines().count()).sum::<usize>();
+                        Ok::<(), ()>(())
+                    },
+                )
+                .unwrap();
+            assert_eq!(rows, 35);
+            assert_eq!(summary, expected);
+            assert_eq!(summary.unbounded[0], if ct > 0.0 { 35 } else { 0 });
+        }
+    }
+}

@@ -12,25 +12,27 @@ pub const MAX_VARS: usize = 4;
 /// Highest power of one variable a compiled polynomial may hold.
 const MAX_POWER: usize = 15;
 
-/// A [`MultiPoly`] flattened for evaluation: coefficients and exponents in
-/// two arrays, evaluated against a table of powers of the variables.
+/// Side of the power table: `x_v^e` sits at `v * POWERS + e`.
+const POWERS: usize = MAX_POWER + 1;
+
+/// A [`MultiPoly`] flattened for evaluation: each term is its coefficient
+/// and, per variable, the index of `x_v^e` in the power table (index `0`,
+/// `x₀⁰ = 1`, for an absent variable), so a term is four loads and four
+/// multiplications with no branches.
 #[derive(Clone, Debug, PartialEq)]
 struct CompiledPoly {
-    coeffs: Vec<f64>,
-    /// `nvars` exponents per term.
-    exps: Vec<u8>,
-    nvars: usize,
+    terms: Vec<(f64, [u8; MAX_VARS])>,
 }
 
-/// Powers `x_v^e` for every variable `v` and `e ≤ MAX_POWER`.
-struct Powers([[f64; MAX_POWER + 1]; MAX_VARS]);
+/// Powers `x_v^e` for every variable `v` and `e ≤ MAX_POWER`, flat.
+struct Powers([f64; MAX_VARS * POWERS]);
 
 impl Powers {
     fn new(x: &[f64], max_power: usize) -> Self {
-        let mut p = [[1.0; MAX_POWER + 1]; MAX_VARS];
-        for (row, &xv) in p.iter_mut().zip(x) {
+        let mut p = [1.0; MAX_VARS * POWERS];
+        for (v, &xv) in x.iter().enumerate().take(MAX_VARS) {
             for e in 1..=max_power.min(MAX_POWER) {
-                row[e] = row[e - 1] * xv;
+                p[v * POWERS + e] = p[v * POWERS + e - 1] * xv;
             }
         }
         Self(p)
@@ -38,32 +40,35 @@ impl Powers {
 }
 
 impl CompiledPoly {
-    fn new(p: &MultiPoly, nvars: usize) -> Self {
-        let nvars = nvars.max(1);
-        let mut coeffs = Vec::with_capacity(p.len());
-        let mut exps = Vec::with_capacity(p.len() * nvars);
-        for (m, c) in p.terms() {
-            coeffs.push(c);
-            exps.extend((0..nvars).map(|i| m.get(i).copied().unwrap_or(0)));
-        }
-        Self {
-            coeffs,
-            exps,
-            nvars,
-        }
+    fn new(p: &MultiPoly) -> Self {
+        let terms = p
+            .terms()
+            .map(|(m, c)| {
+                let mut idx = [0u8; MAX_VARS];
+                for (v, &e) in m.iter().enumerate().take(MAX_VARS) {
+                    if e > 0 {
+                        idx[v] = (v * POWERS + (e as usize).min(MAX_POWER)) as u8;
+                    }
+                }
+                (c, idx)
+            })
+            .collect();
+        Self { terms }
     }
 
     #[inline]
     fn eval(&self, pw: &Powers) -> f64 {
-        let mut s = 0.0;
-        for (c, e) in self.coeffs.iter().zip(self.exps.chunks_exact(self.nvars)) {
-            let mut t = *c;
-            for (v, &k) in e.iter().enumerate() {
-                t *= pw.0[v][k as usize];
-            }
-            s += t;
-        }
-        s
+        let p = &pw.0;
+        let mask = MAX_VARS * POWERS - 1;
+        self.terms
+            .iter()
+            .map(|(c, i)| {
+                c * p[i[0] as usize & mask]
+                    * p[i[1] as usize & mask]
+                    * p[i[2] as usize & mask]
+                    * p[i[3] as usize & mask]
+            })
+            .sum()
     }
 }
 
@@ -149,7 +154,7 @@ impl RmsFunctions {
             max_power = (0..variables.len())
                 .map(|i| p.degree_in(i) as usize)
                 .fold(max_power, usize::max);
-            CompiledPoly::new(p, variables.len())
+            CompiledPoly::new(p)
         };
         let delta: Vec<CompiledPoly> = sym
             .characteristic()

@@ -108,20 +108,23 @@ pub fn is_hurwitz(den: &[f64]) -> bool {
             r1[k / 2] = v;
         }
     }
+    // Each new row overwrites the older of the two in place (entry i reads
+    // only entries above i), then the two swap roles.
+    let (mut older, mut newer) = (&mut r0, &mut r1);
     for row in 1..n {
-        let pivot = r1[0];
+        let pivot = newer[0];
         if pivot <= 0.0 || !pivot.is_finite() {
             return false;
         }
-        let ratio = r0[0] / pivot;
+        let ratio = older[0] / pivot;
         let len = (n - row) / 2 + 1;
-        let mut next = [0.0; MAX_ORDER / 2 + 2];
         for i in 0..len {
-            next[i] = r0[i + 1] - ratio * r1[i + 1];
+            older[i] = older[i + 1] - ratio * newer[i + 1];
         }
-        r0 = r1;
-        r1 = next;
+        older[len] = 0.0;
+        std::mem::swap(&mut older, &mut newer);
     }
+    let r1 = newer;
     r1[0] > 0.0 || n == 0
 }
 
