@@ -28,14 +28,15 @@ struct CompiledPoly {
 struct Powers([f64; MAX_VARS * POWERS]);
 
 impl Powers {
-    fn new(x: &[f64], max_power: usize) -> Self {
-        let mut p = [1.0; MAX_VARS * POWERS];
+    /// Fills the table for `x` in place (the table is large enough that
+    /// returning it by value would cost a copy per evaluation).
+    fn fill(&mut self, x: &[f64], max_power: usize) {
+        let p = &mut self.0;
         for (v, &xv) in x.iter().enumerate().take(MAX_VARS) {
             for e in 1..=max_power.min(MAX_POWER) {
                 p[v * POWERS + e] = p[v * POWERS + e - 1] * xv;
             }
         }
-        Self(p)
     }
 }
 
@@ -205,7 +206,8 @@ impl RmsFunctions {
     /// The three measures at `x` (one value per variable): the same values
     /// as [`QuarterCar::rms_measures`], from the compiled rational functions.
     pub fn eval(&self, x: &[f64]) -> RmsMeasures {
-        let pw = Powers::new(x, self.max_power);
+        let mut pw = Powers([1.0; MAX_VARS * POWERS]);
+        pw.fill(x, self.max_power);
         let mut delta = [0.0; crate::MAX_ORDER + 1];
         for (d, c) in delta.iter_mut().zip(&self.delta) {
             *d = c.eval(&pw);
