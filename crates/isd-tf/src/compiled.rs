@@ -10,10 +10,13 @@ use crate::quarter_car::{QuarterCar, Vehicle};
 /// Most variables a compiled function takes.
 pub const MAX_VARS: usize = 4;
 /// Highest power of one variable a compiled polynomial may hold.
-const MAX_POWER: usize = 15;
+const MAX_POWER: usize = 7;
 
 /// Side of the power table: `x_v^e` sits at `v * POWERS + e`.
 const POWERS: usize = MAX_POWER + 1;
+// Indices are masked into the table (no bounds checks): its size must be a
+// power of two.
+const _: () = assert!((MAX_VARS * POWERS).is_power_of_two());
 
 /// A [`MultiPoly`] flattened for evaluation: each term is its coefficient
 /// and, per variable, the index of `x_v^e` in the power table (index `0`,
@@ -76,8 +79,9 @@ impl CompiledPoly {
 /// How one measure is evaluated.
 #[derive(Clone, Debug, PartialEq)]
 enum Form {
-    /// `num/den` (squared r.m.s., road factor included).
-    Rational(CompiledPoly, CompiledPoly),
+    /// `num/den` (squared r.m.s., road factor included), `den` by its
+    /// index in [`RmsFunctions`]'s distinct denominators.
+    Rational(CompiledPoly, usize),
     /// Direct feedthrough for generic parameters: unbounded wherever this
     /// leading numerator coefficient is non-zero; where it vanishes (an
     /// inertance of exactly zero) the numeric closed form decides.
@@ -110,6 +114,9 @@ pub struct RmsFunctions {
     delta: Vec<CompiledPoly>,
     /// Comfort, tyre load, travel.
     forms: [Form; 3],
+    /// The distinct denominators: `det M · a_n` depends on `Δ` alone, so
+    /// the measures share one and it is evaluated once.
+    dens: Vec<CompiledPoly>,
     max_power: usize,
 }
 
@@ -163,14 +170,22 @@ impl RmsFunctions {
             .iter()
             .map(&mut compile)
             .collect();
+        let mut dens: Vec<MultiPoly> = Vec::new();
         let forms = Measure::ALL.map(|m| match sym.squared_rms_rational(m, road) {
-            Ok(r) => Form::Rational(compile(&r.num), compile(&r.den)),
+            Ok(r) => {
+                let k = dens.iter().position(|d| *d == r.den).unwrap_or_else(|| {
+                    dens.push(r.den.clone());
+                    dens.len() - 1
+                });
+                Form::Rational(compile(&r.num), k)
+            }
             Err(_) => {
                 let num = sym.velocity_numerator(m.output());
                 let lead = num.coeffs().last().cloned().unwrap_or_default();
                 Form::Feedthrough(compile(&lead))
             }
         });
+        let dens: Vec<CompiledPoly> = dens.iter().map(&mut compile).collect();
         if max_power > MAX_POWER {
             return Err(CompileError::DegreeTooHigh);
         }
@@ -181,6 +196,7 @@ impl RmsFunctions {
             variables: variables.to_vec(),
             delta,
             forms,
+            dens,
             max_power,
         })
     }
@@ -223,10 +239,16 @@ impl RmsFunctions {
         } else {
             Err(Unbounded::NotAsymptoticallyStable)
         };
+        let mut dens = [0.0; 3];
+        if stable.is_ok() {
+            for (d, c) in dens.iter_mut().zip(&self.dens) {
+                *d = c.eval(&pw);
+            }
+        }
         let value = |k: usize| -> Result<f64, Unbounded> {
             stable?;
             match &self.forms[k] {
-                Form::Rational(num, den) => Ok((num.eval(&pw) / den.eval(&pw)).sqrt()),
+                Form::Rational(num, den) => Ok((num.eval(&pw) / dens[*den]).sqrt()),
                 Form::Feedthrough(lead) if lead.eval(&pw) != 0.0 => {
                     Err(Unbounded::DirectFeedthrough)
                 }
