@@ -12,6 +12,25 @@ use isd_tf::*;
 use num_complex::Complex64;
 use proptest::prelude::*;
 
+/// Vehicle and design from (m_s, m_u, k_t, c_t, k, c, b).
+fn quarter_car_parameters(
+    (ms, mu, kt, ct, k, c, b): (f64, f64, f64, f64, f64, f64, f64),
+) -> (Vehicle, ParallelIsd) {
+    (
+        Vehicle {
+            sprung_mass: ms,
+            unsprung_mass: mu,
+            tyre_stiffness: kt,
+            tyre_damping: ct,
+        },
+        ParallelIsd {
+            spring: k,
+            damper: c,
+            inertance: b,
+        },
+    )
+}
+
 /// A physical vehicle and parallel ISD design.
 fn physical() -> impl Strategy<Value = (Vehicle, ParallelIsd)> {
     (
@@ -23,21 +42,7 @@ fn physical() -> impl Strategy<Value = (Vehicle, ParallelIsd)> {
         200.0..1e4f64,
         prop_oneof![Just(0.0), 0.0..1000.0f64],
     )
-        .prop_map(|(ms, mu, kt, ct, k, c, b)| {
-            (
-                Vehicle {
-                    sprung_mass: ms,
-                    unsprung_mass: mu,
-                    tyre_stiffness: kt,
-                    tyre_damping: ct,
-                },
-                ParallelIsd {
-                    spring: k,
-                    damper: c,
-                    inertance: b,
-                },
-            )
-        })
+        .prop_map(quarter_car_parameters)
 }
 
 /// Equations of motion (seed eqs. 3–4) solved at one complex `s`, per unit
@@ -667,21 +672,7 @@ fn extreme() -> impl Strategy<Value = (Vehicle, ParallelIsd)> {
         log_uniform(1e-2, 1e6),
         prop_oneof![Just(0.0), log_uniform(1e-6, 1e5)],
     )
-        .prop_map(|(ms, mu, kt, ct, k, c, b)| {
-            (
-                Vehicle {
-                    sprung_mass: ms,
-                    unsprung_mass: mu,
-                    tyre_stiffness: kt,
-                    tyre_damping: ct,
-                },
-                ParallelIsd {
-                    spring: k,
-                    damper: c,
-                    inertance: b,
-                },
-            )
-        })
+        .prop_map(quarter_car_parameters)
 }
 
 proptest! {
