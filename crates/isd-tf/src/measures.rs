@@ -36,15 +36,6 @@ impl Measure {
             Measure::Travel => "travel",
         }
     }
-
-    /// SI unit.
-    pub fn unit(self) -> &'static str {
-        match self {
-            Measure::Comfort => "m/s²",
-            Measure::TyreLoad => "N",
-            Measure::Travel => "m",
-        }
-    }
 }
 
 /// The three measures of one design; each is finite or says why not.

@@ -84,12 +84,7 @@ impl MultiPoly {
             .unwrap_or(0)
     }
 
-    /// Number of variables that appear (one more than the highest index).
-    pub fn num_vars(&self) -> usize {
-        self.terms.keys().map(Vec::len).max().unwrap_or(0)
-    }
-
-    /// Value at `x` (`x.len()` at least [`MultiPoly::num_vars`]).
+    /// Value at `x`.
     pub fn eval(&self, x: &[f64]) -> f64 {
         self.terms
             .iter()
@@ -99,33 +94,6 @@ impl MultiPoly {
                     .fold(c, |acc, (&e, &xi)| acc * xi.powi(e as i32))
             })
             .sum()
-    }
-
-    /// Substitutes numbers for some variables (`None` keeps a variable).
-    pub fn substitute(&self, values: &[Option<f64>]) -> Self {
-        Self::from_terms(self.terms.iter().map(|(m, &c)| {
-            let mut coef = c;
-            let mut rest = m.clone();
-            for (i, e) in m.iter().enumerate() {
-                if let Some(Some(v)) = values.get(i) {
-                    coef *= v.powi(*e as i32);
-                    rest[i] = 0;
-                }
-            }
-            (rest, coef)
-        }))
-    }
-
-    /// Partial derivative with respect to variable `index`.
-    pub fn partial(&self, index: usize) -> Self {
-        Self::from_terms(self.terms.iter().filter_map(|(m, &c)| {
-            let e = *m.get(index)?;
-            (e > 0).then(|| {
-                let mut d = m.clone();
-                d[index] -= 1;
-                (d, c * e as f64)
-            })
-        }))
     }
 }
 

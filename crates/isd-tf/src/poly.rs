@@ -100,16 +100,6 @@ impl<R: Ring> Poly<R> {
     pub fn map<S: Ring>(&self, f: impl Fn(&R) -> S) -> Poly<S> {
         Poly::new(self.coeffs.iter().map(f))
     }
-
-    /// The polynomial in `-s`.
-    pub fn reflect(&self) -> Self {
-        Self::new(
-            self.coeffs
-                .iter()
-                .enumerate()
-                .map(|(i, a)| if i % 2 == 1 { -a.clone() } else { a.clone() }),
-        )
-    }
 }
 
 impl Poly<f64> {
@@ -150,11 +140,6 @@ impl Poly<f64> {
                 .skip(1)
                 .map(|(i, &c)| c * i as f64),
         )
-    }
-
-    /// Largest absolute coefficient (for relative tolerances).
-    pub fn max_abs_coeff(&self) -> f64 {
-        self.coeffs.iter().fold(0.0, |m, c| m.max(c.abs()))
     }
 }
 

@@ -58,17 +58,6 @@ impl Output {
             Output::TyreLoad => "tyre_load",
         }
     }
-
-    /// SI unit of the output per metre of road displacement.
-    pub fn unit_per_metre(self) -> &'static str {
-        match self {
-            Output::SprungDisplacement
-            | Output::UnsprungDisplacement
-            | Output::SuspensionTravel => "m/m",
-            Output::BodyAcceleration | Output::UnsprungAcceleration => "(m/s²)/m",
-            Output::TyreLoad => "N/m",
-        }
-    }
 }
 
 /// The quarter car: vehicle plus suspension dynamic stiffness `s·Y(s) = P/Q`.

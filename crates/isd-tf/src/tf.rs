@@ -18,12 +18,6 @@ impl<R: Ring> Tf<R> {
     pub fn new(num: Poly<R>, den: Poly<R>) -> Self {
         Self { num, den }
     }
-
-    /// Degree of the denominator minus that of the numerator (exact);
-    /// negative for an improper transfer function. `None` for a zero numerator.
-    pub fn relative_degree(&self) -> Option<isize> {
-        Some(self.den.degree()? as isize - self.num.degree()? as isize)
-    }
 }
 
 /// One point of a frequency response.
@@ -71,10 +65,5 @@ impl Tf<f64> {
     /// Poles: roots of the denominator (`None` if root finding fails).
     pub fn poles(&self) -> Option<Vec<Complex64>> {
         self.den.roots()
-    }
-
-    /// Zeros: roots of the numerator (`None` if root finding fails).
-    pub fn zeros(&self) -> Option<Vec<Complex64>> {
-        self.num.roots()
     }
 }
