@@ -554,3 +554,192 @@ fn sweep_rejects_bad_requests() {
         assert!(err.contains(needle), "{err:?} should contain {needle:?}");
     }
 }
+
+#[test]
+fn optimise_gives_the_contract_keys_and_a_certified_bound() {
+    let sw = spec("smith-wang-2004.json");
+    let doc = json(&[
+        "optimise",
+        &sw,
+        "--json",
+        "--design",
+        "passive",
+        "--objective",
+        "comfort",
+        "--damper",
+        "500:5000",
+        "--inertance",
+        "0:250",
+    ]);
+    for key in [
+        "objective",
+        "value",
+        "lower_bound",
+        "gap",
+        "passive_value",
+        "improvement_percent",
+        "design",
+    ] {
+        assert!(doc.get(key).is_some(), "missing {key}: {doc}");
+    }
+    for key in ["spring", "damper", "inertance"] {
+        assert!(doc["design"][key].is_number(), "design.{key}");
+    }
+    assert!(
+        doc["design"].get("pitch").is_none(),
+        "pitch only when it was a variable"
+    );
+    let (value, lb) = (
+        doc["value"].as_f64().unwrap(),
+        doc["lower_bound"].as_f64().unwrap(),
+    );
+    assert!(lb <= value && (value - lb) / value < 1e-3, "{doc}");
+    assert!(doc["solver"]["certified"].as_bool().unwrap());
+    // The inerter cannot do worse than the best passive design it contains.
+    assert!(doc["improvement_percent"].as_f64().unwrap() > 0.0);
+    // The design's own numbers agree with `isd norms` of the same design.
+    let comfort = value;
+    let d = &doc["design"];
+    let text = format!(
+        r#"{{"name": "o", "vehicle": {{"sprung_mass": 250.0, "unsprung_mass": 35.0, "tyre_stiffness": 150000.0, "tyre_damping": 0.0}},
+           "designs": [{{"name": "best", "spring": {}, "damper": {}, "inerter": {{"inertance": {}}}}}],
+           "road": {{"roughness": 5e-7, "speed": 25.0}}}}"#,
+        d["spring"], d["damper"], d["inertance"]
+    );
+    let (out, _) = with_spec("norms", &text);
+    let norms: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!((norms["designs"][0]["comfort"].as_f64().unwrap() / comfort - 1.0).abs() < 1e-12);
+}
+
+#[test]
+fn optimise_pitch_mass_catalogue_and_constraints() {
+    let sw = spec("smith-wang-2004.json");
+    let base = [
+        "optimise",
+        &sw,
+        "--json",
+        "--design",
+        "ball-screw",
+        "--damper",
+        "500:5000",
+        "--mass",
+        "0.2:2",
+    ];
+    let doc = json(&[&base[..], &["--pitch", "0.01:0.04"]].concat());
+    let (p, m) = (
+        doc["design"]["pitch"].as_f64().unwrap(),
+        doc["design"]["flywheel_mass"].as_f64().unwrap(),
+    );
+    assert!((0.01..=0.04).contains(&p) && (0.2..=2.0).contains(&m));
+    assert!(
+        doc["notes"][0]
+            .as_str()
+            .unwrap()
+            .contains("lightest flywheel")
+    );
+    let cat = json(
+        &[
+            &base[..],
+            &[
+                "--pitch-catalogue",
+                "0.005,0.01,0.016,0.02,0.025,0.032,0.04",
+            ],
+        ]
+        .concat(),
+    );
+    assert_eq!(cat["catalogue"].as_array().unwrap().len(), 7);
+    assert!(cat["value"].as_f64().unwrap() >= doc["lower_bound"].as_f64().unwrap() * (1.0 - 1e-9));
+    let constrained = json(
+        &[
+            &base[..],
+            &["--pitch", "0.01:0.04", "--constraint", "travel<=passive"],
+        ]
+        .concat(),
+    );
+    let c = &constrained["constraints"][0];
+    assert_eq!(c["measure"], "travel");
+    assert!(c["value"].as_f64().unwrap() <= c["limit"].as_f64().unwrap() * (1.0 + 1e-9));
+}
+
+#[test]
+fn optimise_refuses_what_it_cannot_answer() {
+    let paper = spec("paper-2022.json");
+    let sw = spec("smith-wang-2004.json");
+    let cases: [(&[&str], &str); 6] = [
+        // Comfort with tyre damping and an inerter: unbounded, with the alternative named.
+        (
+            &[
+                "optimise",
+                &paper,
+                "--design",
+                "isd",
+                "--inertance",
+                "10:300",
+            ],
+            "tyre_load or travel",
+        ),
+        (
+            &[
+                "optimise", &sw, "--design", "passive", "--damper", "5000:100",
+            ],
+            "--damper",
+        ),
+        (
+            &["optimise", &sw, "--design", "passive", "--mass", "1:2"],
+            "--mass needs --pitch",
+        ),
+        (
+            &["optimise", &sw, "--design", "nope", "--damper", "100:200"],
+            "no design \"nope\"",
+        ),
+        (
+            &[
+                "optimise",
+                &sw,
+                "--design",
+                "passive",
+                "--pitch",
+                "0.01:0.02",
+                "--mass",
+                "1:2",
+            ],
+            "flywheel_radius",
+        ),
+        (
+            &["optimise", &sw, "--design", "passive", "--damper", "0:3000"],
+            "cannot be shown bounded",
+        ),
+    ];
+    for (args, needle) in cases {
+        let out = isd(args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn pareto_front_of_comfort_and_tyre_load() {
+    let sw = spec("smith-wang-2004.json");
+    let doc = json(&[
+        "pareto",
+        &sw,
+        "--json",
+        "--design",
+        "passive",
+        "--objectives",
+        "comfort,tyre_load",
+        "--damper",
+        "500:5000",
+        "--inertance",
+        "0:250",
+        "--points",
+        "5",
+    ]);
+    let points = doc["points"].as_array().unwrap();
+    assert!(points.len() >= 3, "{doc}");
+    for w in points.windows(2) {
+        assert!(w[0]["tyre_load"].as_f64() <= w[1]["tyre_load"].as_f64());
+        assert!(w[0]["comfort"].as_f64() > w[1]["comfort"].as_f64());
+    }
+}

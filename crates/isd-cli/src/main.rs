@@ -27,6 +27,10 @@ enum Command {
     Tf(Common),
     /// Pitch × flywheel-mass grid of one design's r.m.s. measures, written to a file.
     Sweep(SweepArgs),
+    /// Certified global optimum of one design's spring, damper and inerter within bounds.
+    Optimise(OptimiseArgs),
+    /// Non-dominated designs for two r.m.s. measures within bounds, each certified.
+    Pareto(ParetoArgs),
     /// Print the JSON Schema of spec files.
     Schema,
 }
@@ -47,6 +51,113 @@ struct SweepArgs {
     /// Output file: CSV with a header line, or JSON lines if it ends in .jsonl.
     #[arg(long)]
     out: PathBuf,
+}
+
+/// The design, its variables and constraints: what `optimise` and `pareto` share.
+#[derive(Args)]
+struct SearchArgs {
+    /// The spec file (JSON).
+    spec: PathBuf,
+    /// Print one JSON document on stdout.
+    #[arg(long)]
+    json: bool,
+    /// The design to optimise (what is not bounded keeps its value).
+    #[arg(long)]
+    design: String,
+    /// Ball-screw pitch bounds MIN:MAX (m), with --mass; radius and shape from the design's inerter.
+    #[arg(long, requires = "mass", conflicts_with_all = ["inertance", "pitch_catalogue"])]
+    pitch: Option<isd_opt::Interval>,
+    /// Flywheel mass bounds MIN:MAX (kg), with --pitch or --pitch-catalogue.
+    #[arg(long)]
+    mass: Option<isd_opt::Interval>,
+    /// Available pitches (m), comma separated: the best mass for each, and the best overall.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        requires = "mass",
+        conflicts_with = "inertance"
+    )]
+    pitch_catalogue: Option<Vec<f64>>,
+    /// Inertance bounds MIN:MAX (kg).
+    #[arg(long, conflicts_with = "mass")]
+    inertance: Option<isd_opt::Interval>,
+    /// Damper bounds MIN:MAX (N·s/m).
+    #[arg(long)]
+    damper: Option<isd_opt::Interval>,
+    /// Spring bounds MIN:MAX (N/m).
+    #[arg(long)]
+    spring: Option<isd_opt::Interval>,
+    /// MEASURE<=LIMIT (SI units), or MEASURE<=passive for the design without inerter; repeatable.
+    #[arg(long = "constraint", value_parser = parse_constraint)]
+    constraints: Vec<(isd_tf::Measure, isd_opt::Limit)>,
+    /// Stop raising the relaxation order once the relative gap is at most this.
+    #[arg(long, default_value_t = 1e-6)]
+    tolerance: f64,
+}
+
+#[derive(Args)]
+struct OptimiseArgs {
+    #[command(flatten)]
+    search: SearchArgs,
+    /// comfort, tyre_load or travel; or weighted, e.g. comfort:1,tyre_load:0.5 (Σ w·(J/J_passive)²).
+    #[arg(long, default_value = "comfort", value_parser = parse_objective)]
+    objective: ObjectiveTerms,
+}
+
+/// `--objective`: measures and their weights.
+#[derive(Clone)]
+struct ObjectiveTerms(Vec<(isd_tf::Measure, f64)>);
+
+#[derive(Args)]
+struct ParetoArgs {
+    #[command(flatten)]
+    search: SearchArgs,
+    /// The two measures, e.g. comfort,tyre_load: the first is minimised for levels of the second.
+    #[arg(long, value_delimiter = ',', value_parser = parse_measure, num_args = 1..)]
+    objectives: Vec<isd_tf::Measure>,
+    /// Number of levels of the second measure.
+    #[arg(long, default_value_t = 11)]
+    points: usize,
+}
+
+fn parse_measure(s: &str) -> Result<isd_tf::Measure, String> {
+    isd_tf::Measure::ALL
+        .into_iter()
+        .find(|m| m.name() == s.trim())
+        .ok_or_else(|| format!("{s:?} is not a measure (comfort, tyre_load, travel)"))
+}
+
+fn parse_objective(s: &str) -> Result<ObjectiveTerms, String> {
+    let terms = s
+        .split(',')
+        .map(|term| {
+            let (name, weight) = term.split_once(':').unwrap_or((term, "1"));
+            let w: f64 = weight
+                .trim()
+                .parse()
+                .ok()
+                .filter(|w: &f64| w.is_finite() && *w > 0.0)
+                .ok_or_else(|| format!("weight {weight:?} of {name:?} is not a positive number"))?;
+            Ok((parse_measure(name)?, w))
+        })
+        .collect::<Result<Vec<_>, String>>()?;
+    Ok(ObjectiveTerms(terms))
+}
+
+fn parse_constraint(s: &str) -> Result<(isd_tf::Measure, isd_opt::Limit), String> {
+    let (name, limit) = s.split_once("<=").ok_or_else(|| {
+        format!("{s:?}: expected MEASURE<=LIMIT, e.g. tyre_load<=passive or travel<=0.01")
+    })?;
+    let limit = match limit.trim() {
+        "passive" => isd_opt::Limit::Passive,
+        v => isd_opt::Limit::Value(
+            v.parse()
+                .ok()
+                .filter(|v: &f64| v.is_finite() && *v > 0.0)
+                .ok_or_else(|| format!("limit {v:?} is not a positive number or \"passive\""))?,
+        ),
+    };
+    Ok((parse_measure(name)?, limit))
 }
 
 #[derive(Args)]
@@ -164,8 +275,132 @@ fn run(cli: Cli) -> Result<String, Failure> {
             }
         }
         Command::Sweep(a) => sweep(&a)?,
+        Command::Optimise(a) => {
+            let study = a.search.study(a.objective.0.clone())?;
+            let doc =
+                isd_report::optimise(&study.run().map_err(|e| usage(format!("optimise: {e}")))?);
+            if a.search.json {
+                json(&doc)
+            } else {
+                doc.to_text()
+            }
+        }
+        Command::Pareto(a) => {
+            let [first, second] = a.objectives[..] else {
+                return Err(usage(format!(
+                    "--objectives: give two measures, e.g. comfort,tyre_load (got {})",
+                    a.objectives.len()
+                )));
+            };
+            if first == second || a.points < 2 {
+                return Err(usage(
+                    "--objectives must differ and --points be at least 2".into(),
+                ));
+            }
+            let study = a.search.study(vec![(first, 1.0)])?;
+            let front = study
+                .pareto(first, second, a.points)
+                .map_err(|e| usage(format!("pareto: {e}")))?;
+            let doc = isd_report::pareto(first, second, &front, a.points);
+            if a.search.json {
+                json(&doc)
+            } else {
+                doc.to_text()
+            }
+        }
         Command::Schema => json(&isd_spec::schema()),
     })
+}
+
+/// The design named by `--design`, or a message listing the spec's designs.
+fn find_design<'m>(
+    model: &'m isd_spec::Model,
+    spec: &std::path::Path,
+    name: &str,
+) -> Result<(usize, &'m isd_spec::Design), Failure> {
+    model
+        .designs
+        .iter()
+        .enumerate()
+        .find(|(_, d)| d.name == name)
+        .ok_or_else(|| {
+            let names: Vec<&str> = model.designs.iter().map(|d| d.name.as_str()).collect();
+            usage(format!(
+                "--design: {} has no design {name:?} (it has {names:?})",
+                spec.display()
+            ))
+        })
+}
+
+impl SearchArgs {
+    /// The study these arguments ask for.
+    fn study(&self, objective: Vec<(isd_tf::Measure, f64)>) -> Result<isd_opt::Study, Failure> {
+        use isd_opt::InerterBounds;
+        let model = isd_spec::load(&self.spec).map_err(|e| usage(e.to_string()))?;
+        let (index, design) = find_design(&model, &self.spec, &self.design)?;
+        if !(self.tolerance > 0.0 && self.tolerance < 1.0) {
+            return Err(usage(format!(
+                "--tolerance must be in (0, 1) (got {})",
+                self.tolerance
+            )));
+        }
+        let screw = || {
+            design.geometry.and_then(|g| g.flywheel).map(|(_, radius, shape)| isd_opt::BallScrew { radius, shape }).ok_or_else(|| {
+                usage(format!(
+                    "--pitch/--mass: {}: designs[{index}].inerter must give flywheel_mass and flywheel_radius to search pitch and flywheel mass (or use --inertance)",
+                    self.spec.display()
+                ))
+            })
+        };
+        let inerter = match (
+            &self.pitch,
+            &self.pitch_catalogue,
+            &self.mass,
+            &self.inertance,
+        ) {
+            (Some(pitch), _, Some(mass), _) => {
+                if pitch.min <= 0.0 {
+                    return Err(usage("--pitch: MIN must be positive".into()));
+                }
+                InerterBounds::BallScrew {
+                    screw: screw()?,
+                    pitch: *pitch,
+                    mass: *mass,
+                }
+            }
+            (_, Some(pitches), Some(mass), _) => {
+                if let Some(p) = pitches.iter().find(|p| !(p.is_finite() && **p > 0.0)) {
+                    return Err(usage(format!(
+                        "--pitch-catalogue: {p} is not a positive pitch in metres"
+                    )));
+                }
+                InerterBounds::Catalogue {
+                    screw: screw()?,
+                    pitches: pitches.clone(),
+                    mass: *mass,
+                }
+            }
+            (None, None, Some(_), _) => {
+                return Err(usage("--mass needs --pitch or --pitch-catalogue".into()));
+            }
+            (_, _, _, Some(b)) => InerterBounds::Inertance(*b),
+            _ => InerterBounds::Fixed,
+        };
+        Ok(isd_opt::Study {
+            vehicle: model.vehicle,
+            base: design.suspension,
+            road: model.road,
+            objective,
+            spring: self.spring,
+            damper: self.damper,
+            inerter,
+            constraints: self.constraints.clone(),
+            options: isd_opt::Options {
+                tolerance: self.tolerance,
+                ..Default::default()
+            },
+        })
+    }
 }
 
 /// Runs a sweep into `--out` (through a temporary file renamed at the end,
@@ -175,14 +410,7 @@ fn sweep(a: &SweepArgs) -> Result<String, Failure> {
     use std::io::IsTerminal;
     let model = isd_spec::load(&a.spec).map_err(|e| usage(e.to_string()))?;
     let file = a.spec.display();
-    let Some(index) = model.designs.iter().position(|d| d.name == a.design) else {
-        let names: Vec<&str> = model.designs.iter().map(|d| d.name.as_str()).collect();
-        return Err(usage(format!(
-            "--design: {file} has no design {:?} (it has {names:?})",
-            a.design
-        )));
-    };
-    let design = &model.designs[index];
+    let (index, design) = find_design(&model, &a.spec, &a.design)?;
     let Some((_, radius, shape)) = design.geometry.and_then(|g| g.flywheel) else {
         return Err(usage(format!(
             "--mass: {file}: designs[{index}].inerter must give flywheel_mass and flywheel_radius to sweep the flywheel mass"

@@ -13,6 +13,20 @@ use isd_tf::{
 use rayon::prelude::*;
 use std::str::FromStr;
 
+mod bernstein;
+mod optimise;
+pub mod sos;
+mod study;
+
+pub use optimise::{
+    Constraint, Objective, OptError, Optimum, Options, Problem, Variable, WeightedTerm,
+    parameter_name,
+};
+pub use study::{
+    BallScrew, CatalogueEntry, InerterBounds, Interval, IntervalError, Limit, ParetoPoint, Study,
+    StudyResult,
+};
+
 /// `points` values evenly spaced from `min` to `max`, both included.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Range {

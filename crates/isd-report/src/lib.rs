@@ -7,12 +7,17 @@
 
 mod bode;
 mod norms;
+mod optimise;
 mod step;
 mod sweep;
 mod tf;
 
 pub use bode::{BodeDesign, BodeDoc, FrequencyGrid, Response, bode};
 pub use norms::{NormsDesign, NormsDoc, norms};
+pub use optimise::{
+    CatalogueDoc, ConstraintDoc, OptimalDesign, OptimiseDoc, ParetoDoc, ParetoPointDoc, SolverDoc,
+    measure_unit, optimise, pareto,
+};
 pub use step::{StepDesign, StepDoc, step};
 pub use sweep::SweepFormat;
 pub use tf::{ModeDoc, ModesDoc, TfDesign, TfDoc, TfPair, tf};

@@ -84,6 +84,23 @@ impl MultiPoly {
             .unwrap_or(0)
     }
 
+    /// Partial derivative in variable `index`.
+    pub fn partial(&self, index: usize) -> Self {
+        Self::from_terms(self.terms.iter().filter_map(|(m, &c)| {
+            let e = *m.get(index)?;
+            (e > 0).then(|| {
+                let mut d = m.clone();
+                d[index] = e - 1;
+                (d, c * e as f64)
+            })
+        }))
+    }
+
+    /// Largest coefficient magnitude (`0` for the zero polynomial).
+    pub fn max_abs_coeff(&self) -> f64 {
+        self.terms.values().fold(0.0, |m, c| m.max(c.abs()))
+    }
+
     /// Value at `x`.
     pub fn eval(&self, x: &[f64]) -> f64 {
         self.terms

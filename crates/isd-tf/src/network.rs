@@ -101,8 +101,20 @@ impl ParallelIsd {
     /// The admittance with the listed parameters as variables (variable `i`
     /// is `variables[i]`) and the others fixed at this design's values.
     pub fn symbolic_admittance(&self, variables: &[Parameter]) -> Admittance<MultiPoly> {
-        let value = |p: Parameter, v: f64| match variables.iter().position(|q| *q == p) {
-            Some(i) => MultiPoly::var(i),
+        let unscaled: Vec<(Parameter, f64, f64)> =
+            variables.iter().map(|&p| (p, 0.0, 1.0)).collect();
+        self.affine_admittance(&unscaled)
+    }
+
+    /// As [`ParallelIsd::symbolic_admittance`], with parameter `i` equal to
+    /// `offset + scale·tᵢ`: the optimiser's scaled variables, where a box
+    /// `[lo, hi]` becomes `t ∈ [-1, 1]` before anything is expanded.
+    pub fn affine_admittance(&self, variables: &[(Parameter, f64, f64)]) -> Admittance<MultiPoly> {
+        let value = |p: Parameter, v: f64| match variables.iter().position(|q| q.0 == p) {
+            Some(i) => {
+                let (_, offset, scale) = variables[i];
+                MultiPoly::constant(offset) + MultiPoly::var(i) * &MultiPoly::constant(scale)
+            }
             None => MultiPoly::constant(v),
         };
         Self::admittance_with(

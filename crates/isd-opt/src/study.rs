@@ -1,0 +1,493 @@
+//! What a user asks of the optimiser, in the spec's terms: bounds on the
+//! spring, the damper and the inerter (as an inertance, or as a ball-screw
+//! pitch and flywheel mass, or a catalogue of pitches), an objective, and
+//! constraints that may refer to the passive design. Resolves them into
+//! [`Problem`]s, solves, and compares with the best passive design.
+
+use crate::optimise::{
+    Constraint, Objective, OptError, Optimum, Options, Problem, Variable, WeightedTerm,
+};
+use isd_tf::{FlywheelShape, Measure, ParallelIsd, Parameter, QuarterCar, Road, Vehicle};
+use rayon::prelude::*;
+use std::f64::consts::PI;
+use std::str::FromStr;
+
+/// A closed interval `MIN:MAX` of a nonnegative parameter.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Interval {
+    /// Lower bound.
+    pub min: f64,
+    /// Upper bound.
+    pub max: f64,
+}
+
+/// Why an interval cannot be parsed.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum IntervalError {
+    /// Not two fields.
+    #[error("expected MIN:MAX, e.g. 500:5000")]
+    Form,
+    /// A bound is not a nonnegative number.
+    #[error("{0:?} is not a nonnegative number")]
+    Bound(String),
+    /// `max < min`.
+    #[error("MAX must not be below MIN")]
+    Order,
+}
+
+impl FromStr for Interval {
+    type Err = IntervalError;
+    fn from_str(s: &str) -> Result<Self, IntervalError> {
+        let (lo, hi) = s.split_once(':').ok_or(IntervalError::Form)?;
+        let num = |t: &str| {
+            t.trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite() && *v >= 0.0)
+                .ok_or_else(|| IntervalError::Bound(t.to_string()))
+        };
+        let (min, max) = (num(lo)?, num(hi)?);
+        if max < min {
+            return Err(IntervalError::Order);
+        }
+        Ok(Interval { min, max })
+    }
+}
+
+/// A ball-screw inerter's flywheel: `b = (2π/p)²·I_f(m)`, `I_f = α·m·r²`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BallScrew {
+    /// Flywheel radius (m).
+    pub radius: f64,
+    /// Flywheel shape.
+    pub shape: FlywheelShape,
+}
+
+impl BallScrew {
+    /// `b·p²/m`, the same for every pitch and mass.
+    fn factor(&self) -> f64 {
+        4.0 * PI * PI * self.shape.inertia(1.0, self.radius)
+    }
+
+    /// Inertance (kg) at `pitch` (m) and flywheel `mass` (kg).
+    pub fn inertance(&self, pitch: f64, mass: f64) -> f64 {
+        self.factor() * mass / (pitch * pitch)
+    }
+
+    /// The inertances reachable with pitch and mass in their intervals:
+    /// `b` falls with pitch and rises with mass, so the ends are corners.
+    pub fn inertance_range(&self, pitch: Interval, mass: Interval) -> Interval {
+        Interval {
+            min: self.inertance(pitch.max, mass.min),
+            max: self.inertance(pitch.min, mass.max),
+        }
+    }
+
+    /// The lightest flywheel within the intervals that gives `inertance`,
+    /// as `(pitch, mass)`: the finest pitch allowed, unless the mass bound
+    /// binds first. Every other point of the curve `b(p, m) = b*` gives the
+    /// same dynamics in this (ideal-inerter) model.
+    pub fn lightest(&self, inertance: f64, pitch: Interval, mass: Interval) -> (f64, f64) {
+        let m = mass
+            .min
+            .max(inertance * pitch.min * pitch.min / self.factor())
+            .min(mass.max);
+        if inertance <= 0.0 {
+            return (pitch.max, m);
+        }
+        let p = (self.factor() * m / inertance)
+            .sqrt()
+            .clamp(pitch.min, pitch.max);
+        (p, m)
+    }
+}
+
+/// Bounds on the inerter.
+#[derive(Clone, Debug, PartialEq)]
+pub enum InerterBounds {
+    /// The design's own inertance.
+    Fixed,
+    /// Inertance within an interval (kg).
+    Inertance(Interval),
+    /// Pitch and flywheel mass within intervals.
+    BallScrew {
+        /// The flywheel.
+        screw: BallScrew,
+        /// Pitch (m).
+        pitch: Interval,
+        /// Flywheel mass (kg).
+        mass: Interval,
+    },
+    /// One of the listed pitches, flywheel mass within an interval.
+    Catalogue {
+        /// The flywheel.
+        screw: BallScrew,
+        /// Available pitches (m).
+        pitches: Vec<f64>,
+        /// Flywheel mass (kg).
+        mass: Interval,
+    },
+}
+
+/// A constraint's limit: a value, or the passive design's value.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Limit {
+    /// A value in the measure's SI unit.
+    Value(f64),
+    /// The value of the passive design (the spec's design without inerter).
+    Passive,
+}
+
+/// An optimisation as the user states it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Study {
+    /// The vehicle.
+    pub vehicle: Vehicle,
+    /// The design: values of whatever is not bounded.
+    pub base: ParallelIsd,
+    /// The random road.
+    pub road: Road,
+    /// Measures and weights: one measure of weight 1 is minimised in its
+    /// unit; otherwise `Σ w (J/J_passive)²`.
+    pub objective: Vec<(Measure, f64)>,
+    /// Spring bounds (N/m).
+    pub spring: Option<Interval>,
+    /// Damper bounds (N·s/m).
+    pub damper: Option<Interval>,
+    /// Inerter bounds.
+    pub inerter: InerterBounds,
+    /// `measure ≤ limit` constraints.
+    pub constraints: Vec<(Measure, Limit)>,
+    /// Solver options.
+    pub options: Options,
+}
+
+/// The best mass for one catalogue pitch.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CatalogueEntry {
+    /// The pitch (m).
+    pub pitch: f64,
+    /// The optimum with this pitch and its flywheel mass, or why none.
+    pub result: Result<(Optimum, f64), OptError>,
+}
+
+/// A study's answer.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StudyResult {
+    /// The objective as minimised.
+    pub objective: Objective,
+    /// The optimum.
+    pub optimum: Optimum,
+    /// Pitch of the optimum (m), when pitch was a variable.
+    pub pitch: Option<f64>,
+    /// Flywheel mass of the optimum (kg), when it was a variable.
+    pub flywheel_mass: Option<f64>,
+    /// The best passive design over the same spring and damper bounds.
+    pub passive: Result<Optimum, OptError>,
+    /// The constraints with their limits resolved.
+    pub constraints: Vec<Constraint>,
+    /// Per catalogue pitch, when a catalogue was given.
+    pub catalogue: Vec<CatalogueEntry>,
+    /// Plain statements about the result (which flywheel, why).
+    pub notes: Vec<String>,
+}
+
+impl Study {
+    /// The spec's design without its inerter: the reference for weights and
+    /// for `passive` limits.
+    pub fn passive_design(&self) -> ParallelIsd {
+        ParallelIsd {
+            inertance: 0.0,
+            ..self.base
+        }
+    }
+
+    fn passive_rms(&self, m: Measure) -> Result<f64, OptError> {
+        let car = QuarterCar::new(&self.vehicle, &self.passive_design().admittance());
+        car.rms(m, &self.road)
+            .map_err(|reason| OptError::Unbounded { measure: m, reason })
+    }
+
+    /// The objective, normalised by the passive design's values when weighted.
+    pub fn resolved_objective(&self) -> Result<Objective, OptError> {
+        match self.objective[..] {
+            [(m, 1.0)] => Ok(Objective::Measure(m)),
+            _ => self
+                .objective
+                .iter()
+                .map(|&(measure, weight)| {
+                    Ok(WeightedTerm {
+                        measure,
+                        weight,
+                        reference: self.passive_rms(measure)?,
+                    })
+                })
+                .collect::<Result<Vec<_>, _>>()
+                .map(Objective::Weighted),
+        }
+    }
+
+    /// The constraints with `passive` limits replaced by values.
+    pub fn resolved_constraints(&self) -> Result<Vec<Constraint>, OptError> {
+        self.constraints
+            .iter()
+            .map(|&(measure, limit)| {
+                let limit = match limit {
+                    Limit::Value(v) => v,
+                    Limit::Passive => self.passive_rms(measure)?,
+                };
+                Ok(Constraint { measure, limit })
+            })
+            .collect()
+    }
+
+    /// Spring and damper variables.
+    fn suspension_variables(&self) -> Vec<Variable> {
+        [
+            (Parameter::Spring, self.spring),
+            (Parameter::Damper, self.damper),
+        ]
+        .into_iter()
+        .filter_map(|(parameter, b)| {
+            b.map(|b| Variable {
+                parameter,
+                min: b.min,
+                max: b.max,
+            })
+        })
+        .collect()
+    }
+
+    fn problem(
+        &self,
+        objective: &Objective,
+        constraints: &[Constraint],
+        inertance: Option<Interval>,
+    ) -> Problem {
+        let mut variables = self.suspension_variables();
+        if let Some(b) = inertance {
+            variables.push(Variable {
+                parameter: Parameter::Inertance,
+                min: b.min,
+                max: b.max,
+            });
+        }
+        Problem {
+            vehicle: self.vehicle,
+            base: self.base,
+            road: self.road,
+            variables,
+            objective: objective.clone(),
+            constraints: constraints.to_vec(),
+        }
+    }
+
+    /// Solves the study.
+    pub fn run(&self) -> Result<StudyResult, OptError> {
+        let objective = self.resolved_objective()?;
+        let constraints = self.resolved_constraints()?;
+        let solve = |b: Option<Interval>| {
+            self.problem(&objective, &constraints, b)
+                .solve(&self.options)
+        };
+        let mut notes = Vec::new();
+        let (optimum, pitch, flywheel_mass, catalogue) = match &self.inerter {
+            InerterBounds::Fixed => (solve(None)?, None, None, Vec::new()),
+            InerterBounds::Inertance(b) => (solve(Some(*b))?, None, None, Vec::new()),
+            InerterBounds::BallScrew { screw, pitch, mass } => {
+                let opt = solve(Some(screw.inertance_range(*pitch, *mass)))?;
+                let (p, m) = screw.lightest(opt.design.inertance, *pitch, *mass);
+                notes.push(format!(
+                    "every pitch and flywheel mass with (2π/p)²·I_f(m) = {:.6} kg gives the same dynamics in this \
+                     model; the lightest flywheel within the bounds is {m:.6} kg at pitch {:.6} mm",
+                    opt.design.inertance,
+                    p * 1e3
+                ));
+                (opt, Some(p), Some(m), Vec::new())
+            }
+            InerterBounds::Catalogue {
+                screw,
+                pitches,
+                mass,
+            } => {
+                let entries: Vec<CatalogueEntry> = pitches
+                    .par_iter()
+                    .map(|&p| {
+                        let at = Interval { min: p, max: p };
+                        let result = solve(Some(screw.inertance_range(at, *mass))).map(|opt| {
+                            let m = screw.lightest(opt.design.inertance, at, *mass).1;
+                            (opt, m)
+                        });
+                        CatalogueEntry { pitch: p, result }
+                    })
+                    .collect();
+                let found: Vec<(f64, &Optimum, f64)> = entries
+                    .iter()
+                    .filter_map(|e| e.result.as_ref().ok().map(|(o, m)| (e.pitch, o, *m)))
+                    .collect();
+                // Of the pitches that reach the best value (to 1e-9), the lightest flywheel.
+                let least = found
+                    .iter()
+                    .map(|f| f.1.value)
+                    .fold(f64::INFINITY, f64::min);
+                let best = found
+                    .iter()
+                    .filter(|f| f.1.value <= least * (1.0 + 1e-9))
+                    .min_by(|a, b| a.2.total_cmp(&b.2))
+                    .copied();
+                let Some((p, opt, m)) = best else {
+                    return Err(entries
+                        .into_iter()
+                        .find_map(|e| e.result.err())
+                        .unwrap_or(OptError::Infeasible));
+                };
+                notes.push(format!(
+                    "best catalogue pitch {:.6} mm with a {m:.6} kg flywheel (inertance {:.6} kg; the lightest \
+                     flywheel among the pitches that reach the best value)",
+                    p * 1e3,
+                    opt.design.inertance
+                ));
+                (opt.clone(), Some(p), Some(m), entries)
+            }
+        };
+        let passive_problem = Problem {
+            base: self.passive_design(),
+            ..self.problem(&objective, &constraints, None)
+        };
+        let passive = passive_problem.solve(&self.options);
+        Ok(StudyResult {
+            objective,
+            optimum,
+            pitch,
+            flywheel_mass,
+            passive,
+            constraints,
+            catalogue,
+            notes,
+        })
+    }
+
+    /// The non-dominated designs for two objectives over the study's bounds
+    /// (the study's own objective is ignored): each point minimises the
+    /// first measure subject to the second at most a level, the levels
+    /// evenly spaced between the second's certified minimum and its value at
+    /// the first's optimum (the ε-constraint method, every point certified).
+    pub fn pareto(
+        &self,
+        first: Measure,
+        second: Measure,
+        points: usize,
+    ) -> Result<Vec<ParetoPoint>, OptError> {
+        let constraints = self.resolved_constraints()?;
+        let inertance = match &self.inerter {
+            InerterBounds::Fixed => None,
+            InerterBounds::Inertance(b) => Some(*b),
+            InerterBounds::BallScrew { screw, pitch, mass } => {
+                Some(screw.inertance_range(*pitch, *mass))
+            }
+            InerterBounds::Catalogue { .. } => {
+                return Err(OptError::Variables(
+                    "a pitch catalogue is not supported by pareto".into(),
+                ));
+            }
+        };
+        let solve = |m: Measure, extra: Option<Constraint>| {
+            let mut c = constraints.clone();
+            c.extend(extra);
+            self.problem(&Objective::Measure(m), &c, inertance)
+                .solve(&self.options)
+        };
+        let best_first = solve(first, None)?;
+        let best_second = solve(second, None)?;
+        let rms = |o: &Optimum, m: Measure| {
+            QuarterCar::new(&self.vehicle, &o.design.admittance())
+                .rms(m, &self.road)
+                .unwrap_or(f64::INFINITY)
+        };
+        let (lo, hi) = (best_second.value, rms(&best_first, second));
+        let points = points.max(2);
+        let mut front: Vec<ParetoPoint> = (0..points)
+            .into_par_iter()
+            .filter_map(|i| {
+                let level = lo + (hi - lo) * i as f64 / (points - 1) as f64;
+                // The last level is the first measure's own optimum; the
+                // first is held just above the second's certified minimum.
+                let opt = if i == points - 1 {
+                    best_first.clone()
+                } else {
+                    let limit = if i == 0 { lo * (1.0 + 1e-6) } else { level };
+                    solve(
+                        first,
+                        Some(Constraint {
+                            measure: second,
+                            limit,
+                        }),
+                    )
+                    .ok()?
+                };
+                Some(ParetoPoint {
+                    first: rms(&opt, first),
+                    second: rms(&opt, second),
+                    level,
+                    optimum: opt,
+                })
+            })
+            .collect();
+        front.sort_by(|a, b| a.second.total_cmp(&b.second));
+        let mut kept: Vec<ParetoPoint> = Vec::new();
+        for p in front {
+            if kept.last().is_none_or(|k| p.first < k.first) {
+                kept.push(p);
+            }
+        }
+        Ok(kept)
+    }
+}
+
+/// One point of a Pareto front.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ParetoPoint {
+    /// First measure at the design.
+    pub first: f64,
+    /// Second measure at the design.
+    pub second: f64,
+    /// The level the second measure was held to.
+    pub level: f64,
+    /// The optimum (its value and bound are the first measure's).
+    pub optimum: Optimum,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lightest_flywheel_uses_the_finest_pitch() {
+        let screw = BallScrew {
+            radius: 0.059,
+            shape: FlywheelShape::Disc,
+        };
+        let pitch = Interval {
+            min: 0.005,
+            max: 0.04,
+        };
+        let mass = Interval { min: 0.2, max: 3.0 };
+        let b = screw.inertance(0.02, 1.5);
+        let (p, m) = screw.lightest(b, pitch, mass);
+        assert!((screw.inertance(p, m) / b - 1.0).abs() < 1e-12);
+        assert!(m < 1.5 && (m - mass.min).abs() < 1e-12 || (p - pitch.min).abs() < 1e-15);
+        let range = screw.inertance_range(pitch, mass);
+        assert!(range.min <= b && b <= range.max);
+    }
+
+    #[test]
+    fn intervals_parse() {
+        assert_eq!("1:2".parse(), Ok(Interval { min: 1.0, max: 2.0 }));
+        assert_eq!("2:1".parse::<Interval>(), Err(IntervalError::Order));
+        assert_eq!(
+            "-1:2".parse::<Interval>(),
+            Err(IntervalError::Bound("-1".into()))
+        );
+        assert_eq!("1".parse::<Interval>(), Err(IntervalError::Form));
+    }
+}

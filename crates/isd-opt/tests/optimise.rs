@@ -1,0 +1,360 @@
+//! The certified optimiser against independent searches on the numeric
+//! closed form (dense scans refined by golden sections), and its refusals.
+
+use isd_opt::{
+    BallScrew, Constraint, InerterBounds, Interval, Limit, Objective, OptError, Options, Problem,
+    Study, Variable,
+};
+use isd_tf::{
+    FlywheelShape, Measure, ParallelIsd, Parameter, QuarterCar, Road, Unbounded, Vehicle,
+};
+use proptest::prelude::*;
+
+const SMITH_WANG: Vehicle = Vehicle {
+    sprung_mass: 250.0,
+    unsprung_mass: 35.0,
+    tyre_stiffness: 150e3,
+    tyre_damping: 0.0,
+};
+
+fn rms(v: &Vehicle, d: &ParallelIsd, m: Measure) -> f64 {
+    QuarterCar::new(v, &d.admittance())
+        .rms(m, &Road::SMITH_WANG)
+        .unwrap_or(f64::INFINITY)
+}
+
+/// Minimum of `f` on `[lo, hi]`: a scan of 4001 points, then golden sections
+/// around the best.
+fn scan_min(lo: f64, hi: f64, f: impl Fn(f64) -> f64) -> (f64, f64) {
+    let n = 4000;
+    let x = |i: usize| lo + (hi - lo) * i as f64 / n as f64;
+    let best = (0..=n)
+        .min_by(|&a, &b| f(x(a)).total_cmp(&f(x(b))))
+        .unwrap();
+    let (mut a, mut b) = (x(best.saturating_sub(1)), x((best + 1).min(n)));
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    for _ in 0..200 {
+        let (c, d) = (b - g * (b - a), a + g * (b - a));
+        if f(c) < f(d) { b = d } else { a = c }
+    }
+    let xm = 0.5 * (a + b);
+    let (fm, fb) = (f(xm), f(x(best)));
+    if fm < fb { (xm, fm) } else { (x(best), fb) }
+}
+
+fn problem(vehicle: Vehicle, base: ParallelIsd, variables: Vec<Variable>, m: Measure) -> Problem {
+    Problem {
+        vehicle,
+        base,
+        road: Road::SMITH_WANG,
+        variables,
+        objective: Objective::Measure(m),
+        constraints: vec![],
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+
+    /// One variable (the inertance): the bound is exact (Markov–Lukács).
+    #[test]
+    fn inertance_alone_matches_a_dense_scan(
+        sprung in 150.0..600.0f64, unsprung in 20.0..80.0f64, tyre in 1e5..4e5f64,
+        spring in 1e4..1.2e5f64, damping_ratio in 0.1..0.6f64, bmax in 50.0..600.0f64,
+        m in prop::sample::select(Measure::ALL.to_vec()),
+    ) {
+        let v = Vehicle { sprung_mass: sprung, unsprung_mass: unsprung, tyre_stiffness: tyre, tyre_damping: 0.0 };
+        let damper = 2.0 * damping_ratio * (spring * sprung).sqrt();
+        let base = ParallelIsd { spring, damper, inertance: 0.0 };
+        let p = problem(v, base, vec![Variable { parameter: Parameter::Inertance, min: 0.0, max: bmax }], m);
+        let opt = p.solve(&Options::default()).unwrap();
+        let (_, best) = scan_min(0.0, bmax, |b| rms(&v, &ParallelIsd { inertance: b, ..base }, m));
+        let lb = opt.lower_bound.unwrap();
+        prop_assert!(opt.certified);
+        prop_assert!(lb <= best * (1.0 + 1e-9), "bound {lb} above the scanned minimum {best}");
+        prop_assert!(opt.value <= best * (1.0 + 1e-9), "value {} worse than the scan {best}", opt.value);
+        prop_assert!(opt.gap.unwrap() < 1e-5, "gap {:?}", opt.gap);
+        prop_assert!((rms(&v, &opt.design, m) / opt.value - 1.0).abs() < 1e-12);
+    }
+}
+
+#[test]
+fn damper_and_inertance_against_a_grid() {
+    let base = ParallelIsd {
+        spring: 50e3,
+        damper: 0.0,
+        inertance: 0.0,
+    };
+    let vars = vec![
+        Variable {
+            parameter: Parameter::Damper,
+            min: 500.0,
+            max: 5000.0,
+        },
+        Variable {
+            parameter: Parameter::Inertance,
+            min: 0.0,
+            max: 250.0,
+        },
+    ];
+    let opt = problem(SMITH_WANG, base, vars, Measure::Comfort)
+        .solve(&Options::default())
+        .unwrap();
+    // Independent: for each of 400 inertances, the best damper by scan.
+    let best = (0..=400)
+        .map(|i| {
+            let b = 250.0 * i as f64 / 400.0;
+            scan_min(500.0, 5000.0, |c| {
+                rms(
+                    &SMITH_WANG,
+                    &ParallelIsd {
+                        damper: c,
+                        inertance: b,
+                        ..base
+                    },
+                    Measure::Comfort,
+                )
+            })
+            .1
+        })
+        .fold(f64::INFINITY, f64::min);
+    let lb = opt.lower_bound.unwrap();
+    assert!(
+        opt.certified && lb <= best && opt.value <= best * (1.0 + 1e-9),
+        "{opt:?} vs {best}"
+    );
+    assert!(opt.gap.unwrap() < 1e-5);
+}
+
+#[test]
+fn a_constraint_holds_at_the_optimum_and_bounds_the_feasible_scan() {
+    let base = ParallelIsd {
+        spring: 80e3,
+        damper: 2500.0,
+        inertance: 0.0,
+    };
+    let at = |b: f64| ParallelIsd {
+        inertance: b,
+        ..base
+    };
+    let designs: Vec<ParallelIsd> = (0..=20_000)
+        .map(|i| at(400.0 * i as f64 / 20_000.0))
+        .collect();
+    // Halfway between the least tyre load and the tyre load at the comfort optimum: active.
+    let comfort_best = designs
+        .iter()
+        .min_by(|a, b| {
+            rms(&SMITH_WANG, a, Measure::Comfort).total_cmp(&rms(&SMITH_WANG, b, Measure::Comfort))
+        })
+        .unwrap();
+    let least = designs
+        .iter()
+        .map(|d| rms(&SMITH_WANG, d, Measure::TyreLoad))
+        .fold(f64::INFINITY, f64::min);
+    let limit = 0.5 * (least + rms(&SMITH_WANG, comfort_best, Measure::TyreLoad));
+    let mut p = problem(
+        SMITH_WANG,
+        base,
+        vec![Variable {
+            parameter: Parameter::Inertance,
+            min: 0.0,
+            max: 400.0,
+        }],
+        Measure::Comfort,
+    );
+    p.constraints = vec![Constraint {
+        measure: Measure::TyreLoad,
+        limit,
+    }];
+    let opt = p.solve(&Options::default()).unwrap();
+    assert!(opt.constraint_values[0] <= limit * (1.0 + 1e-9));
+    let feasible_best = designs
+        .iter()
+        .filter(|d| rms(&SMITH_WANG, d, Measure::TyreLoad) <= limit)
+        .map(|d| rms(&SMITH_WANG, d, Measure::Comfort))
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        opt.lower_bound.unwrap() <= feasible_best,
+        "{opt:?} vs {feasible_best}"
+    );
+    assert!(
+        opt.value <= feasible_best * (1.0 + 1e-6),
+        "{opt:?} vs {feasible_best}"
+    );
+}
+
+#[test]
+fn impossible_constraints_are_certified_infeasible() {
+    let base = ParallelIsd {
+        spring: 50e3,
+        damper: 2000.0,
+        inertance: 0.0,
+    };
+    let mut p = problem(
+        SMITH_WANG,
+        base,
+        vec![Variable {
+            parameter: Parameter::Inertance,
+            min: 0.0,
+            max: 100.0,
+        }],
+        Measure::Comfort,
+    );
+    p.constraints = vec![Constraint {
+        measure: Measure::Travel,
+        limit: 1e-4,
+    }];
+    assert_eq!(p.solve(&Options::default()), Err(OptError::Infeasible));
+}
+
+#[test]
+fn comfort_with_tyre_damping_and_an_inerter_is_refused() {
+    let v = Vehicle {
+        tyre_damping: 150.0,
+        ..SMITH_WANG
+    };
+    let base = ParallelIsd {
+        spring: 50e3,
+        damper: 2000.0,
+        inertance: 0.0,
+    };
+    let p = problem(
+        v,
+        base,
+        vec![Variable {
+            parameter: Parameter::Inertance,
+            min: 10.0,
+            max: 100.0,
+        }],
+        Measure::Comfort,
+    );
+    let err = p.solve(&Options::default()).unwrap_err();
+    assert_eq!(
+        err,
+        OptError::Unbounded {
+            measure: Measure::Comfort,
+            reason: Unbounded::DirectFeedthrough
+        }
+    );
+    assert!(err.to_string().contains("tyre_load or travel"));
+    // The finite alternative works on the same vehicle.
+    let q = problem(
+        v,
+        base,
+        vec![Variable {
+            parameter: Parameter::Inertance,
+            min: 10.0,
+            max: 100.0,
+        }],
+        Measure::TyreLoad,
+    );
+    assert!(q.solve(&Options::default()).unwrap().certified);
+}
+
+#[test]
+fn an_undamped_corner_is_refused() {
+    let base = ParallelIsd {
+        spring: 50e3,
+        damper: 0.0,
+        inertance: 0.0,
+    };
+    let p = problem(
+        SMITH_WANG,
+        base,
+        vec![Variable {
+            parameter: Parameter::Damper,
+            min: 0.0,
+            max: 3000.0,
+        }],
+        Measure::Comfort,
+    );
+    assert_eq!(p.solve(&Options::default()), Err(OptError::UnboundedInBox));
+}
+
+fn seed_study(inerter: InerterBounds) -> Study {
+    Study {
+        vehicle: SMITH_WANG,
+        base: ParallelIsd {
+            spring: 50e3,
+            damper: 2000.0,
+            inertance: 0.0,
+        },
+        road: Road::SMITH_WANG,
+        objective: vec![(Measure::Comfort, 1.0)],
+        spring: None,
+        damper: Some(Interval {
+            min: 500.0,
+            max: 5000.0,
+        }),
+        inerter,
+        constraints: vec![],
+        options: Options::default(),
+    }
+}
+
+#[test]
+fn pitch_and_mass_give_the_lightest_flywheel_and_the_catalogue_its_best_pitch() {
+    let screw = BallScrew {
+        radius: 0.059,
+        shape: FlywheelShape::Disc,
+    };
+    let (pitch, mass) = (
+        Interval {
+            min: 0.01,
+            max: 0.04,
+        },
+        Interval { min: 0.2, max: 2.0 },
+    );
+    let r = seed_study(InerterBounds::BallScrew { screw, pitch, mass })
+        .run()
+        .unwrap();
+    let (p, m) = (r.pitch.unwrap(), r.flywheel_mass.unwrap());
+    assert!((screw.inertance(p, m) / r.optimum.design.inertance - 1.0).abs() < 1e-9);
+    // No lighter flywheel reaches that inertance within the pitch bound.
+    assert!(
+        m <= mass.min + 1e-12
+            || screw.inertance(pitch.min, m * (1.0 - 1e-6)) < r.optimum.design.inertance
+    );
+    let passive = r.passive.unwrap();
+    assert!(r.optimum.value <= passive.value);
+
+    let catalogue = vec![0.005, 0.01, 0.016, 0.02, 0.025, 0.032, 0.04];
+    let c = seed_study(InerterBounds::Catalogue {
+        screw,
+        pitches: catalogue.clone(),
+        mass,
+    })
+    .run()
+    .unwrap();
+    assert_eq!(c.catalogue.len(), catalogue.len());
+    let best = c
+        .catalogue
+        .iter()
+        .filter_map(|e| e.result.as_ref().ok())
+        .map(|(o, _)| o.value)
+        .fold(f64::INFINITY, f64::min);
+    assert_eq!(c.optimum.value, best);
+    assert!(
+        c.optimum.value >= r.optimum.lower_bound.unwrap() * (1.0 - 1e-9),
+        "a catalogue cannot beat the continuous optimum"
+    );
+}
+
+#[test]
+fn pareto_points_are_non_dominated() {
+    let mut study = seed_study(InerterBounds::Inertance(Interval {
+        min: 0.0,
+        max: 300.0,
+    }));
+    study.constraints = vec![(Measure::Travel, Limit::Passive)];
+    let front = study
+        .pareto(Measure::Comfort, Measure::TyreLoad, 7)
+        .unwrap();
+    assert!(front.len() >= 3);
+    for w in front.windows(2) {
+        assert!(w[0].second <= w[1].second && w[0].first > w[1].first);
+    }
+    for p in &front {
+        assert!(p.optimum.lower_bound.unwrap() <= p.first * (1.0 + 1e-12));
+    }
+}

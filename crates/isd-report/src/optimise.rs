@@ -1,0 +1,342 @@
+//! `isd optimise` and `isd pareto`: certified optima and Pareto fronts.
+
+use isd_opt::{Objective, Optimum, ParetoPoint, StudyResult};
+use isd_tf::Measure;
+use serde::Serialize;
+
+/// A design found by the optimiser.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct OptimalDesign {
+    /// Spring stiffness (N/m).
+    pub spring: f64,
+    /// Damping (N·s/m).
+    pub damper: f64,
+    /// Inertance (kg).
+    pub inertance: f64,
+    /// Ball-screw pitch (m), when pitch was a variable.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pitch: Option<f64>,
+    /// Flywheel mass (kg), when it was a variable: the lightest that gives the inertance.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub flywheel_mass: Option<f64>,
+}
+
+/// How the bound was obtained.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SolverDoc {
+    /// Clarabel's status on the relaxation that gave the bound.
+    pub status: &'static str,
+    /// Moment/SOS relaxation order (0: nothing was free).
+    pub order: usize,
+    /// Interior-point iterations over all relaxations solved.
+    pub iterations: u32,
+    /// `true` when the lower bound is verified: no design within the bounds
+    /// that meets the constraints is better.
+    pub certified: bool,
+}
+
+/// A constraint and its value at the optimum.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ConstraintDoc {
+    /// The measure.
+    pub measure: &'static str,
+    /// Its limit (SI units).
+    pub limit: f64,
+    /// Its value at the optimum.
+    pub value: f64,
+}
+
+/// One catalogue pitch.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CatalogueDoc {
+    /// Pitch (m).
+    pub pitch: f64,
+    /// Best flywheel mass for it (kg); `null` when none.
+    pub flywheel_mass: Option<f64>,
+    /// The inertance (kg).
+    pub inertance: Option<f64>,
+    /// Objective value.
+    pub value: Option<f64>,
+    /// Verified lower bound.
+    pub lower_bound: Option<f64>,
+    /// Relative gap.
+    pub gap: Option<f64>,
+    /// Why there is no value, when there is none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub error: Option<String>,
+}
+
+/// The `isd optimise --json` document.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct OptimiseDoc {
+    /// The objective's name.
+    pub objective: String,
+    /// Unit of `value` (`1` for a weighted, normalised objective).
+    pub unit: &'static str,
+    /// The objective at `design`.
+    pub value: f64,
+    /// Verified lower bound of the objective within the bounds (≤ value).
+    pub lower_bound: Option<f64>,
+    /// `(value − lower_bound) / value`.
+    pub gap: Option<f64>,
+    /// The best passive design's value within the same spring and damper bounds.
+    pub passive_value: Option<f64>,
+    /// `100·(passive_value − value)/passive_value`.
+    pub improvement_percent: Option<f64>,
+    /// The optimum.
+    pub design: OptimalDesign,
+    /// The best passive design.
+    pub passive_design: Option<OptimalDesign>,
+    /// Certificate details.
+    pub solver: SolverDoc,
+    /// Constraints at the optimum.
+    pub constraints: Vec<ConstraintDoc>,
+    /// Per catalogue pitch (when `--pitch-catalogue` was given).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub catalogue: Vec<CatalogueDoc>,
+    /// Plain statements about the result.
+    pub notes: Vec<String>,
+    /// What could not be done, and why.
+    pub warnings: Vec<String>,
+}
+
+fn unit(o: &Objective) -> &'static str {
+    match o {
+        Objective::Measure(m) => measure_unit(*m),
+        Objective::Weighted(_) => "1",
+    }
+}
+
+/// SI unit of a measure.
+pub fn measure_unit(m: Measure) -> &'static str {
+    match m {
+        Measure::Comfort => "m/s^2",
+        Measure::TyreLoad => "N",
+        Measure::Travel => "m",
+    }
+}
+
+fn design(o: &Optimum, pitch: Option<f64>, flywheel_mass: Option<f64>) -> OptimalDesign {
+    OptimalDesign {
+        spring: o.design.spring,
+        damper: o.design.damper,
+        inertance: o.design.inertance,
+        pitch,
+        flywheel_mass,
+    }
+}
+
+fn solver(o: &Optimum) -> SolverDoc {
+    SolverDoc {
+        status: o.status.name(),
+        order: o.order,
+        iterations: o.iterations,
+        certified: o.certified,
+    }
+}
+
+/// The `optimise` document of a study's result.
+pub fn optimise(r: &StudyResult) -> OptimiseDoc {
+    let o = &r.optimum;
+    let mut warnings = Vec::new();
+    if !o.certified {
+        warnings.push(format!(
+            "no lower bound could be verified (solver status {}): the value is not certified optimal",
+            o.status.name()
+        ));
+    } else if o.status != isd_opt::sos::Status::Solved {
+        warnings.push(format!(
+            "Clarabel stopped at reduced accuracy ({}); the lower bound was verified a posteriori from the \
+             PSD-projected certificate and holds, but is looser than a fully solved relaxation would give",
+            o.status.name()
+        ));
+    }
+    let passive = match &r.passive {
+        Ok(p) => Some(p),
+        Err(e) => {
+            warnings.push(format!("no passive comparison: {e}"));
+            None
+        }
+    };
+    let passive_value = passive.map(|p| p.value);
+    OptimiseDoc {
+        objective: r.objective.name(),
+        unit: unit(&r.objective),
+        value: o.value,
+        lower_bound: o.lower_bound,
+        gap: o.gap,
+        passive_value,
+        improvement_percent: passive_value
+            .filter(|v| *v > 0.0)
+            .map(|v| 100.0 * (v - o.value) / v),
+        design: design(o, r.pitch, r.flywheel_mass),
+        passive_design: passive.map(|p| design(p, None, None)),
+        solver: solver(o),
+        constraints: r
+            .constraints
+            .iter()
+            .zip(&o.constraint_values)
+            .map(|(c, v)| ConstraintDoc {
+                measure: c.measure.name(),
+                limit: c.limit,
+                value: *v,
+            })
+            .collect(),
+        catalogue: r
+            .catalogue
+            .iter()
+            .map(|e| match &e.result {
+                Ok((opt, m)) => CatalogueDoc {
+                    pitch: e.pitch,
+                    flywheel_mass: Some(*m),
+                    inertance: Some(opt.design.inertance),
+                    value: Some(opt.value),
+                    lower_bound: opt.lower_bound,
+                    gap: opt.gap,
+                    error: None,
+                },
+                Err(err) => CatalogueDoc {
+                    pitch: e.pitch,
+                    flywheel_mass: None,
+                    inertance: None,
+                    value: None,
+                    lower_bound: None,
+                    gap: None,
+                    error: Some(err.to_string()),
+                },
+            })
+            .collect(),
+        notes: r.notes.clone(),
+        warnings,
+    }
+}
+
+impl OptimiseDoc {
+    /// Plain text for people.
+    pub fn to_text(&self) -> String {
+        let opt = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.6}"));
+        let mut s = format!(
+            "objective {} ({})\nvalue        {:.6}\nlower bound  {}  (gap {}, {})\npassive      {}  (improvement {} %)\n\
+             design       spring {:.3} N/m, damper {:.3} N·s/m, inertance {:.4} kg",
+            self.objective,
+            self.unit,
+            self.value,
+            opt(self.lower_bound),
+            self.gap.map_or("-".into(), |g| format!("{g:.2e}")),
+            if self.solver.certified {
+                "certified"
+            } else {
+                "not certified"
+            },
+            opt(self.passive_value),
+            self.improvement_percent
+                .map_or("-".into(), |v| format!("{v:.3}")),
+            self.design.spring,
+            self.design.damper,
+            self.design.inertance,
+        );
+        if let (Some(p), Some(m)) = (self.design.pitch, self.design.flywheel_mass) {
+            s += &format!(", pitch {:.4} mm, flywheel {m:.4} kg", p * 1e3);
+        }
+        s.push('\n');
+        for c in &self.catalogue {
+            s += &format!(
+                "  pitch {:>7.3} mm: flywheel {} kg, value {}\n",
+                c.pitch * 1e3,
+                opt(c.flywheel_mass),
+                opt(c.value)
+            );
+        }
+        for n in self.notes.iter().chain(&self.warnings) {
+            s += &format!("{n}\n");
+        }
+        s
+    }
+}
+
+/// One point of the front.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ParetoPointDoc {
+    /// First objective's value (keyed by its name in JSON).
+    #[serde(skip)]
+    pub first: f64,
+    /// Second objective's value.
+    #[serde(skip)]
+    pub second: f64,
+    /// Verified lower bound of the first objective given the second's level.
+    pub lower_bound: Option<f64>,
+    /// Whether that bound is verified.
+    pub certified: bool,
+    /// The design.
+    pub design: OptimalDesign,
+    /// Both values by measure name.
+    #[serde(flatten)]
+    pub values: serde_json::Map<String, serde_json::Value>,
+}
+
+/// The `isd pareto --json` document.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ParetoDoc {
+    /// The two objectives, the first minimised for levels of the second.
+    pub objectives: [&'static str; 2],
+    /// Their units.
+    pub units: [&'static str; 2],
+    /// Non-dominated designs, the second objective ascending.
+    pub points: Vec<ParetoPointDoc>,
+    /// What could not be done.
+    pub warnings: Vec<String>,
+}
+
+/// The `pareto` document.
+pub fn pareto(first: Measure, second: Measure, front: &[ParetoPoint], asked: usize) -> ParetoDoc {
+    let points: Vec<ParetoPointDoc> = front
+        .iter()
+        .map(|p| {
+            let mut values = serde_json::Map::new();
+            values.insert(first.name().into(), p.first.into());
+            values.insert(second.name().into(), p.second.into());
+            ParetoPointDoc {
+                first: p.first,
+                second: p.second,
+                lower_bound: p.optimum.lower_bound,
+                certified: p.optimum.certified,
+                design: design(&p.optimum, None, None),
+                values,
+            }
+        })
+        .collect();
+    let mut warnings = Vec::new();
+    if points.len() < asked {
+        warnings.push(format!(
+            "{} of {asked} levels gave a distinct non-dominated design (the others were dominated, coincided or had no \
+             feasible design)",
+            points.len()
+        ));
+    }
+    ParetoDoc {
+        objectives: [first.name(), second.name()],
+        units: [measure_unit(first), measure_unit(second)],
+        points,
+        warnings,
+    }
+}
+
+impl ParetoDoc {
+    /// Plain text: one line per point.
+    pub fn to_text(&self) -> String {
+        let mut s = format!(
+            "{:>14} {:>14} {:>12} {:>12} {:>12}\n",
+            self.objectives[0], self.objectives[1], "spring", "damper", "inertance"
+        );
+        for p in &self.points {
+            s += &format!(
+                "{:>14.6} {:>14.6} {:>12.3} {:>12.3} {:>12.4}\n",
+                p.first, p.second, p.design.spring, p.design.damper, p.design.inertance
+            );
+        }
+        for w in &self.warnings {
+            s += &format!("{w}\n");
+        }
+        s
+    }
+}
