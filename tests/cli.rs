@@ -743,3 +743,31 @@ fn pareto_front_of_comfort_and_tyre_load() {
         assert!(w[0]["comfort"].as_f64() > w[1]["comfort"].as_f64());
     }
 }
+
+#[test]
+fn iso2631_comfort_on_an_iso8608_road() {
+    let doc = json(&["norms", &spec("paper-2022-iso8608-b.json"), "--json"]);
+    // Class B: κ = G_d(n₀)·n₀²/2 = 64e-6 · 0.01 / 2.
+    assert!((doc["road_roughness"].as_f64().unwrap() - 3.2e-7).abs() < 1e-20);
+    let designs = doc["designs"].as_array().unwrap();
+    for d in designs {
+        assert!(d["comfort_iso2631"].as_f64().unwrap() > 0.0, "{d}");
+    }
+    // Plain comfort is unbounded with tyre damping and an inerter; Wk comfort is not.
+    assert!(designs[1]["comfort"].is_null());
+    let bad = [
+        (r#"{"roughness": 5e-7, "class": "B"}"#, "road.class"),
+        (r#"{"class": "Z", "speed": 20}"#, "road.class"),
+        (r#"{"class": "B", "speed": -1}"#, "road.speed"),
+    ];
+    for (road, field) in bad {
+        let text = format!(
+            r#"{{"name": "t", "vehicle": {{"sprung_mass": 118.0, "unsprung_mass": 30.0, "tyre_stiffness": 200000.0}},
+               "designs": [{{"name": "p", "spring": 100000.0, "damper": 1000.0}}], "road": {road}}}"#
+        );
+        let (out, path) = with_spec("norms", &text);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{road}: {err}");
+        assert!(err.contains(field) && err.contains(&path), "{road}: {err}");
+    }
+}

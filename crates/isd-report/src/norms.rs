@@ -32,6 +32,10 @@ pub struct NormsDesign {
     pub tyre_load: Option<f64>,
     /// r.m.s. suspension travel (m); `null` when unbounded.
     pub travel: Option<f64>,
+    /// r.m.s. of the ISO 2631-1 Wk-weighted body acceleration (m/s²), same
+    /// road as comfort; finite where comfort is not (tyre damping and an
+    /// inerter); `null` only for an unstable design.
+    pub comfort_iso2631: Option<f64>,
 }
 
 /// What to do about an unbounded measure.
@@ -70,11 +74,21 @@ pub fn norms(model: &Model) -> NormsDoc {
                     None
                 }
             };
+            let (comfort, tyre_load, travel) =
+                (value(Measure::Comfort), value(Measure::TyreLoad), value(Measure::Travel));
+            let comfort_iso2631 = match car.comfort_iso2631(&model.road) {
+                Ok(v) => Some(v),
+                Err(why) => {
+                    warnings.push(format!("design {:?}: comfort_iso2631 is unbounded: {why}", d.name));
+                    None
+                }
+            };
             NormsDesign {
                 design: DesignInfo::of(d),
-                comfort: value(Measure::Comfort),
-                tyre_load: value(Measure::TyreLoad),
-                travel: value(Measure::Travel),
+                comfort,
+                tyre_load,
+                travel,
+                comfort_iso2631,
             }
         })
         .collect();
@@ -95,8 +109,13 @@ impl NormsDoc {
             self.spec, self.road_roughness, self.road_speed
         );
         s += &format!(
-            "{:<20} {:>14} {:>16} {:>14} {:>12}\n",
-            "design", "inertance kg", "comfort m/s²", "tyre_load N", "travel mm"
+            "{:<20} {:>14} {:>16} {:>14} {:>12} {:>18}\n",
+            "design",
+            "inertance kg",
+            "comfort m/s²",
+            "tyre_load N",
+            "travel mm",
+            "ISO 2631 Wk m/s²"
         );
         let f = |v: Option<f64>, scale: f64, prec: usize| match v {
             Some(v) => format!("{:.*}", prec, v * scale),
@@ -104,12 +123,13 @@ impl NormsDoc {
         };
         for d in &self.designs {
             s += &format!(
-                "{:<20} {:>14.3} {:>16} {:>14} {:>12}\n",
+                "{:<20} {:>14.3} {:>16} {:>14} {:>12} {:>18}\n",
                 d.design.name,
                 d.design.inertance,
                 f(d.comfort, 1.0, 5),
                 f(d.tyre_load, 1.0, 3),
-                f(d.travel, 1e3, 4)
+                f(d.travel, 1e3, 4),
+                f(d.comfort_iso2631, 1.0, 5)
             );
         }
         for w in &self.warnings {

@@ -102,9 +102,33 @@ impl Spec {
             designs.push(design);
         }
         let r = self.road.clone().unwrap_or_default();
-        let road = Road {
-            roughness: positive("road.roughness", r.roughness)?,
-            speed: positive("road.speed", r.speed)?,
+        let speed = positive("road.speed", r.speed.unwrap_or(25.0))?;
+        let road = match (r.roughness, r.class) {
+            (Some(_), Some(_)) => {
+                return Err((
+                    "road.class".into(),
+                    "give either roughness or an ISO 8608 class, not both".into(),
+                ));
+            }
+            (None, Some(c)) => {
+                use crate::raw::RoadClassSpec as S;
+                use isd_tf::RoadClass as C;
+                let class = match c {
+                    S::A => C::A,
+                    S::B => C::B,
+                    S::C => C::C,
+                    S::D => C::D,
+                    S::E => C::E,
+                    S::F => C::F,
+                    S::G => C::G,
+                    S::H => C::H,
+                };
+                class.road(speed)
+            }
+            (roughness, None) => Road {
+                roughness: positive("road.roughness", roughness.unwrap_or(5e-7))?,
+                speed,
+            },
         };
         let s = self.step.clone().unwrap_or_default();
         if !(s.height.is_finite() && s.height != 0.0) {

@@ -80,16 +80,35 @@ pub enum FlywheelShapeSpec {
     Ring,
 }
 
-/// White-velocity random road.
-#[derive(Debug, Clone, Deserialize, JsonSchema)]
+/// White-velocity random road: a roughness, or an ISO 8608 class.
+#[derive(Debug, Clone, Default, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RoadSpec {
-    /// Roughness κ (m³/cycle), > 0; default 5e-7.
-    #[serde(default = "default_roughness")]
-    pub roughness: f64,
+    /// Roughness κ (m³/cycle) of the two-sided displacement spectrum κ/n², > 0;
+    /// default 5e-7 (Smith & Wang). Not with `class`.
+    #[serde(default)]
+    pub roughness: Option<f64>,
+    /// ISO 8608 class "A" (best) … "H": κ = G_d(n₀)·n₀²/2 with n₀ = 0.1 cycle/m
+    /// and the class's geometric-mean G_d(n₀). Not with `roughness`.
+    #[serde(default)]
+    pub class: Option<RoadClassSpec>,
     /// Vehicle speed (m/s), > 0; default 25.
-    #[serde(default = "default_speed")]
-    pub speed: f64,
+    #[serde(default)]
+    pub speed: Option<f64>,
+}
+
+/// ISO 8608 road class.
+#[derive(Debug, Clone, Copy, Deserialize, JsonSchema)]
+#[allow(missing_docs)]
+pub enum RoadClassSpec {
+    A,
+    B,
+    C,
+    D,
+    E,
+    F,
+    G,
+    H,
 }
 
 /// Road step input.
@@ -107,26 +126,11 @@ pub struct StepSpec {
     pub rise_time: f64,
 }
 
-fn default_roughness() -> f64 {
-    5e-7
-}
-fn default_speed() -> f64 {
-    25.0
-}
 fn default_height() -> f64 {
     0.11
 }
 fn default_duration() -> f64 {
     3.0
-}
-
-impl Default for RoadSpec {
-    fn default() -> Self {
-        Self {
-            roughness: default_roughness(),
-            speed: default_speed(),
-        }
-    }
 }
 
 impl Default for StepSpec {

@@ -20,6 +20,7 @@
 
 mod compiled;
 mod h2;
+mod iso;
 mod measures;
 mod modes;
 mod multipoly;
@@ -35,6 +36,7 @@ pub use h2::{
     H2Solver, ILL_CONDITIONED, MAX_ORDER, Road, Unbounded, determinant, h2_squared,
     h2_squared_rational, is_hurwitz,
 };
+pub use iso::{ISO8608_N0, RoadClass, wk};
 pub use measures::{Measure, RmsMeasures};
 pub use modes::{Mode, Modes};
 pub use multipoly::{Monomial, MultiPoly, Rational};

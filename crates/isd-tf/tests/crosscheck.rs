@@ -299,15 +299,29 @@ fn gk15(f: &dyn Fn(f64) -> f64, a: f64, b: f64, tol: f64, depth: u32) -> f64 {
 
 /// (1/π) ∫₀^∞ |T(jω)|² dω with ω = ω₀ tan θ; T from the direct solve.
 fn quadrature_h2(v: &Vehicle, d: &ParallelIsd, o: Output, scale_hint: f64) -> f64 {
+    quadrature_h2_weighted(v, d, o, scale_hint, &|_| Complex64::new(1.0, 0.0), &[])
+}
+
+/// As [`quadrature_h2`] for `W(s)·T(s)`, also split at the weighting's
+/// corner frequencies `corners` (rad/s).
+fn quadrature_h2_weighted(
+    v: &Vehicle,
+    d: &ParallelIsd,
+    o: Output,
+    scale_hint: f64,
+    weight: &dyn Fn(Complex64) -> Complex64,
+    corners: &[f64],
+) -> f64 {
     let w0 = (v.tyre_stiffness / v.unsprung_mass).sqrt();
     let f = |theta: f64| {
         let w = w0 * theta.tan();
         let s = Complex64::new(0.0, w);
-        let t = direct_output(v, d, o, s) / s; // from road velocity
+        let t = weight(s) * direct_output(v, d, o, s) / s; // from road velocity
         t.norm_sqr() * w0 / theta.cos().powi(2)
     };
     // split at the modes so that every resonance is resolved
     let mut cuts = vec![1e-12, std::f64::consts::FRAC_PI_2 - 1e-12];
+    cuts.extend(corners.iter().map(|c| (c / w0).atan()));
     for m in QuarterCar::new(v, &d.admittance()).modes().unwrap().all {
         let th = (m.pole.norm() / w0).atan();
         for k in [-2.0, -1.0, 0.0, 1.0, 2.0] {
@@ -732,5 +746,36 @@ fn quadrature_regression_nearly_undamped() {
         let x = car.h2_squared(o).unwrap();
         let y = quadrature_h2(&v, &d, o, x);
         assert!((x - y).abs() <= 1e-9 * x, "{o:?}: {x} vs {y}");
+    }
+}
+
+/// ISO 2631-1 Wk from its factored definition (band limiting, a–v
+/// transition, upward step), independent of the expanded polynomials.
+fn wk_factored(s: Complex64) -> Complex64 {
+    let w = |f: f64| 2.0 * std::f64::consts::PI * f;
+    let q1 = std::f64::consts::FRAC_1_SQRT_2;
+    let (w1, w2, w3, w4, w5, w6) = (w(0.4), w(100.0), w(12.5), w(12.5), w(2.37), w(3.35));
+    let hh = s * s / (s * s + s * w1 / q1 + w1 * w1);
+    let hl = w2 * w2 / (s * s + s * w2 / q1 + w2 * w2);
+    let ht = (1.0 + s / w3) / (1.0 + s / (0.63 * w4) + s * s / (w4 * w4));
+    let hs = (s * s + s * w5 / 0.91 + w5 * w5) / (s * s + s * w6 / 0.91 + w6 * w6);
+    hh * hl * ht * hs
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(100))]
+
+    /// ISO 2631-1 comfort: the closed form (H2 of the Wk-weighted body
+    /// acceleration) against quadrature of |Wk·T|², tyre damping and
+    /// inerter included, where plain comfort is unbounded.
+    #[test]
+    fn comfort_iso2631_matches_quadrature((v, d) in physical()) {
+        let car = QuarterCar::new(&v, &d.admittance());
+        let road = Road::SMITH_WANG;
+        let closed = car.comfort_iso2631(&road).unwrap();
+        let corners: Vec<f64> = [0.4, 2.37, 3.35, 12.5, 100.0].iter().map(|f| 2.0 * std::f64::consts::PI * f).collect();
+        let h2 = quadrature_h2_weighted(&v, &d, Output::BodyAcceleration, (closed / road.rms_factor()).powi(2), &wk_factored, &corners);
+        let quad = road.rms_factor() * h2.sqrt();
+        prop_assert!((closed / quad - 1.0).abs() < 1e-9, "{closed} vs {quad}");
     }
 }
