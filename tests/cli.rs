@@ -385,10 +385,17 @@ fn transmission_zero_and_undamped_design_are_reported_not_printed_as_numbers() {
             .contains("transmission zero")
     );
     let norms = json(&["norms", &path, "--json"]);
-    for key in ["comfort", "tyre_load", "travel"] {
+    for key in ["comfort", "tyre_load", "travel", "comfort_iso2631"] {
         assert!(norms["designs"][0][key].is_null(), "{key}");
     }
-    assert_eq!(norms["warnings"].as_array().unwrap().len(), 3);
+    // One warning per r.m.s. measure and per H∞ peak (six outputs).
+    let warnings = norms["warnings"].as_array().unwrap();
+    assert_eq!(warnings.len(), 4 + 6);
+    assert!(
+        warnings
+            .iter()
+            .all(|w| w.as_str().unwrap().contains("not asymptotically stable"))
+    );
     assert!(
         norms["warnings"][0]
             .as_str()
@@ -770,4 +777,40 @@ fn iso2631_comfort_on_an_iso8608_road() {
         assert_eq!(out.status.code(), Some(2), "{road}: {err}");
         assert!(err.contains(field) && err.contains(&path), "{road}: {err}");
     }
+}
+
+#[test]
+fn band_limited_measures_and_hinf_peaks() {
+    let paper = spec("paper-2022.json");
+    let full = json(&["norms", &paper, "--json"]);
+    let band = json(&["norms", &paper, "--json", "--band", "0.5:20"]);
+    assert_eq!(band["band_hz"], serde_json::json!([0.5, 20.0]));
+    let (f, b) = (&full["designs"][1], &band["designs"][1]);
+    // Unbounded over all frequencies, finite within a band.
+    assert!(f["comfort"].is_null() && b["comfort"].as_f64().unwrap() > 0.0);
+    for key in ["tyre_load", "travel", "comfort_iso2631"] {
+        assert!(
+            b[key].as_f64().unwrap() < f[key].as_f64().unwrap(),
+            "{key}: a band holds less power"
+        );
+    }
+    let hinf = &f["hinf"];
+    assert!(
+        hinf["body_acceleration"]["gain"].is_null(),
+        "improper with tyre damping and an inerter"
+    );
+    let travel = &hinf["suspension_travel"];
+    assert!(
+        travel["gain"].as_f64().unwrap() > 1.0 && travel["frequency_hz"].as_f64().unwrap() > 0.5
+    );
+    // Agrees with the Bode data near the peak.
+    let fz = travel["frequency_hz"].as_f64().unwrap().to_string();
+    let bode = json(&["bode", &paper, "--json", "--frequencies", &fz]);
+    let db = bode["designs"][1]["suspension_travel"]["magnitude_db"][0]
+        .as_f64()
+        .unwrap();
+    assert!((10f64.powf(db / 20.0) / travel["gain"].as_f64().unwrap() - 1.0).abs() < 1e-9);
+    let out = isd(&["norms", &paper, "--band", "20:1"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--band"));
 }

@@ -17,8 +17,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// r.m.s. comfort (body acceleration), tyre load and travel on the spec's random road.
-    Norms(Common),
+    /// r.m.s. comfort (body acceleration), tyre load, travel and ISO 2631-1 comfort on the spec's random road, and H∞ peaks.
+    Norms(NormsArgs),
     /// Exact peaks of body and wheel displacement and acceleration after the spec's road step.
     Step(Common),
     /// Frequency response (magnitude dB, phase deg) per unit road displacement.
@@ -170,6 +170,15 @@ struct Common {
 }
 
 #[derive(Args)]
+struct NormsArgs {
+    #[command(flatten)]
+    common: Common,
+    /// Count only frequencies FMIN:FMAX (Hz) in the r.m.s. measures.
+    #[arg(long)]
+    band: Option<isd_opt::Interval>,
+}
+
+#[derive(Args)]
 struct BodeArgs {
     #[command(flatten)]
     common: Common,
@@ -247,9 +256,22 @@ fn json<T: serde::Serialize>(doc: &T) -> String {
 
 fn run(cli: Cli) -> Result<String, Failure> {
     Ok(match cli.command {
-        Command::Norms(c) => {
-            let doc = isd_report::norms(&load(&c)?);
-            if c.json { json(&doc) } else { doc.to_text() }
+        Command::Norms(n) => {
+            let band = match n.band {
+                Some(b) if !(b.min > 0.0 && b.max > b.min) => {
+                    return Err(usage(format!(
+                        "--band: need 0 < FMIN < FMAX (got {}:{})",
+                        b.min, b.max
+                    )));
+                }
+                b => b.map(|b| (b.min, b.max)),
+            };
+            let doc = isd_report::norms(&load(&n.common)?, band);
+            if n.common.json {
+                json(&doc)
+            } else {
+                doc.to_text()
+            }
         }
         Command::Step(c) => {
             let doc = isd_report::step(&load(&c)?);

@@ -1,9 +1,12 @@
-//! `isd norms`: r.m.s. comfort, tyre load and travel on the spec's road.
+//! `isd norms`: r.m.s. comfort, tyre load and travel on the spec's road
+//! (optionally within a frequency band), ISO 2631-1 comfort, and the H∞
+//! peak of every output.
 
 use crate::DesignInfo;
 use isd_spec::Model;
-use isd_tf::{ILL_CONDITIONED, Measure, Unbounded};
+use isd_tf::{ILL_CONDITIONED, Measure, Output, Unbounded, hinf_peak, wk};
 use serde::Serialize;
+use std::collections::BTreeMap;
 
 /// The `isd norms --json` document.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -14,6 +17,9 @@ pub struct NormsDoc {
     pub road_roughness: f64,
     /// Road speed V (m/s).
     pub road_speed: f64,
+    /// `[fmin, fmax]` (Hz) when the r.m.s. measures count only that band.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub band_hz: Option<[f64; 2]>,
     /// One entry per design, in spec order.
     pub designs: Vec<NormsDesign>,
     /// Why a measure is `null`, one line per case.
@@ -36,6 +42,17 @@ pub struct NormsDesign {
     /// road as comfort; finite where comfort is not (tyre damping and an
     /// inerter); `null` only for an unstable design.
     pub comfort_iso2631: Option<f64>,
+    /// H∞ peak of each output per unit road displacement, by output name.
+    pub hinf: BTreeMap<&'static str, HinfDoc>,
+}
+
+/// The largest gain of one output over frequency.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct HinfDoc {
+    /// `sup |T(jω)|` per metre of road (m/m, m/s² per m, N/m); `null` when unbounded.
+    pub gain: Option<f64>,
+    /// Where (Hz); `null` when unbounded or approached only as f → ∞.
+    pub frequency_hz: Option<f64>,
 }
 
 /// What to do about an unbounded measure.
@@ -48,13 +65,16 @@ fn advice(measure: Measure, why: Unbounded) -> &'static str {
     }
 }
 
-/// Computes the `norms` document.
-pub fn norms(model: &Model) -> NormsDoc {
+/// Computes the `norms` document; with `band = Some((fmin, fmax))` (Hz)
+/// the r.m.s. measures count only that band (and are then finite for a
+/// biproper transfer function too).
+pub fn norms(model: &Model, band: Option<(f64, f64)>) -> NormsDoc {
     let mut warnings = Vec::new();
+    let road = model.road;
     let designs = model
         .quarter_cars()
         .map(|(d, car)| {
-            let m = car.rms_measures(&model.road);
+            let full = car.rms_measures(&road);
             if let Some(k) = car.h2_condition_number().filter(|k| k * f64::EPSILON > ILL_CONDITIONED) {
                 warnings.push(format!(
                     "design {:?}: the r.m.s. measures are ill-conditioned (condition number {k:.1e}): expect a relative error up to {:.0e}",
@@ -62,40 +82,62 @@ pub fn norms(model: &Model) -> NormsDoc {
                     k * f64::EPSILON
                 ));
             }
-            let mut value = |measure: Measure| match m.get(measure) {
-                Ok(v) => Some(v),
-                Err(why) => {
+            let mut report = |name: &str, value: Result<Option<f64>, Unbounded>, advice: &str| match value {
+                Ok(Some(v)) => Some(v),
+                Ok(None) => {
                     warnings.push(format!(
-                        "design {:?}: {} is unbounded: {why}{}",
-                        d.name,
-                        measure.name(),
-                        advice(measure, why)
+                        "design {:?}: band-limited {name} not computed: repeated poles (no closed form is attempted)",
+                        d.name
                     ));
                     None
                 }
-            };
-            let (comfort, tyre_load, travel) =
-                (value(Measure::Comfort), value(Measure::TyreLoad), value(Measure::Travel));
-            let comfort_iso2631 = match car.comfort_iso2631(&model.road) {
-                Ok(v) => Some(v),
                 Err(why) => {
-                    warnings.push(format!("design {:?}: comfort_iso2631 is unbounded: {why}", d.name));
+                    warnings.push(format!("design {:?}: {name} is unbounded: {why}{advice}", d.name));
                     None
                 }
             };
-            NormsDesign {
-                design: DesignInfo::of(d),
-                comfort,
-                tyre_load,
-                travel,
-                comfort_iso2631,
-            }
+            let mut measure = |m: Measure| {
+                let value = match band {
+                    None => full.get(m).map(Some),
+                    Some((lo, hi)) => road.band_rms(&car.velocity_tf(m.output()), lo, hi),
+                };
+                let why = value.as_ref().err().map_or("", |w| advice(m, *w));
+                report(m.name(), value, why)
+            };
+            let (comfort, tyre_load, travel) =
+                (measure(Measure::Comfort), measure(Measure::TyreLoad), measure(Measure::Travel));
+            let iso = match band {
+                None => car.comfort_iso2631(&road).map(Some),
+                Some((lo, hi)) => road.band_rms(&car.velocity_tf(Output::BodyAcceleration).series(&wk()), lo, hi),
+            };
+            let comfort_iso2631 = report("comfort_iso2631", iso, "");
+            let hinf = Output::ALL
+                .into_iter()
+                .map(|o| {
+                    let doc = match hinf_peak(&car.tf(o)) {
+                        Ok(p) => HinfDoc { gain: Some(p.gain), frequency_hz: p.frequency_hz },
+                        Err(why) => {
+                            let why = match why {
+                                Unbounded::Improper => "its gain per road displacement grows without bound with frequency \
+                                    (tyre damping fed by the road velocity, and an inerter for the body)"
+                                    .to_string(),
+                                other => other.to_string(),
+                            };
+                            warnings.push(format!("design {:?}: H∞ peak of {} is unbounded: {why}", d.name, o.name()));
+                            HinfDoc { gain: None, frequency_hz: None }
+                        }
+                    };
+                    (o.name(), doc)
+                })
+                .collect();
+            NormsDesign { design: DesignInfo::of(d), comfort, tyre_load, travel, comfort_iso2631, hinf }
         })
         .collect();
     NormsDoc {
         spec: model.name.clone(),
-        road_roughness: model.road.roughness,
-        road_speed: model.road.speed,
+        road_roughness: road.roughness,
+        road_speed: road.speed,
+        band_hz: band.map(|(lo, hi)| [lo, hi]),
         designs,
         warnings,
     }
@@ -105,8 +147,12 @@ impl NormsDoc {
     /// A table for people.
     pub fn to_text(&self) -> String {
         let mut s = format!(
-            "{}: r.m.s. responses on a white-velocity road, κ = {:e} m³/cycle, V = {} m/s\n\n",
-            self.spec, self.road_roughness, self.road_speed
+            "{}: r.m.s. responses on a white-velocity road, κ = {:e} m³/cycle, V = {} m/s{}\n\n",
+            self.spec,
+            self.road_roughness,
+            self.road_speed,
+            self.band_hz
+                .map_or(String::new(), |[lo, hi]| format!(", band {lo}–{hi} Hz"))
         );
         s += &format!(
             "{:<20} {:>14} {:>16} {:>14} {:>12} {:>18}\n",

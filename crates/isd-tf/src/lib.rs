@@ -19,6 +19,7 @@
 //! ```
 
 mod compiled;
+mod frequency;
 mod h2;
 mod iso;
 mod measures;
@@ -32,6 +33,7 @@ mod step;
 mod tf;
 
 pub use compiled::{CompileError, MAX_VARS, RmsFunctions};
+pub use frequency::{HinfPeak, band_h2_squared, hinf_peak};
 pub use h2::{
     H2Solver, ILL_CONDITIONED, MAX_ORDER, Road, Unbounded, determinant, h2_squared,
     h2_squared_rational, is_hurwitz,

@@ -779,3 +779,65 @@ proptest! {
         prop_assert!((closed / quad - 1.0).abs() < 1e-9, "{closed} vs {quad}");
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(100))]
+
+    /// H∞ peaks from the critical points of |T|² against a dense log scan
+    /// of the directly solved equations of motion, refined by golden sections.
+    #[test]
+    fn hinf_peaks_match_a_dense_scan((v, d) in physical()) {
+        let car = QuarterCar::new(&v, &d.admittance());
+        for o in Output::ALL {
+            let tf = car.tf(o);
+            let peak = match hinf_peak(&tf) {
+                Ok(p) => p,
+                // Acceleration per road displacement rises without bound
+                // when tyre damping and an inerter are both present.
+                Err(Unbounded::Improper) => {
+                    prop_assert!(tf.num.degree() > tf.den.degree());
+                    continue;
+                }
+                Err(e) => return Err(TestCaseError::fail(format!("{o:?}: {e:?}"))),
+            };
+            let g = |w: f64| direct_output(&v, &d, o, Complex64::new(0.0, w)).norm();
+            let w = |i: usize| 2.0 * std::f64::consts::PI * 10f64.powf(-3.0 + 7.0 * i as f64 / 40_000.0);
+            let mut scan = g(0.0).max(g(w(40_000)));
+            for i in 1..40_000 {
+                if g(w(i)) >= g(w(i - 1)) && g(w(i)) >= g(w(i + 1)) {
+                    let (mut lo, mut hi) = (w(i - 1), w(i + 1));
+                    for _ in 0..100 {
+                        let (a, b) = (lo + (hi - lo) * 0.382, lo + (hi - lo) * 0.618);
+                        if g(a) < g(b) { lo = a } else { hi = b }
+                    }
+                    scan = scan.max(g(0.5 * (lo + hi)));
+                }
+            }
+            prop_assert!(peak.gain >= scan * (1.0 - 1e-9), "{o:?}: {} below the scan {scan}", peak.gain);
+            prop_assert!(peak.gain <= scan * (1.0 + 1e-9) || peak.frequency_hz.is_none(), "{o:?}: {} above {scan}", peak.gain);
+            if let Some(f) = peak.frequency_hz {
+                let at = g(2.0 * std::f64::consts::PI * f);
+                prop_assert!((at / peak.gain - 1.0).abs() < 1e-9);
+            }
+        }
+    }
+
+    /// Band-limited r.m.s. (partial fractions to logarithms) against
+    /// adaptive quadrature over the band, and over [0, ∞) against the H2 norm.
+    #[test]
+    fn band_limited_h2_matches_quadrature((v, d) in physical(), lo in 0.1..3.0f64, width in 0.5..30.0f64) {
+        let car = QuarterCar::new(&v, &d.admittance());
+        let two_pi = 2.0 * std::f64::consts::PI;
+        for o in [Output::BodyAcceleration, Output::SuspensionTravel, Output::TyreLoad] {
+            let tf = car.velocity_tf(o);
+            let Some(band) = band_h2_squared(&tf, two_pi * lo, two_pi * (lo + width)).unwrap() else { continue };
+            let f = |w: f64| (direct_output(&v, &d, o, Complex64::new(0.0, w)) / Complex64::new(0.0, w)).norm_sqr();
+            let quad = gk15(&f, two_pi * lo, two_pi * (lo + width), 1e-13 * band.max(1e-300), 30) / std::f64::consts::PI;
+            prop_assert!((band / quad - 1.0).abs() < 1e-8, "{o:?}: {band} vs {quad}");
+            if let Ok(h2) = h2_squared(&tf) {
+                let all = band_h2_squared(&tf, 0.0, 1e12).unwrap().unwrap();
+                prop_assert!((all / h2 - 1.0).abs() < 1e-6, "{o:?}: {all} vs {h2}");
+            }
+        }
+    }
+}
