@@ -334,6 +334,23 @@ fn run(cli: Cli) -> Result<String, Failure> {
     })
 }
 
+/// The parallel spring–damper–inerter parameters of a design, which the
+/// optimiser and the sweep vary; a network design is refused by name.
+fn parallel_layout(
+    design: &isd_spec::Design,
+    index: usize,
+    spec: &std::path::Path,
+) -> Result<isd_tf::ParallelIsd, Failure> {
+    design.suspension.parallel().ok_or_else(|| {
+        usage(format!(
+            "--design: {}: designs[{index}] ({:?}) is a network; optimise, pareto and sweep vary the parallel \
+             spring–damper–inerter layout only (give spring, damper and inerter)",
+            spec.display(),
+            design.name
+        ))
+    })
+}
+
 /// The design named by `--design`, or a message listing the spec's designs.
 fn find_design<'m>(
     model: &'m isd_spec::Model,
@@ -360,6 +377,7 @@ impl SearchArgs {
         use isd_opt::InerterBounds;
         let model = isd_spec::load(&self.spec).map_err(|e| usage(e.to_string()))?;
         let (index, design) = find_design(&model, &self.spec, &self.design)?;
+        let base = parallel_layout(design, index, &self.spec)?;
         if !(self.tolerance > 0.0 && self.tolerance < 1.0) {
             return Err(usage(format!(
                 "--tolerance must be in (0, 1) (got {})",
@@ -410,7 +428,7 @@ impl SearchArgs {
         };
         Ok(isd_opt::Study {
             vehicle: model.vehicle,
-            base: design.suspension,
+            base,
             road: model.road,
             objective,
             spring: self.spring,
@@ -433,6 +451,7 @@ fn sweep(a: &SweepArgs) -> Result<String, Failure> {
     let model = isd_spec::load(&a.spec).map_err(|e| usage(e.to_string()))?;
     let file = a.spec.display();
     let (index, design) = find_design(&model, &a.spec, &a.design)?;
+    let base = parallel_layout(design, index, &a.spec)?;
     let Some((_, radius, shape)) = design.geometry.and_then(|g| g.flywheel) else {
         return Err(usage(format!(
             "--mass: {file}: designs[{index}].inerter must give flywheel_mass and flywheel_radius to sweep the flywheel mass"
@@ -440,7 +459,7 @@ fn sweep(a: &SweepArgs) -> Result<String, Failure> {
     };
     let sweep = isd_opt::Sweep::new(
         &model.vehicle,
-        &design.suspension,
+        &base,
         (radius, shape),
         &model.road,
         a.pitch,

@@ -111,7 +111,7 @@ pub fn bode(model: &Model, grid: &FrequencyGrid) -> BodeDoc {
             });
             BodeDesign {
                 name: d.name.clone(),
-                inertance: d.suspension.inertance,
+                inertance: d.suspension.inertance(),
                 frequency_hz: freqs.clone(),
                 body_acceleration: body,
                 suspension_travel: travel,

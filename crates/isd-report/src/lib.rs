@@ -22,7 +22,7 @@ pub use step::{StepDesign, StepDoc, step};
 pub use sweep::SweepFormat;
 pub use tf::{ModeDoc, ModesDoc, TfDesign, TfDoc, TfPair, tf};
 
-use isd_spec::Design;
+use isd_spec::{Design, Suspension};
 use serde::Serialize;
 
 /// What every per-design entry says about the design itself.
@@ -30,12 +30,20 @@ use serde::Serialize;
 pub struct DesignInfo {
     /// Design name.
     pub name: String,
-    /// Spring stiffness (N/m).
-    pub spring: f64,
-    /// Damping (N·s/m).
-    pub damper: f64,
-    /// Inertance (kg); 0 without an inerter.
+    /// Spring stiffness (N/m) of the parallel layout.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub spring: Option<f64>,
+    /// Damping (N·s/m) of the parallel layout.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub damper: Option<f64>,
+    /// Inertance (kg); 0 without an inerter; a network's total.
     pub inertance: f64,
+    /// A network design, written out: `parallel(spring 36000, series(damper 2400, inerter 120))`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub network: Option<String>,
+    /// A network's static stiffness (N/m).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub static_stiffness: Option<f64>,
     /// Ball-screw pitch (m), when the spec gave one.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub pitch: Option<f64>,
@@ -56,13 +64,38 @@ impl DesignInfo {
         let g = d.geometry;
         Self {
             name: d.name.clone(),
-            spring: d.suspension.spring,
-            damper: d.suspension.damper,
-            inertance: d.suspension.inertance,
+            spring: d.suspension.parallel().map(|p| p.spring),
+            damper: d.suspension.parallel().map(|p| p.damper),
+            inertance: d.suspension.inertance(),
+            network: match &d.suspension {
+                Suspension::Network(n) => Some(n.to_string()),
+                Suspension::Parallel(_) => None,
+            },
+            static_stiffness: match &d.suspension {
+                Suspension::Network(n) => Some(n.static_stiffness()),
+                Suspension::Parallel(_) => None,
+            },
             pitch: g.map(|g| g.pitch),
             flywheel_inertia: g.map(|g| g.flywheel_inertia),
             flywheel_mass: g.and_then(|g| g.flywheel.map(|f| f.0)),
             flywheel_radius: g.and_then(|g| g.flywheel.map(|f| f.1)),
+        }
+    }
+}
+
+impl DesignInfo {
+    /// One line for people: the parallel layout's values, or the network.
+    pub fn summary(&self) -> String {
+        match (&self.network, self.spring, self.damper) {
+            (Some(n), _, _) => format!(
+                "{n}; static stiffness {} N/m",
+                self.static_stiffness.unwrap_or(0.0)
+            ),
+            (None, Some(k), Some(c)) => format!(
+                "spring {k} N/m, damper {c} N·s/m, inertance {:.4} kg",
+                self.inertance
+            ),
+            _ => format!("inertance {:.4} kg", self.inertance),
         }
     }
 }

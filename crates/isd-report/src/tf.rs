@@ -154,10 +154,7 @@ impl TfDoc {
         );
         for d in &self.designs {
             let i = &d.design;
-            s += &format!(
-                "\n== {} — spring {} N/m, damper {} N·s/m, inertance {:.4} kg\n",
-                i.name, i.spring, i.damper, i.inertance
-            );
+            s += &format!("\n== {} — {}\n", i.name, i.summary());
             if let (Some(p), Some(j)) = (i.pitch, i.flywheel_inertia) {
                 s += &format!(
                     "   ball screw: pitch {} mm, flywheel inertia {:.6e} kg·m²\n",

@@ -20,8 +20,11 @@
 mod model;
 mod raw;
 
-pub use model::{Design, InerterGeometry, Model};
-pub use raw::{DesignSpec, FlywheelShapeSpec, InerterSpec, RoadSpec, Spec, StepSpec, VehicleSpec};
+pub use model::{Design, InerterGeometry, Model, Suspension};
+pub use raw::{
+    DesignSpec, FlywheelShapeSpec, InerterLeaf, InerterSpec, NetworkSpec, RoadClassSpec, RoadSpec,
+    Spec, StepSpec, VehicleSpec,
+};
 
 use std::fmt;
 use std::path::Path;

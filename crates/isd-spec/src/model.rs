@@ -1,8 +1,9 @@
 //! Validation: from the spec as written to the model isd-tf computes on.
 
-use crate::raw::{DesignSpec, FlywheelShapeSpec, InerterSpec, Spec};
+use crate::raw::{DesignSpec, FlywheelShapeSpec, InerterLeaf, InerterSpec, NetworkSpec, Spec};
 use isd_tf::{
-    FlywheelShape, ParallelIsd, QuarterCar, Road, StepInput, Vehicle, ball_screw_inertance,
+    Admittance, FlywheelShape, Network, ParallelIsd, QuarterCar, Road, StepInput, Vehicle,
+    ball_screw_inertance,
 };
 
 /// A validated spec.
@@ -25,10 +26,46 @@ pub struct Model {
 pub struct Design {
     /// Unique name.
     pub name: String,
-    /// Spring, damper and inertance in parallel.
-    pub suspension: ParallelIsd,
+    /// The suspension between the masses.
+    pub suspension: Suspension,
     /// The ball screw behind the inertance, when the spec gave one.
     pub geometry: Option<InerterGeometry>,
+}
+
+/// A validated suspension: the seed's parallel layout, or a general network
+/// (also what a parallel design with inerter non-idealities becomes).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Suspension {
+    /// Spring, damper and inerter in parallel.
+    Parallel(ParallelIsd),
+    /// Any series–parallel network.
+    Network(Network),
+}
+
+impl Suspension {
+    /// Its admittance `Y(s)`.
+    pub fn admittance(&self) -> Admittance {
+        match self {
+            Suspension::Parallel(p) => p.admittance(),
+            Suspension::Network(n) => n.admittance(),
+        }
+    }
+
+    /// The parallel layout's parameters, when it is one.
+    pub fn parallel(&self) -> Option<ParallelIsd> {
+        match self {
+            Suspension::Parallel(p) => Some(*p),
+            Suspension::Network(_) => None,
+        }
+    }
+
+    /// Inertance (kg): the parallel inerter's, or a network's total.
+    pub fn inertance(&self) -> f64 {
+        match self {
+            Suspension::Parallel(p) => p.inertance,
+            Suspension::Network(n) => n.total_inertance(),
+        }
+    }
 }
 
 /// A ball-screw inerter's geometry.
@@ -157,25 +194,147 @@ impl DesignSpec {
         if self.name.trim().is_empty() {
             return Err((format!("{at}.name"), "must not be empty".into()));
         }
-        let spring = positive(&format!("{at}.spring"), self.spring)?;
-        let damper = non_negative(&format!("{at}.damper"), self.damper)?;
-        let (inertance, geometry) = match &self.inerter {
-            None => (0.0, None),
-            Some(inerter) => inerter.validate(&format!("{at}.inerter"))?,
+        if let Some(network) = &self.network {
+            for (key, given) in [
+                ("spring", self.spring.is_some()),
+                ("damper", self.damper.is_some()),
+                ("inerter", self.inerter.is_some()),
+            ] {
+                if given {
+                    return Err((
+                        format!("{at}.{key}"),
+                        "cannot be given together with network: put it in the network".into(),
+                    ));
+                }
+            }
+            let path = format!("{at}.network");
+            let network = network.validate(&path)?;
+            if network.static_stiffness() <= 0.0 {
+                return Err((
+                    path,
+                    "cannot carry the static load: no path of springs joins the two masses".into(),
+                ));
+            }
+            return Ok(Design {
+                name: self.name.clone(),
+                suspension: Suspension::Network(network),
+                geometry: None,
+            });
+        }
+        let (Some(spring), Some(damper)) = (self.spring, self.damper) else {
+            let missing = if self.spring.is_none() {
+                "spring"
+            } else {
+                "damper"
+            };
+            return Err((
+                format!("{at}.{missing}"),
+                "is required (or give a network)".into(),
+            ));
         };
-        Ok(Design {
-            name: self.name.clone(),
-            suspension: ParallelIsd {
+        let spring = positive(&format!("{at}.spring"), spring)?;
+        let damper = non_negative(&format!("{at}.damper"), damper)?;
+        let Some(inerter) = &self.inerter else {
+            let suspension = Suspension::Parallel(ParallelIsd {
+                spring,
+                damper,
+                inertance: 0.0,
+            });
+            return Ok(Design {
+                name: self.name.clone(),
+                suspension,
+                geometry: None,
+            });
+        };
+        let path = format!("{at}.inerter");
+        let (inertance, geometry) = inerter.validate(&path)?;
+        let suspension = match inerter.non_ideal(&path, inertance)? {
+            // Non-idealities make the layout a network: spring ∥ damper ∥ (non-ideal inerter).
+            Some(branch) => Suspension::Network(Network::Parallel(vec![
+                Network::Spring(spring),
+                Network::Damper(damper),
+                branch,
+            ])),
+            None => Suspension::Parallel(ParallelIsd {
                 spring,
                 damper,
                 inertance,
-            },
+            }),
+        };
+        Ok(Design {
+            name: self.name.clone(),
+            suspension,
             geometry,
         })
     }
 }
 
+impl NetworkSpec {
+    /// The network, every node checked; errors name the node by its path.
+    fn validate(&self, at: &str) -> Result<Network, Invalid> {
+        let branches = |name: &str, list: &[NetworkSpec]| -> Result<Vec<Network>, Invalid> {
+            if list.len() < 2 {
+                return Err((
+                    format!("{at}.{name}"),
+                    format!(
+                        "is degenerate: a {name} node needs at least two branches (got {})",
+                        list.len()
+                    ),
+                ));
+            }
+            list.iter()
+                .enumerate()
+                .map(|(i, n)| n.validate(&format!("{at}.{name}[{i}]")))
+                .collect()
+        };
+        Ok(match self {
+            NetworkSpec::Parallel(list) => Network::Parallel(branches("parallel", list)?),
+            NetworkSpec::Series(list) => Network::Series(branches("series", list)?),
+            NetworkSpec::Spring(k) => Network::Spring(positive(&format!("{at}.spring"), *k)?),
+            NetworkSpec::Damper(c) => Network::Damper(positive(&format!("{at}.damper"), *c)?),
+            NetworkSpec::Inerter(InerterLeaf::Inertance(b)) => {
+                Network::Inerter(positive(&format!("{at}.inerter"), *b)?)
+            }
+            NetworkSpec::Inerter(InerterLeaf::Inerter(spec)) => {
+                let path = format!("{at}.inerter");
+                let (b, _) = spec.validate(&path)?;
+                let b = positive(&format!("{path}.inertance"), b)?;
+                spec.non_ideal(&path, b)?.unwrap_or(Network::Inerter(b))
+            }
+        })
+    }
+}
+
 impl InerterSpec {
+    /// The inerter with its non-idealities as a network (Papageorgiou,
+    /// Houghton & Smith 2009): `series(k_s, parallel(b, c_p))`, either part
+    /// optional; `None` for an ideal inerter.
+    fn non_ideal(&self, at: &str, inertance: f64) -> Result<Option<Network>, Invalid> {
+        let ks = self
+            .series_stiffness
+            .map(|k| positive(&format!("{at}.series_stiffness"), k))
+            .transpose()?;
+        let cp = self
+            .parallel_damping
+            .map(|c| positive(&format!("{at}.parallel_damping"), c))
+            .transpose()?;
+        if (ks.is_some() || cp.is_some()) && inertance <= 0.0 {
+            return Err((
+                at.to_string(),
+                "non-idealities need a positive inertance".into(),
+            ));
+        }
+        let core = match cp {
+            Some(c) => Network::Parallel(vec![Network::Inerter(inertance), Network::Damper(c)]),
+            None => Network::Inerter(inertance),
+        };
+        Ok(match (ks, cp) {
+            (None, None) => None,
+            (Some(k), _) => Some(Network::Series(vec![Network::Spring(k), core])),
+            (None, Some(_)) => Some(core),
+        })
+    }
+
     fn validate(&self, at: &str) -> Result<(f64, Option<InerterGeometry>), Invalid> {
         let field = |name: &str| format!("{at}.{name}");
         let geometric = [

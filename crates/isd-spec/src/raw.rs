@@ -36,19 +36,52 @@ pub struct VehicleSpec {
     pub tyre_damping: f64,
 }
 
-/// One design: spring and damper in parallel, optionally an inerter too.
+/// One design: spring and damper in parallel, optionally an inerter too;
+/// or any spring–damper–inerter `network`.
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct DesignSpec {
     /// Unique name.
     pub name: String,
-    /// Suspension spring stiffness (N/m), > 0.
-    pub spring: f64,
-    /// Suspension damping (N·s/m), ≥ 0.
-    pub damper: f64,
-    /// Inerter in parallel with spring and damper.
+    /// Suspension spring stiffness (N/m), > 0 (not with `network`).
+    #[serde(default)]
+    pub spring: Option<f64>,
+    /// Suspension damping (N·s/m), ≥ 0 (not with `network`).
+    #[serde(default)]
+    pub damper: Option<f64>,
+    /// Inerter in parallel with spring and damper (not with `network`).
     #[serde(default)]
     pub inerter: Option<InerterSpec>,
+    /// A network of springs, dampers and inerters instead of spring, damper and inerter.
+    #[serde(default)]
+    pub network: Option<NetworkSpec>,
+}
+
+/// A network node: `{"parallel": [...]}`, `{"series": [...]}`, or a leaf
+/// `{"spring": N/m}`, `{"damper": N·s/m}`, `{"inerter": kg or {...}}`.
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(rename_all = "lowercase", deny_unknown_fields)]
+pub enum NetworkSpec {
+    /// Branches side by side (at least two).
+    Parallel(Vec<NetworkSpec>),
+    /// Branches end to end (at least two).
+    Series(Vec<NetworkSpec>),
+    /// Spring stiffness (N/m), > 0.
+    Spring(f64),
+    /// Damping (N·s/m), > 0.
+    Damper(f64),
+    /// Inertance (kg), or an inerter as at the top level (ball screw, non-idealities).
+    Inerter(InerterLeaf),
+}
+
+/// An inerter leaf: a number (kg) or an inerter object.
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(untagged)]
+pub enum InerterLeaf {
+    /// Inertance (kg), > 0.
+    Inertance(f64),
+    /// As a top-level `inerter`.
+    Inerter(InerterSpec),
 }
 
 /// An inerter: `inertance`, or `pitch` with `flywheel_mass` + `flywheel_radius`
@@ -68,6 +101,10 @@ pub struct InerterSpec {
     pub flywheel_shape: Option<FlywheelShapeSpec>,
     /// Flywheel moment of inertia (kg·m²), > 0, instead of mass and radius.
     pub flywheel_inertia: Option<f64>,
+    /// Non-ideality: stiffness of the screw and mounts in series with the inerter (N/m), > 0.
+    pub series_stiffness: Option<f64>,
+    /// Non-ideality: friction-like damping in parallel with the inerter (N·s/m), > 0.
+    pub parallel_damping: Option<f64>,
 }
 
 /// Flywheel mass distribution.

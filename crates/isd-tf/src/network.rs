@@ -124,3 +124,155 @@ impl ParallelIsd {
         )
     }
 }
+
+/// A spring–damper–inerter network between the sprung and unsprung
+/// masses: leaves and series/parallel combinations of subnetworks.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Network {
+    /// Spring of stiffness `k` (N/m): `Y = k/s`.
+    Spring(f64),
+    /// Damper `c` (N·s/m): `Y = c`.
+    Damper(f64),
+    /// Inerter `b` (kg): `Y = b·s`.
+    Inerter(f64),
+    /// Branches side by side: admittances add.
+    Parallel(Vec<Network>),
+    /// Branches end to end: impedances (1/Y) add.
+    Series(Vec<Network>),
+}
+
+impl Admittance {
+    /// Cancels common powers of `s` from numerator and denominator.
+    fn reduced(self) -> Self {
+        let zeros = self
+            .num
+            .coeffs()
+            .iter()
+            .zip(self.den.coeffs())
+            .take_while(|(a, b)| **a == 0.0 && **b == 0.0)
+            .count();
+        Admittance {
+            num: self.num.unshift(zeros),
+            den: self.den.unshift(zeros),
+        }
+    }
+
+    /// `a/b + c/d`, over the shared denominator when `b = d` exactly.
+    fn sum(x: &Admittance, y: &Admittance) -> Admittance {
+        if x.den == y.den {
+            Admittance {
+                num: &x.num + &y.num,
+                den: x.den.clone(),
+            }
+            .reduced()
+        } else {
+            Admittance {
+                num: &(&x.num * &y.den) + &(&y.num * &x.den),
+                den: &x.den * &y.den,
+            }
+            .reduced()
+        }
+    }
+
+    fn inverse(&self) -> Admittance {
+        Admittance {
+            num: self.den.clone(),
+            den: self.num.clone(),
+        }
+    }
+}
+
+impl Network {
+    /// The admittance `Y(s)`, derived exactly: parallel branches add
+    /// admittances, series branches add impedances. Common factors are
+    /// cancelled exactly where they arise structurally: powers of `s` (a
+    /// spring in parallel with a spring, a series damper–inerter beside a
+    /// spring) and identical denominators of parallel branches (repeated
+    /// identical branches); no numerical root matching is attempted.
+    ///
+    /// ```
+    /// use isd_tf::{Network, ParallelIsd};
+    /// // Spring, damper and inerter in parallel: the seed's layout.
+    /// let n = Network::Parallel(vec![Network::Spring(5e4), Network::Damper(3e3), Network::Inerter(100.0)]);
+    /// let (p, q) = n.admittance().dynamic_stiffness();
+    /// let (pp, qp) = ParallelIsd { spring: 5e4, damper: 3e3, inertance: 100.0 }.admittance().dynamic_stiffness();
+    /// assert_eq!((p.coeffs(), q.coeffs()), (pp.coeffs(), qp.coeffs()));
+    /// ```
+    pub fn admittance(&self) -> Admittance {
+        let leaf = |num: Vec<f64>, den: Vec<f64>| Admittance {
+            num: Poly::new(num),
+            den: Poly::new(den),
+        };
+        match self {
+            Network::Spring(k) => leaf(vec![*k], vec![0.0, 1.0]),
+            Network::Damper(c) => leaf(vec![*c], vec![1.0]),
+            Network::Inerter(b) => leaf(vec![0.0, *b], vec![1.0]),
+            Network::Parallel(branches) => Self::combine(branches, |b| b.admittance()),
+            Network::Series(branches) => {
+                Self::combine(branches, |b| b.admittance().inverse()).inverse()
+            }
+        }
+    }
+
+    fn combine(branches: &[Network], each: impl Fn(&Network) -> Admittance) -> Admittance {
+        let mut it = branches.iter().map(each);
+        let first = it.next().unwrap_or(Admittance {
+            num: Poly::zero(),
+            den: Poly::new([1.0]),
+        });
+        it.fold(first, |acc, y| Admittance::sum(&acc, &y))
+    }
+
+    /// Static stiffness `lim_{s→0} s·Y(s)` (N/m): positive exactly when a
+    /// path of springs joins the two masses, so that the network carries
+    /// the static load.
+    pub fn static_stiffness(&self) -> f64 {
+        match self {
+            Network::Spring(k) => *k,
+            Network::Damper(_) | Network::Inerter(_) => 0.0,
+            Network::Parallel(b) => b.iter().map(Network::static_stiffness).sum(),
+            Network::Series(b) => {
+                let k: Vec<f64> = b.iter().map(Network::static_stiffness).collect();
+                if k.contains(&0.0) {
+                    0.0
+                } else {
+                    1.0 / k.iter().map(|k| 1.0 / k).sum::<f64>()
+                }
+            }
+        }
+    }
+
+    /// Total inertance of its inerters (kg), for tables.
+    pub fn total_inertance(&self) -> f64 {
+        match self {
+            Network::Inerter(b) => *b,
+            Network::Spring(_) | Network::Damper(_) => 0.0,
+            Network::Parallel(b) | Network::Series(b) => {
+                b.iter().map(Network::total_inertance).sum()
+            }
+        }
+    }
+}
+
+impl std::fmt::Display for Network {
+    /// `parallel(spring 36000, series(damper 2400, inerter 120))`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let list = |f: &mut std::fmt::Formatter<'_>, name: &str, b: &[Network]| {
+            write!(f, "{name}(")?;
+            for (i, n) in b.iter().enumerate() {
+                if i > 0 {
+                    f.write_str(", ")?;
+                }
+                write!(f, "{n}")?;
+            }
+            f.write_str(")")
+        };
+        match self {
+            Network::Spring(k) => write!(f, "spring {k}"),
+            Network::Damper(c) => write!(f, "damper {c}"),
+            Network::Inerter(b) => write!(f, "inerter {b}"),
+            Network::Parallel(b) => list(f, "parallel", b),
+            Network::Series(b) => list(f, "series", b),
+        }
+    }
+}

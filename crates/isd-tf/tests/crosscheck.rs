@@ -45,10 +45,47 @@ fn physical() -> impl Strategy<Value = (Vehicle, ParallelIsd)> {
         .prop_map(quarter_car_parameters)
 }
 
+/// A suspension for the direct solve: its dynamic stiffness `s·Y(s)`
+/// evaluated at complex `s` from the elements themselves (no polynomials),
+/// and its admittance for the closed form under test.
+trait Strut {
+    fn ksus(&self, s: Complex64) -> Complex64;
+    fn admittance(&self) -> Admittance;
+}
+
+impl Strut for ParallelIsd {
+    fn ksus(&self, s: Complex64) -> Complex64 {
+        self.spring + self.damper * s + self.inertance * s * s
+    }
+    fn admittance(&self) -> Admittance {
+        ParallelIsd::admittance(self)
+    }
+}
+
+/// Complex admittance of a network by recursion over the tree.
+fn network_y(n: &Network, s: Complex64) -> Complex64 {
+    match n {
+        Network::Spring(k) => *k / s,
+        Network::Damper(c) => Complex64::new(*c, 0.0),
+        Network::Inerter(b) => *b * s,
+        Network::Parallel(b) => b.iter().map(|n| network_y(n, s)).sum(),
+        Network::Series(b) => 1.0 / b.iter().map(|n| 1.0 / network_y(n, s)).sum::<Complex64>(),
+    }
+}
+
+impl Strut for Network {
+    fn ksus(&self, s: Complex64) -> Complex64 {
+        s * network_y(self, s)
+    }
+    fn admittance(&self) -> Admittance {
+        Network::admittance(self)
+    }
+}
+
 /// Equations of motion (seed eqs. 3–4) solved at one complex `s`, per unit
 /// road displacement: returns (z_s, z_u).
-fn direct(v: &Vehicle, d: &ParallelIsd, s: Complex64) -> (Complex64, Complex64) {
-    let ksus = d.spring + d.damper * s + d.inertance * s * s;
+fn direct(v: &Vehicle, d: &impl Strut, s: Complex64) -> (Complex64, Complex64) {
+    let ksus = d.ksus(s);
     let tyre = v.tyre_stiffness + v.tyre_damping * s;
     let a11 = v.sprung_mass * s * s + ksus;
     let a12 = -ksus;
@@ -60,7 +97,7 @@ fn direct(v: &Vehicle, d: &ParallelIsd, s: Complex64) -> (Complex64, Complex64) 
     (zs, zu)
 }
 
-fn direct_output(v: &Vehicle, d: &ParallelIsd, o: Output, s: Complex64) -> Complex64 {
+fn direct_output(v: &Vehicle, d: &impl Strut, o: Output, s: Complex64) -> Complex64 {
     let (zs, zu) = direct(v, d, s);
     match o {
         Output::SprungDisplacement => zs,
@@ -71,7 +108,7 @@ fn direct_output(v: &Vehicle, d: &ParallelIsd, o: Output, s: Complex64) -> Compl
             // in the coordinates (z_s − z_u, z_u), free of cancellation when
             // the masses move together:
             // [m_s s² + K, m_s s²; −K, m_u s² + T] [y; z_u] = [0; T z_r]
-            let ksus = d.spring + d.damper * s + d.inertance * s * s;
+            let ksus = d.ksus(s);
             let tyre = v.tyre_stiffness + v.tyre_damping * s;
             let (a11, a12) = (v.sprung_mass * s * s + ksus, v.sprung_mass * s * s);
             let (a21, a22) = (-ksus, v.unsprung_mass * s * s + tyre);
@@ -80,7 +117,7 @@ fn direct_output(v: &Vehicle, d: &ParallelIsd, o: Output, s: Complex64) -> Compl
         Output::TyreLoad => {
             // in coordinates relative to the road, free of cancellation at
             // low frequency: (M s² + C s + K) x = −M s² z_r
-            let ksus = d.spring + d.damper * s + d.inertance * s * s;
+            let ksus = d.ksus(s);
             let tyre = v.tyre_stiffness + v.tyre_damping * s;
             let a11 = v.sprung_mass * s * s + ksus;
             let a22 = v.unsprung_mass * s * s + ksus + tyre;
@@ -298,7 +335,7 @@ fn gk15(f: &dyn Fn(f64) -> f64, a: f64, b: f64, tol: f64, depth: u32) -> f64 {
 }
 
 /// (1/π) ∫₀^∞ |T(jω)|² dω with ω = ω₀ tan θ; T from the direct solve.
-fn quadrature_h2(v: &Vehicle, d: &ParallelIsd, o: Output, scale_hint: f64) -> f64 {
+fn quadrature_h2(v: &Vehicle, d: &impl Strut, o: Output, scale_hint: f64) -> f64 {
     quadrature_h2_weighted(v, d, o, scale_hint, &|_| Complex64::new(1.0, 0.0), &[])
 }
 
@@ -306,7 +343,7 @@ fn quadrature_h2(v: &Vehicle, d: &ParallelIsd, o: Output, scale_hint: f64) -> f6
 /// corner frequencies `corners` (rad/s).
 fn quadrature_h2_weighted(
     v: &Vehicle,
-    d: &ParallelIsd,
+    d: &impl Strut,
     o: Output,
     scale_hint: f64,
     weight: &dyn Fn(Complex64) -> Complex64,
@@ -322,10 +359,14 @@ fn quadrature_h2_weighted(
     // split at the modes so that every resonance is resolved
     let mut cuts = vec![1e-12, std::f64::consts::FRAC_PI_2 - 1e-12];
     cuts.extend(corners.iter().map(|c| (c / w0).atan()));
-    for m in QuarterCar::new(v, &d.admittance()).modes().unwrap().all {
-        let th = (m.pole.norm() / w0).atan();
+    for pole in QuarterCar::new(v, &d.admittance())
+        .characteristic()
+        .roots()
+        .unwrap()
+    {
+        let th = (pole.norm() / w0).atan();
         for k in [-2.0, -1.0, 0.0, 1.0, 2.0] {
-            let th2 = ((m.pole.norm() + k * m.pole.re.abs()) / w0).atan();
+            let th2 = ((pole.norm() + k * pole.re.abs()) / w0).atan();
             if th2 > 1e-12 && th2 < cuts[1] {
                 cuts.push(th2);
             }
@@ -837,6 +878,67 @@ proptest! {
             if let Ok(h2) = h2_squared(&tf) {
                 let all = band_h2_squared(&tf, 0.0, 1e12).unwrap().unwrap();
                 prop_assert!((all / h2 - 1.0).abs() < 1e-6, "{o:?}: {all} vs {h2}");
+            }
+        }
+    }
+}
+
+/// Random networks of 2–6 springs, dampers and inerters in series and
+/// parallel that carry the static load.
+fn network() -> impl Strategy<Value = Network> {
+    let leaf = prop_oneof![
+        (5e3..3e5f64).prop_map(Network::Spring),
+        (200.0..1e4f64).prop_map(Network::Damper),
+        (1.0..500.0f64).prop_map(Network::Inerter),
+    ];
+    leaf.prop_recursive(3, 6, 3, |inner| {
+        prop_oneof![
+            prop::collection::vec(inner.clone(), 2..=3).prop_map(Network::Parallel),
+            prop::collection::vec(inner, 2..=3).prop_map(Network::Series),
+        ]
+    })
+    .prop_filter("carries the static load, at most 6 elements", |n| {
+        fn leaves(n: &Network) -> usize {
+            match n {
+                Network::Parallel(b) | Network::Series(b) => b.iter().map(leaves).sum(),
+                _ => 1,
+            }
+        }
+        n.static_stiffness() > 0.0 && (2..=6).contains(&leaves(n))
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    /// Any network: transfer functions from the exact admittance against the
+    /// equations of motion with the network evaluated element by element,
+    /// and the H2 measures against quadrature of |T(jω)|².
+    #[test]
+    fn networks_match_the_direct_solve_and_quadrature((v, _) in physical(), net in network()) {
+        let car = QuarterCar::new(&v, &net.admittance());
+        for o in Output::ALL {
+            let tf = car.tf(o);
+            for w in [0.3, 4.0, 25.0, 160.0] {
+                let s = Complex64::new(0.0, w);
+                let (a, b) = (tf.eval_jw(w), direct_output(&v, &net, o, s));
+                prop_assert!((a - b).norm() <= 1e-9 * b.norm().max(1e-300), "{o:?} at {w}: {a} vs {b} for {net}");
+            }
+        }
+        for o in [Output::SuspensionTravel, Output::TyreLoad, Output::BodyAcceleration] {
+            match h2_squared(&car.velocity_tf(o)) {
+                Ok(h2) => {
+                    let q = quadrature_h2(&v, &net, o, h2);
+                    prop_assert!((h2 / q - 1.0).abs() < 1e-9, "{o:?}: {h2} vs {q} for {net}");
+                }
+                // Unbounded only for a structural reason the network explains.
+                Err(Unbounded::DirectFeedthrough) => prop_assert!(v.tyre_damping > 0.0 && net.total_inertance() > 0.0),
+                Err(Unbounded::NotAsymptoticallyStable) => {
+                    // A mode on the imaginary axis (a lossless loop), confirmed by the poles.
+                    let poles = car.characteristic().roots().unwrap();
+                    prop_assert!(poles.iter().any(|p| p.re >= -1e-6 * p.norm()), "{net}: {poles:?}");
+                }
+                Err(e) => return Err(TestCaseError::fail(format!("{o:?}: {e:?} for {net}"))),
             }
         }
     }
