@@ -99,7 +99,7 @@ struct SearchArgs {
 struct OptimiseArgs {
     #[command(flatten)]
     search: SearchArgs,
-    /// comfort, tyre_load or travel; or weighted, e.g. comfort:1,tyre_load:0.5 (Σ w·(J/J_passive)²).
+    /// comfort, tyre_load, travel or comfort_iso2631; or weighted, e.g. comfort:1,tyre_load:0.5 (Σ w·(J/J_passive)²).
     #[arg(long, default_value = "comfort", value_parser = parse_objective)]
     objective: ObjectiveTerms,
 }
@@ -121,10 +121,10 @@ struct ParetoArgs {
 }
 
 fn parse_measure(s: &str) -> Result<isd_tf::Measure, String> {
-    isd_tf::Measure::ALL
+    isd_tf::Measure::EVERY
         .into_iter()
         .find(|m| m.name() == s.trim())
-        .ok_or_else(|| format!("{s:?} is not a measure (comfort, tyre_load, travel)"))
+        .ok_or_else(|| format!("{s:?} is not a measure (comfort, tyre_load, travel, comfort_iso2631)"))
 }
 
 fn parse_objective(s: &str) -> Result<ObjectiveTerms, String> {

@@ -128,7 +128,7 @@ pub struct SweepSummary {
 impl SweepSummary {
     fn add(&mut self, m: &RmsMeasures) {
         for (k, measure) in Measure::ALL.iter().enumerate() {
-            if let Err(why) = m.get(*measure) {
+            if let Some(Err(why)) = m.get(*measure) {
                 self.unbounded[k] += 1;
                 self.reason[k].get_or_insert(why);
             }
@@ -292,7 +292,7 @@ mod tests {
                     let want = car.rms_measures(&Road::SMITH_WANG);
                     expected.add(&want);
                     for m in Measure::ALL {
-                        match (p.measures.get(m), want.get(m)) {
+                        match (p.measures.get(m).unwrap(), want.get(m).unwrap()) {
                             (Ok(a), Ok(b)) => {
                                 assert!((a - b).abs() <= 1e-10 * b, "{m:?}: {a} vs {b}")
                             }

@@ -214,7 +214,7 @@ fn hint(measure: Measure, reason: Unbounded) -> &'static str {
     match (measure, reason) {
         (Measure::Comfort, Unbounded::DirectFeedthrough) => {
             " (with tyre damping, an inerter passes road velocity straight to body acceleration, whose white-noise \
-             r.m.s. is then infinite); optimise tyre_load or travel instead, or set the tyre damping to 0"
+             r.m.s. is then infinite); optimise comfort_iso2631 (ISO 2631-1 weighted, finite), tyre_load or travel instead, or set the tyre damping to 0"
         }
         _ => "",
     }
@@ -387,7 +387,7 @@ impl Problem {
             match bound.status {
                 Status::Infeasible => return Err(OptError::Infeasible),
                 Status::Failed => continue,
-                Status::Solved | Status::AlmostSolved => {}
+                Status::Solved | Status::AlmostSolved | Status::Inaccurate => {}
             }
             for start in std::iter::once(&bound.point).chain(&starts) {
                 if let Some((t, f)) = local.polish(start) {

@@ -81,11 +81,15 @@ pub fn total_degree(p: &MultiPoly) -> usize {
 pub enum Status {
     /// Solved to the requested accuracy.
     Solved,
-    /// Solved to reduced accuracy: the bound is reported, not certified.
+    /// Solved to reduced accuracy.
     AlmostSolved,
+    /// Stopped early (numerical trouble, no progress, iteration or time
+    /// limit) with a finite iterate: its certificate is still verified, and
+    /// usually looser.
+    Inaccurate,
     /// The constraints cannot be met on the box (certificate of infeasibility).
     Infeasible,
-    /// Anything else (iteration or time limit, numerical trouble).
+    /// No usable iterate.
     Failed,
 }
 
@@ -97,6 +101,10 @@ impl Status {
             SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
                 Status::Infeasible
             }
+            SolverStatus::NumericalError
+            | SolverStatus::InsufficientProgress
+            | SolverStatus::MaxIterations
+            | SolverStatus::MaxTime => Status::Inaccurate,
             _ => Status::Failed,
         }
     }
@@ -106,6 +114,7 @@ impl Status {
         match self {
             Status::Solved => "solved",
             Status::AlmostSolved => "almost_solved",
+            Status::Inaccurate => "inaccurate",
             Status::Infeasible => "infeasible",
             Status::Failed => "failed",
         }
@@ -238,9 +247,10 @@ impl Relaxation<'_> {
         solver.solve();
         let sol = &solver.solution;
         let status = Status::from_clarabel(sol.status);
-        if !matches!(status, Status::Solved | Status::AlmostSolved) {
+        let usable = sol.z.iter().chain(&sol.x).all(|v| v.is_finite()) && sol.x[0] > 0.0;
+        if !matches!(status, Status::Solved | Status::AlmostSolved | Status::Inaccurate) || !usable {
             return Bound {
-                status,
+                status: if status == Status::Infeasible { status } else { Status::Failed },
                 ..failed(order)
             };
         }

@@ -4,7 +4,7 @@
 
 use crate::DesignInfo;
 use isd_spec::Model;
-use isd_tf::{ILL_CONDITIONED, Measure, Output, Unbounded, hinf_peak, wk};
+use isd_tf::{ILL_CONDITIONED, Measure, Output, Unbounded, hinf_peak};
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -98,8 +98,8 @@ pub fn norms(model: &Model, band: Option<(f64, f64)>) -> NormsDoc {
             };
             let mut measure = |m: Measure| {
                 let value = match band {
-                    None => full.get(m).map(Some),
-                    Some((lo, hi)) => road.band_rms(&car.velocity_tf(m.output()), lo, hi),
+                    None => full.get(m).unwrap_or_else(|| car.rms(m, &road)).map(Some),
+                    Some((lo, hi)) => road.band_rms(&car.measure_tf(m), lo, hi),
                 };
                 let why = value.as_ref().err().map_or("", |w| advice(m, *w));
                 report(m.name(), value, why)
@@ -107,8 +107,8 @@ pub fn norms(model: &Model, band: Option<(f64, f64)>) -> NormsDoc {
             let (comfort, tyre_load, travel) =
                 (measure(Measure::Comfort), measure(Measure::TyreLoad), measure(Measure::Travel));
             let iso = match band {
-                None => car.comfort_iso2631(&road).map(Some),
-                Some((lo, hi)) => road.band_rms(&car.velocity_tf(Output::BodyAcceleration).series(&wk()), lo, hi),
+                None => car.rms(Measure::ComfortIso2631, &road).map(Some),
+                Some((lo, hi)) => road.band_rms(&car.measure_tf(Measure::ComfortIso2631), lo, hi),
             };
             let comfort_iso2631 = report("comfort_iso2631", iso, "");
             let hinf = Output::ALL

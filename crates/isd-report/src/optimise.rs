@@ -110,7 +110,7 @@ fn unit(o: &Objective) -> &'static str {
 /// SI unit of a measure.
 pub fn measure_unit(m: Measure) -> &'static str {
     match m {
-        Measure::Comfort => "m/s^2",
+        Measure::Comfort | Measure::ComfortIso2631 => "m/s^2",
         Measure::TyreLoad => "N",
         Measure::Travel => "m",
     }

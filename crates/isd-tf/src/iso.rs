@@ -3,10 +3,8 @@
 //! filter, and the ISO 8608 road classes, converted to the white-velocity
 //! road of [`Road`].
 
-use crate::h2::{Road, Unbounded};
-use crate::measures::Measure;
+use crate::h2::Road;
 use crate::poly::Poly;
-use crate::quarter_car::QuarterCar;
 use crate::tf::Tf;
 use std::f64::consts::{FRAC_1_SQRT_2, PI};
 
@@ -50,15 +48,6 @@ impl Tf {
     /// `self·other`: the two in series (python-control's `series`).
     pub fn series(&self, other: &Tf) -> Tf {
         Tf::new(&self.num * &other.num, &self.den * &other.den)
-    }
-}
-
-impl QuarterCar {
-    /// r.m.s. of the Wk-weighted body acceleration (m/s²) on `road`
-    /// (ISO 2631-1 comfort): finite for every stable design, tyre damping
-    /// and inerter included.
-    pub fn comfort_iso2631(&self, road: &Road) -> Result<f64, Unbounded> {
-        road.rms(&self.velocity_tf(Measure::Comfort.output()).series(&wk()))
     }
 }
 

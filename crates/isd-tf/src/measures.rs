@@ -2,7 +2,9 @@
 
 use crate::h2::{H2Solver, Road, Unbounded, h2_squared, h2_squared_rational};
 use crate::multipoly::{MultiPoly, Rational};
+use crate::iso::wk;
 use crate::quarter_car::{Output, QuarterCar};
+use crate::tf::Tf;
 
 /// A named r.m.s. measure.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -13,18 +15,32 @@ pub enum Measure {
     TyreLoad,
     /// r.m.s. suspension travel `z_s − z_u` (m).
     Travel,
+    /// r.m.s. of the ISO 2631-1 Wk-weighted body acceleration (m/s²):
+    /// finite for every stable design, tyre damping and inerter included.
+    ComfortIso2631,
 }
 
 impl Measure {
-    /// Every measure, in a fixed order.
+    /// Smith & Wang's three measures, in a fixed order (the columns of a sweep).
     pub const ALL: [Measure; 3] = [Measure::Comfort, Measure::TyreLoad, Measure::Travel];
+
+    /// Every measure, the weighted comfort last.
+    pub const EVERY: [Measure; 4] = [Measure::Comfort, Measure::TyreLoad, Measure::Travel, Measure::ComfortIso2631];
 
     /// The output whose r.m.s. this is.
     pub fn output(self) -> Output {
         match self {
-            Measure::Comfort => Output::BodyAcceleration,
+            Measure::Comfort | Measure::ComfortIso2631 => Output::BodyAcceleration,
             Measure::TyreLoad => Output::TyreLoad,
             Measure::Travel => Output::SuspensionTravel,
+        }
+    }
+
+    /// The frequency weighting applied to the output, if any.
+    pub fn weighting(self) -> Option<Tf> {
+        match self {
+            Measure::ComfortIso2631 => Some(wk()),
+            _ => None,
         }
     }
 
@@ -34,6 +50,7 @@ impl Measure {
             Measure::Comfort => "comfort",
             Measure::TyreLoad => "tyre_load",
             Measure::Travel => "travel",
+            Measure::ComfortIso2631 => "comfort_iso2631",
         }
     }
 }
@@ -50,20 +67,32 @@ pub struct RmsMeasures {
 }
 
 impl RmsMeasures {
-    /// The value of one measure.
-    pub fn get(&self, measure: Measure) -> Result<f64, Unbounded> {
+    /// The value of one of the three measures; `None` for the weighted
+    /// comfort, which is not among them.
+    pub fn get(&self, measure: Measure) -> Option<Result<f64, Unbounded>> {
         match measure {
-            Measure::Comfort => self.comfort,
-            Measure::TyreLoad => self.tyre_load,
-            Measure::Travel => self.travel,
+            Measure::Comfort => Some(self.comfort),
+            Measure::TyreLoad => Some(self.tyre_load),
+            Measure::Travel => Some(self.travel),
+            Measure::ComfortIso2631 => None,
         }
     }
 }
 
 impl QuarterCar {
+    /// The transfer function from road velocity whose H2 norm a measure is
+    /// (the output's, weighted when the measure is).
+    pub fn measure_tf(&self, measure: Measure) -> Tf {
+        let tf = self.velocity_tf(measure.output());
+        match measure.weighting() {
+            Some(w) => tf.series(&w),
+            None => tf,
+        }
+    }
+
     /// r.m.s. of one measure on `road`.
     pub fn rms(&self, measure: Measure, road: &Road) -> Result<f64, Unbounded> {
-        road.rms(&self.velocity_tf(measure.output()))
+        road.rms(&self.measure_tf(measure))
     }
 
     /// All three measures on `road`, in closed form; the shared
@@ -114,7 +143,12 @@ impl QuarterCar<MultiPoly> {
         measure: Measure,
         road: &Road,
     ) -> Result<Rational, Unbounded> {
-        let mut r = h2_squared_rational(&self.velocity_tf(measure.output()))?;
+        let mut tf = self.velocity_tf(measure.output());
+        if let Some(w) = measure.weighting() {
+            let constant = |c: &f64| <MultiPoly as crate::Ring>::constant(*c);
+            tf = Tf::new(&tf.num * &w.num.map(constant), &tf.den * &w.den.map(constant));
+        }
+        let mut r = h2_squared_rational(&tf)?;
         let f = road.rms_factor();
         r.num = r.num * &<MultiPoly as crate::Ring>::constant(f * f);
         Ok(r)

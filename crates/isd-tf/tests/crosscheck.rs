@@ -464,7 +464,7 @@ proptest! {
         let got = f.eval(&x);
         let want = QuarterCar::new(&v, &d.admittance()).rms_measures(&Road::SMITH_WANG);
         for m in Measure::ALL {
-            match (got.get(m), want.get(m)) {
+            match (got.get(m).unwrap(), want.get(m).unwrap()) {
                 (Ok(a), Ok(b)) => prop_assert!((a - b).abs() <= 1e-9 * b, "{m:?}: {a} vs {b}"),
                 (a, b) => prop_assert_eq!(a, b),
             }
@@ -751,7 +751,7 @@ proptest! {
         let tol = 1e-7f64.max(10.0 * bound);
         for meas in Measure::ALL {
             let reference = exact_h2(&v, &d, meas.output());
-            match (m.get(meas), reference) {
+            match (m.get(meas).unwrap(), reference) {
                 (Ok(x), Some(y)) => {
                     let y = Road::SMITH_WANG.rms_factor() * y.sqrt();
                     prop_assert!((x - y).abs() <= tol * y, "{meas:?}: {x} vs {y}, bound {bound:e}");
@@ -813,7 +813,7 @@ proptest! {
     fn comfort_iso2631_matches_quadrature((v, d) in physical()) {
         let car = QuarterCar::new(&v, &d.admittance());
         let road = Road::SMITH_WANG;
-        let closed = car.comfort_iso2631(&road).unwrap();
+        let closed = car.rms(Measure::ComfortIso2631, &road).unwrap();
         let corners: Vec<f64> = [0.4, 2.37, 3.35, 12.5, 100.0].iter().map(|f| 2.0 * std::f64::consts::PI * f).collect();
         let h2 = quadrature_h2_weighted(&v, &d, Output::BodyAcceleration, (closed / road.rms_factor()).powi(2), &wk_factored, &corners);
         let quad = road.rms_factor() * h2.sqrt();
