@@ -928,3 +928,36 @@ fn networks_and_their_presets() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("is a network"));
 }
+
+#[test]
+fn optimise_iso2631_comfort_on_the_seed_vehicle() {
+    let doc = json(&[
+        "optimise",
+        &spec("paper-2022.json"),
+        "--json",
+        "--design",
+        "isd",
+        "--objective",
+        "comfort_iso2631",
+        "--inertance",
+        "0:500",
+    ]);
+    let (value, lb) = (
+        doc["value"].as_f64().unwrap(),
+        doc["lower_bound"].as_f64().unwrap(),
+    );
+    assert!(
+        doc["solver"]["certified"].as_bool().unwrap() && lb <= value,
+        "{doc}"
+    );
+    assert!(doc["improvement_percent"].as_f64().unwrap() > 0.0);
+    // The value is the seed-vehicle measure at the design, as `isd norms` computes it.
+    let b = doc["design"]["inertance"].as_f64().unwrap();
+    let text = format!(
+        r#"{{"name": "o", "vehicle": {{"sprung_mass": 118.0, "unsprung_mass": 30.0, "tyre_stiffness": 200000.0, "tyre_damping": 2000.0}},
+           "designs": [{{"name": "best", "spring": 100000.0, "damper": 1000.0, "inerter": {{"inertance": {b}}}}}]}}"#
+    );
+    let (out, _) = with_spec("norms", &text);
+    let norms: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!((norms["designs"][0]["comfort_iso2631"].as_f64().unwrap() / value - 1.0).abs() < 1e-12);
+}

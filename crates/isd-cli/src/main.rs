@@ -124,7 +124,9 @@ fn parse_measure(s: &str) -> Result<isd_tf::Measure, String> {
     isd_tf::Measure::EVERY
         .into_iter()
         .find(|m| m.name() == s.trim())
-        .ok_or_else(|| format!("{s:?} is not a measure (comfort, tyre_load, travel, comfort_iso2631)"))
+        .ok_or_else(|| {
+            format!("{s:?} is not a measure (comfort, tyre_load, travel, comfort_iso2631)")
+        })
 }
 
 fn parse_objective(s: &str) -> Result<ObjectiveTerms, String> {

@@ -59,13 +59,105 @@ fn trim(mut m: Monomial) -> Monomial {
     m
 }
 
-fn add(a: &[u8], b: &[u8]) -> Monomial {
+/// Products in the Chebyshev basis, per variable
+/// `T_a·T_b = (T_{a+b} + T_{|a−b|})/2`: the expansion of `T_α·T_β`.
+fn chebyshev_product(a: &[u8], b: &[u8]) -> Vec<(Monomial, f64)> {
     let n = a.len().max(b.len());
-    trim(
-        (0..n)
-            .map(|i| a.get(i).copied().unwrap_or(0) + b.get(i).copied().unwrap_or(0))
-            .collect(),
-    )
+    let mut out: Vec<(Monomial, f64)> = vec![(Vec::with_capacity(n), 1.0)];
+    for k in 0..n {
+        let (x, y) = (
+            a.get(k).copied().unwrap_or(0),
+            b.get(k).copied().unwrap_or(0),
+        );
+        if x == 0 || y == 0 {
+            for (m, _) in &mut out {
+                m.push(x + y);
+            }
+            continue;
+        }
+        let mut next = Vec::with_capacity(2 * out.len());
+        for (m, c) in out {
+            let mut high = m.clone();
+            high.push(x + y);
+            let mut low = m;
+            low.push(x.abs_diff(y));
+            next.push((high, 0.5 * c));
+            next.push((low, 0.5 * c));
+        }
+        out = next;
+    }
+    out.into_iter().map(|(m, c)| (trim(m), c)).collect()
+}
+
+/// `T_α·T_β·T_γ` in the Chebyshev basis.
+fn chebyshev_triple(a: &[u8], b: &[u8], c: &[u8]) -> Vec<(Monomial, f64)> {
+    chebyshev_product(a, b)
+        .into_iter()
+        .flat_map(|(m, w)| {
+            chebyshev_product(&m, c)
+                .into_iter()
+                .map(move |(k, v)| (k, v * w))
+        })
+        .collect()
+}
+
+/// Re-expresses a polynomial variable by variable: `table[k]` holds the
+/// coefficients of basis element `k` of the source in the target basis.
+fn change_basis(p: &MultiPoly, table: &[Vec<f64>]) -> MultiPoly {
+    let mut terms = Vec::new();
+    for (m, c) in p.terms() {
+        let mut expanded: Vec<(Monomial, f64)> = vec![(Vec::new(), c)];
+        for &e in m {
+            let row = &table[e as usize];
+            expanded = expanded
+                .into_iter()
+                .flat_map(|(mono, w)| {
+                    row.iter()
+                        .enumerate()
+                        .filter(|(_, v)| **v != 0.0)
+                        .map(move |(j, v)| {
+                            let mut next = mono.clone();
+                            next.push(j as u8);
+                            (next, w * v)
+                        })
+                })
+                .collect();
+        }
+        terms.extend(expanded.into_iter().map(|(mono, w)| (trim(mono), w)));
+    }
+    MultiPoly::from_terms(terms)
+}
+
+/// `tᵏ` in Chebyshev polynomials, `k ≤ degree` (from `t·T_j = (T_{j+1} + T_{|j−1|})/2`).
+fn powers_in_chebyshev(degree: usize) -> Vec<Vec<f64>> {
+    let mut table = vec![vec![1.0]];
+    for k in 1..=degree {
+        let prev = &table[k - 1];
+        let mut row = vec![0.0; k + 1];
+        for (j, &c) in prev.iter().enumerate() {
+            row[j + 1] += 0.5 * c;
+            row[j.abs_diff(1)] += 0.5 * c;
+        }
+        table.push(row);
+    }
+    table
+}
+
+/// `T_k` as powers of `t`, `k ≤ degree` (from `T_{k+1} = 2t·T_k − T_{k−1}`).
+fn chebyshev_in_powers(degree: usize) -> Vec<Vec<f64>> {
+    let mut table = vec![vec![1.0], vec![0.0, 1.0]];
+    for k in 2..=degree.max(1) {
+        let mut row = vec![0.0; k + 1];
+        for (j, &c) in table[k - 1].iter().enumerate() {
+            row[j + 1] += 2.0 * c;
+        }
+        for (j, &c) in table[k - 2].iter().enumerate() {
+            row[j] -= c;
+        }
+        table.push(row);
+    }
+    table.truncate(degree + 1);
+    table
 }
 
 /// Total degree of a polynomial.
@@ -128,8 +220,9 @@ pub struct Bound {
     pub status: Status,
     /// The solver's bound `γ` (not yet verified).
     pub gamma: f64,
-    /// The certificate's residual `ρ = p − γd − Σ g·σ_g`, its Gram
-    /// matrices projected onto the PSD cone: `p − γd − ρ ≥ 0` on the set.
+    /// The certificate's residual `ρ = p − γd − Σ g·σ_g` in powers of `t`,
+    /// its Gram matrices projected onto the PSD cone: `p − γd − ρ ≥ 0` on
+    /// the set.
     pub residual: MultiPoly,
     /// Estimate of a minimiser: first-order moments `y_{e_k} / y_0`.
     pub point: Vec<f64>,
@@ -170,18 +263,26 @@ impl Relaxation<'_> {
     }
 
     /// Solves the relaxation at `order` and verifies its certificate.
+    ///
+    /// Everything is expressed in the Chebyshev basis `T_α(t) = Π T_{α_k}(t_k)`
+    /// (moments `y_α = L(T_α)`), which is well conditioned on `[-1, 1]ⁿ`
+    /// where monomial moment matrices of high degree are not; the residual
+    /// is returned in powers of `t`.
     pub fn solve(&self, order: usize) -> Bound {
         let n = self.vars;
         let all = monomials(n, 2 * order);
         let index: HashMap<&Monomial, usize> =
             all.iter().enumerate().map(|(i, m)| (m, i)).collect();
+        let to_chebyshev = powers_in_chebyshev(2 * order);
+        let cheb = |p: &MultiPoly| change_basis(p, &to_chebyshev);
+        let (p_cheb, d_cheb) = (cheb(self.p), cheb(self.d));
         // Localising multipliers: 1 (the moment matrix), the box, the constraints.
         let mut multipliers: Vec<MultiPoly> = vec![MultiPoly::constant(1.0)];
         for k in 0..n {
             let t = MultiPoly::var(k);
-            multipliers.push(MultiPoly::constant(1.0) - t.clone() * &t);
+            multipliers.push(cheb(&(MultiPoly::constant(1.0) - t.clone() * &t)));
         }
-        multipliers.extend(self.constraints.iter().cloned());
+        multipliers.extend(self.constraints.iter().map(cheb));
         let blocks: Vec<(Vec<Monomial>, &MultiPoly)> = multipliers
             .iter()
             .filter_map(|g| {
@@ -192,7 +293,7 @@ impl Relaxation<'_> {
 
         // Rows: L(d) = 1, then each block's upper triangle, column by column.
         let (mut rows, mut cols, mut vals) = (Vec::new(), Vec::new(), Vec::new());
-        for (m, c) in self.d.terms() {
+        for (m, c) in d_cheb.terms() {
             rows.push(0);
             cols.push(index[m]);
             vals.push(c);
@@ -207,11 +308,12 @@ impl Relaxation<'_> {
                     } else {
                         std::f64::consts::SQRT_2
                     };
-                    let bij = add(&basis[i], &basis[j]);
                     for (m, c) in g.terms() {
-                        rows.push(row);
-                        cols.push(index[&add(&bij, m)]);
-                        vals.push(-scale * c);
+                        for (k, w) in chebyshev_triple(&basis[i], &basis[j], m) {
+                            rows.push(row);
+                            cols.push(index[&k]);
+                            vals.push(-scale * c * w);
+                        }
                     }
                     row += 1;
                 }
@@ -222,7 +324,7 @@ impl Relaxation<'_> {
         let mut b = vec![0.0; row];
         b[0] = 1.0;
         let mut q = vec![0.0; all.len()];
-        for (m, c) in self.p.terms() {
+        for (m, c) in p_cheb.terms() {
             q[index[m]] = c;
         }
         let p = CscMatrix::zeros((all.len(), all.len()));
@@ -248,14 +350,25 @@ impl Relaxation<'_> {
         let sol = &solver.solution;
         let status = Status::from_clarabel(sol.status);
         let usable = sol.z.iter().chain(&sol.x).all(|v| v.is_finite()) && sol.x[0] > 0.0;
-        if !matches!(status, Status::Solved | Status::AlmostSolved | Status::Inaccurate) || !usable {
+        if !matches!(
+            status,
+            Status::Solved | Status::AlmostSolved | Status::Inaccurate
+        ) || !usable
+        {
             return Bound {
-                status: if status == Status::Infeasible { status } else { Status::Failed },
+                status: if status == Status::Infeasible {
+                    status
+                } else {
+                    Status::Failed
+                },
                 ..failed(order)
             };
         }
         let gamma = -sol.z[0];
-        let residual = self.residual(gamma, &blocks, &sol.z[1..]);
+        let residual = change_basis(
+            &residual(&p_cheb, &d_cheb, gamma, &blocks, &sol.z[1..]),
+            &chebyshev_in_powers(2 * order),
+        );
         let y0 = sol.x[0];
         let point = (0..n)
             .map(|k| {
@@ -273,11 +386,19 @@ impl Relaxation<'_> {
             iterations: sol.iterations,
         }
     }
+}
 
-    /// `ρ = p − γd − Σ g·bᵀZ̃b` with `Z̃` the PSD projection of each block's
-    /// dual (Clarabel's scaled upper triangle).
-    fn residual(&self, gamma: f64, blocks: &[(Vec<Monomial>, &MultiPoly)], z: &[f64]) -> MultiPoly {
-        let mut r = self.p.clone() - self.d.clone() * &MultiPoly::constant(gamma);
+/// `ρ = p − γd − Σ g·bᵀZ̃b` in the Chebyshev basis, with `Z̃` the PSD
+/// projection of each block's dual (Clarabel's scaled upper triangle).
+fn residual(
+    p: &MultiPoly,
+    d: &MultiPoly,
+    gamma: f64,
+    blocks: &[(Vec<Monomial>, &MultiPoly)],
+    z: &[f64],
+) -> MultiPoly {
+    {
+        let mut r = p.clone() - d.clone() * &MultiPoly::constant(gamma);
         let mut offset = 0;
         for (basis, g) in blocks {
             let s = basis.len();
@@ -297,15 +418,20 @@ impl Relaxation<'_> {
             }
             offset = k;
             let gram = psd_projection(gram);
+            // Σ_ij Z̃_ij·g·T_{β_i}·T_{β_j}, expanded in the Chebyshev basis.
             let mut sos = Vec::with_capacity(s * s);
             for j in 0..s {
                 for i in 0..s {
                     if gram[(i, j)] != 0.0 {
-                        sos.push((add(&basis[i], &basis[j]), gram[(i, j)]));
+                        for (m, c) in g.terms() {
+                            for (k, w) in chebyshev_triple(&basis[i], &basis[j], m) {
+                                sos.push((k, gram[(i, j)] * c * w));
+                            }
+                        }
                     }
                 }
             }
-            r = r - MultiPoly::from_terms(sos) * *g;
+            r = r - MultiPoly::from_terms(sos);
         }
         r
     }

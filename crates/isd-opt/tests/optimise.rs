@@ -333,7 +333,8 @@ fn pitch_and_mass_give_the_lightest_flywheel_and_the_catalogue_its_best_pitch() 
         .filter_map(|e| e.result.as_ref().ok())
         .map(|(o, _)| o.value)
         .fold(f64::INFINITY, f64::min);
-    assert_eq!(c.optimum.value, best);
+    // The best value, or a tie within 1e-9 with a lighter flywheel.
+    assert!(c.optimum.value <= best * (1.0 + 1e-9));
     assert!(
         c.optimum.value >= r.optimum.lower_bound.unwrap() * (1.0 - 1e-9),
         "a catalogue cannot beat the continuous optimum"

@@ -9,7 +9,7 @@
 //!   "vehicle": {"sprung_mass": 118, "unsprung_mass": 30, "tyre_stiffness": 2e5},
 //!   "designs": [{"name": "passive", "spring": 1e5, "damper": 1e3}]}"#;
 //! let model = isd_spec::parse("demo.json", text).unwrap();
-//! assert_eq!(model.designs[0].suspension.inertance, 0.0);
+//! assert_eq!(model.designs[0].suspension.inertance(), 0.0);
 //! assert_eq!(model.road.speed, 25.0);
 //!
 //! let bad = text.replace("damper", "dampr");

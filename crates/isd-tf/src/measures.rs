@@ -1,8 +1,8 @@
 //! The r.m.s. performance measures of Smith & Wang (2004) for a random road.
 
 use crate::h2::{H2Solver, Road, Unbounded, h2_squared, h2_squared_rational};
-use crate::multipoly::{MultiPoly, Rational};
 use crate::iso::wk;
+use crate::multipoly::{MultiPoly, Rational};
 use crate::quarter_car::{Output, QuarterCar};
 use crate::tf::Tf;
 
@@ -25,7 +25,12 @@ impl Measure {
     pub const ALL: [Measure; 3] = [Measure::Comfort, Measure::TyreLoad, Measure::Travel];
 
     /// Every measure, the weighted comfort last.
-    pub const EVERY: [Measure; 4] = [Measure::Comfort, Measure::TyreLoad, Measure::Travel, Measure::ComfortIso2631];
+    pub const EVERY: [Measure; 4] = [
+        Measure::Comfort,
+        Measure::TyreLoad,
+        Measure::Travel,
+        Measure::ComfortIso2631,
+    ];
 
     /// The output whose r.m.s. this is.
     pub fn output(self) -> Output {
@@ -146,7 +151,10 @@ impl QuarterCar<MultiPoly> {
         let mut tf = self.velocity_tf(measure.output());
         if let Some(w) = measure.weighting() {
             let constant = |c: &f64| <MultiPoly as crate::Ring>::constant(*c);
-            tf = Tf::new(&tf.num * &w.num.map(constant), &tf.den * &w.den.map(constant));
+            tf = Tf::new(
+                &tf.num * &w.num.map(constant),
+                &tf.den * &w.den.map(constant),
+            );
         }
         let mut r = h2_squared_rational(&tf)?;
         let f = road.rms_factor();
