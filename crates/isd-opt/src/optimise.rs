@@ -418,6 +418,42 @@ impl Problem {
                 }
             }
         }
+        // Not tight yet: subdivide the box. On each sub-box the polynomials
+        // are re-expanded about its centre, so the SDP sees a smaller dynamic
+        // range (a nearly vanishing denominator in one corner no longer
+        // spoils it); the bound is the least over the leaves.
+        let current = certificate.as_ref().map(|(lb, b)| (*lb, b.status, b.order));
+        if let (Some((_, f)), Some((lb, status, order))) = (best.clone(), current) {
+            if f - lb > options.tolerance * f.abs() {
+                let budget = if n == 1 { 48 } else { 16 };
+                let mut refine = Refinement {
+                    n,
+                    p: &p,
+                    d: &d,
+                    g: &g,
+                    order,
+                    tolerance: options.tolerance,
+                    local: &local,
+                    best: &mut best,
+                    iterations: 0,
+                };
+                let refined = refine.run(lb, budget);
+                iterations += refine.iterations;
+                if refined > lb {
+                    certificate = Some((
+                        refined,
+                        Bound {
+                            status,
+                            gamma: refined,
+                            residual: MultiPoly::zero(),
+                            point: vec![],
+                            order,
+                            iterations: 0,
+                        },
+                    ));
+                }
+            }
+        }
         let Some((t, _)) = best else {
             return match certificate {
                 Some((lb, _)) => Err(OptError::NoFeasibleDesign(
@@ -708,5 +744,131 @@ impl<'a> Local<'a> {
             }
         }
         Some((t, f))
+    }
+}
+
+/// Branch and bound over sub-boxes of `[-1, 1]ⁿ`, each bounded by its own
+/// relaxation (re-expanded and re-normalised) and verified like the whole.
+struct Refinement<'a, 'l> {
+    n: usize,
+    p: &'a MultiPoly,
+    d: &'a MultiPoly,
+    g: &'a [MultiPoly],
+    order: usize,
+    tolerance: f64,
+    local: &'a Local<'l>,
+    best: &'a mut Option<(Vec<f64>, f64)>,
+    iterations: u32,
+}
+
+/// Wall-clock budget of a refinement: beyond it the bound so far is reported.
+const REFINE_TIME: std::time::Duration = std::time::Duration::from_secs(10);
+
+impl Refinement<'_, '_> {
+    /// A verified lower bound of `p/d` on the sub-box `[lo, hi]` (`+∞` when
+    /// certified infeasible); its relaxation's minimiser estimate polishes
+    /// the incumbent.
+    fn bound(&mut self, lo: &[f64], hi: &[f64]) -> f64 {
+        let centre: Vec<f64> = lo.iter().zip(hi).map(|(a, b)| 0.5 * (a + b)).collect();
+        let half: Vec<f64> = lo.iter().zip(hi).map(|(a, b)| 0.5 * (b - a)).collect();
+        let zero = vec![0.0; self.n];
+        let d = sos::restrict(self.d, &centre, &half);
+        let sd = d.max_abs_coeff();
+        if sd.is_nan() || sd <= 0.0 {
+            return f64::NEG_INFINITY;
+        }
+        let d = d * &MultiPoly::constant(1.0 / sd);
+        let p = sos::restrict(self.p, &centre, &half) * &MultiPoly::constant(1.0 / sd);
+        let f = p.eval(&zero) / d.eval(&zero);
+        let scale = if f > 0.0 && f.is_finite() { f } else { 1.0 };
+        let p = p * &MultiPoly::constant(1.0 / scale);
+        let g: Vec<MultiPoly> = self
+            .g
+            .iter()
+            .map(|g| {
+                let g = sos::restrict(g, &centre, &half);
+                let s = g.max_abs_coeff().max(f64::MIN_POSITIVE);
+                g * &MultiPoly::constant(1.0 / s)
+            })
+            .collect();
+        let relax = Relaxation {
+            vars: self.n,
+            p: &p,
+            d: &d,
+            constraints: &g,
+        };
+        let bound = relax.solve(self.order);
+        self.iterations += bound.iterations;
+        match bound.status {
+            Status::Infeasible => return f64::INFINITY,
+            Status::Failed => return f64::NEG_INFINITY,
+            _ => {}
+        }
+        let start: Vec<f64> = bound
+            .point
+            .iter()
+            .zip(&centre)
+            .zip(&half)
+            .map(|((u, c), h)| c + h * u)
+            .collect();
+        if let Some((t, fv)) = self.local.polish(&start) {
+            if self.best.as_ref().is_none_or(|(_, fb)| fv < *fb) {
+                *self.best = Some((t, fv));
+            }
+        }
+        let dense = |q: &MultiPoly| Dense::new(q, self.n);
+        let target = bound.gamma - 0.5 * self.tolerance * bound.gamma.abs();
+        let lb = bernstein::verify_ratio(
+            self.n,
+            bound.gamma,
+            &dense(&p),
+            &dense(&d),
+            &dense(&bound.residual),
+            target,
+            MAX_BOXES,
+        );
+        if lb.is_finite() {
+            lb * scale
+        } else {
+            f64::NEG_INFINITY
+        }
+    }
+
+    /// Splits the weakest box until the bound meets the incumbent within
+    /// the tolerance, `budget` relaxations were solved or [`REFINE_TIME`]
+    /// passed; returns the bound.
+    fn run(&mut self, root: f64, budget: usize) -> f64 {
+        let mut leaves: Vec<(Vec<f64>, Vec<f64>, f64)> =
+            vec![(vec![-1.0; self.n], vec![1.0; self.n], root)];
+        let mut solved = 0;
+        let started = std::time::Instant::now();
+        loop {
+            let (k, weakest) = leaves
+                .iter()
+                .enumerate()
+                .map(|(k, l)| (k, l.2))
+                .min_by(|a, b| a.1.total_cmp(&b.1))
+                .expect("at least one leaf");
+            let incumbent = self.best.as_ref().map_or(f64::INFINITY, |b| b.1);
+            if incumbent - weakest <= self.tolerance * incumbent.abs()
+                || solved + 2 > budget
+                || started.elapsed() > REFINE_TIME
+            {
+                return weakest;
+            }
+            let (lo, hi, _) = leaves.swap_remove(k);
+            let v = (0..self.n)
+                .max_by(|&a, &b| (hi[a] - lo[a]).total_cmp(&(hi[b] - lo[b])))
+                .unwrap_or(0);
+            let mid = 0.5 * (lo[v] + hi[v]);
+            let (mut hi_left, mut lo_right) = (hi.clone(), lo.clone());
+            hi_left[v] = mid;
+            lo_right[v] = mid;
+            for (l, h) in [(lo, hi_left), (lo_right, hi)] {
+                let b = self.bound(&l, &h);
+                leaves.push((l, h, b));
+                solved += 1;
+            }
+        }
     }
 }

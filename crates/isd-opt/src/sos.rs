@@ -27,8 +27,9 @@ use std::collections::HashMap;
 /// matrix's side; 210 moments is order 4 in four variables.
 pub const MAX_MOMENTS: usize = 210;
 
-/// Clarabel's time limit per relaxation (seconds).
-const TIME_LIMIT: f64 = 30.0;
+/// Clarabel's time limit per relaxation (seconds): a relaxation stopped by
+/// it still yields a verified (looser) bound.
+const TIME_LIMIT: f64 = 10.0;
 
 /// Exponent vectors in `n` variables of total degree ≤ `degree`, graded,
 /// trimmed as [`MultiPoly`] stores them.
@@ -158,6 +159,42 @@ fn chebyshev_in_powers(degree: usize) -> Vec<Vec<f64>> {
     }
     table.truncate(degree + 1);
     table
+}
+
+/// `p(c + h·u)` as a polynomial in `u`: the restriction of `p` to the box
+/// `[c − h, c + h]`, mapped to `[-1, 1]ⁿ`.
+pub fn restrict(p: &MultiPoly, centre: &[f64], half: &[f64]) -> MultiPoly {
+    let mut terms = Vec::new();
+    for (m, c) in p.terms() {
+        let mut expanded: Vec<(Monomial, f64)> = vec![(Vec::new(), c)];
+        for (v, &e) in m.iter().enumerate() {
+            let (a, h) = (centre[v], half[v]);
+            // (a + h·u)^e = Σ_j C(e, j) a^(e−j) h^j u^j
+            let row: Vec<f64> = (0..=e as usize)
+                .map(|j| {
+                    binomial(e as usize, j) as f64
+                        * a.powi((e as usize - j) as i32)
+                        * h.powi(j as i32)
+                })
+                .collect();
+            expanded = expanded
+                .into_iter()
+                .flat_map(|(mono, w)| {
+                    row.iter()
+                        .enumerate()
+                        .filter(|(_, x)| **x != 0.0)
+                        .map(move |(j, x)| {
+                            let mut next = mono.clone();
+                            next.resize(v, 0);
+                            next.push(j as u8);
+                            (next, w * x)
+                        })
+                })
+                .collect();
+        }
+        terms.extend(expanded.into_iter().map(|(mono, w)| (trim(mono), w)));
+    }
+    MultiPoly::from_terms(terms)
 }
 
 /// Total degree of a polynomial.
