@@ -359,3 +359,54 @@ fn pareto_points_are_non_dominated() {
         assert!(p.optimum.lower_bound.unwrap() <= p.first * (1.0 + 1e-12));
     }
 }
+
+#[test]
+fn iso2631_comfort_on_the_seed_vehicle_against_a_scan() {
+    // The seed's vehicle has tyre damping: plain comfort is unbounded with an
+    // inerter, the Wk-weighted one is not; its rational function has degree
+    // 11–12 in b, which the first relaxations do not bound tightly and the
+    // subdivision does.
+    let v = Vehicle {
+        sprung_mass: 118.0,
+        unsprung_mass: 30.0,
+        tyre_stiffness: 2e5,
+        tyre_damping: 2000.0,
+    };
+    let base = ParallelIsd {
+        spring: 1e5,
+        damper: 1000.0,
+        inertance: 0.0,
+    };
+    let p = Problem {
+        objective: Objective::Measure(Measure::ComfortIso2631),
+        ..problem(
+            v,
+            base,
+            vec![Variable {
+                parameter: Parameter::Inertance,
+                min: 0.0,
+                max: 500.0,
+            }],
+            Measure::Comfort,
+        )
+    };
+    let opt = p.solve(&Options::default()).unwrap();
+    let (_, best) = scan_min(0.0, 500.0, |b| {
+        QuarterCar::new(
+            &v,
+            &ParallelIsd {
+                inertance: b,
+                ..base
+            }
+            .admittance(),
+        )
+        .rms(Measure::ComfortIso2631, &Road::SMITH_WANG)
+        .unwrap()
+    });
+    let lb = opt.lower_bound.unwrap();
+    assert!(
+        lb <= best * (1.0 + 1e-12) && opt.value <= best * (1.0 + 1e-9),
+        "{opt:?} vs {best}"
+    );
+    assert!(opt.gap.unwrap() < 1e-5, "{opt:?}");
+}
