@@ -961,3 +961,31 @@ fn optimise_iso2631_comfort_on_the_seed_vehicle() {
     let norms: Value = serde_json::from_slice(&out.stdout).unwrap();
     assert!((norms["designs"][0]["comfort_iso2631"].as_f64().unwrap() / value - 1.0).abs() < 1e-12);
 }
+
+#[test]
+fn flywheel_mass_carried_by_a_terminal() {
+    // A 2 kg flywheel on the wheel side is the same as a 2 kg heavier wheel.
+    let carried = r#"{"name": "t", "vehicle": {"sprung_mass": 250.0, "unsprung_mass": 35.0, "tyre_stiffness": 150000.0},
+      "designs": [{"name": "n", "spring": 5e4, "damper": 3e3,
+                   "inerter": {"pitch": 0.04, "flywheel_mass": 2.0, "flywheel_radius": 0.05, "flywheel_mass_on": "unsprung"}}]}"#;
+    let heavier = r#"{"name": "t", "vehicle": {"sprung_mass": 250.0, "unsprung_mass": 37.0, "tyre_stiffness": 150000.0},
+      "designs": [{"name": "n", "spring": 5e4, "damper": 3e3,
+                   "inerter": {"pitch": 0.04, "flywheel_mass": 2.0, "flywheel_radius": 0.05}}]}"#;
+    let (a, _) = with_spec("norms", carried);
+    let (b, _) = with_spec("norms", heavier);
+    let (a, b): (Value, Value) = (
+        serde_json::from_slice(&a.stdout).unwrap(),
+        serde_json::from_slice(&b.stdout).unwrap(),
+    );
+    assert_eq!(a["designs"][0]["added_unsprung_mass"], 2.0);
+    for key in ["comfort", "tyre_load", "travel", "comfort_iso2631"] {
+        assert_eq!(a["designs"][0][key], b["designs"][0][key], "{key}");
+    }
+    let bad = carried.replace(
+        r#""flywheel_mass": 2.0, "flywheel_radius": 0.05,"#,
+        r#""flywheel_inertia": 0.0025,"#,
+    );
+    let (out, _) = with_spec("norms", &bad);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("designs[0].inerter.flywheel_mass_on"));
+}

@@ -429,7 +429,7 @@ impl SearchArgs {
             _ => InerterBounds::Fixed,
         };
         Ok(isd_opt::Study {
-            vehicle: model.vehicle,
+            vehicle: model.vehicle_for(design),
             base,
             road: model.road,
             objective,
@@ -460,7 +460,7 @@ fn sweep(a: &SweepArgs) -> Result<String, Failure> {
         )));
     };
     let sweep = isd_opt::Sweep::new(
-        &model.vehicle,
+        &model.vehicle_for(design),
         &base,
         (radius, shape),
         &model.road,

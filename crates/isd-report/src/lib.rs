@@ -44,6 +44,12 @@ pub struct DesignInfo {
     /// A network's static stiffness (N/m).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub static_stiffness: Option<f64>,
+    /// Flywheel mass the body carries for this design (kg), when any.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub added_sprung_mass: Option<f64>,
+    /// Flywheel mass the wheel carries for this design (kg), when any.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub added_unsprung_mass: Option<f64>,
     /// Ball-screw pitch (m), when the spec gave one.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub pitch: Option<f64>,
@@ -75,6 +81,8 @@ impl DesignInfo {
                 Suspension::Network(n) => Some(n.static_stiffness()),
                 Suspension::Parallel(_) => None,
             },
+            added_sprung_mass: Some(d.added_mass.sprung).filter(|m| *m > 0.0),
+            added_unsprung_mass: Some(d.added_mass.unsprung).filter(|m| *m > 0.0),
             pitch: g.map(|g| g.pitch),
             flywheel_inertia: g.map(|g| g.flywheel_inertia),
             flywheel_mass: g.and_then(|g| g.flywheel.map(|f| f.0)),

@@ -1,6 +1,8 @@
 //! Validation: from the spec as written to the model isd-tf computes on.
 
-use crate::raw::{DesignSpec, FlywheelShapeSpec, InerterLeaf, InerterSpec, NetworkSpec, Spec};
+use crate::raw::{
+    DesignSpec, FlywheelShapeSpec, InerterLeaf, InerterSpec, NetworkSpec, Spec, TerminalSpec,
+};
 use isd_tf::{
     Admittance, FlywheelShape, Network, ParallelIsd, QuarterCar, Road, StepInput, Vehicle,
     ball_screw_inertance,
@@ -30,6 +32,18 @@ pub struct Design {
     pub suspension: Suspension,
     /// The ball screw behind the inertance, when the spec gave one.
     pub geometry: Option<InerterGeometry>,
+    /// Flywheel masses carried by the body and the wheel (kg), added to the
+    /// vehicle's masses for this design (`flywheel_mass_on`).
+    pub added_mass: AddedMass,
+}
+
+/// Masses a design adds to the vehicle's (kg).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct AddedMass {
+    /// Added to the sprung mass.
+    pub sprung: f64,
+    /// Added to the unsprung mass.
+    pub unsprung: f64,
 }
 
 /// A validated suspension: the seed's parallel layout, or a general network
@@ -85,9 +99,18 @@ impl Model {
         self.designs.iter().map(|d| {
             (
                 d,
-                QuarterCar::new(&self.vehicle, &d.suspension.admittance()),
+                QuarterCar::new(&self.vehicle_for(d), &d.suspension.admittance()),
             )
         })
+    }
+
+    /// The vehicle as `design` sees it: with the flywheel masses it carries.
+    pub fn vehicle_for(&self, design: &Design) -> Vehicle {
+        Vehicle {
+            sprung_mass: self.vehicle.sprung_mass + design.added_mass.sprung,
+            unsprung_mass: self.vehicle.unsprung_mass + design.added_mass.unsprung,
+            ..self.vehicle
+        }
     }
 
     /// The design called `name`.
@@ -208,7 +231,8 @@ impl DesignSpec {
                 }
             }
             let path = format!("{at}.network");
-            let network = network.validate(&path)?;
+            let mut added_mass = AddedMass::default();
+            let network = network.validate(&path, &mut added_mass)?;
             if network.static_stiffness() <= 0.0 {
                 return Err((
                     path,
@@ -219,6 +243,7 @@ impl DesignSpec {
                 name: self.name.clone(),
                 suspension: Suspension::Network(network),
                 geometry: None,
+                added_mass,
             });
         }
         let (Some(spring), Some(damper)) = (self.spring, self.damper) else {
@@ -244,10 +269,13 @@ impl DesignSpec {
                 name: self.name.clone(),
                 suspension,
                 geometry: None,
+                added_mass: AddedMass::default(),
             });
         };
         let path = format!("{at}.inerter");
         let (inertance, geometry) = inerter.validate(&path)?;
+        let mut added_mass = AddedMass::default();
+        inerter.carried_mass(&path, &mut added_mass)?;
         let suspension = match inerter.non_ideal(&path, inertance)? {
             // Non-idealities make the layout a network: spring ∥ damper ∥ (non-ideal inerter).
             Some(branch) => Suspension::Network(Network::Parallel(vec![
@@ -265,14 +293,15 @@ impl DesignSpec {
             name: self.name.clone(),
             suspension,
             geometry,
+            added_mass,
         })
     }
 }
 
 impl NetworkSpec {
     /// The network, every node checked; errors name the node by its path.
-    fn validate(&self, at: &str) -> Result<Network, Invalid> {
-        let branches = |name: &str, list: &[NetworkSpec]| -> Result<Vec<Network>, Invalid> {
+    fn validate(&self, at: &str, added: &mut AddedMass) -> Result<Network, Invalid> {
+        let mut branches = |name: &str, list: &[NetworkSpec]| -> Result<Vec<Network>, Invalid> {
             if list.len() < 2 {
                 return Err((
                     format!("{at}.{name}"),
@@ -284,7 +313,7 @@ impl NetworkSpec {
             }
             list.iter()
                 .enumerate()
-                .map(|(i, n)| n.validate(&format!("{at}.{name}[{i}]")))
+                .map(|(i, n)| n.validate(&format!("{at}.{name}[{i}]"), added))
                 .collect()
         };
         Ok(match self {
@@ -299,6 +328,7 @@ impl NetworkSpec {
                 let path = format!("{at}.inerter");
                 let (b, _) = spec.validate(&path)?;
                 let b = positive(&format!("{path}.inertance"), b)?;
+                spec.carried_mass(&path, added)?;
                 spec.non_ideal(&path, b)?.unwrap_or(Network::Inerter(b))
             }
         })
@@ -306,6 +336,25 @@ impl NetworkSpec {
 }
 
 impl InerterSpec {
+    /// Adds the flywheel's mass to the mass that carries it, when
+    /// `flywheel_mass_on` says which.
+    fn carried_mass(&self, at: &str, added: &mut AddedMass) -> Result<(), Invalid> {
+        let Some(terminal) = self.flywheel_mass_on else {
+            return Ok(());
+        };
+        let Some(m) = self.flywheel_mass else {
+            return Err((
+                format!("{at}.flywheel_mass_on"),
+                "needs flywheel_mass (a ball screw with flywheel_mass and flywheel_radius)".into(),
+            ));
+        };
+        match terminal {
+            TerminalSpec::Sprung => added.sprung += m,
+            TerminalSpec::Unsprung => added.unsprung += m,
+        }
+        Ok(())
+    }
+
     /// The inerter with its non-idealities as a network (Papageorgiou,
     /// Houghton & Smith 2009): `series(k_s, parallel(b, c_p))`, either part
     /// optional; `None` for an ideal inerter.

@@ -105,6 +105,19 @@ pub struct InerterSpec {
     pub series_stiffness: Option<f64>,
     /// Non-ideality: friction-like damping in parallel with the inerter (N·s/m), > 0.
     pub parallel_damping: Option<f64>,
+    /// Non-ideality: the mass that carries the flywheel's own mass
+    /// (`flywheel_mass` is then added to it), "sprung" or "unsprung".
+    pub flywheel_mass_on: Option<TerminalSpec>,
+}
+
+/// One of the two masses an inerter joins.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, JsonSchema)]
+#[serde(rename_all = "lowercase")]
+pub enum TerminalSpec {
+    /// The body.
+    Sprung,
+    /// The wheel.
+    Unsprung,
 }
 
 /// Flywheel mass distribution.
