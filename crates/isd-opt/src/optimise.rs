@@ -188,11 +188,15 @@ pub enum OptError {
     /// The common denominator of the measures cannot be certified
     /// positive on the box: somewhere inside, a measure is unbounded.
     #[error(
-        "the measures cannot be shown bounded throughout the bounds (the H2 denominator is not certified positive: \
-         the quarter car may lose asymptotic stability, or a measure grow without limit, inside them); keep the \
-         damper's and the spring's lower bounds positive"
+        "the measures cannot be shown bounded throughout the bounds (the H2 denominator is not certified \
+         positive: the quarter car may lose asymptotic stability, or a measure grow without limit, inside \
+         them, or the bounds span too many decades for the subdivision); keep the damper's and the spring's \
+         lower bounds positive and the intervals narrower"
     )]
     UnboundedInBox,
+    /// The exact rational functions overflow floating point for these bounds.
+    #[error("the exact rational functions overflow floating point for these bounds: narrow them")]
+    Overflow,
     /// The constraints cannot be met (certified by Clarabel).
     #[error(
         "no design within the bounds meets the constraints (the relaxation is certified infeasible)"
@@ -350,6 +354,10 @@ impl Problem {
             })
             .collect();
 
+        let finite = |q: &MultiPoly| q.terms().all(|(_, c)| c.is_finite());
+        if !(finite(&p) && finite(&d) && g.iter().all(finite)) {
+            return Err(OptError::Overflow);
+        }
         let dense = |q: &MultiPoly| Dense::new(q, n);
         let (p_dense, d_dense) = (dense(&p), dense(&d));
         let mut work = Vec::new();
