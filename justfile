@@ -12,6 +12,12 @@ test:
 # criterion benchmarks of the hot paths
 bench:
     cargo bench -p isd-tf --bench core
+    cargo bench -p isd-opt --bench sweep
+    cargo bench -p isd-opt --bench optimise
+
+# The certified optimum of the Smith & Wang parallel layout (damper and inertance)
+optimise:
+    cargo run --release -- optimise specs/smith-wang-2004.json --design passive --damper 500:5000 --inertance 0:250
 
 # JSON Schema of spec files
 schema:
