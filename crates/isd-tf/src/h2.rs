@@ -269,7 +269,15 @@ impl H2Solver {
         for (m, cm) in c.iter_mut().enumerate().take(n) {
             *cm = h2_rhs(&scaled[..b.len()], m);
         }
-        Ok(self.solve(&c)[n - 1] * self.w0 * bmax * bmax)
+        let h2 = self.solve(&c)[n - 1] * self.w0 * bmax * bmax;
+        // A denominator that passed Routh's test in floating point while an
+        // exact pole pair sits on the imaginary axis makes M singular: no
+        // finite, nonnegative norm comes out, and none is claimed.
+        if h2.is_finite() && h2 >= 0.0 {
+            Ok(h2)
+        } else {
+            Err(Unbounded::NotAsymptoticallyStable)
+        }
     }
 
     /// Solves `M x = c` with the stored factors.
@@ -370,15 +378,44 @@ pub fn h2_squared_rational(tf: &Tf<MultiPoly>) -> Result<Rational, Unbounded> {
     if den[0].is_zero() {
         return Err(Unbounded::PoleAtOrigin);
     }
+    // Scale first, as the numeric solver does, or high-order expansions
+    // overflow: s = ω₀σ with a power of two ω₀ balancing the end
+    // coefficients at the origin of the variables, and numerator and
+    // denominator divided by their largest coefficient there. With
+    // T'(σ) = (c_d/c_n)·T(ω₀σ), ‖T‖² = ω₀·(c_n/c_d)²·‖T'‖².
+    let at0 = |p: &MultiPoly| p.constant_term().abs();
+    let (a0, an) = (at0(&den[0]), at0(&den[n]));
+    let w0 = if a0 > 0.0 && an > 0.0 {
+        2f64.powi(((a0 / an).log2() / n as f64).round() as i32)
+    } else {
+        1.0
+    };
+    let scaled = |p: &[MultiPoly]| -> (Vec<MultiPoly>, f64) {
+        let mut w = 1.0;
+        let q: Vec<MultiPoly> = p
+            .iter()
+            .map(|c| {
+                let v = c.clone() * &MultiPoly::constant(w);
+                w *= w0;
+                v
+            })
+            .collect();
+        let big = q.iter().map(at0).fold(0.0, f64::max);
+        let c = if big > 0.0 { big } else { 1.0 };
+        (q.into_iter().map(|v| v * &MultiPoly::constant(1.0 / c)).collect(), c)
+    };
+    let (den_s, c_d) = scaled(den);
+    let (num_s, c_n) = scaled(tf.num.coeffs());
     let mut m = vec![vec![MultiPoly::zero(); n]; n];
-    h2_matrix(den, |i, j, v| m[i][j] = v);
+    h2_matrix(&den_s, |i, j, v| m[i][j] = v);
     let det_m = determinant(&m);
     for (i, row) in m.iter_mut().enumerate() {
-        row[n - 1] = h2_rhs(tf.num.coeffs(), i);
+        row[n - 1] = h2_rhs(&num_s, i);
     }
+    let factor = w0 * (c_n / c_d) * (c_n / c_d);
     Ok(Rational {
-        num: determinant(&m),
-        den: det_m * &den[n],
+        num: determinant(&m) * &MultiPoly::constant(factor),
+        den: det_m * &den_s[n],
     })
 }
 

@@ -1,6 +1,6 @@
 //! The r.m.s. performance measures of Smith & Wang (2004) for a random road.
 
-use crate::h2::{H2Solver, Road, Unbounded, h2_squared, h2_squared_rational};
+use crate::h2::{H2Solver, Road, Unbounded, h2_squared, h2_squared_rational, is_hurwitz};
 use crate::iso::wk;
 use crate::multipoly::{MultiPoly, Rational};
 use crate::quarter_car::{Output, QuarterCar};
@@ -97,6 +97,12 @@ impl QuarterCar {
 
     /// r.m.s. of one measure on `road`.
     pub fn rms(&self, measure: Measure, road: &Road) -> Result<f64, Unbounded> {
+        // Stability is decided on Δ itself: a marginal pole pair of Δ can
+        // pass Routh's test in floating point once Δ is multiplied by a
+        // weighting filter's denominator.
+        if measure.weighting().is_some() && !is_hurwitz(self.characteristic().coeffs()) {
+            return Err(Unbounded::NotAsymptoticallyStable);
+        }
         road.rms(&self.measure_tf(measure))
     }
 

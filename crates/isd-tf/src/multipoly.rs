@@ -96,6 +96,11 @@ impl MultiPoly {
         }))
     }
 
+    /// The constant term: the value where every variable is zero.
+    pub fn constant_term(&self) -> f64 {
+        self.terms.get(&Vec::new()).copied().unwrap_or(0.0)
+    }
+
     /// Largest coefficient magnitude (`0` for the zero polynomial).
     pub fn max_abs_coeff(&self) -> f64 {
         self.terms.values().fold(0.0, |m, c| m.max(c.abs()))

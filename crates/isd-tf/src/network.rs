@@ -141,7 +141,7 @@ pub enum Network {
     Series(Vec<Network>),
 }
 
-impl Admittance {
+impl<R: Ring> Admittance<R> {
     /// Cancels common powers of `s` from numerator and denominator.
     fn reduced(self) -> Self {
         let zeros = self
@@ -149,7 +149,7 @@ impl Admittance {
             .coeffs()
             .iter()
             .zip(self.den.coeffs())
-            .take_while(|(a, b)| **a == 0.0 && **b == 0.0)
+            .take_while(|(a, b)| a.is_zero() && b.is_zero())
             .count();
         Admittance {
             num: self.num.unshift(zeros),
@@ -158,7 +158,7 @@ impl Admittance {
     }
 
     /// `a/b + c/d`, over the shared denominator when `b = d` exactly.
-    fn sum(x: &Admittance, y: &Admittance) -> Admittance {
+    fn sum(x: &Self, y: &Self) -> Self {
         if x.den == y.den {
             Admittance {
                 num: &x.num + &y.num,
@@ -174,7 +174,7 @@ impl Admittance {
         }
     }
 
-    fn inverse(&self) -> Admittance {
+    fn inverse(&self) -> Self {
         Admittance {
             num: self.den.clone(),
             den: self.num.clone(),
@@ -199,28 +199,64 @@ impl Network {
     /// assert_eq!((p.coeffs(), q.coeffs()), (pp.coeffs(), qp.coeffs()));
     /// ```
     pub fn admittance(&self) -> Admittance {
-        let leaf = |num: Vec<f64>, den: Vec<f64>| Admittance {
-            num: Poly::new(num),
-            den: Poly::new(den),
-        };
-        match self {
-            Network::Spring(k) => leaf(vec![*k], vec![0.0, 1.0]),
-            Network::Damper(c) => leaf(vec![*c], vec![1.0]),
-            Network::Inerter(b) => leaf(vec![0.0, *b], vec![1.0]),
-            Network::Parallel(branches) => Self::combine(branches, |b| b.admittance()),
-            Network::Series(branches) => {
-                Self::combine(branches, |b| b.admittance().inverse()).inverse()
+        self.admittance_in(&mut |_, v| v)
+    }
+
+    /// The admittance with leaf `i` (depth-first, from 0) equal to
+    /// `offset + scale·tⱼ` for each listed `(i, offset, scale)` (variable
+    /// `j` is the position in the list) and the other leaves fixed: the
+    /// optimiser's exact rational functions of chosen element values.
+    pub fn symbolic_admittance(&self, variables: &[(usize, f64, f64)]) -> Admittance<MultiPoly> {
+        self.admittance_in(&mut |i, v| match variables.iter().position(|q| q.0 == i) {
+            Some(j) => {
+                let (_, offset, scale) = variables[j];
+                MultiPoly::constant(offset) + MultiPoly::var(j) * &MultiPoly::constant(scale)
             }
+            None => MultiPoly::constant(v),
+        })
+    }
+
+    /// The number of leaves (elements).
+    pub fn leaves(&self) -> usize {
+        match self {
+            Network::Parallel(b) | Network::Series(b) => b.iter().map(Network::leaves).sum(),
+            _ => 1,
         }
     }
 
-    fn combine(branches: &[Network], each: impl Fn(&Network) -> Admittance) -> Admittance {
-        let mut it = branches.iter().map(each);
-        let first = it.next().unwrap_or(Admittance {
-            num: Poly::zero(),
-            den: Poly::new([1.0]),
-        });
-        it.fold(first, |acc, y| Admittance::sum(&acc, &y))
+    /// The admittance over any [`Ring`], each leaf's value given by
+    /// `value(depth-first index, numeric value)`.
+    fn admittance_in<R: Ring>(&self, value: &mut impl FnMut(usize, f64) -> R) -> Admittance<R> {
+        let mut next = 0;
+        self.admittance_from(value, &mut next)
+    }
+
+    fn admittance_from<R: Ring>(&self, value: &mut impl FnMut(usize, f64) -> R, next: &mut usize) -> Admittance<R> {
+        let mut leaf = |x: f64, num: fn(R) -> Vec<R>, den: Vec<R>| {
+            let v = value(*next, x);
+            *next += 1;
+            Admittance { num: Poly::new(num(v)), den: Poly::new(den) }
+        };
+        let (zero, one) = (R::zero(), R::constant(1.0));
+        match self {
+            Network::Spring(k) => leaf(*k, |v| vec![v], vec![zero, one]),
+            Network::Damper(c) => leaf(*c, |v| vec![v], vec![one]),
+            Network::Inerter(b) => leaf(*b, |v| vec![R::zero(), v], vec![one]),
+            Network::Parallel(branches) | Network::Series(branches) => {
+                let series = matches!(self, Network::Series(_));
+                let mut total: Option<Admittance<R>> = None;
+                for b in branches {
+                    let y = b.admittance_from(value, next);
+                    let y = if series { y.inverse() } else { y };
+                    total = Some(match total {
+                        None => y,
+                        Some(acc) => Admittance::sum(&acc, &y),
+                    });
+                }
+                let total = total.unwrap_or(Admittance { num: Poly::zero(), den: Poly::new([one]) });
+                if series { total.inverse() } else { total }
+            }
+        }
     }
 
     /// Static stiffness `lim_{s→0} s·Y(s)` (N/m): positive exactly when a

@@ -950,3 +950,70 @@ proptest! {
         }
     }
 }
+
+/// The network with leaf `index` (depth-first) set to `value`.
+fn with_leaf(n: &Network, index: usize, value: f64) -> Network {
+    fn go(n: &Network, index: usize, value: f64, next: &mut usize) -> Network {
+        match n {
+            Network::Parallel(b) => Network::Parallel(b.iter().map(|x| go(x, index, value, next)).collect()),
+            Network::Series(b) => Network::Series(b.iter().map(|x| go(x, index, value, next)).collect()),
+            leaf => {
+                let here = *next == index;
+                *next += 1;
+                match (leaf, here) {
+                    (Network::Spring(_), true) => Network::Spring(value),
+                    (Network::Damper(_), true) => Network::Damper(value),
+                    (Network::Inerter(_), true) => Network::Inerter(value),
+                    (other, _) => other.clone(),
+                }
+            }
+        }
+    }
+    go(n, index, value, &mut 0)
+}
+
+fn leaf_value(n: &Network, index: usize) -> f64 {
+    fn go(n: &Network, index: usize, next: &mut usize) -> Option<f64> {
+        match n {
+            Network::Parallel(b) | Network::Series(b) => b.iter().find_map(|x| go(x, index, next)),
+            Network::Spring(v) | Network::Damper(v) | Network::Inerter(v) => {
+                let here = *next == index;
+                *next += 1;
+                here.then_some(*v)
+            }
+        }
+    }
+    go(n, index, &mut 0).expect("leaf exists")
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(100))]
+
+    /// Exact rational functions of chosen network elements (the
+    /// optimiser's input) against the numeric closed form of the network
+    /// with those elements set.
+    #[test]
+    fn network_rational_functions_match_the_numeric_closed_form(
+        (v, _) in physical(), net in network(), pick in any::<(u8, u8)>(), t in (-1.0..1.0f64, -1.0..1.0f64),
+    ) {
+        let n = net.leaves();
+        let (i, j) = (pick.0 as usize % n, pick.1 as usize % n);
+        let chosen: Vec<usize> = if i == j { vec![i] } else { vec![i, j] };
+        let vars: Vec<(usize, f64, f64)> = chosen.iter().map(|&k| {
+            let x = leaf_value(&net, k);
+            (k, x, 0.3 * x)
+        }).collect();
+        let sym = QuarterCar::with_ring(&v, &net.symbolic_admittance(&vars));
+        let point = [t.0, t.1];
+        let mut numeric = net.clone();
+        for (k, &(leaf, offset, scale)) in vars.iter().enumerate() {
+            numeric = with_leaf(&numeric, leaf, offset + scale * point[k]);
+        }
+        let car = QuarterCar::new(&v, &numeric.admittance());
+        for m in Measure::EVERY {
+            let (Ok(r), Ok(exact)) = (sym.squared_rms_rational(m, &Road::SMITH_WANG), car.rms(m, &Road::SMITH_WANG)) else { continue };
+            let got = r.eval(&point[..vars.len()]).sqrt();
+            prop_assert!((got / exact - 1.0).abs() < 1e-7, "{m:?}: {got} vs {exact} for {net} with {vars:?}");
+        }
+    }
+}
