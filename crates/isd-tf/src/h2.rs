@@ -402,7 +402,12 @@ pub fn h2_squared_rational(tf: &Tf<MultiPoly>) -> Result<Rational, Unbounded> {
             .collect();
         let big = q.iter().map(at0).fold(0.0, f64::max);
         let c = if big > 0.0 { big } else { 1.0 };
-        (q.into_iter().map(|v| v * &MultiPoly::constant(1.0 / c)).collect(), c)
+        (
+            q.into_iter()
+                .map(|v| v * &MultiPoly::constant(1.0 / c))
+                .collect(),
+            c,
+        )
     };
     let (den_s, c_d) = scaled(den);
     let (num_s, c_n) = scaled(tf.num.coeffs());

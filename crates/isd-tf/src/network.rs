@@ -231,11 +231,18 @@ impl Network {
         self.admittance_from(value, &mut next)
     }
 
-    fn admittance_from<R: Ring>(&self, value: &mut impl FnMut(usize, f64) -> R, next: &mut usize) -> Admittance<R> {
+    fn admittance_from<R: Ring>(
+        &self,
+        value: &mut impl FnMut(usize, f64) -> R,
+        next: &mut usize,
+    ) -> Admittance<R> {
         let mut leaf = |x: f64, num: fn(R) -> Vec<R>, den: Vec<R>| {
             let v = value(*next, x);
             *next += 1;
-            Admittance { num: Poly::new(num(v)), den: Poly::new(den) }
+            Admittance {
+                num: Poly::new(num(v)),
+                den: Poly::new(den),
+            }
         };
         let (zero, one) = (R::zero(), R::constant(1.0));
         match self {
@@ -253,7 +260,10 @@ impl Network {
                         Some(acc) => Admittance::sum(&acc, &y),
                     });
                 }
-                let total = total.unwrap_or(Admittance { num: Poly::zero(), den: Poly::new([one]) });
+                let total = total.unwrap_or(Admittance {
+                    num: Poly::zero(),
+                    den: Poly::new([one]),
+                });
                 if series { total.inverse() } else { total }
             }
         }

@@ -955,8 +955,12 @@ proptest! {
 fn with_leaf(n: &Network, index: usize, value: f64) -> Network {
     fn go(n: &Network, index: usize, value: f64, next: &mut usize) -> Network {
         match n {
-            Network::Parallel(b) => Network::Parallel(b.iter().map(|x| go(x, index, value, next)).collect()),
-            Network::Series(b) => Network::Series(b.iter().map(|x| go(x, index, value, next)).collect()),
+            Network::Parallel(b) => {
+                Network::Parallel(b.iter().map(|x| go(x, index, value, next)).collect())
+            }
+            Network::Series(b) => {
+                Network::Series(b.iter().map(|x| go(x, index, value, next)).collect())
+            }
             leaf => {
                 let here = *next == index;
                 *next += 1;
