@@ -10,7 +10,7 @@
 //! polished by projected Newton steps on the exact rational function.
 
 use crate::bernstein::{self, Dense};
-use crate::sos::{self, Bound, Relaxation, Status};
+use crate::sos::{self, Relaxation, Status};
 
 /// Most sub-boxes a verification may make.
 const MAX_BOXES: usize = 1000;
@@ -234,7 +234,7 @@ impl Problem {
     ) -> ParallelIsd {
         let mut d = *base;
         for (&(p, mid, half), &ti) in free.iter().zip(t) {
-            set(&mut d, p, mid + half * ti);
+            d.set(p, mid + half * ti);
         }
         d
     }
@@ -266,7 +266,7 @@ impl Problem {
                 )));
             }
             if v.min == v.max {
-                set(&mut base, v.parameter, v.min);
+                base.set(v.parameter, v.min);
             } else {
                 free.push((v.parameter, 0.5 * (v.min + v.max), 0.5 * (v.max - v.min)));
             }
@@ -330,30 +330,16 @@ impl Problem {
             .collect::<Result<_, _>>()?;
         let den = den.expect("at least one measure");
 
-        // Normalise: d of unit size, p/d of unit size at the centre.
         let n = free.len();
-        let zero = vec![0.0; n];
-        let sign = if den.eval(&zero) < 0.0 { -1.0 } else { 1.0 };
-        let sd = sign * den.max_abs_coeff();
-        let d = den.clone() * &MultiPoly::constant(1.0 / sd);
-        let f_centre = objective.eval(&zero) / den.eval(&zero);
-        let f_scale = if f_centre > 0.0 && f_centre.is_finite() {
-            f_centre
-        } else {
-            1.0
-        };
-        let p = objective * &MultiPoly::constant(1.0 / (sd * f_scale));
         let g: Vec<MultiPoly> = self
             .constraints
             .iter()
             .zip(constraint_nums)
-            .map(|(c, num)| {
-                let g = den.clone() * &MultiPoly::constant(c.limit * c.limit) - num;
-                let s = sign * g.max_abs_coeff().max(f64::MIN_POSITIVE);
-                g * &MultiPoly::constant(1.0 / s)
-            })
+            .map(|(c, num)| den.clone() * &MultiPoly::constant(c.limit * c.limit) - num)
             .collect();
-
+        let Some((p, d, g, f_scale)) = normalise(objective, den, g, n) else {
+            return Err(OptError::Overflow);
+        };
         let finite = |q: &MultiPoly| q.terms().all(|(_, c)| c.is_finite());
         if !(finite(&p) && finite(&d) && g.iter().all(finite)) {
             return Err(OptError::Overflow);
@@ -377,7 +363,8 @@ impl Problem {
         let starts = local.grid_starts(n);
 
         let mut best: Option<(Vec<f64>, f64)> = None;
-        let mut certificate: Option<(f64, Bound)> = None;
+        // Best verified bound, with the status and order of its relaxation.
+        let mut certificate: Option<(f64, Status, usize)> = None;
         let mut iterations = 0;
         let mut last_status = Status::Failed;
         let r0 = relax.min_order();
@@ -416,11 +403,11 @@ impl Problem {
             );
             if lb.is_finite() {
                 // The verification is rigorous whatever the solver's accuracy: keep the highest.
-                if certificate.as_ref().is_none_or(|(l, _)| lb > *l) {
-                    certificate = Some((lb, bound));
+                if certificate.is_none_or(|(l, _, _)| lb > l) {
+                    certificate = Some((lb, bound.status, bound.order));
                 }
             }
-            if let (Some((_, f)), Some((lb, _))) = (&best, &certificate) {
+            if let (Some((_, f)), Some((lb, _, _))) = (&best, certificate) {
                 if (f - lb) <= options.tolerance * f.abs() {
                     break;
                 }
@@ -430,8 +417,7 @@ impl Problem {
         // are re-expanded about its centre, so the SDP sees a smaller dynamic
         // range (a nearly vanishing denominator in one corner no longer
         // spoils it); the bound is the least over the leaves.
-        let current = certificate.as_ref().map(|(lb, b)| (*lb, b.status, b.order));
-        if let (Some((_, f)), Some((lb, status, order))) = (best.clone(), current) {
+        if let (Some((_, f)), Some((lb, status, order))) = (best.clone(), certificate) {
             if f - lb > options.tolerance * f.abs() {
                 let budget = if n == 1 { 48 } else { 16 };
                 let mut refine = Refinement {
@@ -448,23 +434,13 @@ impl Problem {
                 let refined = refine.run(lb, budget);
                 iterations += refine.iterations;
                 if refined > lb {
-                    certificate = Some((
-                        refined,
-                        Bound {
-                            status,
-                            gamma: refined,
-                            residual: MultiPoly::zero(),
-                            point: vec![],
-                            order,
-                            iterations: 0,
-                        },
-                    ));
+                    certificate = Some((refined, status, order));
                 }
             }
         }
         let Some((t, _)) = best else {
             return match certificate {
-                Some((lb, _)) => Err(OptError::NoFeasibleDesign(
+                Some((lb, _, _)) => Err(OptError::NoFeasibleDesign(
                     self.objective.of_squared(lb * f_scale),
                 )),
                 None => Err(OptError::Solver(last_status)),
@@ -479,12 +455,10 @@ impl Problem {
                 measure: needed[0],
                 reason,
             })?;
-        let lower_bound = certificate
-            .as_ref()
-            .map(|(lb, _)| self.objective.of_squared(lb * f_scale).min(value));
-        let (status, order) = certificate
-            .as_ref()
-            .map_or((last_status, 0), |(_, b)| (b.status, b.order));
+        let lower_bound =
+            certificate.map(|(lb, _, _)| self.objective.of_squared(lb * f_scale).min(value));
+        let (status, order) =
+            certificate.map_or((last_status, 0), |(_, status, order)| (status, order));
         Ok(Optimum {
             value,
             lower_bound,
@@ -545,12 +519,42 @@ impl Problem {
     }
 }
 
-fn set(d: &mut ParallelIsd, p: Parameter, v: f64) {
-    match p {
-        Parameter::Spring => d.spring = v,
-        Parameter::Damper => d.damper = v,
-        Parameter::Inertance => d.inertance = v,
+/// Scales `p/d` and the constraints `g ≥ 0` for the SDP: `d` to unit
+/// coefficients and positive at the centre of the box, `p/d` of unit size
+/// there (the factor is returned: bounds of the scaled ratio times it are
+/// bounds of `p/d`), each `g` to unit coefficients. `None` when `d` has no
+/// finite nonzero coefficient.
+fn normalise(
+    p: MultiPoly,
+    d: MultiPoly,
+    g: Vec<MultiPoly>,
+    n: usize,
+) -> Option<(MultiPoly, MultiPoly, Vec<MultiPoly>, f64)> {
+    let zero = vec![0.0; n];
+    let sign = if d.eval(&zero) < 0.0 { -1.0 } else { 1.0 };
+    let sd = sign * d.max_abs_coeff();
+    if !sd.is_finite() || sd == 0.0 {
+        return None;
     }
+    let ratio = p.eval(&zero) / d.eval(&zero);
+    let scale = if ratio > 0.0 && ratio.is_finite() {
+        ratio
+    } else {
+        1.0
+    };
+    let g = g
+        .into_iter()
+        .map(|g| {
+            let s = sign * g.max_abs_coeff().max(f64::MIN_POSITIVE);
+            g * &MultiPoly::constant(1.0 / s)
+        })
+        .collect();
+    Some((
+        p * &MultiPoly::constant(1.0 / (sd * scale)),
+        d * &MultiPoly::constant(1.0 / sd),
+        g,
+        scale,
+    ))
 }
 
 /// The parameter's spec name.
@@ -779,26 +783,12 @@ impl Refinement<'_, '_> {
     fn bound(&mut self, lo: &[f64], hi: &[f64]) -> f64 {
         let centre: Vec<f64> = lo.iter().zip(hi).map(|(a, b)| 0.5 * (a + b)).collect();
         let half: Vec<f64> = lo.iter().zip(hi).map(|(a, b)| 0.5 * (b - a)).collect();
-        let zero = vec![0.0; self.n];
-        let d = sos::restrict(self.d, &centre, &half);
-        let sd = d.max_abs_coeff();
-        if sd.is_nan() || sd <= 0.0 {
+        let restrict = |q: &MultiPoly| sos::restrict(q, &centre, &half);
+        let g = self.g.iter().map(restrict).collect();
+        let Some((p, d, g, scale)) = normalise(restrict(self.p), restrict(self.d), g, self.n)
+        else {
             return f64::NEG_INFINITY;
-        }
-        let d = d * &MultiPoly::constant(1.0 / sd);
-        let p = sos::restrict(self.p, &centre, &half) * &MultiPoly::constant(1.0 / sd);
-        let f = p.eval(&zero) / d.eval(&zero);
-        let scale = if f > 0.0 && f.is_finite() { f } else { 1.0 };
-        let p = p * &MultiPoly::constant(1.0 / scale);
-        let g: Vec<MultiPoly> = self
-            .g
-            .iter()
-            .map(|g| {
-                let g = sos::restrict(g, &centre, &half);
-                let s = g.max_abs_coeff().max(f64::MIN_POSITIVE);
-                g * &MultiPoly::constant(1.0 / s)
-            })
-            .collect();
+        };
         let relax = Relaxation {
             vars: self.n,
             p: &p,

@@ -209,12 +209,8 @@ impl RmsFunctions {
     /// The design at a point.
     pub fn design(&self, x: &[f64]) -> ParallelIsd {
         let mut d = self.base;
-        for (p, &v) in self.variables.iter().zip(x) {
-            match p {
-                Parameter::Spring => d.spring = v,
-                Parameter::Damper => d.damper = v,
-                Parameter::Inertance => d.inertance = v,
-            }
+        for (&p, &v) in self.variables.iter().zip(x) {
+            d.set(p, v);
         }
         d
     }

@@ -93,6 +93,15 @@ impl ParallelIsd {
         }
     }
 
+    /// Sets one parameter's value.
+    pub fn set(&mut self, parameter: Parameter, value: f64) {
+        match parameter {
+            Parameter::Spring => self.spring = value,
+            Parameter::Damper => self.damper = value,
+            Parameter::Inertance => self.inertance = value,
+        }
+    }
+
     /// The numeric admittance.
     pub fn admittance(&self) -> Admittance {
         Self::admittance_with(self.spring, self.damper, self.inertance)
