@@ -87,6 +87,10 @@ struct SearchArgs {
     /// Spring bounds MIN:MAX (N/m).
     #[arg(long)]
     spring: Option<isd_opt::Interval>,
+    /// A network element's bounds, PATH=MIN:MAX in its unit (N/m, N·s/m or kg), the path as in the spec
+    /// below "network", e.g. parallel[1].series[0].damper=500:5000; repeatable.
+    #[arg(long = "element", value_parser = parse_element)]
+    elements: Vec<(String, isd_opt::Interval)>,
     /// MEASURE<=LIMIT (SI units), or MEASURE<=passive for the design without inerter; repeatable.
     #[arg(long = "constraint", value_parser = parse_constraint)]
     constraints: Vec<(isd_tf::Measure, isd_opt::Limit)>,
@@ -144,6 +148,16 @@ fn parse_objective(s: &str) -> Result<ObjectiveTerms, String> {
         })
         .collect::<Result<Vec<_>, String>>()?;
     Ok(ObjectiveTerms(terms))
+}
+
+fn parse_element(s: &str) -> Result<(String, isd_opt::Interval), String> {
+    let (path, bounds) = s.split_once('=').ok_or_else(|| {
+        format!("{s:?}: expected PATH=MIN:MAX, e.g. parallel[1].series[0].damper=500:5000")
+    })?;
+    let bounds = bounds
+        .parse()
+        .map_err(|e| format!("{s:?}: bounds {bounds:?}: {e}"))?;
+    Ok((path.trim().to_string(), bounds))
 }
 
 fn parse_constraint(s: &str) -> Result<(isd_tf::Measure, isd_opt::Limit), String> {
@@ -336,21 +350,70 @@ fn run(cli: Cli) -> Result<String, Failure> {
     })
 }
 
-/// The parallel spring–damper–inerter parameters of a design, which the
-/// optimiser and the sweep vary; a network design is refused by name.
-fn parallel_layout(
+/// The leaf of `design` with a role (`--spring`, `--damper`, `--inertance`,
+/// `--pitch`), or a message saying how to name one with `--element`.
+fn role(
     design: &isd_spec::Design,
     index: usize,
     spec: &std::path::Path,
-) -> Result<isd_tf::ParallelIsd, Failure> {
-    design.suspension.parallel().ok_or_else(|| {
+    (flag, kind): (&str, isd_tf::Element),
+    leaf: Option<usize>,
+) -> Result<usize, Failure> {
+    leaf.ok_or_else(|| {
+        let network = design.network();
+        let paths: Vec<String> = network
+            .leaf_paths()
+            .into_iter()
+            .zip(network.elements())
+            .filter(|(_, e)| e.0 == kind)
+            .map(|(p, _)| p)
+            .collect();
         usage(format!(
-            "--design: {}: designs[{index}] ({:?}) is a network; optimise, pareto and sweep vary the parallel \
-             spring–damper–inerter layout only (give spring, damper and inerter)",
+            "{flag}: {}: designs[{index}] ({:?}) has {} {}s in its network ({paths:?}); bound one with \
+             --element PATH=MIN:MAX",
             spec.display(),
-            design.name
+            design.name,
+            paths.len(),
+            kind.name()
         ))
     })
+}
+
+/// The ball screw of the inerter `--pitch`/`--mass` vary, and its leaf.
+fn ball_screw(
+    design: &isd_spec::Design,
+    index: usize,
+    spec: &std::path::Path,
+    flag: &str,
+) -> Result<(usize, isd_opt::BallScrew), Failure> {
+    let leaf = role(
+        design,
+        index,
+        spec,
+        (flag, isd_tf::Element::Inerter),
+        design.roles.inerter,
+    )?;
+    let file = spec.display();
+    let at = match design.suspension {
+        isd_spec::Suspension::Parallel(_) => format!("designs[{index}].inerter"),
+        isd_spec::Suspension::Network(ref n) => {
+            format!("designs[{index}].network.{}", n.leaf_paths()[leaf])
+        }
+    };
+    let Some((_, radius, shape)) = design.geometry.and_then(|g| g.flywheel) else {
+        return Err(usage(format!(
+            "{flag}: {file}: {at} must give flywheel_mass and flywheel_radius to vary pitch and flywheel \
+             mass (or use --inertance)"
+        )));
+    };
+    if design.added_mass != isd_spec::AddedMass::default() {
+        return Err(usage(format!(
+            "{flag}: {file}: {at} sets flywheel_mass_on, so the mass it adds to the \
+             vehicle would change with the flywheel mass, which pitch × mass searches hold out of the model; \
+             vary --inertance instead or drop flywheel_mass_on"
+        )));
+    }
+    Ok((leaf, isd_opt::BallScrew { radius, shape }))
 }
 
 /// The design named by `--design`, or a message listing the spec's designs.
@@ -377,64 +440,109 @@ impl SearchArgs {
     /// The study these arguments ask for.
     fn study(&self, objective: Vec<(isd_tf::Measure, f64)>) -> Result<isd_opt::Study, Failure> {
         use isd_opt::InerterBounds;
+        use isd_tf::Element;
         let model = isd_spec::load(&self.spec).map_err(|e| usage(e.to_string()))?;
         let (index, design) = find_design(&model, &self.spec, &self.design)?;
-        let base = parallel_layout(design, index, &self.spec)?;
         if !(self.tolerance > 0.0 && self.tolerance < 1.0) {
             return Err(usage(format!(
                 "--tolerance must be in (0, 1) (got {})",
                 self.tolerance
             )));
         }
-        let screw = || {
-            design.geometry.and_then(|g| g.flywheel).map(|(_, radius, shape)| isd_opt::BallScrew { radius, shape }).ok_or_else(|| {
-                usage(format!(
-                    "--pitch/--mass: {}: designs[{index}].inerter must give flywheel_mass and flywheel_radius to search pitch and flywheel mass (or use --inertance)",
-                    self.spec.display()
-                ))
-            })
-        };
-        let inerter = match (
-            &self.pitch,
-            &self.pitch_catalogue,
-            &self.mass,
-            &self.inertance,
-        ) {
-            (Some(pitch), _, Some(mass), _) => {
+        let spec = &self.spec;
+        let roles = design.roles;
+        let mut elements = Vec::new();
+        for (flag, kind, leaf, bounds) in [
+            ("--spring", Element::Spring, roles.spring, self.spring),
+            ("--damper", Element::Damper, roles.damper, self.damper),
+            (
+                "--inertance",
+                Element::Inerter,
+                roles.inerter,
+                self.inertance,
+            ),
+        ] {
+            if let Some(b) = bounds {
+                elements.push((role(design, index, spec, (flag, kind), leaf)?, b));
+            }
+        }
+        let network = design.network();
+        let paths = network.leaf_paths();
+        for (path, bounds) in &self.elements {
+            let Some(leaf) = paths.iter().position(|p| p == path) else {
+                return Err(usage(format!(
+                    "--element: {}: designs[{index}] ({:?}) has no element {path:?} (its elements: {paths:?})",
+                    spec.display(),
+                    design.name
+                )));
+            };
+            if let Some((other, _)) = elements.iter().find(|(l, _)| *l == leaf) {
+                return Err(usage(format!(
+                    "--element: {path} is bounded twice (also as element {})",
+                    paths[*other]
+                )));
+            }
+            elements.push((leaf, *bounds));
+        }
+        let inerter = match (&self.pitch, &self.pitch_catalogue, &self.mass) {
+            (Some(pitch), _, Some(mass)) => {
                 if pitch.min <= 0.0 {
                     return Err(usage("--pitch: MIN must be positive".into()));
                 }
-                InerterBounds::BallScrew {
-                    screw: screw()?,
-                    pitch: *pitch,
-                    mass: *mass,
-                }
+                let (leaf, screw) = ball_screw(design, index, spec, "--pitch")?;
+                Some((
+                    leaf,
+                    InerterBounds::BallScrew {
+                        screw,
+                        pitch: *pitch,
+                        mass: *mass,
+                    },
+                ))
             }
-            (_, Some(pitches), Some(mass), _) => {
+            (_, Some(pitches), Some(mass)) => {
                 if let Some(p) = pitches.iter().find(|p| !(p.is_finite() && **p > 0.0)) {
                     return Err(usage(format!(
                         "--pitch-catalogue: {p} is not a positive pitch in metres"
                     )));
                 }
-                InerterBounds::Catalogue {
-                    screw: screw()?,
-                    pitches: pitches.clone(),
-                    mass: *mass,
-                }
+                let (leaf, screw) = ball_screw(design, index, spec, "--pitch-catalogue")?;
+                Some((
+                    leaf,
+                    InerterBounds::Catalogue {
+                        screw,
+                        pitches: pitches.clone(),
+                        mass: *mass,
+                    },
+                ))
             }
-            (None, None, Some(_), _) => {
+            (None, None, Some(_)) => {
                 return Err(usage("--mass needs --pitch or --pitch-catalogue".into()));
             }
-            (_, _, _, Some(b)) => InerterBounds::Inertance(*b),
-            _ => InerterBounds::Fixed,
+            _ => None,
         };
+        if let Some((leaf, _)) = &inerter {
+            if elements.iter().any(|e| e.0 == *leaf) {
+                return Err(usage(format!(
+                    "--pitch/--pitch-catalogue: {} is already bounded by --element",
+                    paths[*leaf]
+                )));
+            }
+        }
+        // An inertance bound on a single inerter is also the searched inerter (for the report).
+        let inerter = inerter.or_else(|| {
+            self.inertance
+                .zip(roles.inerter)
+                .map(|(b, leaf)| (leaf, InerterBounds::Inertance(b)))
+        });
+        if let Some((leaf, InerterBounds::Inertance(_))) = &inerter {
+            elements.retain(|e| e.0 != *leaf);
+        }
         Ok(isd_opt::Study {
             vehicle: model.vehicle_for(design),
-            base,
+            base: network,
             road: model.road,
             objective,
-            spring: self.spring,
-            damper: self.damper,
+            elements,
             inerter,
             constraints: self.constraints.clone(),
             options: isd_opt::Options {
@@ -453,20 +561,16 @@ fn sweep(a: &SweepArgs) -> Result<String, Failure> {
     let model = isd_spec::load(&a.spec).map_err(|e| usage(e.to_string()))?;
     let file = a.spec.display();
     let (index, design) = find_design(&model, &a.spec, &a.design)?;
-    let base = parallel_layout(design, index, &a.spec)?;
-    let Some((_, radius, shape)) = design.geometry.and_then(|g| g.flywheel) else {
-        return Err(usage(format!(
-            "--mass: {file}: designs[{index}].inerter must give flywheel_mass and flywheel_radius to sweep the flywheel mass"
-        )));
-    };
+    let (leaf, screw) = ball_screw(design, index, &a.spec, "--mass")?;
     let sweep = isd_opt::Sweep::new(
         &model.vehicle_for(design),
-        &base,
-        (radius, shape),
+        &design.network(),
+        leaf,
+        (screw.radius, screw.shape),
         &model.road,
-        a.pitch,
-        a.mass,
-    );
+        (a.pitch, a.mass),
+    )
+    .map_err(|e| usage(format!("--design: {file}: designs[{index}]: {e}")))?;
     let format = isd_report::SweepFormat::for_path(&a.out);
     let io_error = |e: std::io::Error| Failure {
         status: 1,

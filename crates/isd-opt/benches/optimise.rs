@@ -3,7 +3,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use isd_opt::{Objective, Options, Problem, Variable};
-use isd_tf::{Measure, ParallelIsd, Parameter, Road, Vehicle};
+use isd_tf::{Measure, ParallelIsd, Road, Vehicle};
 use std::hint::black_box;
 
 fn problem(variables: Vec<Variable>) -> Problem {
@@ -18,7 +18,8 @@ fn problem(variables: Vec<Variable>) -> Problem {
             spring: 50e3,
             damper: 2000.0,
             inertance: 0.0,
-        },
+        }
+        .network(),
         road: Road::SMITH_WANG,
         variables,
         objective: Objective::Measure(Measure::Comfort),
@@ -28,12 +29,12 @@ fn problem(variables: Vec<Variable>) -> Problem {
 
 fn certified(c: &mut Criterion) {
     let b = Variable {
-        parameter: Parameter::Inertance,
+        leaf: ParallelIsd::INERTER,
         min: 0.0,
         max: 250.0,
     };
     let c_var = Variable {
-        parameter: Parameter::Damper,
+        leaf: ParallelIsd::DAMPER,
         min: 500.0,
         max: 5000.0,
     };

@@ -20,20 +20,24 @@ fn sweep(c: &mut Criterion) {
     };
     let s = Sweep::new(
         &vehicle,
-        &design,
+        &design.network(),
+        ParallelIsd::INERTER,
         (0.059, FlywheelShape::Disc),
         &Road::SMITH_WANG,
-        Range {
-            min: 0.005,
-            max: 0.04,
-            points: 1000,
-        },
-        Range {
-            min: 0.1,
-            max: 3.0,
-            points: 1000,
-        },
-    );
+        (
+            Range {
+                min: 0.005,
+                max: 0.04,
+                points: 1000,
+            },
+            Range {
+                min: 0.1,
+                max: 3.0,
+                points: 1000,
+            },
+        ),
+    )
+    .unwrap();
     let mut group = c.benchmark_group("sweep");
     group.sample_size(10);
     group.bench_function("1000x1000_csv_in_memory", |b| {

@@ -7,7 +7,7 @@
 //! caller in order with bounded memory.
 
 use isd_tf::{
-    FlywheelShape, Measure, ParallelIsd, Parameter, RmsFunctions, RmsMeasures, Road, Unbounded,
+    CompileError, FlywheelShape, Measure, Network, RmsFunctions, RmsMeasures, Road, Unbounded,
     Vehicle, ball_screw_inertance,
 };
 use rayon::prelude::*;
@@ -20,7 +20,6 @@ mod study;
 
 pub use optimise::{
     Constraint, Objective, OptError, Optimum, Options, Problem, Variable, WeightedTerm,
-    parameter_name,
 };
 pub use study::{
     BallScrew, CatalogueEntry, InerterBounds, Interval, IntervalError, Limit, ParetoPoint, Study,
@@ -102,8 +101,8 @@ pub struct SweepPoint {
     pub measures: RmsMeasures,
 }
 
-/// A pitch × flywheel-mass sweep of one design: spring and damper fixed,
-/// flywheel radius and shape fixed.
+/// A pitch × flywheel-mass sweep of one inerter of a design: the other
+/// elements fixed, flywheel radius and shape fixed.
 #[derive(Clone, Debug)]
 pub struct Sweep {
     functions: RmsFunctions,
@@ -148,24 +147,25 @@ impl SweepSummary {
 const BLOCK_ROWS: usize = 64;
 
 impl Sweep {
-    /// Compiles the measures of `design` as functions of the inertance.
+    /// Compiles the measures of `design` as functions of the inertance of
+    /// its leaf `inerter`; fails only for a network whose measures are of
+    /// too high a degree in it to compile.
     pub fn new(
         vehicle: &Vehicle,
-        design: &ParallelIsd,
+        design: &Network,
+        inerter: usize,
         flywheel: (f64, FlywheelShape),
         road: &Road,
-        pitch: Range,
-        mass: Range,
-    ) -> Self {
-        let functions = RmsFunctions::new(vehicle, design, &[Parameter::Inertance], road)
-            .expect("one variable always compiles");
-        Self {
+        (pitch, mass): (Range, Range),
+    ) -> Result<Self, CompileError> {
+        let functions = RmsFunctions::new(vehicle, design, &[inerter], road)?;
+        Ok(Self {
             functions,
             radius: flywheel.0,
             shape: flywheel.1,
             pitch,
             mass,
-        }
+        })
     }
 
     /// Number of grid points.
@@ -228,7 +228,7 @@ impl Sweep {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use isd_tf::QuarterCar;
+    use isd_tf::{ParallelIsd, QuarterCar};
 
     #[test]
     fn ranges_parse_and_include_both_ends() {
@@ -273,12 +273,13 @@ mod tests {
             };
             let s = Sweep::new(
                 &v,
-                &d,
+                &d.network(),
+                ParallelIsd::INERTER,
                 (0.05, FlywheelShape::Ring),
                 &Road::SMITH_WANG,
-                pitch,
-                mass,
-            );
+                (pitch, mass),
+            )
+            .unwrap();
             let mut expected = SweepSummary::default();
             for i in 0..7 {
                 for j in 0..5 {

@@ -16,19 +16,17 @@ use crate::sos::{self, Relaxation, Status};
 const MAX_BOXES: usize = 1000;
 use faer::Mat;
 use faer::prelude::Solve;
-use isd_tf::{
-    Measure, MultiPoly, ParallelIsd, Parameter, QuarterCar, Rational, Ring, Road, Unbounded,
-    Vehicle,
-};
+use isd_tf::{Measure, MultiPoly, Network, QuarterCar, Rational, Ring, Road, Unbounded, Vehicle};
 
-/// Free parameters as `(parameter, centre, half-width)`: `value = centre + half-width·t`.
-type Free = Vec<(Parameter, f64, f64)>;
+/// Free leaves as `(leaf, centre, half-width)`: `value = centre + half-width·t`.
+type Free = Vec<(usize, f64, f64)>;
 
-/// A design parameter free within `[min, max]`.
+/// A network element (leaf) free within `[min, max]`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Variable {
-    /// Which parameter.
-    pub parameter: Parameter,
+    /// Which leaf of the design's network (depth-first index, see
+    /// [`Network::leaf_paths`]).
+    pub leaf: usize,
     /// Lower bound (SI units).
     pub min: f64,
     /// Upper bound (SI units).
@@ -112,8 +110,8 @@ pub struct Constraint {
 pub struct Problem {
     /// The vehicle.
     pub vehicle: Vehicle,
-    /// The design: values of every parameter that is not a variable.
-    pub base: ParallelIsd,
+    /// The design: values of every element that is not a variable.
+    pub base: Network,
     /// The random road of the r.m.s. measures.
     pub road: Road,
     /// The free parameters; one with `min == max` is fixed there.
@@ -154,7 +152,7 @@ pub struct Optimum {
     /// `(value − lower_bound) / value`.
     pub gap: Option<f64>,
     /// The design.
-    pub design: ParallelIsd,
+    pub design: Network,
     /// `true` when the lower bound was verified: no design within the
     /// bounds that meets the constraints is better than `lower_bound` (the
     /// verification recomputes the SOS identity from PSD-projected Gram
@@ -185,13 +183,25 @@ pub enum OptError {
         /// Why.
         reason: Unbounded,
     },
+    /// The passive reference of weights or `passive` limits is unbounded.
+    #[error(
+        "{measure} of the passive reference (the design without its inerters) is unbounded: {reason}; give the \
+         limit as a value, or weights over bounded measures", measure = .measure.name()
+    )]
+    PassiveUnbounded {
+        /// The measure.
+        measure: Measure,
+        /// Why.
+        reason: Unbounded,
+    },
     /// The common denominator of the measures cannot be certified
     /// positive on the box: somewhere inside, a measure is unbounded.
     #[error(
         "the measures cannot be shown bounded throughout the bounds (the H2 denominator is not certified \
          positive: the quarter car may lose asymptotic stability, or a measure grow without limit, inside \
-         them, or the bounds span too many decades for the subdivision); keep the damper's and the spring's \
-         lower bounds positive and the intervals narrower"
+         them, or the bounds span too many decades for the subdivision); keep the lower bounds of the \
+         springs and of whatever damps the body (a damper, or an inerter in series with the only damper) \
+         positive, and the intervals narrower"
     )]
     UnboundedInBox,
     /// The exact rational functions overflow floating point for these bounds.
@@ -206,7 +216,11 @@ pub enum OptError {
     #[error("no design meeting the constraints was found (best lower bound {0:.6e})")]
     NoFeasibleDesign(f64),
     /// The relaxation is too large.
-    #[error("the relaxation needs {0} moments, more than {max}", max = sos::MAX_MOMENTS)]
+    #[error(
+        "the relaxation needs {0} moments, more than {max}: vary fewer elements at once (a network's \
+         measures are of higher degree than the parallel layout's)",
+        max = sos::MAX_MOMENTS
+    )]
     TooLarge(usize),
     /// Clarabel failed at every order.
     #[error("the SDP solver failed ({})", .0.name())]
@@ -226,21 +240,16 @@ fn hint(measure: Measure, reason: Unbounded) -> &'static str {
 
 impl Problem {
     /// The design at scaled point `t`.
-    fn design_at(
-        &self,
-        base: &ParallelIsd,
-        free: &[(Parameter, f64, f64)],
-        t: &[f64],
-    ) -> ParallelIsd {
-        let mut d = *base;
-        for (&(p, mid, half), &ti) in free.iter().zip(t) {
-            d.set(p, mid + half * ti);
+    fn design_at(&self, base: &Network, free: &[(usize, f64, f64)], t: &[f64]) -> Network {
+        let mut d = base.clone();
+        for (&(leaf, mid, half), &ti) in free.iter().zip(t) {
+            d.set_leaf(leaf, mid + half * ti);
         }
         d
     }
 
     /// The r.m.s. measures of a design, numerically.
-    fn rms(&self, design: &ParallelIsd) -> impl Fn(Measure) -> Result<f64, Unbounded> {
+    fn rms(&self, design: &Network) -> impl Fn(Measure) -> Result<f64, Unbounded> + use<> {
         let car = QuarterCar::new(&self.vehicle, &design.admittance());
         let road = self.road;
         move |m| car.rms(m, &road)
@@ -248,15 +257,19 @@ impl Problem {
 
     /// Splits the variables into the fixed (folded into the base) and the
     /// free, as `(parameter, centre, half-width)`.
-    fn split(&self) -> Result<(ParallelIsd, Free), OptError> {
-        let mut base = self.base;
+    fn split(&self) -> Result<(Network, Free), OptError> {
+        let mut base = self.base.clone();
         let mut free = Vec::new();
+        let paths = self.base.leaf_paths();
         for (i, v) in self.variables.iter().enumerate() {
-            let name = parameter_name(v.parameter);
-            if self.variables[..i]
-                .iter()
-                .any(|w| w.parameter == v.parameter)
-            {
+            let Some(name) = paths.get(v.leaf) else {
+                return Err(OptError::Variables(format!(
+                    "the network has no element {} (it has {})",
+                    v.leaf,
+                    paths.len()
+                )));
+            };
+            if self.variables[..i].iter().any(|w| w.leaf == v.leaf) {
                 return Err(OptError::Variables(format!("{name} is given twice")));
             }
             if !(v.min.is_finite() && v.max.is_finite() && v.min >= 0.0 && v.max >= v.min) {
@@ -266,9 +279,9 @@ impl Problem {
                 )));
             }
             if v.min == v.max {
-                base.set(v.parameter, v.min);
+                base.set_leaf(v.leaf, v.min);
             } else {
-                free.push((v.parameter, 0.5 * (v.min + v.max), 0.5 * (v.max - v.min)));
+                free.push((v.leaf, 0.5 * (v.min + v.max), 0.5 * (v.max - v.min)));
             }
         }
         Ok((base, free))
@@ -295,7 +308,7 @@ impl Problem {
         }
 
         // Exact rational functions in t ∈ [-1, 1]ⁿ.
-        let sym = QuarterCar::with_ring(&self.vehicle, &base.affine_admittance(&free));
+        let sym = QuarterCar::with_ring(&self.vehicle, &base.symbolic_admittance(&free));
         let rational = |m: Measure| {
             sym.squared_rms_rational(m, &self.road)
                 .map_err(|reason| OptError::Unbounded { measure: m, reason })
@@ -483,7 +496,7 @@ impl Problem {
     }
 
     /// Nothing free: the design is the answer, exactly.
-    fn evaluate_fixed(&self, design: &ParallelIsd) -> Result<Optimum, OptError> {
+    fn evaluate_fixed(&self, design: &Network) -> Result<Optimum, OptError> {
         let rms = self.rms(design);
         let value = self
             .objective
@@ -509,7 +522,7 @@ impl Problem {
             value,
             lower_bound: Some(value),
             gap: Some(0.0),
-            design: *design,
+            design: design.clone(),
             certified: true,
             status: Status::Solved,
             order: 0,
@@ -555,15 +568,6 @@ fn normalise(
         g,
         scale,
     ))
-}
-
-/// The parameter's spec name.
-pub fn parameter_name(p: Parameter) -> &'static str {
-    match p {
-        Parameter::Spring => "spring",
-        Parameter::Damper => "damper",
-        Parameter::Inertance => "inertance",
-    }
 }
 
 /// Local refinement on the exact scaled rational function `p/d` over the

@@ -370,6 +370,7 @@ impl Relaxation<'_> {
             chordal_decomposition_enable: false,
             time_limit: TIME_LIMIT,
             max_iter: 400,
+            direct_solve_method: "faer".to_string(),
             ..DefaultSettings::default()
         };
         let failed = |order| Bound {

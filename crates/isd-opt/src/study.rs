@@ -7,7 +7,7 @@
 use crate::optimise::{
     Constraint, Objective, OptError, Optimum, Options, Problem, Variable, WeightedTerm,
 };
-use isd_tf::{FlywheelShape, Measure, ParallelIsd, Parameter, QuarterCar, Road, Vehicle};
+use isd_tf::{FlywheelShape, Measure, Network, QuarterCar, Road, Vehicle};
 use rayon::prelude::*;
 use std::f64::consts::PI;
 use std::str::FromStr;
@@ -102,11 +102,9 @@ impl BallScrew {
     }
 }
 
-/// Bounds on the inerter.
+/// Bounds on an inerter.
 #[derive(Clone, Debug, PartialEq)]
 pub enum InerterBounds {
-    /// The design's own inertance.
-    Fixed,
     /// Inertance within an interval (kg).
     Inertance(Interval),
     /// Pitch and flywheel mass within intervals.
@@ -143,19 +141,20 @@ pub enum Limit {
 pub struct Study {
     /// The vehicle.
     pub vehicle: Vehicle,
-    /// The design: values of whatever is not bounded.
-    pub base: ParallelIsd,
+    /// The design's network (a parallel layout as
+    /// [`isd_tf::ParallelIsd::network`]): values of whatever is not bounded.
+    pub base: Network,
     /// The random road.
     pub road: Road,
     /// Measures and weights: one measure of weight 1 is minimised in its
     /// unit; otherwise `Σ w (J/J_passive)²`.
     pub objective: Vec<(Measure, f64)>,
-    /// Spring bounds (N/m).
-    pub spring: Option<Interval>,
-    /// Damper bounds (N·s/m).
-    pub damper: Option<Interval>,
-    /// Inerter bounds.
-    pub inerter: InerterBounds,
+    /// Bounds on elements by leaf (depth-first index), each in its unit:
+    /// N/m, N·s/m or kg.
+    pub elements: Vec<(usize, Interval)>,
+    /// Bounds on the inerter at a leaf, as a ball screw or catalogue (an
+    /// inertance interval may be given here or in `elements`).
+    pub inerter: Option<(usize, InerterBounds)>,
     /// `measure ≤ limit` constraints.
     pub constraints: Vec<(Measure, Limit)>,
     /// Solver options.
@@ -178,6 +177,10 @@ pub struct StudyResult {
     pub objective: Objective,
     /// The optimum.
     pub optimum: Optimum,
+    /// Leaf of the searched inerter, when one was searched.
+    pub inerter: Option<usize>,
+    /// Its inertance at the optimum (kg).
+    pub inertance: Option<f64>,
     /// Pitch of the optimum (m), when pitch was a variable.
     pub pitch: Option<f64>,
     /// Flywheel mass of the optimum (kg), when it was a variable.
@@ -193,19 +196,20 @@ pub struct StudyResult {
 }
 
 impl Study {
-    /// The spec's design without its inerter: the reference for weights and
-    /// for `passive` limits.
-    pub fn passive_design(&self) -> ParallelIsd {
-        ParallelIsd {
-            inertance: 0.0,
-            ..self.base
-        }
+    /// The passive reference: the design without its inerters (the limit
+    /// of every inertance → 0, [`Network::without_inerters`]), and where
+    /// each leaf went.
+    pub fn passive_design(&self) -> Result<(Network, Vec<Option<usize>>), OptError> {
+        self.base.without_inerters().ok_or(OptError::Variables(
+            "the design has no passive counterpart".into(),
+        ))
     }
 
     fn passive_rms(&self, m: Measure) -> Result<f64, OptError> {
-        let car = QuarterCar::new(&self.vehicle, &self.passive_design().admittance());
-        car.rms(m, &self.road)
-            .map_err(|reason| OptError::Unbounded { measure: m, reason })
+        let (passive, _) = self.passive_design()?;
+        QuarterCar::new(&self.vehicle, &passive.admittance())
+            .rms(m, &self.road)
+            .map_err(|reason| OptError::PassiveUnbounded { measure: m, reason })
     }
 
     /// The objective, normalised by the passive design's values when weighted.
@@ -241,21 +245,20 @@ impl Study {
             .collect()
     }
 
-    /// Spring and damper variables.
-    fn suspension_variables(&self) -> Vec<Variable> {
-        [
-            (Parameter::Spring, self.spring),
-            (Parameter::Damper, self.damper),
-        ]
-        .into_iter()
-        .filter_map(|(parameter, b)| {
-            b.map(|b| Variable {
-                parameter,
+    /// The element variables, and the inerter's as an inertance interval.
+    fn variables(&self, inertance: Option<Interval>) -> Vec<Variable> {
+        let searched = self.inerter.as_ref().map(|(leaf, _)| *leaf);
+        self.elements
+            .iter()
+            .filter(|(leaf, _)| Some(*leaf) != searched || inertance.is_none())
+            .copied()
+            .chain(searched.zip(inertance))
+            .map(|(leaf, b)| Variable {
+                leaf,
                 min: b.min,
                 max: b.max,
             })
-        })
-        .collect()
+            .collect()
     }
 
     fn problem(
@@ -264,22 +267,30 @@ impl Study {
         constraints: &[Constraint],
         inertance: Option<Interval>,
     ) -> Problem {
-        let mut variables = self.suspension_variables();
-        if let Some(b) = inertance {
-            variables.push(Variable {
-                parameter: Parameter::Inertance,
-                min: b.min,
-                max: b.max,
-            });
-        }
         Problem {
             vehicle: self.vehicle,
-            base: self.base,
+            base: self.base.clone(),
             road: self.road,
-            variables,
+            variables: self.variables(inertance),
             objective: objective.clone(),
             constraints: constraints.to_vec(),
         }
+    }
+
+    /// The inertance interval the inerter bounds allow (`None` without inerter bounds).
+    fn inertance_range(&self) -> Result<Option<Interval>, OptError> {
+        Ok(match &self.inerter {
+            None => None,
+            Some((_, InerterBounds::Inertance(b))) => Some(*b),
+            Some((_, InerterBounds::BallScrew { screw, pitch, mass })) => {
+                Some(screw.inertance_range(*pitch, *mass))
+            }
+            Some((_, InerterBounds::Catalogue { .. })) => {
+                return Err(OptError::Variables(
+                    "a pitch catalogue is not supported here".into(),
+                ));
+            }
+        })
     }
 
     /// Solves the study.
@@ -290,32 +301,40 @@ impl Study {
             self.problem(&objective, &constraints, b)
                 .solve(&self.options)
         };
+        let inertance_at = |o: &Optimum, leaf: usize| o.design.elements()[leaf].1;
         let mut notes = Vec::new();
-        let (optimum, pitch, flywheel_mass, catalogue) = match &self.inerter {
-            InerterBounds::Fixed => (solve(None)?, None, None, Vec::new()),
-            InerterBounds::Inertance(b) => (solve(Some(*b))?, None, None, Vec::new()),
-            InerterBounds::BallScrew { screw, pitch, mass } => {
+        let (optimum, inertance, pitch, flywheel_mass, catalogue) = match &self.inerter {
+            None => (solve(None)?, None, None, None, Vec::new()),
+            Some((leaf, InerterBounds::Inertance(b))) => {
+                let opt = solve(Some(*b))?;
+                let b = inertance_at(&opt, *leaf);
+                (opt, Some(b), None, None, Vec::new())
+            }
+            Some((leaf, InerterBounds::BallScrew { screw, pitch, mass })) => {
                 let opt = solve(Some(screw.inertance_range(*pitch, *mass)))?;
-                let (p, m) = screw.lightest(opt.design.inertance, *pitch, *mass);
+                let b = inertance_at(&opt, *leaf);
+                let (p, m) = screw.lightest(b, *pitch, *mass);
                 notes.push(format!(
-                    "every pitch and flywheel mass with (2π/p)²·I_f(m) = {:.6} kg gives the same dynamics in this \
+                    "every pitch and flywheel mass with (2π/p)²·I_f(m) = {b:.6} kg gives the same dynamics in this \
                      model; the lightest flywheel within the bounds is {m:.6} kg at pitch {:.6} mm",
-                    opt.design.inertance,
                     p * 1e3
                 ));
-                (opt, Some(p), Some(m), Vec::new())
+                (opt, Some(b), Some(p), Some(m), Vec::new())
             }
-            InerterBounds::Catalogue {
-                screw,
-                pitches,
-                mass,
-            } => {
+            Some((
+                leaf,
+                InerterBounds::Catalogue {
+                    screw,
+                    pitches,
+                    mass,
+                },
+            )) => {
                 let entries: Vec<CatalogueEntry> = pitches
                     .par_iter()
                     .map(|&p| {
                         let at = Interval { min: p, max: p };
                         let result = solve(Some(screw.inertance_range(at, *mass))).map(|opt| {
-                            let m = screw.lightest(opt.design.inertance, at, *mass).1;
+                            let m = screw.lightest(inertance_at(&opt, *leaf), at, *mass).1;
                             (opt, m)
                         });
                         CatalogueEntry { pitch: p, result }
@@ -341,23 +360,36 @@ impl Study {
                         .find_map(|e| e.result.err())
                         .unwrap_or(OptError::Infeasible));
                 };
+                let b = inertance_at(opt, *leaf);
                 notes.push(format!(
-                    "best catalogue pitch {:.6} mm with a {m:.6} kg flywheel (inertance {:.6} kg; the lightest \
+                    "best catalogue pitch {:.6} mm with a {m:.6} kg flywheel (inertance {b:.6} kg; the lightest \
                      flywheel among the pitches that reach the best value)",
                     p * 1e3,
-                    opt.design.inertance
                 ));
-                (opt.clone(), Some(p), Some(m), entries)
+                (opt.clone(), Some(b), Some(p), Some(m), entries)
             }
         };
-        let passive_problem = Problem {
-            base: self.passive_design(),
-            ..self.problem(&objective, &constraints, None)
-        };
-        let passive = passive_problem.solve(&self.options);
+        let passive = self.passive_design().and_then(|(base, map)| {
+            Problem {
+                vehicle: self.vehicle,
+                base,
+                road: self.road,
+                // The elements that survive without the inerters, renumbered.
+                variables: self
+                    .variables(None)
+                    .into_iter()
+                    .filter_map(|v| map[v.leaf].map(|leaf| Variable { leaf, ..v }))
+                    .collect(),
+                objective: objective.clone(),
+                constraints: constraints.clone(),
+            }
+            .solve(&self.options)
+        });
         Ok(StudyResult {
             objective,
             optimum,
+            inerter: self.inerter.as_ref().map(|(leaf, _)| *leaf),
+            inertance,
             pitch,
             flywheel_mass,
             passive,
@@ -379,18 +411,7 @@ impl Study {
         points: usize,
     ) -> Result<Vec<ParetoPoint>, OptError> {
         let constraints = self.resolved_constraints()?;
-        let inertance = match &self.inerter {
-            InerterBounds::Fixed => None,
-            InerterBounds::Inertance(b) => Some(*b),
-            InerterBounds::BallScrew { screw, pitch, mass } => {
-                Some(screw.inertance_range(*pitch, *mass))
-            }
-            InerterBounds::Catalogue { .. } => {
-                return Err(OptError::Variables(
-                    "a pitch catalogue is not supported by pareto".into(),
-                ));
-            }
-        };
+        let inertance = self.inertance_range()?;
         let solve = |m: Measure, extra: Option<Constraint>| {
             let mut c = constraints.clone();
             c.extend(extra);
@@ -441,6 +462,13 @@ impl Study {
             }
         }
         Ok(kept)
+    }
+}
+
+impl StudyResult {
+    /// The searched inerter's inertance in `optimum` (kg).
+    pub fn inertance_at(&self, optimum: &Optimum) -> Option<f64> {
+        self.inerter.map(|leaf| optimum.design.elements()[leaf].1)
     }
 }
 

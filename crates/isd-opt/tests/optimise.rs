@@ -5,9 +5,7 @@ use isd_opt::{
     BallScrew, Constraint, InerterBounds, Interval, Limit, Objective, OptError, Options, Problem,
     Study, Variable,
 };
-use isd_tf::{
-    FlywheelShape, Measure, ParallelIsd, Parameter, QuarterCar, Road, Unbounded, Vehicle,
-};
+use isd_tf::{FlywheelShape, Measure, Network, ParallelIsd, QuarterCar, Road, Unbounded, Vehicle};
 use proptest::prelude::*;
 
 const SMITH_WANG: Vehicle = Vehicle {
@@ -18,6 +16,10 @@ const SMITH_WANG: Vehicle = Vehicle {
 };
 
 fn rms(v: &Vehicle, d: &ParallelIsd, m: Measure) -> f64 {
+    rms_of(v, &d.network(), m)
+}
+
+fn rms_of(v: &Vehicle, d: &Network, m: Measure) -> f64 {
     QuarterCar::new(v, &d.admittance())
         .rms(m, &Road::SMITH_WANG)
         .unwrap_or(f64::INFINITY)
@@ -45,7 +47,7 @@ fn scan_min(lo: f64, hi: f64, f: impl Fn(f64) -> f64) -> (f64, f64) {
 fn problem(vehicle: Vehicle, base: ParallelIsd, variables: Vec<Variable>, m: Measure) -> Problem {
     Problem {
         vehicle,
-        base,
+        base: base.network(),
         road: Road::SMITH_WANG,
         variables,
         objective: Objective::Measure(m),
@@ -66,7 +68,7 @@ proptest! {
         let v = Vehicle { sprung_mass: sprung, unsprung_mass: unsprung, tyre_stiffness: tyre, tyre_damping: 0.0 };
         let damper = 2.0 * damping_ratio * (spring * sprung).sqrt();
         let base = ParallelIsd { spring, damper, inertance: 0.0 };
-        let p = problem(v, base, vec![Variable { parameter: Parameter::Inertance, min: 0.0, max: bmax }], m);
+        let p = problem(v, base, vec![Variable { leaf: ParallelIsd::INERTER, min: 0.0, max: bmax }], m);
         let opt = p.solve(&Options::default()).unwrap();
         let (_, best) = scan_min(0.0, bmax, |b| rms(&v, &ParallelIsd { inertance: b, ..base }, m));
         let lb = opt.lower_bound.unwrap();
@@ -74,7 +76,7 @@ proptest! {
         prop_assert!(lb <= best * (1.0 + 1e-9), "bound {lb} above the scanned minimum {best}");
         prop_assert!(opt.value <= best * (1.0 + 1e-9), "value {} worse than the scan {best}", opt.value);
         prop_assert!(opt.gap.unwrap() < 1e-5, "gap {:?}", opt.gap);
-        prop_assert!((rms(&v, &opt.design, m) / opt.value - 1.0).abs() < 1e-12);
+        prop_assert!((rms_of(&v, &opt.design, m) / opt.value - 1.0).abs() < 1e-12);
     }
 }
 
@@ -87,12 +89,12 @@ fn damper_and_inertance_against_a_grid() {
     };
     let vars = vec![
         Variable {
-            parameter: Parameter::Damper,
+            leaf: ParallelIsd::DAMPER,
             min: 500.0,
             max: 5000.0,
         },
         Variable {
-            parameter: Parameter::Inertance,
+            leaf: ParallelIsd::INERTER,
             min: 0.0,
             max: 250.0,
         },
@@ -156,7 +158,7 @@ fn a_constraint_holds_at_the_optimum_and_bounds_the_feasible_scan() {
         SMITH_WANG,
         base,
         vec![Variable {
-            parameter: Parameter::Inertance,
+            leaf: ParallelIsd::INERTER,
             min: 0.0,
             max: 400.0,
         }],
@@ -194,7 +196,7 @@ fn impossible_constraints_are_certified_infeasible() {
         SMITH_WANG,
         base,
         vec![Variable {
-            parameter: Parameter::Inertance,
+            leaf: ParallelIsd::INERTER,
             min: 0.0,
             max: 100.0,
         }],
@@ -222,7 +224,7 @@ fn comfort_with_tyre_damping_and_an_inerter_is_refused() {
         v,
         base,
         vec![Variable {
-            parameter: Parameter::Inertance,
+            leaf: ParallelIsd::INERTER,
             min: 10.0,
             max: 100.0,
         }],
@@ -242,7 +244,7 @@ fn comfort_with_tyre_damping_and_an_inerter_is_refused() {
         v,
         base,
         vec![Variable {
-            parameter: Parameter::Inertance,
+            leaf: ParallelIsd::INERTER,
             min: 10.0,
             max: 100.0,
         }],
@@ -262,7 +264,7 @@ fn an_undamped_corner_is_refused() {
         SMITH_WANG,
         base,
         vec![Variable {
-            parameter: Parameter::Damper,
+            leaf: ParallelIsd::DAMPER,
             min: 0.0,
             max: 3000.0,
         }],
@@ -278,15 +280,18 @@ fn seed_study(inerter: InerterBounds) -> Study {
             spring: 50e3,
             damper: 2000.0,
             inertance: 0.0,
-        },
+        }
+        .network(),
         road: Road::SMITH_WANG,
         objective: vec![(Measure::Comfort, 1.0)],
-        spring: None,
-        damper: Some(Interval {
-            min: 500.0,
-            max: 5000.0,
-        }),
-        inerter,
+        elements: vec![(
+            ParallelIsd::DAMPER,
+            Interval {
+                min: 500.0,
+                max: 5000.0,
+            },
+        )],
+        inerter: Some((ParallelIsd::INERTER, inerter)),
         constraints: vec![],
         options: Options::default(),
     }
@@ -309,11 +314,11 @@ fn pitch_and_mass_give_the_lightest_flywheel_and_the_catalogue_its_best_pitch() 
         .run()
         .unwrap();
     let (p, m) = (r.pitch.unwrap(), r.flywheel_mass.unwrap());
-    assert!((screw.inertance(p, m) / r.optimum.design.inertance - 1.0).abs() < 1e-9);
+    assert!((screw.inertance(p, m) / r.inertance.unwrap() - 1.0).abs() < 1e-9);
     // No lighter flywheel reaches that inertance within the pitch bound.
     assert!(
         m <= mass.min + 1e-12
-            || screw.inertance(pitch.min, m * (1.0 - 1e-6)) < r.optimum.design.inertance
+            || screw.inertance(pitch.min, m * (1.0 - 1e-6)) < r.inertance.unwrap()
     );
     let passive = r.passive.unwrap();
     assert!(r.optimum.value <= passive.value);
@@ -383,7 +388,7 @@ fn iso2631_comfort_on_the_seed_vehicle_against_a_scan() {
             v,
             base,
             vec![Variable {
-                parameter: Parameter::Inertance,
+                leaf: ParallelIsd::INERTER,
                 min: 0.0,
                 max: 500.0,
             }],
@@ -409,4 +414,106 @@ fn iso2631_comfort_on_the_seed_vehicle_against_a_scan() {
         "{opt:?} vs {best}"
     );
     assert!(opt.gap.unwrap() < 1e-5, "{opt:?}");
+}
+
+/// `parallel(spring, damper, series(damper, inerter))` on Smith & Wang's car.
+fn network_design() -> Network {
+    Network::Parallel(vec![
+        Network::Spring(50e3),
+        Network::Damper(1500.0),
+        Network::Series(vec![Network::Damper(3000.0), Network::Inerter(100.0)]),
+    ])
+}
+
+#[test]
+fn network_elements_against_a_grid() {
+    let base = network_design();
+    let vars = vec![
+        Variable {
+            leaf: 2,
+            min: 500.0,
+            max: 8000.0,
+        },
+        Variable {
+            leaf: 3,
+            min: 1.0,
+            max: 300.0,
+        },
+    ];
+    let p = Problem {
+        vehicle: SMITH_WANG,
+        base: base.clone(),
+        road: Road::SMITH_WANG,
+        variables: vars,
+        objective: Objective::Measure(Measure::Comfort),
+        constraints: vec![],
+    };
+    let opt = p.solve(&Options::default()).unwrap();
+    let at = |c: f64, b: f64| {
+        let mut n = base.clone();
+        n.set_leaf(2, c);
+        n.set_leaf(3, b);
+        rms_of(&SMITH_WANG, &n, Measure::Comfort)
+    };
+    let best = (0..=150)
+        .map(|i| {
+            let b = 1.0 + 299.0 * i as f64 / 150.0;
+            scan_min(500.0, 8000.0, |c| at(c, b)).1
+        })
+        .fold(f64::INFINITY, f64::min);
+    let lb = opt.lower_bound.unwrap();
+    assert!(opt.certified && lb <= best, "{opt:?} vs {best}");
+    assert!(opt.value <= best * (1.0 + 1e-9), "{opt:?} vs {best}");
+    assert!((rms_of(&SMITH_WANG, &opt.design, Measure::Comfort) / opt.value - 1.0).abs() < 1e-12);
+}
+
+#[test]
+fn a_network_study_compares_with_its_passive_limit() {
+    let study = Study {
+        vehicle: SMITH_WANG,
+        base: network_design(),
+        road: Road::SMITH_WANG,
+        objective: vec![(Measure::Comfort, 1.0)],
+        elements: vec![(
+            1,
+            Interval {
+                min: 500.0,
+                max: 5000.0,
+            },
+        )],
+        inerter: Some((
+            3,
+            InerterBounds::Inertance(Interval {
+                min: 1.0,
+                max: 300.0,
+            }),
+        )),
+        constraints: vec![(Measure::TyreLoad, Limit::Passive)],
+        options: Options::default(),
+    };
+    let r = study.run().unwrap();
+    // The passive limit is parallel(spring, damper) with the same damper bounds.
+    let passive = r.passive.unwrap();
+    let Network::Parallel(b) = &passive.design else {
+        panic!("{:?}", passive.design)
+    };
+    assert!(matches!(b[..], [Network::Spring(k), Network::Damper(_)] if k == 50e3));
+    let (_, best_passive) = scan_min(500.0, 5000.0, |c| {
+        rms(
+            &SMITH_WANG,
+            &ParallelIsd {
+                spring: 50e3,
+                damper: c,
+                inertance: 0.0,
+            },
+            Measure::Comfort,
+        )
+    });
+    assert!(
+        passive.lower_bound.unwrap() <= best_passive
+            && passive.value <= best_passive * (1.0 + 1e-9)
+    );
+    assert!(r.optimum.value <= passive.value);
+    assert!(r.optimum.constraint_values[0] <= r.constraints[0].limit * (1.0 + 1e-9));
+    assert_eq!(r.inertance, Some(r.optimum.design.elements()[3].1));
 }

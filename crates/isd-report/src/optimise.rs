@@ -4,15 +4,25 @@ use isd_opt::{Objective, Optimum, ParetoPoint, StudyResult};
 use isd_tf::Measure;
 use serde::Serialize;
 
-/// A design found by the optimiser.
+/// A design found by the optimiser: the parallel layout's spring, damper
+/// and inertance, or a network's elements by path.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct OptimalDesign {
-    /// Spring stiffness (N/m).
-    pub spring: f64,
-    /// Damping (N·s/m).
-    pub damper: f64,
-    /// Inertance (kg).
-    pub inertance: f64,
+    /// Spring stiffness (N/m), for the parallel layout.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub spring: Option<f64>,
+    /// Damping (N·s/m), for the parallel layout.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub damper: Option<f64>,
+    /// Inertance (kg): the parallel layout's, or the searched inerter's.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub inertance: Option<f64>,
+    /// A network design, e.g. `parallel(spring 50000, series(damper 2400, inerter 120))`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub network: Option<String>,
+    /// A network's element values by path (N/m, N·s/m or kg).
+    #[serde(skip_serializing_if = "std::collections::BTreeMap::is_empty")]
+    pub elements: std::collections::BTreeMap<String, f64>,
     /// Ball-screw pitch (m), when pitch was a variable.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub pitch: Option<f64>,
@@ -116,11 +126,27 @@ pub fn measure_unit(m: Measure) -> &'static str {
     }
 }
 
-fn design(o: &Optimum, pitch: Option<f64>, flywheel_mass: Option<f64>) -> OptimalDesign {
+fn design(
+    o: &Optimum,
+    inertance: Option<f64>,
+    pitch: Option<f64>,
+    flywheel_mass: Option<f64>,
+) -> OptimalDesign {
+    let parallel = isd_tf::ParallelIsd::from_network(&o.design);
+    let network = &o.design;
     OptimalDesign {
-        spring: o.design.spring,
-        damper: o.design.damper,
-        inertance: o.design.inertance,
+        spring: parallel.map(|p| p.spring),
+        damper: parallel.map(|p| p.damper),
+        inertance: parallel.map(|p| p.inertance).or(inertance),
+        network: parallel.is_none().then(|| network.to_string()),
+        elements: match parallel {
+            Some(_) => Default::default(),
+            None => network
+                .leaf_paths()
+                .into_iter()
+                .zip(network.elements().into_iter().map(|e| e.1))
+                .collect(),
+        },
         pitch,
         flywheel_mass,
     }
@@ -154,7 +180,9 @@ pub fn optimise(r: &StudyResult) -> OptimiseDoc {
     let passive = match &r.passive {
         Ok(p) => Some(p),
         Err(e) => {
-            warnings.push(format!("no passive comparison: {e}"));
+            warnings.push(format!(
+                "no passive comparison (the design without its inerters, within the same bounds): {e}"
+            ));
             None
         }
     };
@@ -169,8 +197,8 @@ pub fn optimise(r: &StudyResult) -> OptimiseDoc {
         improvement_percent: passive_value
             .filter(|v| *v > 0.0)
             .map(|v| 100.0 * (v - o.value) / v),
-        design: design(o, r.pitch, r.flywheel_mass),
-        passive_design: passive.map(|p| design(p, None, None)),
+        design: design(o, r.inertance, r.pitch, r.flywheel_mass),
+        passive_design: passive.map(|p| design(p, None, None, None)),
         solver: solver(o),
         constraints: r
             .constraints
@@ -189,7 +217,7 @@ pub fn optimise(r: &StudyResult) -> OptimiseDoc {
                 Ok((opt, m)) => CatalogueDoc {
                     pitch: e.pitch,
                     flywheel_mass: Some(*m),
-                    inertance: Some(opt.design.inertance),
+                    inertance: r.inertance_at(opt),
                     value: Some(opt.value),
                     lower_bound: opt.lower_bound,
                     gap: opt.gap,
@@ -211,13 +239,26 @@ pub fn optimise(r: &StudyResult) -> OptimiseDoc {
     }
 }
 
+impl OptimalDesign {
+    /// One line: the parallel layout's values, or the network.
+    pub fn describe(&self) -> String {
+        match (&self.network, self.spring, self.damper, self.inertance) {
+            (Some(n), ..) => n.clone(),
+            (None, Some(k), Some(c), Some(b)) => {
+                format!("spring {k:.3} N/m, damper {c:.3} N·s/m, inertance {b:.4} kg")
+            }
+            _ => String::new(),
+        }
+    }
+}
+
 impl OptimiseDoc {
     /// Plain text for people.
     pub fn to_text(&self) -> String {
         let opt = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.6}"));
         let mut s = format!(
             "objective {} ({})\nvalue        {:.6}\nlower bound  {}  (gap {}, {})\npassive      {}  (improvement {} %)\n\
-             design       spring {:.3} N/m, damper {:.3} N·s/m, inertance {:.4} kg",
+             design       {}",
             self.objective,
             self.unit,
             self.value,
@@ -231,9 +272,7 @@ impl OptimiseDoc {
             opt(self.passive_value),
             self.improvement_percent
                 .map_or("-".into(), |v| format!("{v:.3}")),
-            self.design.spring,
-            self.design.damper,
-            self.design.inertance,
+            self.design.describe(),
         );
         if let (Some(p), Some(m)) = (self.design.pitch, self.design.flywheel_mass) {
             s += &format!(", pitch {:.4} mm, flywheel {m:.4} kg", p * 1e3);
@@ -300,7 +339,7 @@ pub fn pareto(first: Measure, second: Measure, front: &[ParetoPoint], asked: usi
                 second: p.second,
                 lower_bound: p.optimum.lower_bound,
                 certified: p.optimum.certified,
-                design: design(&p.optimum, None, None),
+                design: design(&p.optimum, None, None, None),
                 values,
             }
         })
@@ -324,15 +363,24 @@ pub fn pareto(first: Measure, second: Measure, front: &[ParetoPoint], asked: usi
 impl ParetoDoc {
     /// Plain text: one line per point.
     pub fn to_text(&self) -> String {
-        let mut s = format!(
-            "{:>14} {:>14} {:>12} {:>12} {:>12}\n",
-            self.objectives[0], self.objectives[1], "spring", "damper", "inertance"
-        );
+        let parallel = self.points.iter().all(|p| p.design.network.is_none());
+        let mut s = if parallel {
+            format!(
+                "{:>14} {:>14} {:>12} {:>12} {:>12}\n",
+                self.objectives[0], self.objectives[1], "spring", "damper", "inertance"
+            )
+        } else {
+            format!("{:>14} {:>14}  design\n", self.objectives[0], self.objectives[1])
+        };
         for p in &self.points {
-            s += &format!(
-                "{:>14.6} {:>14.6} {:>12.3} {:>12.3} {:>12.4}\n",
-                p.first, p.second, p.design.spring, p.design.damper, p.design.inertance
-            );
+            let d = &p.design;
+            s += &match (d.spring, d.damper, d.inertance) {
+                (Some(k), Some(c), Some(b)) if parallel => format!(
+                    "{:>14.6} {:>14.6} {k:>12.3} {c:>12.3} {b:>12.4}\n",
+                    p.first, p.second
+                ),
+                _ => format!("{:>14.6} {:>14.6}  {}\n", p.first, p.second, d.describe()),
+            };
         }
         for w in &self.warnings {
             s += &format!("{w}\n");

@@ -171,7 +171,17 @@ impl TfDoc {
                 continue;
             };
             s += "   modes:\n";
-            for (label, m) in [("body", &modes.body), ("wheel hop", &modes.wheel_hop)] {
+            // Every mode; the body and wheel-hop ones named, a network's others by their shape.
+            for m in &modes.all {
+                let label = if *m == modes.body {
+                    "body"
+                } else if *m == modes.wheel_hop {
+                    "wheel hop"
+                } else if m.pole_im == 0.0 {
+                    "real pole"
+                } else {
+                    "network"
+                };
                 s += &format!(
                     "     {label:<10} {:>8.4} Hz  ζ = {:.4}  pole {:.4} ± {:.4}j\n",
                     m.frequency_hz, m.damping_ratio, m.pole_re, m.pole_im

@@ -20,7 +20,7 @@
 mod model;
 mod raw;
 
-pub use model::{AddedMass, Design, InerterGeometry, Model, Suspension};
+pub use model::{AddedMass, Design, InerterGeometry, Model, Roles, Suspension};
 pub use raw::{
     DesignSpec, FlywheelShapeSpec, InerterLeaf, InerterSpec, NetworkSpec, RoadClassSpec, RoadSpec,
     Spec, StepSpec, VehicleSpec,

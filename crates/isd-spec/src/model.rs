@@ -4,7 +4,7 @@ use crate::raw::{
     DesignSpec, FlywheelShapeSpec, InerterLeaf, InerterSpec, NetworkSpec, Spec, TerminalSpec,
 };
 use isd_tf::{
-    Admittance, FlywheelShape, Network, ParallelIsd, QuarterCar, Road, StepInput, Vehicle,
+    Admittance, Element, FlywheelShape, Network, ParallelIsd, QuarterCar, Road, StepInput, Vehicle,
     ball_screw_inertance,
 };
 
@@ -35,6 +35,51 @@ pub struct Design {
     /// Flywheel masses carried by the body and the wheel (kg), added to the
     /// vehicle's masses for this design (`flywheel_mass_on`).
     pub added_mass: AddedMass,
+    /// The leaves of [`Design::network`] that "the spring", "the damper"
+    /// and "the inerter" of the design are.
+    pub roles: Roles,
+}
+
+/// Leaves (depth-first indices into [`Design::network`]) with a role: the
+/// spring, damper and inerter of a design given by those keys, or the only
+/// leaf of its kind in a network; `None` where a network has none or
+/// several.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Roles {
+    /// The spring.
+    pub spring: Option<usize>,
+    /// The damper.
+    pub damper: Option<usize>,
+    /// The inerter (the one `geometry` describes, when given).
+    pub inerter: Option<usize>,
+}
+
+impl Design {
+    /// The suspension as a network: what the optimiser and sweeps vary
+    /// (a parallel layout as [`ParallelIsd::network`]).
+    pub fn network(&self) -> Network {
+        match &self.suspension {
+            Suspension::Parallel(p) => p.network(),
+            Suspension::Network(n) => n.clone(),
+        }
+    }
+}
+
+/// The only leaf of each kind, where there is one.
+fn unique_roles(network: &Network) -> Roles {
+    let elements = network.elements();
+    let only = |kind: Element| {
+        let mut of_kind = (0..elements.len()).filter(|&i| elements[i].0 == kind);
+        match (of_kind.next(), of_kind.next()) {
+            (Some(i), None) => Some(i),
+            _ => None,
+        }
+    };
+    Roles {
+        spring: only(Element::Spring),
+        damper: only(Element::Damper),
+        inerter: only(Element::Inerter),
+    }
 }
 
 /// Masses a design adds to the vehicle's (kg).
@@ -232,18 +277,26 @@ impl DesignSpec {
             }
             let path = format!("{at}.network");
             let mut added_mass = AddedMass::default();
-            let network = network.validate(&path, &mut added_mass)?;
+            let mut screws = Vec::new();
+            let network = network.validate(&path, &mut added_mass, &mut screws)?;
             if network.static_stiffness() <= 0.0 {
                 return Err((
                     path,
                     "cannot carry the static load: no path of springs joins the two masses".into(),
                 ));
             }
+            let roles = unique_roles(&network);
+            // The ball screw of the network's only inerter.
+            let geometry = match (roles.inerter, &screws[..]) {
+                (Some(_), [one]) => Some(*one),
+                _ => None,
+            };
             return Ok(Design {
                 name: self.name.clone(),
                 suspension: Suspension::Network(network),
-                geometry: None,
+                geometry,
                 added_mass,
+                roles,
             });
         }
         let (Some(spring), Some(damper)) = (self.spring, self.damper) else {
@@ -270,6 +323,11 @@ impl DesignSpec {
                 suspension,
                 geometry: None,
                 added_mass: AddedMass::default(),
+                roles: Roles {
+                    spring: Some(ParallelIsd::SPRING),
+                    damper: Some(ParallelIsd::DAMPER),
+                    inerter: Some(ParallelIsd::INERTER),
+                },
             });
         };
         let path = format!("{at}.inerter");
@@ -289,18 +347,38 @@ impl DesignSpec {
                 inertance,
             }),
         };
+        let inerter = match &suspension {
+            Suspension::Parallel(_) => ParallelIsd::INERTER,
+            // spring, damper, then the inerter's branch, whose only inerter it is
+            Suspension::Network(n) => n
+                .elements()
+                .iter()
+                .position(|e| e.0 == Element::Inerter)
+                .expect("the branch holds the inerter"),
+        };
         Ok(Design {
             name: self.name.clone(),
             suspension,
             geometry,
             added_mass,
+            roles: Roles {
+                spring: Some(ParallelIsd::SPRING),
+                damper: Some(ParallelIsd::DAMPER),
+                inerter: Some(inerter),
+            },
         })
     }
 }
 
 impl NetworkSpec {
     /// The network, every node checked; errors name the node by its path.
-    fn validate(&self, at: &str, added: &mut AddedMass) -> Result<Network, Invalid> {
+    /// `screws` receives the geometry of each ball-screw inerter.
+    fn validate(
+        &self,
+        at: &str,
+        added: &mut AddedMass,
+        screws: &mut Vec<InerterGeometry>,
+    ) -> Result<Network, Invalid> {
         let mut branches = |name: &str, list: &[NetworkSpec]| -> Result<Vec<Network>, Invalid> {
             if list.len() < 2 {
                 return Err((
@@ -313,7 +391,7 @@ impl NetworkSpec {
             }
             list.iter()
                 .enumerate()
-                .map(|(i, n)| n.validate(&format!("{at}.{name}[{i}]"), added))
+                .map(|(i, n)| n.validate(&format!("{at}.{name}[{i}]"), added, screws))
                 .collect()
         };
         Ok(match self {
@@ -326,8 +404,9 @@ impl NetworkSpec {
             }
             NetworkSpec::Inerter(InerterLeaf::Inerter(spec)) => {
                 let path = format!("{at}.inerter");
-                let (b, _) = spec.validate(&path)?;
+                let (b, geometry) = spec.validate(&path)?;
                 let b = positive(&format!("{path}.inertance"), b)?;
+                screws.extend(geometry);
                 spec.carried_mass(&path, added)?;
                 spec.non_ideal(&path, b)?.unwrap_or(Network::Inerter(b))
             }

@@ -2,7 +2,7 @@
 //! response per point, and the exact step peaks of one design.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use isd_tf::{Output, ParallelIsd, Parameter, QuarterCar, RmsFunctions, Road, StepInput, Vehicle};
+use isd_tf::{Output, ParallelIsd, QuarterCar, RmsFunctions, Road, StepInput, Vehicle};
 use std::hint::black_box;
 
 /// Seed vehicle without tyre damping, so that comfort is finite.
@@ -29,8 +29,12 @@ fn measures(c: &mut Criterion) {
     c.bench_function("rms_measures/one_design_prebuilt", |b| {
         b.iter(|| black_box(&car).rms_measures(&Road::SMITH_WANG))
     });
-    let vars = [Parameter::Spring, Parameter::Damper, Parameter::Inertance];
-    let f = RmsFunctions::new(&VEHICLE, &DESIGN, &vars, &Road::SMITH_WANG).unwrap();
+    let vars = [
+        ParallelIsd::SPRING,
+        ParallelIsd::DAMPER,
+        ParallelIsd::INERTER,
+    ];
+    let f = RmsFunctions::new(&VEHICLE, &DESIGN.network(), &vars, &Road::SMITH_WANG).unwrap();
     c.bench_function("rms_measures/compiled_rational_k_c_b", |b| {
         b.iter(|| black_box(&f).eval(black_box(&[1e5, 1e3, 250.0])))
     });
@@ -38,7 +42,13 @@ fn measures(c: &mut Criterion) {
         tyre_damping: 2000.0,
         ..VEHICLE
     };
-    let g = RmsFunctions::new(&seed, &DESIGN, &[Parameter::Inertance], &Road::SMITH_WANG).unwrap();
+    let g = RmsFunctions::new(
+        &seed,
+        &DESIGN.network(),
+        &[ParallelIsd::INERTER],
+        &Road::SMITH_WANG,
+    )
+    .unwrap();
     c.bench_function("rms_measures/compiled_rational_b_tyre_damped", |b| {
         b.iter(|| black_box(&g).eval(black_box(&[250.0])))
     });

@@ -4,7 +4,7 @@
 use crate::h2::{Road, Unbounded, is_hurwitz};
 use crate::measures::{Measure, RmsMeasures};
 use crate::multipoly::MultiPoly;
-use crate::network::{ParallelIsd, Parameter};
+use crate::network::Network;
 use crate::quarter_car::{QuarterCar, Vehicle};
 
 /// Most variables a compiled function takes.
@@ -89,16 +89,16 @@ enum Form {
 }
 
 /// The three squared r.m.s. measures of one vehicle on one road as exact
-/// rational functions of chosen parameters of a [`ParallelIsd`] design.
+/// rational functions of chosen elements (leaves) of a network.
 ///
 /// Building costs a symbolic derivation (milliseconds); each evaluation is a
 /// few dozen multiply–adds plus Routh's test of `Δ(s)` at the point.
 ///
 /// ```
-/// use isd_tf::{Measure, ParallelIsd, Parameter, QuarterCar, Road, RmsFunctions, Vehicle};
+/// use isd_tf::{Measure, ParallelIsd, QuarterCar, Road, RmsFunctions, Vehicle};
 /// let v = Vehicle { sprung_mass: 250.0, unsprung_mass: 35.0, tyre_stiffness: 150e3, tyre_damping: 0.0 };
 /// let base = ParallelIsd { spring: 50e3, damper: 3e3, inertance: 0.0 };
-/// let f = RmsFunctions::new(&v, &base, &[Parameter::Inertance], &Road::SMITH_WANG).unwrap();
+/// let f = RmsFunctions::new(&v, &base.network(), &[ParallelIsd::INERTER], &Road::SMITH_WANG).unwrap();
 /// let at = f.eval(&[100.0]);
 /// let car = QuarterCar::new(&v, &ParallelIsd { inertance: 100.0, ..base }.admittance());
 /// let exact = car.rms_measures(&Road::SMITH_WANG);
@@ -107,9 +107,10 @@ enum Form {
 #[derive(Clone, Debug, PartialEq)]
 pub struct RmsFunctions {
     vehicle: Vehicle,
-    base: ParallelIsd,
+    base: Network,
     road: Road,
-    variables: Vec<Parameter>,
+    /// Leaf indices of the variables.
+    variables: Vec<usize>,
     /// Coefficients of `Δ(s)`, ascending powers.
     delta: Vec<CompiledPoly>,
     /// Comfort, tyre load, travel.
@@ -123,7 +124,7 @@ pub struct RmsFunctions {
 /// Why a set of parameters cannot be compiled.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum CompileError {
-    /// More than [`MAX_VARS`] variables, or one listed twice.
+    /// More than [`MAX_VARS`] variables, one listed twice, or not a leaf.
     Variables,
     /// A polynomial's degree in one variable exceeds the power table.
     DegreeTooHigh,
@@ -132,7 +133,9 @@ pub enum CompileError {
 impl std::fmt::Display for CompileError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(match self {
-            CompileError::Variables => "at most four distinct variables can be compiled",
+            CompileError::Variables => {
+                "at most four distinct leaves of the network can be compiled"
+            }
             CompileError::DegreeTooHigh => "a polynomial's degree exceeds the compiled power table",
         })
     }
@@ -141,22 +144,23 @@ impl std::fmt::Display for CompileError {
 impl std::error::Error for CompileError {}
 
 impl RmsFunctions {
-    /// Derives and compiles the measures, the `variables` free and the
-    /// other parameters fixed at `base`.
+    /// Derives and compiles the measures, the leaves `variables`
+    /// (depth-first indices) free and the others fixed at `base`'s values.
     pub fn new(
         vehicle: &Vehicle,
-        base: &ParallelIsd,
-        variables: &[Parameter],
+        base: &Network,
+        variables: &[usize],
         road: &Road,
     ) -> Result<Self, CompileError> {
         let distinct = variables
             .iter()
             .enumerate()
-            .all(|(i, v)| !variables[..i].contains(v));
+            .all(|(i, v)| !variables[..i].contains(v) && *v < base.leaves());
         if variables.len() > MAX_VARS || !distinct {
             return Err(CompileError::Variables);
         }
-        let sym = QuarterCar::with_ring(vehicle, &base.symbolic_admittance(variables));
+        let unscaled: Vec<(usize, f64, f64)> = variables.iter().map(|&i| (i, 0.0, 1.0)).collect();
+        let sym = QuarterCar::with_ring(vehicle, &base.symbolic_admittance(&unscaled));
         let mut max_power = 0;
         let mut compile = |p: &MultiPoly| {
             max_power = (0..variables.len())
@@ -191,7 +195,7 @@ impl RmsFunctions {
         }
         Ok(Self {
             vehicle: *vehicle,
-            base: *base,
+            base: base.clone(),
             road: *road,
             variables: variables.to_vec(),
             delta,
@@ -201,16 +205,16 @@ impl RmsFunctions {
         })
     }
 
-    /// The variables, in the order [`RmsFunctions::eval`] takes them.
-    pub fn variables(&self) -> &[Parameter] {
+    /// The variables' leaves, in the order [`RmsFunctions::eval`] takes them.
+    pub fn variables(&self) -> &[usize] {
         &self.variables
     }
 
     /// The design at a point.
-    pub fn design(&self, x: &[f64]) -> ParallelIsd {
-        let mut d = self.base;
-        for (&p, &v) in self.variables.iter().zip(x) {
-            d.set(p, v);
+    pub fn design(&self, x: &[f64]) -> Network {
+        let mut d = self.base.clone();
+        for (&leaf, &v) in self.variables.iter().zip(x) {
+            d.set_leaf(leaf, v);
         }
         d
     }

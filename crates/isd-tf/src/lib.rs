@@ -42,9 +42,7 @@ pub use iso::{ISO8608_N0, RoadClass, wk};
 pub use measures::{Measure, RmsMeasures};
 pub use modes::{Mode, Modes};
 pub use multipoly::{Monomial, MultiPoly, Rational};
-pub use network::{
-    Admittance, FlywheelShape, Network, ParallelIsd, Parameter, ball_screw_inertance,
-};
+pub use network::{Admittance, Element, FlywheelShape, Network, ParallelIsd, ball_screw_inertance};
 pub use poly::Poly;
 pub use quarter_car::{Output, QuarterCar, Vehicle};
 pub use ring::Ring;

@@ -141,10 +141,11 @@ impl QuarterCar<MultiPoly> {
     /// the symbolic parameters.
     ///
     /// ```
-    /// use isd_tf::{Measure, ParallelIsd, Parameter, QuarterCar, Road, Vehicle};
+    /// use isd_tf::{Measure, ParallelIsd, QuarterCar, Road, Vehicle};
     /// let v = Vehicle { sprung_mass: 250.0, unsprung_mass: 35.0, tyre_stiffness: 150e3, tyre_damping: 0.0 };
     /// let d = ParallelIsd { spring: 50e3, damper: 3e3, inertance: 100.0 };
-    /// let sym = QuarterCar::with_ring(&v, &d.symbolic_admittance(&[Parameter::Damper, Parameter::Inertance]));
+    /// let vars = [(ParallelIsd::DAMPER, 0.0, 1.0), (ParallelIsd::INERTER, 0.0, 1.0)];
+    /// let sym = QuarterCar::with_ring(&v, &d.network().symbolic_admittance(&vars));
     /// let f = sym.squared_rms_rational(Measure::Comfort, &Road::SMITH_WANG).unwrap();
     /// let exact = QuarterCar::new(&v, &d.admittance()).rms(Measure::Comfort, &Road::SMITH_WANG).unwrap();
     /// assert!((f.eval(&[3e3, 100.0]).sqrt() / exact - 1.0).abs() < 1e-10);

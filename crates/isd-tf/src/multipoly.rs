@@ -13,7 +13,7 @@ pub type Monomial = Vec<u8>;
 /// A sparse polynomial `Σ c·x₀^e₀·x₁^e₁…` in design parameters with real coefficients.
 ///
 /// Variables are numbered; which number means which parameter is decided by
-/// the caller (see [`crate::Parameter`]).
+/// the caller (see [`crate::Network::symbolic_admittance`]).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct MultiPoly {
     terms: BTreeMap<Monomial, f64>,

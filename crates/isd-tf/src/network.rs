@@ -73,64 +73,72 @@ pub struct ParallelIsd {
     pub inertance: f64,
 }
 
-/// A design parameter that may be kept symbolic in the exact rational
-/// functions (see [`ParallelIsd::symbolic_admittance`]).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Parameter {
-    /// Spring stiffness `k`.
-    Spring,
-    /// Damping coefficient `c`.
-    Damper,
-    /// Inertance `b`.
-    Inertance,
-}
-
 impl ParallelIsd {
-    fn admittance_with<R: Ring>(k: R, c: R, b: R) -> Admittance<R> {
-        Admittance {
-            num: Poly::new([k, c, b]),
-            den: Poly::new([R::zero(), R::constant(1.0)]),
-        }
-    }
-
-    /// Sets one parameter's value.
-    pub fn set(&mut self, parameter: Parameter, value: f64) {
-        match parameter {
-            Parameter::Spring => self.spring = value,
-            Parameter::Damper => self.damper = value,
-            Parameter::Inertance => self.inertance = value,
-        }
-    }
+    /// Leaf index of the spring in [`ParallelIsd::network`].
+    pub const SPRING: usize = 0;
+    /// Leaf index of the damper in [`ParallelIsd::network`].
+    pub const DAMPER: usize = 1;
+    /// Leaf index of the inerter in [`ParallelIsd::network`].
+    pub const INERTER: usize = 2;
 
     /// The numeric admittance.
     pub fn admittance(&self) -> Admittance {
-        Self::admittance_with(self.spring, self.damper, self.inertance)
+        Admittance {
+            num: Poly::new([self.spring, self.damper, self.inertance]),
+            den: Poly::new([0.0, 1.0]),
+        }
     }
 
-    /// The admittance with the listed parameters as variables (variable `i`
-    /// is `variables[i]`) and the others fixed at this design's values.
-    pub fn symbolic_admittance(&self, variables: &[Parameter]) -> Admittance<MultiPoly> {
-        let unscaled: Vec<(Parameter, f64, f64)> =
-            variables.iter().map(|&p| (p, 0.0, 1.0)).collect();
-        self.affine_admittance(&unscaled)
+    /// The same layout as a network, `parallel(spring, damper, inerter)`,
+    /// leaves [`ParallelIsd::SPRING`], [`ParallelIsd::DAMPER`] and
+    /// [`ParallelIsd::INERTER`]: what the optimiser and sweeps vary.
+    pub fn network(&self) -> Network {
+        Network::Parallel(vec![
+            Network::Spring(self.spring),
+            Network::Damper(self.damper),
+            Network::Inerter(self.inertance),
+        ])
     }
 
-    /// As [`ParallelIsd::symbolic_admittance`], with parameter `i` equal to
-    /// `offset + scale·tᵢ`: the optimiser's scaled variables, where a box
-    /// `[lo, hi]` becomes `t ∈ [-1, 1]` before anything is expanded.
-    pub fn affine_admittance(&self, variables: &[(Parameter, f64, f64)]) -> Admittance<MultiPoly> {
-        let value = |p: Parameter, v: f64| match variables.iter().position(|q| q.0 == p) {
-            Some(i) => {
-                let (_, offset, scale) = variables[i];
-                MultiPoly::constant(offset) + MultiPoly::var(i) * &MultiPoly::constant(scale)
-            }
-            None => MultiPoly::constant(v),
-        };
-        Self::admittance_with(
-            value(Parameter::Spring, self.spring),
-            value(Parameter::Damper, self.damper),
-            value(Parameter::Inertance, self.inertance),
-        )
+    /// The layout of [`ParallelIsd::network`], when `network` is one.
+    pub fn from_network(network: &Network) -> Option<Self> {
+        match network {
+            Network::Parallel(b) => match b[..] {
+                [
+                    Network::Spring(spring),
+                    Network::Damper(damper),
+                    Network::Inerter(inertance),
+                ] => Some(ParallelIsd {
+                    spring,
+                    damper,
+                    inertance,
+                }),
+                _ => None,
+            },
+            _ => None,
+        }
+    }
+}
+
+/// The kind of a network leaf.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Element {
+    /// Spring (N/m).
+    Spring,
+    /// Damper (N·s/m).
+    Damper,
+    /// Inerter (kg).
+    Inerter,
+}
+
+impl Element {
+    /// Its spec name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Element::Spring => "spring",
+            Element::Damper => "damper",
+            Element::Inerter => "inerter",
+        }
     }
 }
 
@@ -231,6 +239,127 @@ impl Network {
             Network::Parallel(b) | Network::Series(b) => b.iter().map(Network::leaves).sum(),
             _ => 1,
         }
+    }
+
+    /// The leaves depth-first, as `(kind, value)`.
+    pub fn elements(&self) -> Vec<(Element, f64)> {
+        let mut out = Vec::with_capacity(self.leaves());
+        self.visit(&mut |_, n| match n {
+            Network::Spring(k) => out.push((Element::Spring, *k)),
+            Network::Damper(c) => out.push((Element::Damper, *c)),
+            Network::Inerter(b) => out.push((Element::Inerter, *b)),
+            _ => {}
+        });
+        out
+    }
+
+    /// Each leaf's path in the spec's syntax, depth-first:
+    /// `parallel[1].series[0].damper` (just `spring` for a lone leaf).
+    pub fn leaf_paths(&self) -> Vec<String> {
+        let mut out = Vec::with_capacity(self.leaves());
+        self.visit(&mut |path, n| {
+            if let Some(kind) = n.kind() {
+                out.push(if path.is_empty() {
+                    kind.name().to_string()
+                } else {
+                    format!("{path}.{}", kind.name())
+                });
+            }
+        });
+        out
+    }
+
+    /// Calls `f(path of the node, node)` on every node, depth-first, parents first.
+    fn visit(&self, f: &mut impl FnMut(&str, &Network)) {
+        fn go(n: &Network, path: &str, f: &mut impl FnMut(&str, &Network)) {
+            f(path, n);
+            if let Network::Parallel(b) | Network::Series(b) = n {
+                let name = if matches!(n, Network::Series(_)) {
+                    "series"
+                } else {
+                    "parallel"
+                };
+                for (i, child) in b.iter().enumerate() {
+                    let sep = if path.is_empty() { "" } else { "." };
+                    go(child, &format!("{path}{sep}{name}[{i}]"), f);
+                }
+            }
+        }
+        go(self, "", f)
+    }
+
+    /// A leaf's kind; `None` for a node.
+    fn kind(&self) -> Option<Element> {
+        match self {
+            Network::Spring(_) => Some(Element::Spring),
+            Network::Damper(_) => Some(Element::Damper),
+            Network::Inerter(_) => Some(Element::Inerter),
+            _ => None,
+        }
+    }
+
+    /// Sets leaf `index`'s (depth-first) value; `false` when there is no such leaf.
+    pub fn set_leaf(&mut self, index: usize, value: f64) -> bool {
+        fn go(n: &mut Network, index: usize, value: f64, next: &mut usize) -> bool {
+            match n {
+                Network::Spring(v) | Network::Damper(v) | Network::Inerter(v) => {
+                    *next += 1;
+                    if *next - 1 == index {
+                        *v = value;
+                        return true;
+                    }
+                    false
+                }
+                Network::Parallel(b) | Network::Series(b) => {
+                    b.iter_mut().any(|c| go(c, index, value, next))
+                }
+            }
+        }
+        go(self, index, value, &mut 0)
+    }
+
+    /// The passive network the design tends to as every inertance tends to
+    /// zero: inerters removed, a series chain through one removed (it
+    /// carries no force), one-branch nodes collapsed. With it, where each
+    /// leaf went (`None` for removed ones). `None` when nothing is left.
+    pub fn without_inerters(&self) -> Option<(Network, Vec<Option<usize>>)> {
+        fn go(n: &Network, kept: &mut usize, map: &mut Vec<Option<usize>>) -> Option<Network> {
+            match n {
+                Network::Inerter(_) => {
+                    map.push(None);
+                    None
+                }
+                Network::Spring(_) | Network::Damper(_) => {
+                    map.push(Some(*kept));
+                    *kept += 1;
+                    Some(n.clone())
+                }
+                Network::Parallel(b) | Network::Series(b) => {
+                    let series = matches!(n, Network::Series(_));
+                    let start = map.len();
+                    let kept_at = *kept;
+                    let children: Vec<Option<Network>> =
+                        b.iter().map(|c| go(c, kept, map)).collect();
+                    let open = series && children.iter().any(Option::is_none);
+                    let mut left: Vec<Network> = children.into_iter().flatten().collect();
+                    if open || left.is_empty() {
+                        // Nothing of this node survives: unmap its leaves.
+                        for m in &mut map[start..] {
+                            *m = None;
+                        }
+                        *kept = kept_at;
+                        return None;
+                    }
+                    Some(match left.len() {
+                        1 => left.pop().expect("one branch"),
+                        _ if series => Network::Series(left),
+                        _ => Network::Parallel(left),
+                    })
+                }
+            }
+        }
+        let (mut kept, mut map) = (0, Vec::with_capacity(self.leaves()));
+        go(self, &mut kept, &mut map).map(|n| (n, map))
     }
 
     /// The admittance over any [`Ring`], each leaf's value given by

@@ -418,8 +418,8 @@ proptest! {
     /// The exact rational function of (k, c, b) agrees with the numeric value.
     #[test]
     fn rational_in_parameters_matches((v, d) in physical()) {
-        let vars = [Parameter::Spring, Parameter::Damper, Parameter::Inertance];
-        let sym = QuarterCar::with_ring(&v, &d.symbolic_admittance(&vars));
+        let vars = [ParallelIsd::SPRING, ParallelIsd::DAMPER, ParallelIsd::INERTER].map(|i| (i, 0.0, 1.0));
+        let sym = QuarterCar::with_ring(&v, &d.network().symbolic_admittance(&vars));
         let car = QuarterCar::new(&v, &d.admittance());
         let x = [d.spring, d.damper, d.inertance];
         for m in [Measure::TyreLoad, Measure::Travel] {
@@ -446,21 +446,16 @@ proptest! {
     /// (and its verdicts on unboundedness), for every choice of variables.
     #[test]
     fn compiled_functions_match((v, d) in physical(), which in 1usize..8) {
-        let all = [Parameter::Spring, Parameter::Damper, Parameter::Inertance];
-        let vars: Vec<Parameter> = (0..3).filter(|i| which & (1 << i) != 0).map(|i| all[i]).collect();
-        let base = ParallelIsd { spring: 1.0, damper: 1.0, inertance: 1.0 };
-        let base = ParallelIsd {
-            spring: if vars.contains(&Parameter::Spring) { base.spring } else { d.spring },
-            damper: if vars.contains(&Parameter::Damper) { base.damper } else { d.damper },
-            inertance: if vars.contains(&Parameter::Inertance) { base.inertance } else { d.inertance },
-        };
+        let vars: Vec<usize> = (0..3).filter(|i| which & (1 << i) != 0).collect();
+        // The free leaves start at 1, the fixed ones at the design's values.
+        let mut base = d.network();
+        for &i in &vars {
+            base.set_leaf(i, 1.0);
+        }
         let f = RmsFunctions::new(&v, &base, &vars, &Road::SMITH_WANG).unwrap();
-        let x: Vec<f64> = vars.iter().map(|p| match p {
-            Parameter::Spring => d.spring,
-            Parameter::Damper => d.damper,
-            Parameter::Inertance => d.inertance,
-        }).collect();
-        prop_assert_eq!(f.design(&x), d);
+        let values = [d.spring, d.damper, d.inertance];
+        let x: Vec<f64> = vars.iter().map(|&i| values[i]).collect();
+        prop_assert_eq!(f.design(&x), d.network());
         let got = f.eval(&x);
         let want = QuarterCar::new(&v, &d.admittance()).rms_measures(&Road::SMITH_WANG);
         for m in Measure::ALL {
@@ -1020,4 +1015,72 @@ proptest! {
             prop_assert!((got / exact - 1.0).abs() < 1e-7, "{m:?}: {got} vs {exact} for {net} with {vars:?}");
         }
     }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    /// Leaf access (`elements`, `set_leaf`, `leaf_paths`) agrees with the
+    /// independent tree walks above, and `without_inerters` is the limit of
+    /// the admittance as every inertance tends to zero.
+    #[test]
+    fn leaves_and_the_passive_limit(net in network(), pick in any::<u8>()) {
+        let n = net.leaves();
+        let k = pick as usize % n;
+        let elements = net.elements();
+        prop_assert_eq!(elements.len(), n);
+        prop_assert_eq!(net.leaf_paths().len(), n);
+        prop_assert_eq!(elements[k].1, leaf_value(&net, k));
+        let mut set = net.clone();
+        prop_assert!(set.set_leaf(k, 1234.5));
+        prop_assert_eq!(&set, &with_leaf(&net, k, 1234.5));
+        prop_assert!(!set.set_leaf(n, 1.0));
+
+        let (passive, map) = net.without_inerters().expect("a spring path survives");
+        prop_assert_eq!(map.len(), n);
+        let kept = passive.elements();
+        for (i, m) in map.iter().enumerate() {
+            if let Some(j) = m {
+                prop_assert_eq!(kept[*j], elements[i]);
+            }
+        }
+        prop_assert_eq!(map.iter().flatten().count(), kept.len());
+        let mut tiny = net.clone();
+        for (i, (kind, b)) in elements.iter().enumerate() {
+            if *kind == Element::Inerter {
+                tiny.set_leaf(i, b * 1e-9);
+            }
+        }
+        for w in [0.7, 9.0, 80.0] {
+            let s = Complex64::new(0.0, w);
+            let (a, b) = (network_y(&tiny, s), network_y(&passive, s));
+            prop_assert!((a - b).norm() <= 1e-5 * b.norm(), "{net} → {passive} at {w}: {a} vs {b}");
+        }
+    }
+}
+
+#[test]
+fn leaf_paths_follow_the_spec_syntax() {
+    let net = Network::Parallel(vec![
+        Network::Spring(36e3),
+        Network::Series(vec![Network::Damper(2400.0), Network::Inerter(120.0)]),
+    ]);
+    assert_eq!(
+        net.leaf_paths(),
+        [
+            "parallel[0].spring",
+            "parallel[1].series[0].damper",
+            "parallel[1].series[1].inerter"
+        ]
+    );
+    let (passive, map) = net.without_inerters().unwrap();
+    assert_eq!(passive, Network::Spring(36e3));
+    assert_eq!(map, [Some(0), None, None]);
+    let p = ParallelIsd {
+        spring: 1.0,
+        damper: 2.0,
+        inertance: 3.0,
+    };
+    assert_eq!(ParallelIsd::from_network(&p.network()), Some(p));
+    assert_eq!(p.network().admittance(), p.admittance());
 }
