@@ -19,6 +19,7 @@
 //! ```
 
 mod compiled;
+mod energy;
 mod frequency;
 mod h2;
 mod iso;

@@ -78,6 +78,9 @@ pub struct QuarterCar<R: Ring = f64> {
     tyre_stiffness: R,
     /// `T = k_t + c_t s`.
     tyre: Poly<R>,
+    /// How the road enters: `T` (seed eq. 2, the tyre damper fed by the
+    /// road velocity) or `k_t` alone ([`QuarterCar::road_through_tyre_spring`]).
+    road: Poly<R>,
     /// Numerator of the suspension dynamic stiffness.
     p: Poly<R>,
     /// Denominator of the suspension dynamic stiffness.
@@ -105,12 +108,22 @@ impl<R: Ring> QuarterCar<R> {
             sprung_mass: ms,
             unsprung_mass: mu,
             tyre_stiffness: kt,
+            road: tyre.clone(),
             tyre,
             p,
             q,
             a,
             delta,
         }
+    }
+
+    /// The other reading of the tyre: its damper acts on the wheel velocity
+    /// alone (`c_t ż_u`), so the road enters through the tyre spring only
+    /// (`k_t z_r` instead of `(k_t + c_t s) z_r`). `Δ` is unchanged; every
+    /// numerator has `k_t` in place of `T(s)`.
+    pub fn road_through_tyre_spring(mut self) -> Self {
+        self.road = Poly::new([self.tyre_stiffness.clone()]);
+        self
     }
 
     /// The characteristic polynomial `Δ(s)`.
@@ -157,19 +170,23 @@ impl<R: Ring> QuarterCar<R> {
     fn numerator(&self, output: Output, drop: usize) -> Poly<R> {
         let s2 = 2 - drop;
         match output {
-            Output::SprungDisplacement => &self.tyre * &self.p,
-            Output::UnsprungDisplacement => &self.tyre * &self.a,
-            Output::BodyAcceleration => (&self.tyre * &self.p).shift(s2),
-            Output::UnsprungAcceleration => (&self.tyre * &self.a).shift(s2),
-            Output::SuspensionTravel => (-&(&self.tyre * &self.q))
+            Output::SprungDisplacement => &self.road * &self.p,
+            Output::UnsprungDisplacement => &self.road * &self.a,
+            Output::BodyAcceleration => (&self.road * &self.p).shift(s2),
+            Output::UnsprungAcceleration => (&self.road * &self.a).shift(s2),
+            Output::SuspensionTravel => (-&(&self.road * &self.q))
                 .scale(&self.sprung_mass)
                 .shift(s2),
             Output::TyreLoad => {
+                // k_t (z_u − z_r) = k_t (road·A − Δ)/Δ = −k_t (s² inner + (T − road) A)/Δ;
+                // T − road is 0 or c_t s, so the numerator keeps the factor s^drop.
                 let ms = self.sprung_mass.clone();
                 let mu = self.unsprung_mass.clone();
                 let inner =
                     &self.q.scale(&(ms.clone() * &mu)).shift(2) + &self.p.scale(&(ms + &mu));
-                (-&inner).scale(&self.tyre_stiffness).shift(s2)
+                let unexcited = &(&self.tyre - &self.road) * &self.a;
+                let total = &inner.shift(2) + &unexcited;
+                (-&total).scale(&self.tyre_stiffness).unshift(drop)
             }
         }
     }

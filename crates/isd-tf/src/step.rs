@@ -370,6 +370,55 @@ impl StepResponse {
     pub fn duration(&self) -> f64 {
         self.duration
     }
+
+    /// `∫_0^T y(t)² dt` of output `k` (index into [`StepResponse::outputs`]),
+    /// in closed form: on each segment `y = a + b·u + Σ κⱼ e^{λⱼ u}` (each
+    /// pole with its conjugate), and every product integrates exactly.
+    pub fn integral_of_square(&self, k: usize) -> f64 {
+        let mut total = 0.0;
+        for seg in &self.segments {
+            let len = seg.end - seg.start;
+            let piece = &seg.pieces[k];
+            let mut exps: Vec<(Complex64, Complex64)> = Vec::with_capacity(2 * self.poles.len());
+            for (&c, &(p, w)) in piece.c.iter().zip(&self.poles) {
+                exps.push((0.5 * w * c, p));
+                exps.push((0.5 * w * c.conj(), p.conj()));
+            }
+            let (a, b) = (piece.a, piece.b);
+            let mut sum = Complex64::new(
+                a * a * len + a * b * len * len + b * b * len * len * len / 3.0,
+                0.0,
+            );
+            for &(kj, lj) in &exps {
+                sum += 2.0 * kj * (a * e0(lj, len) + b * e1(lj, len));
+                for &(kl, ll) in &exps {
+                    sum += kj * kl * e0(lj + ll, len);
+                }
+            }
+            total += sum.re;
+        }
+        total
+    }
+}
+
+/// `∫_0^L e^{λu} du`, accurate for small `|λL|`.
+fn e0(lambda: Complex64, len: f64) -> Complex64 {
+    let z = lambda * len;
+    if z.norm() < 1e-4 {
+        len * (1.0 + z / 2.0 + z * z / 6.0)
+    } else {
+        (z.exp() - 1.0) / lambda
+    }
+}
+
+/// `∫_0^L u e^{λu} du`, accurate for small `|λL|`.
+fn e1(lambda: Complex64, len: f64) -> Complex64 {
+    let z = lambda * len;
+    if z.norm() < 1e-4 {
+        len * len * (0.5 + z / 3.0 + z * z / 8.0)
+    } else {
+        (len * z.exp() - e0(lambda, len)) / lambda
+    }
 }
 
 fn consider(best: &mut Peak, t: f64, y: f64) {

@@ -1084,3 +1084,94 @@ fn leaf_paths_follow_the_spec_syntax() {
     assert_eq!(ParallelIsd::from_network(&p.network()), Some(p));
     assert_eq!(p.network().admittance(), p.admittance());
 }
+
+/// The other tyre reading solved directly: the road acts through the tyre
+/// spring only, the tyre damper on the wheel velocity: (z_s, z_u).
+fn direct_spring_input(v: &Vehicle, d: &impl Strut, s: Complex64) -> (Complex64, Complex64) {
+    let ksus = d.ksus(s);
+    let tyre = v.tyre_stiffness + v.tyre_damping * s;
+    let a11 = v.sprung_mass * s * s + ksus;
+    let a22 = v.unsprung_mass * s * s + ksus + tyre;
+    let det = a11 * a22 - ksus * ksus;
+    let force = Complex64::new(v.tyre_stiffness, 0.0);
+    (ksus * force / det, a11 * force / det)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(100))]
+
+    /// The tyre-spring reading against its equations of motion, tyre load included.
+    #[test]
+    fn road_through_the_tyre_spring_matches_its_direct_solve((v, d) in physical()) {
+        let car = QuarterCar::new(&v, &d.admittance()).road_through_tyre_spring();
+        for w in [0.5, 7.0, 60.0, 400.0] {
+            let s = Complex64::new(0.0, w);
+            let (zs, zu) = direct_spring_input(&v, &d, s);
+            let want = [
+                (Output::SprungDisplacement, zs),
+                (Output::UnsprungDisplacement, zu),
+                (Output::BodyAcceleration, s * s * zs),
+                (Output::UnsprungAcceleration, s * s * zu),
+                (Output::SuspensionTravel, zs - zu),
+                (Output::TyreLoad, v.tyre_stiffness * (zu - 1.0)),
+            ];
+            for (o, b) in want {
+                let a = car.tf(o).eval_jw(w);
+                prop_assert!((a - b).norm() <= 1e-8 * b.norm().max(1e-300), "{o:?} at {w}: {a} vs {b}");
+                let av = car.velocity_tf(o).eval_jw(w) * s;
+                prop_assert!((av - b).norm() <= 1e-8 * b.norm().max(1e-300), "{o:?} per velocity at {w}");
+            }
+        }
+    }
+
+    /// Step energy after 0⁺ (closed form, strictly proper part) against the
+    /// exact modal response squared and integrated in closed form over a
+    /// window long enough for it to decay, and that integral against
+    /// Gauss–Legendre quadrature of the response; the rational function of
+    /// the inertance against the numeric value.
+    #[test]
+    fn step_energy_matches_the_time_domain((v, d) in physical(), spring_input in any::<bool>()) {
+        let make = |car: QuarterCar| if spring_input { car.road_through_tyre_spring() } else { car };
+        let car = make(QuarterCar::new(&v, &d.admittance()));
+        let poles = car.characteristic().roots().unwrap();
+        let slowest = poles.iter().map(|p| -p.re).fold(f64::INFINITY, f64::min);
+        prop_assume!(slowest > 0.05 && poles.iter().all(|p| -p.re >= 1e-3 * p.norm()));
+        let window = 40.0 / slowest;
+        let outputs = [Output::BodyAcceleration, Output::UnsprungAcceleration, Output::SuspensionTravel, Output::TyreLoad];
+        let response = car.step_response(&outputs, &StepInput { height: 1.0, duration: window, rise_time: 0.0 });
+        let Ok(response) = response else { return Ok(()) };
+        for (k, o) in outputs.iter().enumerate() {
+            let exact = car.step_energy(*o).unwrap();
+            let modal = response.integral_of_square(k);
+            prop_assert!((modal / exact - 1.0).abs() < 1e-7, "{o:?}: modal {modal} vs closed form {exact}");
+        }
+        // The closed-form window integral against quadrature, on a short window.
+        let short = car.step_response(&outputs, &StepInput { height: 1.0, duration: 0.3, rise_time: 0.0 }).unwrap();
+        let fastest = poles.iter().map(|p| p.norm()).fold(0.0, f64::max);
+        let panels = ((0.3 * fastest).ceil() as usize * 4).clamp(64, 200_000);
+        for k in 0..outputs.len() {
+            let q = gauss_legendre(0.0, 0.3, panels, |t| short.eval(t)[k].powi(2));
+            let c = short.integral_of_square(k);
+            prop_assert!((q / c - 1.0).abs() < 1e-8, "{:?}: quadrature {q} vs closed form {c}", outputs[k]);
+        }
+        // Exact in the inertance.
+        let sym = QuarterCar::with_ring(&v, &d.network().symbolic_admittance(&[(ParallelIsd::INERTER, 0.0, 1.0)]));
+        let sym = if spring_input { sym.road_through_tyre_spring() } else { sym };
+        let r = sym.step_energy_rational(Output::BodyAcceleration).unwrap();
+        let e = car.step_energy(Output::BodyAcceleration).unwrap();
+        prop_assert!((r.eval(&[d.inertance]) / e - 1.0).abs() < 1e-8);
+    }
+}
+
+/// Composite 8-point Gauss–Legendre quadrature of `f` over `[a, b]`.
+fn gauss_legendre(a: f64, b: f64, panels: usize, f: impl Fn(f64) -> f64) -> f64 {
+    const X: [f64; 4] = [0.183_434_642_495_649_8, 0.525_532_409_916_329, 0.796_666_477_413_626_7, 0.960_289_856_497_536_3];
+    const W: [f64; 4] = [0.362_683_783_378_362, 0.313_706_645_877_887_3, 0.222_381_034_453_374_5, 0.101_228_536_290_376_3];
+    let h = (b - a) / panels as f64;
+    (0..panels)
+        .map(|i| {
+            let mid = a + (i as f64 + 0.5) * h;
+            X.iter().zip(&W).map(|(x, w)| w * (f(mid - 0.5 * h * x) + f(mid + 0.5 * h * x))).sum::<f64>() * 0.5 * h
+        })
+        .sum()
+}
