@@ -1,9 +1,8 @@
 # Shortcuts; every recipe is one plain cargo command (see README.md).
 
-# The main job: the seed paper's designs, r.m.s. measures and step peaks
+# The main job: the design review of the seed paper
 run:
-    cargo run --release -- norms specs/paper-2022.json
-    cargo run --release -- step specs/paper-2022.json
+    cargo run --release -- report specs/paper-2022.json --out reports/paper-2022
 
 # Every test (unit, property, doc and end-to-end), as CI runs them
 test:

@@ -17,6 +17,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// The design-review report: report.md, report.json and SVG figures in --out (and the paper's claims checked, when the spec gives them).
+    Report(ReportArgs),
     /// r.m.s. comfort (body acceleration), tyre load, travel and ISO 2631-1 comfort on the spec's random road, and H∞ peaks.
     Norms(NormsArgs),
     /// Exact peaks of body and wheel displacement and acceleration after the spec's road step.
@@ -33,6 +35,15 @@ enum Command {
     Pareto(ParetoArgs),
     /// Print the JSON Schema of spec files.
     Schema,
+}
+
+#[derive(Args)]
+struct ReportArgs {
+    /// The spec file (JSON).
+    spec: PathBuf,
+    /// The folder to write into (created if missing).
+    #[arg(long)]
+    out: PathBuf,
 }
 
 #[derive(Args)]
@@ -313,6 +324,25 @@ fn run(cli: Cli) -> Result<String, Failure> {
             }
         }
         Command::Sweep(a) => sweep(&a)?,
+        Command::Report(a) => {
+            let model = isd_spec::load(&a.spec).map_err(|e| usage(e.to_string()))?;
+            let report = isd_report::report(&model);
+            report.write(&a.out).map_err(|e| Failure {
+                status: 1,
+                message: format!("{}: {e}", a.out.display()),
+            })?;
+            // Unbounded quantities are part of the report (its Warnings section), not errors.
+            let mut out = format!(
+                "wrote {} files to {} ({} notes on unbounded or uncomputed quantities in report.md)\n",
+                report.files.len(),
+                a.out.display(),
+                report.doc.warnings.len()
+            );
+            for v in &report.doc.summary.verdicts {
+                out += &format!("- {v}\n");
+            }
+            out
+        }
         Command::Optimise(a) => {
             let study = a.search.study(a.objective.0.clone())?;
             let doc =

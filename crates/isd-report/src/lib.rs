@@ -8,15 +8,22 @@
 mod bode;
 mod norms;
 mod optimise;
+mod paper;
+mod plots;
+mod review;
 mod step;
 mod sweep;
 mod tf;
 
 pub use bode::{BodeDesign, BodeDoc, FrequencyGrid, Response, bode};
-pub use norms::{NormsDesign, NormsDoc, norms};
+pub use norms::{HinfDoc, NormsDesign, NormsDoc, norms};
 pub use optimise::{
     CatalogueDoc, ConstraintDoc, OptimalDesign, OptimiseDoc, ParetoDoc, ParetoPointDoc, SolverDoc,
     measure_unit, optimise, pareto,
+};
+pub use paper::{ClaimDoc, ConsistencyDoc, CrossingDoc, NominalDoc, PitchPenaltyDoc};
+pub use review::{
+    PeakValued, PlotDoc, Report, ReviewDesign, ReviewDoc, SummaryDoc, Valued, report,
 };
 pub use step::{StepDesign, StepDoc, step};
 pub use sweep::SweepFormat;

@@ -370,7 +370,10 @@ impl ParetoDoc {
                 self.objectives[0], self.objectives[1], "spring", "damper", "inertance"
             )
         } else {
-            format!("{:>14} {:>14}  design\n", self.objectives[0], self.objectives[1])
+            format!(
+                "{:>14} {:>14}  design\n",
+                self.objectives[0], self.objectives[1]
+            )
         };
         for p in &self.points {
             let d = &p.design;

@@ -20,10 +20,14 @@
 mod model;
 mod raw;
 
-pub use model::{AddedMass, Design, InerterGeometry, Model, Roles, Suspension};
+pub use model::{
+    AddedMass, Claim, Design, InerterGeometry, Model, Paper, Report, ReportOptimise, Roles,
+    Suspension,
+};
 pub use raw::{
-    DesignSpec, FlywheelShapeSpec, InerterLeaf, InerterSpec, NetworkSpec, RoadClassSpec, RoadSpec,
-    Spec, StepSpec, VehicleSpec,
+    ClaimSpec, DesignSpec, FlywheelShapeSpec, InerterLeaf, InerterSpec, NetworkSpec, NominalSpec,
+    PaperSpec, QuantitySpec, ReportOptimiseSpec, ReportSpec, RoadClassSpec, RoadSpec, Spec,
+    StepSpec, VehicleSpec,
 };
 
 use std::fmt;

@@ -1,11 +1,12 @@
 //! Validation: from the spec as written to the model isd-tf computes on.
 
 use crate::raw::{
-    DesignSpec, FlywheelShapeSpec, InerterLeaf, InerterSpec, NetworkSpec, Spec, TerminalSpec,
+    DesignSpec, FlywheelShapeSpec, InerterLeaf, InerterSpec, NetworkSpec, QuantitySpec, ReportSpec,
+    Spec, TerminalSpec,
 };
 use isd_tf::{
-    Admittance, Element, FlywheelShape, Network, ParallelIsd, QuarterCar, Road, StepInput, Vehicle,
-    ball_screw_inertance,
+    Admittance, Element, FlywheelShape, Measure, Network, Output, ParallelIsd, QuarterCar, Road,
+    StepInput, Vehicle, ball_screw_inertance,
 };
 
 /// A validated spec.
@@ -21,6 +22,60 @@ pub struct Model {
     pub road: Road,
     /// Road step.
     pub step: StepInput,
+    /// What the design-review report adds.
+    pub report: Report,
+}
+
+/// The report's extras, validated: designs by index into [`Model::designs`].
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Report {
+    /// The design changes are measured against; `None` when the spec has
+    /// no design without an inerter and names none.
+    pub reference: Option<usize>,
+    /// A paper's claims.
+    pub paper: Option<Paper>,
+    /// A certified optimisation of one design's inertance.
+    pub optimise: Option<ReportOptimise>,
+}
+
+/// A paper's claims.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Paper {
+    /// Citation.
+    pub title: String,
+    /// The stated ball screw: pitch (m), flywheel mass (kg), flywheel size
+    /// as stated (m), and the inertance stated to follow (kg).
+    pub nominal: Option<[f64; 4]>,
+    /// The claims.
+    pub claims: Vec<Claim>,
+    /// Designs of the pitch sweep (same spring, damper and flywheel inertia).
+    pub pitch_sweep: Vec<usize>,
+    /// Designs of the flywheel-mass sweep (same spring, damper, pitch, radius and shape).
+    pub mass_sweep: Vec<usize>,
+}
+
+/// One claim of a paper.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Claim {
+    /// Identifier.
+    pub id: String,
+    /// The design.
+    pub design: usize,
+    /// The step-response output.
+    pub output: Output,
+    /// The paper's change against the reference (%).
+    pub percent: f64,
+}
+
+/// A certified optimisation for the report.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReportOptimise {
+    /// The design (parallel layout).
+    pub design: usize,
+    /// The objective.
+    pub objective: Measure,
+    /// Inertance bounds (kg).
+    pub inertance: (f64, f64),
 }
 
 /// A validated design.
@@ -247,12 +302,20 @@ impl Spec {
             duration: positive("step.duration", s.duration)?,
             rise_time: non_negative("step.rise_time", s.rise_time)?,
         };
+        let mut report = self
+            .report
+            .as_ref()
+            .map_or_else(|| Ok(Report::default()), |r| r.validate(&designs))?;
+        if report.reference.is_none() {
+            report.reference = designs.iter().position(|d| d.suspension.inertance() == 0.0);
+        }
         Ok(Model {
             name: self.name.clone(),
             vehicle,
             designs,
             road,
             step,
+            report,
         })
     }
 }
@@ -541,5 +604,161 @@ impl InerterSpec {
             flywheel,
         };
         Ok((ball_screw_inertance(pitch, inertia), Some(geometry)))
+    }
+}
+
+impl ReportSpec {
+    fn validate(&self, designs: &[Design]) -> Result<Report, Invalid> {
+        let find = |path: &str, name: &str| {
+            designs.iter().position(|d| d.name == name).ok_or_else(|| {
+                let names: Vec<&str> = designs.iter().map(|d| d.name.as_str()).collect();
+                (
+                    path.to_string(),
+                    format!("names no design {name:?} (the designs are {names:?})"),
+                )
+            })
+        };
+        let reference = self
+            .reference
+            .as_ref()
+            .map(|r| find("report.reference", r))
+            .transpose()?;
+        let paper = match &self.paper {
+            None => None,
+            Some(p) => {
+                let nominal = match &p.nominal {
+                    None => None,
+                    Some(n) => Some([
+                        positive("report.paper.nominal.pitch", n.pitch)?,
+                        positive("report.paper.nominal.flywheel_mass", n.flywheel_mass)?,
+                        positive("report.paper.nominal.flywheel_size", n.flywheel_size)?,
+                        positive("report.paper.nominal.inertance", n.inertance)?,
+                    ]),
+                };
+                let mut claims = Vec::with_capacity(p.claims.len());
+                for (i, c) in p.claims.iter().enumerate() {
+                    let at = format!("report.paper.claims[{i}]");
+                    if p.claims[..i].iter().any(|d| d.id == c.id) {
+                        return Err((format!("{at}.id"), format!("repeats the id {:?}", c.id)));
+                    }
+                    if !c.percent.is_finite() {
+                        return Err((format!("{at}.percent"), "must be a number".into()));
+                    }
+                    claims.push(Claim {
+                        id: c.id.clone(),
+                        design: find(&format!("{at}.design"), &c.design)?,
+                        output: match c.quantity {
+                            QuantitySpec::SprungDisplacement => Output::SprungDisplacement,
+                            QuantitySpec::SprungAcceleration => Output::BodyAcceleration,
+                            QuantitySpec::UnsprungDisplacement => Output::UnsprungDisplacement,
+                            QuantitySpec::UnsprungAcceleration => Output::UnsprungAcceleration,
+                        },
+                        percent: c.percent,
+                    });
+                }
+                let sweep = |key: &str,
+                             names: &[String],
+                             same: &dyn Fn(&Design, &Design) -> bool| {
+                    let mut out: Vec<usize> = Vec::with_capacity(names.len());
+                    for (i, n) in names.iter().enumerate() {
+                        let at = format!("report.paper.{key}[{i}]");
+                        let k = find(&at, n)?;
+                        let d = &designs[k];
+                        if d.suspension.parallel().is_none() || d.geometry.is_none() {
+                            return Err((
+                                at,
+                                format!(
+                                    "{n:?} must be a parallel design with a ball-screw inerter"
+                                ),
+                            ));
+                        }
+                        if let Some(&first) = out.first() {
+                            if !same(&designs[first], d) {
+                                return Err((
+                                    at,
+                                    format!(
+                                        "{n:?} must differ from {:?} only in what the sweep varies",
+                                        designs[first].name
+                                    ),
+                                ));
+                            }
+                        }
+                        out.push(k);
+                    }
+                    Ok::<_, Invalid>(out)
+                };
+                let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * a.abs().max(b.abs());
+                let parallel_same = |a: &Design, b: &Design| {
+                    let (pa, pb) = (a.suspension.parallel(), b.suspension.parallel());
+                    matches!((pa, pb), (Some(x), Some(y)) if x.spring == y.spring && x.damper == y.damper)
+                        && a.added_mass == b.added_mass
+                };
+                let pitch_sweep = sweep("pitch_sweep", &p.pitch_sweep, &|a, b| {
+                    parallel_same(a, b)
+                        && matches!((a.geometry, b.geometry), (Some(x), Some(y)) if close(x.flywheel_inertia, y.flywheel_inertia))
+                })?;
+                let mass_sweep = sweep("mass_sweep", &p.mass_sweep, &|a, b| {
+                    parallel_same(a, b)
+                        && matches!((a.geometry, b.geometry), (Some(x), Some(y))
+                            if x.pitch == y.pitch && matches!((x.flywheel, y.flywheel), (Some(f), Some(g)) if f.1 == g.1 && f.2 == g.2))
+                })?;
+                if let Some(&k) = mass_sweep.first() {
+                    if designs[k].geometry.and_then(|g| g.flywheel).is_none() {
+                        return Err((
+                            "report.paper.mass_sweep[0]".into(),
+                            "needs flywheel_mass and flywheel_radius".into(),
+                        ));
+                    }
+                }
+                Some(Paper {
+                    title: p.title.clone(),
+                    nominal,
+                    claims,
+                    pitch_sweep,
+                    mass_sweep,
+                })
+            }
+        };
+        let optimise = match &self.optimise {
+            None => None,
+            Some(o) => {
+                let design = find("report.optimise.design", &o.design)?;
+                if designs[design].suspension.parallel().is_none() {
+                    return Err((
+                        "report.optimise.design".into(),
+                        "must be a parallel spring–damper–inerter design".into(),
+                    ));
+                }
+                let objective = Measure::EVERY
+                    .into_iter()
+                    .find(|m| m.name() == o.objective)
+                    .ok_or_else(|| {
+                        (
+                            "report.optimise.objective".to_string(),
+                            format!(
+                                "{:?} is not comfort, tyre_load, travel or comfort_iso2631",
+                                o.objective
+                            ),
+                        )
+                    })?;
+                let [lo, hi] = o.inertance;
+                if !(lo.is_finite() && hi.is_finite() && lo >= 0.0 && hi > lo) {
+                    return Err((
+                        "report.optimise.inertance".into(),
+                        format!("must be [min, max] with 0 ≤ min < max (got [{lo}, {hi}])"),
+                    ));
+                }
+                Some(ReportOptimise {
+                    design,
+                    objective,
+                    inertance: (lo, hi),
+                })
+            }
+        };
+        Ok(Report {
+            reference,
+            paper,
+            optimise,
+        })
     }
 }

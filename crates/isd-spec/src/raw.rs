@@ -19,6 +19,99 @@ pub struct Spec {
     /// Road step for the step response (default 0.11 m over 3 s).
     #[serde(default)]
     pub step: Option<StepSpec>,
+    /// What `isd report` adds: the reference design, a paper's claims to
+    /// check, a certified optimisation.
+    #[serde(default)]
+    pub report: Option<ReportSpec>,
+}
+
+/// The design-review report's extras.
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ReportSpec {
+    /// The design changes are measured against (default: the first design without an inerter).
+    #[serde(default)]
+    pub reference: Option<String>,
+    /// A published paper whose numbers are checked.
+    #[serde(default)]
+    pub paper: Option<PaperSpec>,
+    /// A certified optimisation of one design's inertance.
+    #[serde(default)]
+    pub optimise: Option<ReportOptimiseSpec>,
+}
+
+/// A paper's stated numbers, checked claim by claim.
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct PaperSpec {
+    /// Citation.
+    pub title: String,
+    /// The ball screw the paper states, and the inertance it says follows.
+    #[serde(default)]
+    pub nominal: Option<NominalSpec>,
+    /// Percent changes of step-response peaks against the reference.
+    pub claims: Vec<ClaimSpec>,
+    /// Designs of the paper's pitch sweep (fixed flywheel inertia), for the curves against pitch.
+    #[serde(default)]
+    pub pitch_sweep: Vec<String>,
+    /// Designs of the paper's flywheel-mass sweep (fixed pitch and radius).
+    #[serde(default)]
+    pub mass_sweep: Vec<String>,
+}
+
+/// The paper's nominal ball screw.
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct NominalSpec {
+    /// Screw pitch (m).
+    pub pitch: f64,
+    /// Flywheel mass (kg).
+    pub flywheel_mass: f64,
+    /// The flywheel size as the paper states it (m).
+    pub flywheel_size: f64,
+    /// The inertance the paper says follows (kg).
+    pub inertance: f64,
+}
+
+/// One claim: the paper's percent change of a step-response quantity of a
+/// design against the reference design.
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ClaimSpec {
+    /// Identifier, e.g. `sprung_displacement_b250`.
+    pub id: String,
+    /// The design it is about.
+    pub design: String,
+    /// The quantity.
+    pub quantity: QuantitySpec,
+    /// The paper's change (%), negative for a reduction.
+    pub percent: f64,
+}
+
+/// A step-response quantity the paper reports.
+#[derive(Debug, Clone, Copy, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum QuantitySpec {
+    /// Body displacement.
+    SprungDisplacement,
+    /// Body acceleration.
+    SprungAcceleration,
+    /// Wheel displacement.
+    UnsprungDisplacement,
+    /// Wheel acceleration.
+    UnsprungAcceleration,
+}
+
+/// A certified optimisation of a design's inertance for the report.
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ReportOptimiseSpec {
+    /// The design whose inertance is optimised (parallel layout).
+    pub design: String,
+    /// `comfort`, `tyre_load`, `travel` or `comfort_iso2631`.
+    pub objective: String,
+    /// Inertance bounds `[min, max]` (kg).
+    pub inertance: [f64; 2],
 }
 
 /// Masses and tyre (SI units).

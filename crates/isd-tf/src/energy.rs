@@ -33,9 +33,8 @@ impl<R: Ring> QuarterCar<R> {
             return Ok((v, R::constant(1.0)));
         }
         let (nn, dn) = (v.num.coeffs()[n].clone(), v.den.coeffs()[n].clone());
-        let reduced = Poly::new(
-            (0..n).map(|k| v.num.coeff(k) * &dn - nn.clone() * &v.den.coeff(k)),
-        );
+        let reduced =
+            Poly::new((0..n).map(|k| v.num.coeff(k) * &dn - nn.clone() * &v.den.coeff(k)));
         Ok((Tf::new(reduced, v.den), dn))
     }
 }

@@ -1,0 +1,1081 @@
+//! `isd report`: the design-review report. One [`ReviewDoc`] holds every
+//! number; report.md, report.json and the SVG figures are all drawn from
+//! it, so nothing in the markdown is typed by hand.
+
+use crate::norms::HinfDoc;
+use crate::paper::{
+    self, ClaimDoc, ConsistencyDoc, Curve, NominalDoc, PitchPenaltyDoc, PitchSweep, Readings,
+};
+use crate::plots::{self, Panel, Series};
+use crate::{DesignInfo, ModesDoc, OptimiseDoc};
+use isd_spec::{Design, Model, Paper};
+use isd_tf::{Output, QuarterCar, StepInput, ball_screw_inertance};
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// A value and its change against the reference design.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Valued {
+    /// The value (SI units); `null` when unbounded or not computed.
+    pub value: Option<f64>,
+    /// `100·(value/reference − 1)` (%).
+    pub change_percent: Option<f64>,
+}
+
+/// A step-response peak and its change.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PeakValued {
+    /// `sup |y|` over `(0, T]` (m or m/s²).
+    pub value: Option<f64>,
+    /// Where (s).
+    pub time: Option<f64>,
+    /// Change against the reference (%).
+    pub change_percent: Option<f64>,
+}
+
+/// One design in the review.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ReviewDesign {
+    /// The design.
+    #[serde(flatten)]
+    pub design: DesignInfo,
+    /// Modes; `null` when the poles could not be computed.
+    pub modes: Option<ModesDoc>,
+    /// r.m.s. measures on the spec's road: comfort, tyre_load, travel, comfort_iso2631.
+    pub rms: BTreeMap<&'static str, Valued>,
+    /// Step-response peaks (the model as written).
+    pub step: BTreeMap<&'static str, PeakValued>,
+    /// H∞ peak of each output per unit road displacement.
+    pub hinf: BTreeMap<&'static str, HinfDoc>,
+}
+
+/// The top of the report.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SummaryDoc {
+    /// The design with the least value of each r.m.s. measure (bounded ones only).
+    pub best: BTreeMap<&'static str, Option<String>>,
+    /// The verdicts, one sentence each.
+    pub verdicts: Vec<String>,
+}
+
+/// One figure.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PlotDoc {
+    /// File name in the report folder.
+    pub file: String,
+    /// What it shows.
+    pub title: String,
+}
+
+/// The report.json document.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ReviewDoc {
+    /// Spec name.
+    pub spec: String,
+    /// The design changes are measured against; `null` when there is none.
+    pub reference: Option<String>,
+    /// Road roughness κ (m³/cycle) and speed (m/s) of the r.m.s. measures.
+    pub road: [f64; 2],
+    /// Step height (m), window (s) and rise time (s).
+    pub step: [f64; 3],
+    /// Summary and verdicts.
+    pub summary: SummaryDoc,
+    /// Every design.
+    pub designs: Vec<ReviewDesign>,
+    /// The certified optimum the spec asks for.
+    pub optimum: Option<OptimiseDoc>,
+    /// The paper checked, when the spec gives one.
+    pub paper: Option<String>,
+    /// Its claims, each checked.
+    pub claims: Vec<ClaimDoc>,
+    /// Claims about designs with the same dynamics, which must agree.
+    pub paper_consistency: Vec<ConsistencyDoc>,
+    /// The paper's nominal inertance against its stated ball screw.
+    pub nominal: Option<NominalDoc>,
+    /// Where the body acceleration returns to the passive value along the pitch sweep.
+    pub pitch_penalty: Option<PitchPenaltyDoc>,
+    /// The figures.
+    pub plots: Vec<PlotDoc>,
+    /// What could not be computed, and why.
+    pub warnings: Vec<String>,
+}
+
+/// The report: its document and the files it makes.
+pub struct Report {
+    /// report.json's content.
+    pub doc: ReviewDoc,
+    /// `(file name, content)`: report.md, report.json and the SVG figures.
+    pub files: Vec<(String, String)>,
+}
+
+impl Report {
+    /// Writes every file into `dir` (created if missing).
+    pub fn write(&self, dir: &Path) -> std::io::Result<()> {
+        std::fs::create_dir_all(dir)?;
+        for (name, text) in &self.files {
+            std::fs::write(dir.join(name), text)?;
+        }
+        Ok(())
+    }
+}
+
+const STEP_NAMES: [&str; 4] = paper::QUANTITIES;
+
+/// A file-name-safe form of a design name.
+fn slug(name: &str) -> String {
+    name.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '.' || c == '_' {
+                c
+            } else {
+                '-'
+            }
+        })
+        .collect()
+}
+
+/// Builds the report of a spec.
+pub fn report(model: &Model) -> Report {
+    let norms = crate::norms(model, None);
+    let steps = crate::step(model);
+    let tfs = crate::tf(model);
+    let mut warnings: Vec<String> = norms.warnings.clone();
+    warnings.extend(steps.warnings.iter().cloned());
+    warnings.extend(tfs.warnings.iter().cloned());
+    let reference = model.report.reference;
+    let rms_of = |i: usize| -> [Option<f64>; 4] {
+        let n = &norms.designs[i];
+        [n.comfort, n.tyre_load, n.travel, n.comfort_iso2631]
+    };
+    let step_of = |i: usize| -> [(Option<f64>, Option<f64>); 4] {
+        let s = &steps.designs[i];
+        [
+            (s.peak_sprung_displacement, s.time_sprung_displacement),
+            (s.peak_sprung_acceleration, s.time_sprung_acceleration),
+            (s.peak_unsprung_displacement, s.time_unsprung_displacement),
+            (s.peak_unsprung_acceleration, s.time_unsprung_acceleration),
+        ]
+    };
+    let pct = |x: Option<f64>, x0: Option<f64>| match (x, x0) {
+        (Some(x), Some(x0)) if x0 > 0.0 => Some(paper::change(x, x0)),
+        _ => None,
+    };
+    let designs: Vec<ReviewDesign> = (0..model.designs.len())
+        .map(|i| {
+            let rms = rms_of(i);
+            let rms0 = reference.map(rms_of);
+            let step = step_of(i);
+            let step0 = reference.map(step_of);
+            ReviewDesign {
+                design: norms.designs[i].design.clone(),
+                modes: tfs.designs[i].modes.clone(),
+                rms: ["comfort", "tyre_load", "travel", "comfort_iso2631"]
+                    .into_iter()
+                    .enumerate()
+                    .map(|(k, name)| {
+                        (
+                            name,
+                            Valued {
+                                value: rms[k],
+                                change_percent: pct(rms[k], rms0.and_then(|r| r[k])),
+                            },
+                        )
+                    })
+                    .collect(),
+                step: STEP_NAMES
+                    .into_iter()
+                    .enumerate()
+                    .map(|(k, name)| {
+                        (
+                            name,
+                            PeakValued {
+                                value: step[k].0,
+                                time: step[k].1,
+                                change_percent: pct(step[k].0, step0.and_then(|s| s[k].0)),
+                            },
+                        )
+                    })
+                    .collect(),
+                hinf: norms.designs[i].hinf.clone(),
+            }
+        })
+        .collect();
+
+    let optimum = model.report.optimise.as_ref().and_then(|o| {
+        let design = &model.designs[o.design];
+        let study = isd_opt::Study {
+            vehicle: model.vehicle_for(design),
+            base: design.network(),
+            road: model.road,
+            objective: vec![(o.objective, 1.0)],
+            elements: Vec::new(),
+            inerter: Some((
+                isd_tf::ParallelIsd::INERTER,
+                isd_opt::InerterBounds::Inertance(isd_opt::Interval {
+                    min: o.inertance.0,
+                    max: o.inertance.1,
+                }),
+            )),
+            constraints: Vec::new(),
+            options: isd_opt::Options::default(),
+        };
+        match study.run() {
+            Ok(result) => Some(crate::optimise(&result)),
+            Err(e) => {
+                warnings.push(format!("optimise {:?}: {e}", design.name));
+                None
+            }
+        }
+    });
+
+    let paper = model.report.paper.as_ref();
+    let (claims, consistency, nominal, penalty) = match (paper, reference) {
+        (Some(p), Some(k)) => {
+            let readings: Vec<Readings> = model
+                .quarter_cars()
+                .map(|(_, car)| Readings::of(&car, &model.step))
+                .collect();
+            let claims = paper::claims(model, p, k, &readings);
+            let consistency = paper::consistency(model, p, &claims);
+            let penalty =
+                PitchSweep::new(model, p).and_then(|s| paper::pitch_penalty(&s, &model.designs[k]));
+            (claims, consistency, p.nominal.map(paper::nominal), penalty)
+        }
+        (Some(p), None) => {
+            warnings.push("the paper's claims need a reference design (report.reference)".into());
+            (Vec::new(), Vec::new(), p.nominal.map(paper::nominal), None)
+        }
+        _ => (Vec::new(), Vec::new(), None, None),
+    };
+
+    let mut files: Vec<(String, String)> = Vec::new();
+    let mut plots_made: Vec<PlotDoc> = Vec::new();
+    let mut add = |file: String,
+                   title: String,
+                   svg: Result<String, String>,
+                   warnings: &mut Vec<String>| match svg {
+        Ok(svg) => {
+            files.push((file.clone(), svg));
+            plots_made.push(PlotDoc { file, title });
+        }
+        Err(e) => warnings.push(format!("figure {file} not drawn: {e}")),
+    };
+    if let Some(k) = reference {
+        let cars: Vec<(&Design, QuarterCar)> = model.quarter_cars().collect();
+        for (i, (d, car)) in cars.iter().enumerate() {
+            if i == k {
+                continue;
+            }
+            let reference = (model.designs[k].name.as_str(), &cars[k].1);
+            let modes = designs[i].modes.as_ref();
+            let title = format!("Frequency response: {} against {}", d.name, reference.0);
+            add(
+                format!("bode-{}.svg", slug(&d.name)),
+                title.clone(),
+                bode_figure(&title, reference, (&d.name, car), modes),
+                &mut warnings,
+            );
+            let title = format!(
+                "Step response ({} m road step): {} against {}",
+                model.step.height, d.name, reference.0
+            );
+            add(
+                format!("step-{}.svg", slug(&d.name)),
+                title.clone(),
+                step_figure(&title, reference, (&d.name, car), &model.step),
+                &mut warnings,
+            );
+        }
+        if let Some(p) = paper {
+            if let Some(svg) = pitch_figure(model, p, &model.designs[k], &claims, penalty.as_ref())
+            {
+                add(
+                    "pitch-sweep.svg".into(),
+                    "Changes against passive along the pitch sweep (b·p² fixed)".into(),
+                    svg,
+                    &mut warnings,
+                );
+            }
+            if let Some(svg) = mass_figure(model, p, &model.designs[k], &claims) {
+                add(
+                    "mass-sweep.svg".into(),
+                    "Changes against passive along the flywheel-mass sweep".into(),
+                    svg,
+                    &mut warnings,
+                );
+            }
+        }
+    }
+
+    let mut summary = summary(
+        &designs,
+        reference.map(|k| model.designs[k].name.as_str()),
+        &claims,
+        nominal.as_ref(),
+        penalty.as_ref(),
+        optimum.as_ref(),
+    );
+    let clashes: Vec<&ConsistencyDoc> = consistency.iter().filter(|c| !c.consistent).collect();
+    if !clashes.is_empty() {
+        summary.verdicts.insert(
+            summary.verdicts.len().min(3),
+            format!(
+                "The paper contradicts itself: {}.",
+                clashes
+                    .iter()
+                    .map(|c| format!(
+                        "for one and the same design (b = {:.1} kg) it states {} for the {} ({}), where the model has one value ({})",
+                        c.inertance,
+                        c.paper_percents.iter().map(|p| signed(Some(*p))).collect::<Vec<_>>().join(", "),
+                        c.quantity.replace('_', " "),
+                        c.claims.join(", "),
+                        signed(c.model_percent)
+                    ))
+                    .collect::<Vec<_>>()
+                    .join("; ")
+            ),
+        );
+    }
+    let warnings = grouped(warnings);
+    let doc = ReviewDoc {
+        spec: model.name.clone(),
+        reference: reference.map(|k| model.designs[k].name.clone()),
+        road: [model.road.roughness, model.road.speed],
+        step: [model.step.height, model.step.duration, model.step.rise_time],
+        summary,
+        designs,
+        optimum,
+        paper: paper.map(|p| p.title.clone()),
+        claims,
+        paper_consistency: consistency,
+        nominal,
+        pitch_penalty: penalty,
+        plots: plots_made,
+        warnings,
+    };
+    files.insert(
+        0,
+        (
+            "report.json".into(),
+            serde_json::to_string_pretty(&doc).expect("serialises") + "\n",
+        ),
+    );
+    files.insert(0, ("report.md".into(), doc.to_markdown()));
+    Report { doc, files }
+}
+
+/// Warnings that differ only in the design they name, as one line listing the designs.
+fn grouped(warnings: Vec<String>) -> Vec<String> {
+    let mut out: Vec<(String, Vec<String>)> = Vec::new();
+    for w in warnings {
+        let (design, rest) = match w
+            .strip_prefix("design \"")
+            .and_then(|r| r.split_once("\": "))
+        {
+            Some((d, rest)) => (Some(d.to_string()), rest.to_string()),
+            None => (None, w.clone()),
+        };
+        match out.iter_mut().find(|(r, _)| *r == rest) {
+            Some((_, ds)) => ds.extend(design),
+            None => out.push((rest, design.into_iter().collect())),
+        }
+    }
+    out.into_iter()
+        .map(|(rest, ds)| match ds.len() {
+            0 => rest,
+            1 => format!("design {:?}: {rest}", ds[0]),
+            _ => format!(
+                "designs {}: {rest}",
+                ds.iter()
+                    .map(|d| format!("{d:?}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+        })
+        .collect()
+}
+
+fn summary(
+    designs: &[ReviewDesign],
+    reference: Option<&str>,
+    claims: &[ClaimDoc],
+    nominal: Option<&NominalDoc>,
+    penalty: Option<&PitchPenaltyDoc>,
+    optimum: Option<&OptimiseDoc>,
+) -> SummaryDoc {
+    let best: BTreeMap<&'static str, Option<String>> =
+        ["comfort_iso2631", "comfort", "tyre_load", "travel"]
+            .into_iter()
+            .map(|m| {
+                let b = designs
+                    .iter()
+                    .filter_map(|d| d.rms[m].value.map(|v| (v, &d.design.name)))
+                    .min_by(|a, b| a.0.total_cmp(&b.0))
+                    .map(|(_, n)| n.clone());
+                (m, b)
+            })
+            .collect();
+    let mut verdicts = Vec::new();
+    if let Some(name) = &best["comfort_iso2631"] {
+        let d = designs
+            .iter()
+            .find(|d| &d.design.name == name)
+            .expect("named");
+        let v = &d.rms["comfort_iso2631"];
+        verdicts.push(format!(
+            "Best ride comfort (ISO 2631-1 Wk-weighted r.m.s. body acceleration on the spec's road): {name}, {} m/s²{}.",
+            num(v.value, 4),
+            match (v.change_percent, reference) {
+                (Some(c), Some(r)) => format!(" ({} against {r})", signed(Some(c))),
+                _ => String::new(),
+            }
+        ));
+    }
+    if let Some(o) = optimum {
+        verdicts.push(format!(
+            "Certified optimum of {}: {} {} at inertance {} kg, lower bound {} (gap {}), {} the passive design.",
+            o.objective,
+            num(Some(o.value), 4),
+            o.unit,
+            num(o.design.inertance, 2),
+            num(o.lower_bound, 4),
+            o.gap.map_or("-".into(), |g| format!("{g:.1e}")),
+            o.improvement_percent.map_or("no comparison".into(), |p| if p >= 0.0 {
+                format!("{p:.1} % better than")
+            } else {
+                format!("{:.1} % worse than", -p)
+            })
+        ));
+    }
+    if !claims.is_empty() {
+        let written = claims.iter().filter(|c| c.reproduced).count();
+        let other: Vec<&str> = claims
+            .iter()
+            .filter(|c| !c.reproduced && !c.reproduced_by.is_empty())
+            .map(|c| c.id.as_str())
+            .collect();
+        let none = claims.iter().filter(|c| c.reproduced_by.is_empty()).count();
+        verdicts.push(format!(
+            "The paper's claims: {written} of {} reproduced by the model as written (same sign, within max({} point, {} %)); \
+             {} more only under another reading{}; {none} under no reading.",
+            claims.len(),
+            paper::POINTS,
+            paper::RELATIVE * 100.0,
+            other.len(),
+            if other.is_empty() { String::new() } else { format!(" ({})", other.join(", ")) },
+        ));
+    }
+    if let Some(n) = nominal {
+        verdicts.push(format!("Nominal inertance: {}.", n.note));
+    }
+    if let Some(p) = penalty {
+        verdicts.push(p.verdict.clone());
+    }
+    SummaryDoc { best, verdicts }
+}
+
+/// The sentence with its first letter in capitals.
+fn capitalised(s: &str) -> String {
+    let mut c = s.chars();
+    c.next()
+        .map_or_else(String::new, |f| f.to_uppercase().chain(c).collect())
+}
+
+/// A number with `digits` decimals, or "unbounded".
+fn num(v: Option<f64>, digits: usize) -> String {
+    v.map_or("unbounded".into(), |v| format!("{v:.digits$}"))
+}
+
+/// A percent change with its sign, or "—".
+fn signed(v: Option<f64>) -> String {
+    v.map_or("—".into(), |v| format!("{v:+.1} %"))
+}
+
+/// `(frequency, dB)` and `(frequency, degrees)` with the phase unwrapped.
+fn bode_curves(car: &QuarterCar, o: Output, f: &[f64]) -> (Curve, Curve) {
+    let tf = car.tf(o);
+    let mut mag = Vec::with_capacity(f.len());
+    let mut phase = Vec::with_capacity(f.len());
+    let mut last: Option<f64> = None;
+    for &x in f {
+        let p = tf.bode_at_hz(x);
+        let mut ph = p.phase_deg;
+        if let Some(l) = last {
+            ph += 360.0 * ((l - ph) / 360.0).round();
+        }
+        last = Some(ph);
+        mag.push((x, p.magnitude_db));
+        phase.push((x, ph));
+    }
+    (mag, phase)
+}
+
+fn bode_figure(
+    title: &str,
+    (ref_name, reference): (&str, &QuarterCar),
+    (name, car): (&str, &QuarterCar),
+    modes: Option<&ModesDoc>,
+) -> Result<String, String> {
+    let f: Vec<f64> = (0..241)
+        .map(|i| 0.1 * 1000f64.powf(i as f64 / 240.0))
+        .collect();
+    let outputs = [
+        (
+            Output::BodyAcceleration,
+            "body acceleration",
+            "dB (m/s² per m)",
+        ),
+        (
+            Output::SuspensionTravel,
+            "suspension travel",
+            "dB (m per m)",
+        ),
+        (Output::TyreLoad, "tyre load", "dB (N per m)"),
+    ];
+    let curves: Vec<[(Curve, Curve); 2]> = outputs
+        .iter()
+        .map(|(o, _, _)| [bode_curves(reference, *o, &f), bode_curves(car, *o, &f)])
+        .collect();
+    let markers: Vec<(f64, String)> = modes
+        .map(|m| {
+            vec![
+                (
+                    m.body.frequency_hz,
+                    format!("body {:.2} Hz", m.body.frequency_hz),
+                ),
+                (
+                    m.wheel_hop.frequency_hz,
+                    format!("wheel hop {:.2} Hz", m.wheel_hop.frequency_hz),
+                ),
+            ]
+        })
+        .unwrap_or_default();
+    let titles: Vec<[String; 2]> = outputs
+        .iter()
+        .map(|(_, t, _)| [format!("{t}: magnitude"), format!("{t}: phase")])
+        .collect();
+    let mut panels = Vec::new();
+    for (k, (_, _, unit)) in outputs.iter().enumerate() {
+        for (j, y) in [*unit, "degrees"].into_iter().enumerate() {
+            let pick = |c: &(Curve, Curve)| if j == 0 { c.0.clone() } else { c.1.clone() };
+            panels.push((
+                titles[k][j].clone(),
+                y,
+                [pick(&curves[k][0]), pick(&curves[k][1])],
+            ));
+        }
+    }
+    let built: Vec<Panel> = panels
+        .iter()
+        .map(|(t, y, c)| Panel {
+            title: t,
+            x_label: "frequency (Hz)",
+            y_label: y,
+            log_x: true,
+            series: vec![
+                Series {
+                    label: ref_name,
+                    color: plots::REFERENCE,
+                    points: &c[0],
+                },
+                Series {
+                    label: name,
+                    color: plots::DESIGN,
+                    points: &c[1],
+                },
+            ],
+            markers: markers.clone(),
+            points: None,
+            legend: if y.starts_with("dB") {
+                plotters::chart::SeriesLabelPosition::UpperLeft
+            } else {
+                plotters::chart::SeriesLabelPosition::LowerLeft
+            },
+        })
+        .collect();
+    plots::figure(title, 3, 2, &built)
+}
+
+fn step_figure(
+    title: &str,
+    (ref_name, reference): (&str, &QuarterCar),
+    (name, car): (&str, &QuarterCar),
+    step: &StepInput,
+) -> Result<String, String> {
+    let outputs = [
+        Output::SprungDisplacement,
+        Output::BodyAcceleration,
+        Output::UnsprungDisplacement,
+        Output::UnsprungAcceleration,
+    ];
+    let sample = |car: &QuarterCar| -> Result<Vec<Curve>, String> {
+        let r = car
+            .step_response(&outputs, step)
+            .map_err(|e| e.to_string())?;
+        let n = 400;
+        let mut out = vec![Vec::with_capacity(n + 1); outputs.len()];
+        for i in 0..=n {
+            let t = step.duration * i as f64 / n as f64;
+            for (k, y) in r.eval(t).into_iter().enumerate() {
+                out[k].push((t, y));
+            }
+        }
+        Ok(out)
+    };
+    let (a, b) = (sample(reference)?, sample(car)?);
+    let labels = [
+        ("sprung displacement", "m"),
+        ("sprung acceleration", "m/s²"),
+        ("unsprung displacement", "m"),
+        ("unsprung acceleration", "m/s²"),
+    ];
+    let panels: Vec<Panel> = labels
+        .iter()
+        .enumerate()
+        .map(|(k, (t, y))| Panel {
+            title: t,
+            x_label: "time (s)",
+            y_label: y,
+            log_x: false,
+            series: vec![
+                Series {
+                    label: ref_name,
+                    color: plots::REFERENCE,
+                    points: &a[k],
+                },
+                Series {
+                    label: name,
+                    color: plots::DESIGN,
+                    points: &b[k],
+                },
+            ],
+            markers: Vec::new(),
+            points: None,
+            legend: plotters::chart::SeriesLabelPosition::LowerRight,
+        })
+        .collect();
+    plots::figure(title, 2, 2, &panels)
+}
+
+/// The paper's points of one quantity along a sweep: `(x, paper %)`.
+fn paper_points(
+    claims: &[ClaimDoc],
+    quantity: &str,
+    x_of: &dyn Fn(&str) -> Option<f64>,
+) -> Vec<(f64, f64)> {
+    claims
+        .iter()
+        .filter(|c| c.quantity == quantity)
+        .filter_map(|c| x_of(&c.design).map(|x| (x, c.paper_percent)))
+        .collect()
+}
+
+fn sweep_panels<'a>(
+    x_label: &'a str,
+    curves: &'a [Curve; 4],
+    displacement_points: Vec<(f64, f64)>,
+    acceleration_points: Vec<(f64, f64)>,
+    markers: Vec<(f64, String)>,
+) -> Vec<Panel<'a>> {
+    vec![
+        Panel {
+            title: "sprung displacement (step peak)",
+            x_label,
+            y_label: "change against passive (%)",
+            log_x: false,
+            series: vec![Series {
+                label: "model: peak",
+                color: plots::DESIGN,
+                points: &curves[0],
+            }],
+            markers: Vec::new(),
+            points: Some(("paper", displacement_points)),
+            legend: plotters::chart::SeriesLabelPosition::LowerRight,
+        },
+        Panel {
+            title: "sprung (body) acceleration",
+            x_label,
+            y_label: "change against passive (%)",
+            log_x: false,
+            series: vec![
+                Series {
+                    label: "model: step peak",
+                    color: plots::DESIGN,
+                    points: &curves[1],
+                },
+                Series {
+                    label: "model: step energy after 0+",
+                    color: plots::OTHERS[0],
+                    points: &curves[2],
+                },
+                Series {
+                    label: "model: ISO 2631 Wk r.m.s.",
+                    color: plots::OTHERS[1],
+                    points: &curves[3],
+                },
+            ],
+            markers,
+            points: Some(("paper", acceleration_points)),
+            legend: plotters::chart::SeriesLabelPosition::LowerLeft,
+        },
+    ]
+}
+
+fn pitch_figure(
+    model: &Model,
+    paper: &Paper,
+    reference: &Design,
+    claims: &[ClaimDoc],
+    penalty: Option<&PitchPenaltyDoc>,
+) -> Option<Result<String, String>> {
+    let sweep = PitchSweep::new(model, paper)?;
+    let mm = |c: Curve| -> Curve { c.into_iter().map(|(p, y)| (p * 1e3, y)).collect() };
+    let curves = paper::pitch_curves(&sweep, reference, 0.005, 0.05, 181).map(mm);
+    let pitch_of = |name: &str| -> Option<f64> {
+        let d = model.design(name)?;
+        paper
+            .pitch_sweep
+            .iter()
+            .any(|&i| model.designs[i].name == name)
+            .then(|| d.geometry.map(|g| g.pitch * 1e3))?
+    };
+    let markers: Vec<(f64, String)> = penalty
+        .map(|p| {
+            [
+                ("energy", &p.step_energy),
+                ("peak", &p.step_peak),
+                ("Wk", &p.comfort_iso2631),
+            ]
+            .into_iter()
+            .filter_map(|(n, c)| {
+                c.crossing_pitch
+                    .map(|x| (x * 1e3, format!("{n} = passive, {:.1} mm", x * 1e3)))
+            })
+            .collect()
+        })
+        .unwrap_or_default();
+    let panels = sweep_panels(
+        "screw pitch (mm)",
+        &curves,
+        paper_points(claims, "sprung_displacement", &pitch_of),
+        paper_points(claims, "sprung_acceleration", &pitch_of),
+        markers,
+    );
+    Some(plots::figure(
+        &format!(
+            "Pitch sweep at b·p² = {:.4} kg·m² against {}",
+            sweep.k, reference.name
+        ),
+        1,
+        2,
+        &panels,
+    ))
+}
+
+fn mass_figure(
+    model: &Model,
+    paper: &Paper,
+    reference: &Design,
+    claims: &[ClaimDoc],
+) -> Option<Result<String, String>> {
+    let design = &model.designs[*paper.mass_sweep.first()?];
+    let base = design.suspension.parallel()?;
+    let g = design.geometry?;
+    let (_, radius, shape) = g.flywheel?;
+    let vehicle = model.vehicle_for(design);
+    let reference_car = QuarterCar::new(
+        &model.vehicle_for(reference),
+        &reference.suspension.admittance(),
+    );
+    let masses: Vec<f64> = (0..=120).map(|i| 0.25 + 2.25 * i as f64 / 120.0).collect();
+    let curves = paper::curves(&reference_car, model, &masses, |m| {
+        let b = ball_screw_inertance(g.pitch, shape.inertia(m, radius));
+        QuarterCar::new(
+            &vehicle,
+            &isd_tf::ParallelIsd {
+                inertance: b,
+                ..base
+            }
+            .admittance(),
+        )
+    });
+    let mass_of = |name: &str| -> Option<f64> {
+        paper
+            .mass_sweep
+            .iter()
+            .find(|&&i| model.designs[i].name == name)
+            .and_then(|&i| model.designs[i].geometry?.flywheel.map(|f| f.0))
+    };
+    let panels = sweep_panels(
+        "flywheel mass (kg)",
+        &curves,
+        paper_points(claims, "sprung_displacement", &mass_of),
+        paper_points(claims, "sprung_acceleration", &mass_of),
+        Vec::new(),
+    );
+    Some(plots::figure(
+        &format!(
+            "Flywheel-mass sweep at pitch {} mm, radius {:.4} m, against {}",
+            g.pitch * 1e3,
+            radius,
+            reference.name
+        ),
+        1,
+        2,
+        &panels,
+    ))
+}
+
+impl ReviewDoc {
+    /// report.md.
+    pub fn to_markdown(&self) -> String {
+        let mut s = format!("# Design review: {}\n\n", self.spec);
+        s += &format!(
+            "Random road: white road velocity, κ = {:e} m³/cycle at V = {} m/s. Road step: {} m, peaks over (0, {}] s{}. \
+             Changes are against **{}**.\n\n",
+            self.road[0],
+            self.road[1],
+            self.step[0],
+            self.step[1],
+            if self.step[2] > 0.0 {
+                format!(", rise time {} s", self.step[2])
+            } else {
+                " (ideal step; the tyre damper sees the road velocity)".into()
+            },
+            self.reference.as_deref().unwrap_or("no reference design")
+        );
+        s += "## Summary\n\n";
+        for v in &self.summary.verdicts {
+            s += &format!("- {v}\n");
+        }
+        s += "\n| measure | best design |\n|---|---|\n";
+        for (m, d) in &self.summary.best {
+            s += &format!("| {m} | {} |\n", d.as_deref().unwrap_or("none bounded"));
+        }
+
+        s += "\n## Designs\n\n| design | inertance kg | pitch mm | flywheel kg | body mode Hz | ζ | wheel hop Hz | ζ |\n|---|---:|---:|---:|---:|---:|---:|---:|\n";
+        for d in &self.designs {
+            let (b, w) = match &d.modes {
+                Some(m) => (
+                    (
+                        format!("{:.3}", m.body.frequency_hz),
+                        format!("{:.3}", m.body.damping_ratio),
+                    ),
+                    (
+                        format!("{:.3}", m.wheel_hop.frequency_hz),
+                        format!("{:.3}", m.wheel_hop.damping_ratio),
+                    ),
+                ),
+                None => (("—".into(), "—".into()), ("—".into(), "—".into())),
+            };
+            s += &format!(
+                "| {} | {:.2} | {} | {} | {} | {} | {} | {} |\n",
+                d.design.name,
+                d.design.inertance,
+                d.design
+                    .pitch
+                    .map_or("—".into(), |p| format!("{:.1}", p * 1e3)),
+                d.design
+                    .flywheel_mass
+                    .map_or("—".into(), |m| format!("{m:.2}")),
+                b.0,
+                b.1,
+                w.0,
+                w.1
+            );
+        }
+
+        s += "\n## r.m.s. on the random road\n\nValue, and change against the reference.\n\n| design | comfort m/s² | tyre load N | travel mm | ISO 2631 Wk m/s² |\n|---|---:|---:|---:|---:|\n";
+        for d in &self.designs {
+            let cell = |m: &str, scale: f64, digits: usize| {
+                let v = &d.rms[m];
+                format!(
+                    "{} ({})",
+                    num(v.value.map(|x| x * scale), digits),
+                    signed(v.change_percent)
+                )
+            };
+            s += &format!(
+                "| {} | {} | {} | {} | {} |\n",
+                d.design.name,
+                cell("comfort", 1.0, 4),
+                cell("tyre_load", 1.0, 2),
+                cell("travel", 1e3, 3),
+                cell("comfort_iso2631", 1.0, 4)
+            );
+        }
+        s += "\nComfort (unweighted) is unbounded wherever the tyre damper, fed by the road velocity, and an inerter pass white road velocity straight to the body acceleration; the ISO 2631-1 weighted measure stays finite.\n";
+
+        s += "\n## Step-response peaks\n\nsup |y| over the window (the model as written), and change against the reference.\n\n| design | sprung displacement mm | sprung acceleration m/s² | unsprung displacement mm | unsprung acceleration m/s² |\n|---|---:|---:|---:|---:|\n";
+        for d in &self.designs {
+            let cell = |m: &str, scale: f64, digits: usize| {
+                let v = &d.step[m];
+                format!(
+                    "{} ({})",
+                    num(v.value.map(|x| x * scale), digits),
+                    signed(v.change_percent)
+                )
+            };
+            s += &format!(
+                "| {} | {} | {} | {} | {} |\n",
+                d.design.name,
+                cell("sprung_displacement", 1e3, 2),
+                cell("sprung_acceleration", 1.0, 2),
+                cell("unsprung_displacement", 1e3, 2),
+                cell("unsprung_acceleration", 1.0, 2)
+            );
+        }
+
+        s += "\n## H∞ peaks\n\nLargest gain per metre of road and its frequency.\n\n| design | body acceleration (m/s²)/m | suspension travel m/m | tyre load N/m |\n|---|---:|---:|---:|\n";
+        for d in &self.designs {
+            let cell = |o: &str| {
+                let h = &d.hinf[o];
+                match (h.gain, h.frequency_hz) {
+                    (Some(g), Some(f)) => format!("{g:.4e} at {f:.3} Hz"),
+                    (Some(g), None) => format!("{g:.4e} as f → ∞"),
+                    _ => "unbounded".into(),
+                }
+            };
+            s += &format!(
+                "| {} | {} | {} | {} |\n",
+                d.design.name,
+                cell("body_acceleration"),
+                cell("suspension_travel"),
+                cell("tyre_load")
+            );
+        }
+
+        if let Some(o) = &self.optimum {
+            s += &format!(
+                "\n## Certified optimum\n\nObjective {} ({}), the inertance within the spec's bounds, spring and damper as designed.\n\n\
+                 | | value | lower bound | gap | inertance kg | certified | solver |\n|---|---:|---:|---:|---:|---|---|\n\
+                 | optimum | {} | {} | {} | {} | {} | {} (order {}) |\n| passive | {} | | | 0 | | |\n",
+                o.objective,
+                o.unit,
+                num(Some(o.value), 6),
+                num(o.lower_bound, 6),
+                o.gap.map_or("—".into(), |g| format!("{g:.1e}")),
+                num(o.design.inertance, 3),
+                o.solver.certified,
+                o.solver.status,
+                o.solver.order,
+                num(o.passive_value, 6)
+            );
+            for n in o.notes.iter().chain(&o.warnings) {
+                s += &format!("\n{n}\n");
+            }
+        }
+
+        if let Some(p) = &self.paper {
+            s += &format!("\n## The paper's claims\n\n{p}.\n\n");
+            s += &format!(
+                "Each claim is a percent change of a step-response quantity against the reference. **Model** is the model as \
+                 written (peak over the window, tyre damper fed by the road velocity); the other columns are the readings a \
+                 careful reader would try: the road through the tyre spring only (*spring in*), the energy of the response after \
+                 t = 0⁺ (accelerations), and the r.m.s. over the window. Reproduced: same sign and within max({} point, {} %).\n\n",
+                paper::POINTS,
+                paper::RELATIVE * 100.0
+            );
+            s += "| claim | paper | model | reproduced | peak, spring in | energy | energy, spring in | window r.m.s. | window r.m.s., spring in |\n|---|---:|---:|---|---:|---:|---:|---:|---:|\n";
+            for c in &self.claims {
+                let r = |k: &str| signed(c.readings.get(k).copied().flatten());
+                s += &format!(
+                    "| {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+                    c.id,
+                    signed(Some(c.paper_percent)),
+                    signed(c.model_percent),
+                    if c.reproduced {
+                        "yes"
+                    } else if c.reproduced_by.is_empty() {
+                        "no"
+                    } else {
+                        "other reading"
+                    },
+                    r("peak_tyre_spring_input"),
+                    r("energy"),
+                    r("energy_tyre_spring_input"),
+                    r("window_rms"),
+                    r("window_rms_tyre_spring_input")
+                );
+            }
+            s += "\n";
+            for c in &self.claims {
+                s += &format!("- `{}`: {}.\n", c.id, c.note);
+            }
+            if !self.paper_consistency.is_empty() {
+                s += "\nClaims about designs with the same dynamics (same vehicle, spring, damper and inertance) must agree:\n\n\
+                      | quantity | inertance kg | claims | paper | model | paper consistent |\n|---|---:|---|---|---:|---|\n";
+                for c in &self.paper_consistency {
+                    s += &format!(
+                        "| {} | {:.1} | {} | {} | {} | {} |\n",
+                        c.quantity,
+                        c.inertance,
+                        c.claims.join(", "),
+                        c.paper_percents
+                            .iter()
+                            .map(|p| signed(Some(*p)))
+                            .collect::<Vec<_>>()
+                            .join(", "),
+                        signed(c.model_percent),
+                        if c.consistent { "yes" } else { "no" }
+                    );
+                }
+            }
+        }
+        if let Some(n) = &self.nominal {
+            s += &format!(
+                "\n## Nominal inertance\n\n| reading of the stated flywheel | inertance kg |\n|---|---:|\n| stated by the paper | {:.1} |\n\
+                 | solid disc, size as radius | {:.1} |\n| thin ring, size as radius | {:.1} |\n| solid disc, size as diameter | {:.1} |\n\n{}.\n",
+                n.stated_inertance,
+                n.inertance_size_as_radius,
+                n.inertance_ring_size_as_radius,
+                n.inertance_size_as_diameter,
+                capitalised(&n.note)
+            );
+        }
+        if let Some(p) = &self.pitch_penalty {
+            s += &format!(
+                "\n## The 10 mm acceleration penalty\n\nAlong the pitch sweep b = {:.4} kg·m² / p², where does the body acceleration return to the passive value?\n\n\
+                 | measure | crossing inertance kg | crossing pitch mm | change at 10 mm |\n|---|---:|---:|---:|\n",
+                p.inertance_times_pitch_squared
+            );
+            for (name, c) in [
+                ("step energy after 0⁺", &p.step_energy),
+                ("step peak", &p.step_peak),
+                ("ISO 2631 Wk r.m.s.", &p.comfort_iso2631),
+            ] {
+                s += &format!(
+                    "| {name} | {} | {} | {} |\n",
+                    c.crossing_inertance
+                        .map_or("never".into(), |b| format!("{b:.3}")),
+                    c.crossing_pitch
+                        .map_or("never".into(), |x| format!("{:.3}", x * 1e3)),
+                    signed(c.value_at_10mm_percent)
+                );
+            }
+            s += "\n";
+            for (name, c) in [
+                ("Step energy", &p.step_energy),
+                ("Step peak", &p.step_peak),
+                ("ISO 2631", &p.comfort_iso2631),
+            ] {
+                s += &format!("- {name}: {}; {}.\n", c.note, c.method);
+            }
+            s += &format!("\n**Verdict.** {}\n", p.verdict);
+        }
+        if !self.plots.is_empty() {
+            s += "\n## Figures\n\n";
+            for p in &self.plots {
+                s += &format!("### {}\n\n![{}]({})\n\n", p.title, p.title, p.file);
+            }
+        }
+        if !self.warnings.is_empty() {
+            s += "\n## Warnings\n\n";
+            for w in &self.warnings {
+                s += &format!("- {w}\n");
+            }
+        }
+        s
+    }
+}
