@@ -68,6 +68,15 @@ pub struct PlotDoc {
     pub title: String,
 }
 
+/// The reproduction criterion.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CriterionDoc {
+    /// Percentage points.
+    pub points: f64,
+    /// Fraction of the paper's value.
+    pub relative: f64,
+}
+
 /// The report.json document.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ReviewDoc {
@@ -87,6 +96,9 @@ pub struct ReviewDoc {
     pub optimum: Option<OptimiseDoc>,
     /// The paper checked, when the spec gives one.
     pub paper: Option<String>,
+    /// When a claim counts as reproduced: same sign, and within
+    /// `max(points, relative·|paper|)` percentage points.
+    pub reproduced_within: Option<CriterionDoc>,
     /// Its claims, each checked.
     pub claims: Vec<ClaimDoc>,
     /// Claims about designs with the same dynamics, which must agree.
@@ -347,6 +359,10 @@ pub fn report(model: &Model) -> Report {
         designs,
         optimum,
         paper: paper.map(|p| p.title.clone()),
+        reproduced_within: paper.map(|_| CriterionDoc {
+            points: paper::POINTS,
+            relative: paper::RELATIVE,
+        }),
         claims,
         paper_consistency: consistency,
         nominal,
@@ -974,8 +990,13 @@ impl ReviewDoc {
                  written (peak over the window, tyre damper fed by the road velocity); the other columns are the readings a \
                  careful reader would try: the road through the tyre spring only (*spring in*), the energy of the response after \
                  t = 0⁺ (accelerations), and the r.m.s. over the window. Reproduced: same sign and within max({} point, {} %).\n\n",
-                paper::POINTS,
-                paper::RELATIVE * 100.0
+                self.reproduced_within
+                    .as_ref()
+                    .map_or(paper::POINTS, |c| c.points),
+                self.reproduced_within
+                    .as_ref()
+                    .map_or(paper::RELATIVE, |c| c.relative)
+                    * 100.0
             );
             s += "| claim | paper | model | reproduced | peak, spring in | energy | energy, spring in | window r.m.s. | window r.m.s., spring in |\n|---|---:|---:|---|---:|---:|---:|---:|---:|\n";
             for c in &self.claims {

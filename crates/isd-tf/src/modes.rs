@@ -76,8 +76,16 @@ impl QuarterCar {
         let by_ratio =
             |x: &&Mode, y: &&Mode| x.body_to_wheel_ratio.total_cmp(&y.body_to_wheel_ratio);
         let index = |m: &Mode| all.iter().position(|x| x == m).unwrap_or(0);
-        let body = index(all.iter().max_by(by_ratio)?);
-        let wheel_hop = index(all.iter().min_by(by_ratio)?);
+        // Body and wheel hop are vibrations: among the oscillatory modes when
+        // there are any (a network adds real poles, which are not).
+        let oscillatory: Vec<&Mode> = all.iter().filter(|m| m.pole.im > 0.0).collect();
+        let candidates: Vec<&Mode> = if oscillatory.is_empty() {
+            all.iter().collect()
+        } else {
+            oscillatory
+        };
+        let body = index(candidates.iter().copied().max_by(by_ratio)?);
+        let wheel_hop = index(candidates.iter().copied().min_by(by_ratio)?);
         Some(Modes {
             all,
             body,

@@ -1190,3 +1190,28 @@ fn gauss_legendre(a: f64, b: f64, panels: usize, f: impl Fn(f64) -> f64) -> f64 
         })
         .sum()
 }
+
+#[test]
+fn body_and_wheel_hop_are_vibrations_even_beside_real_network_poles() {
+    // Smith & Wang's vehicle with the ISD layout: two real poles beside three pairs.
+    let v = Vehicle {
+        sprung_mass: 250.0,
+        unsprung_mass: 35.0,
+        tyre_stiffness: 150e3,
+        tyre_damping: 0.0,
+    };
+    let net = Network::Parallel(vec![
+        Network::Spring(50e3),
+        Network::Series(vec![
+            Network::Inerter(100.0),
+            Network::Parallel(vec![Network::Spring(20e3), Network::Damper(3000.0)]),
+        ]),
+    ]);
+    let modes = QuarterCar::new(&v, &net.admittance()).modes().unwrap();
+    assert!(
+        modes.all.iter().any(|m| m.pole.im == 0.0),
+        "the layout has real poles"
+    );
+    assert!(modes.body().pole.im > 0.0 && modes.wheel_hop().pole.im > 0.0);
+    assert!(modes.body().natural_frequency_hz < modes.wheel_hop().natural_frequency_hz);
+}
