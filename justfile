@@ -24,3 +24,10 @@ schema:
 
 fmt:
     cargo fmt --all
+
+# isd against python-control and scipy on the same designs; writes BENCHMARKS.md
+compare:
+    cargo build --release -p isd-compare
+    python3 -m venv bench/compare/.venv
+    bench/compare/.venv/bin/pip install -q -r bench/compare/requirements.txt
+    bench/compare/.venv/bin/python bench/compare/compare.py

@@ -1215,3 +1215,82 @@ fn body_and_wheel_hop_are_vibrations_even_beside_real_network_poles() {
     assert!(modes.body().pole.im > 0.0 && modes.wheel_hop().pole.im > 0.0);
     assert!(modes.body().natural_frequency_hz < modes.wheel_hop().natural_frequency_hz);
 }
+
+/// Every element of a network multiplied by `f` (admittances scale by `f`).
+fn scaled_network(n: &Network, f: f64) -> Network {
+    match n {
+        Network::Spring(k) => Network::Spring(k * f),
+        Network::Damper(c) => Network::Damper(c * f),
+        Network::Inerter(b) => Network::Inerter(b * f),
+        Network::Parallel(b) => Network::Parallel(b.iter().map(|x| scaled_network(x, f)).collect()),
+        Network::Series(b) => Network::Series(b.iter().map(|x| scaled_network(x, f)).collect()),
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    /// Physical facts. A passive network never destabilises the quarter car
+    /// (no pole right of the imaginary axis: it can only dissipate or store
+    /// energy). Multiplying every mass, stiffness, damping and inertance by
+    /// the same factor leaves the displacement responses unchanged (the
+    /// equations of motion are homogeneous in them). The step response
+    /// settles at the road height.
+    #[test]
+    fn passive_networks_are_stable_scale_free_and_settle((v, _) in physical(), net in network(), f in 1e-3..1e3f64) {
+        let car = QuarterCar::new(&v, &net.admittance());
+        let poles = car.characteristic().roots().unwrap();
+        for p in &poles {
+            prop_assert!(p.re <= 1e-7 * p.norm(), "{net}: pole {p} right of the axis");
+        }
+        let sv = Vehicle {
+            sprung_mass: v.sprung_mass * f,
+            unsprung_mass: v.unsprung_mass * f,
+            tyre_stiffness: v.tyre_stiffness * f,
+            tyre_damping: v.tyre_damping * f,
+        };
+        let scaled = QuarterCar::new(&sv, &scaled_network(&net, f).admittance());
+        for o in [Output::SprungDisplacement, Output::UnsprungDisplacement, Output::SuspensionTravel] {
+            for w in [0.2, 3.0, 40.0, 500.0] {
+                let (a, b) = (car.tf(o).eval_jw(w), scaled.tf(o).eval_jw(w));
+                prop_assert!((a - b).norm() <= 1e-9 * a.norm().max(1e-300), "{o:?} at {w}: {a} vs {b}");
+            }
+        }
+        // Settling: decays as exp(Re p · t) for the slowest pole.
+        let slowest = poles.iter().map(|p| -p.re).fold(f64::INFINITY, f64::min);
+        prop_assume!(slowest > 0.05);
+        let t = 40.0 / slowest;
+        let h = 0.07;
+        let Ok(r) = car.step_response(&[Output::SprungDisplacement, Output::UnsprungDisplacement, Output::TyreLoad], &StepInput { height: h, duration: t, rise_time: 0.0 }) else { return Ok(()) };
+        let y = r.eval(t);
+        prop_assert!((y[0] / h - 1.0).abs() < 1e-9 && (y[1] / h - 1.0).abs() < 1e-9, "{net}: settles at {y:?}");
+        prop_assert!(y[2].abs() < 1e-9 * v.tyre_stiffness * h, "dynamic tyre load vanishes: {}", y[2]);
+    }
+
+    /// b → 0 gives the passive results continuously: the r.m.s. measures
+    /// (comfort only without tyre damping, where it stays finite) and the
+    /// step peaks at a vanishing inertance tend to those without inerter.
+    #[test]
+    fn vanishing_inertance_gives_the_passive_results((v, d) in physical()) {
+        let passive = ParallelIsd { inertance: 0.0, ..d };
+        let tiny = ParallelIsd { inertance: 1e-9 * v.unsprung_mass, ..d };
+        let (a, b) = (
+            QuarterCar::new(&v, &passive.admittance()),
+            QuarterCar::new(&v, &tiny.admittance()),
+        );
+        let road = Road::SMITH_WANG;
+        for m in [Measure::TyreLoad, Measure::Travel, Measure::ComfortIso2631] {
+            let (x, y) = (a.rms(m, &road).unwrap(), b.rms(m, &road).unwrap());
+            prop_assert!((x / y - 1.0).abs() < 1e-6, "{m:?}: {x} vs {y}");
+        }
+        if v.tyre_damping == 0.0 {
+            let (x, y) = (a.rms(Measure::Comfort, &road).unwrap(), b.rms(Measure::Comfort, &road).unwrap());
+            prop_assert!((x / y - 1.0).abs() < 1e-6);
+        }
+        let step = StepInput { height: 0.05, duration: 2.0, rise_time: 0.0 };
+        if let (Ok(p), Ok(q)) = (a.step_peaks(&step), b.step_peaks(&step)) {
+            prop_assert!((p.sprung_displacement.value / q.sprung_displacement.value - 1.0).abs() < 1e-6);
+            prop_assert!((p.unsprung_displacement.value / q.unsprung_displacement.value - 1.0).abs() < 1e-6);
+        }
+    }
+}

@@ -1,0 +1,237 @@
+//! Reads one comparison job (JSON on stdin), computes every quantity with the
+//! isd libraries and times it, and writes the values and the median time per
+//! item (JSON on stdout). `compare.py` runs the same job with python-control
+//! and scipy and puts the two side by side.
+
+use isd_opt::{Objective, Options, Problem, Variable};
+use isd_tf::{FlywheelShape, Measure, Output, ParallelIsd, QuarterCar, Road, StepInput, Vehicle};
+use serde::Deserialize;
+use serde_json::{Value, json};
+use std::hint::black_box;
+use std::io::Read;
+use std::time::Instant;
+
+#[derive(Deserialize)]
+struct Job {
+    vehicle: [f64; 4],
+    road: [f64; 2],
+    /// `[spring, damper, inertance]` per design.
+    designs: Vec<[f64; 3]>,
+    /// Frequencies (Hz) of the frequency response of the first design.
+    frequencies: Vec<f64>,
+    /// Step height (m) and window (s).
+    step: [f64; 2],
+    /// Pitches (m) and flywheel masses (kg) of the sweep, flywheel radius (m), on the first design.
+    sweep: (Vec<f64>, Vec<f64>, f64),
+    /// Damper and inertance bounds of the optimisation on the first design.
+    optimise: ([f64; 2], [f64; 2]),
+}
+
+/// Median seconds per item of `f` over `items` (each result kept from the
+/// optimiser by `black_box`), over enough repetitions for 0.2 s.
+fn per_item<I, T>(items: &[I], f: impl Fn(&I) -> T) -> f64 {
+    median_time(|| {
+        for x in items {
+            black_box(f(black_box(x)));
+        }
+    }) / items.len() as f64
+}
+
+/// Median seconds of one run of `f`, over enough repetitions for 0.2 s.
+fn median_time<T>(mut f: impl FnMut() -> T) -> f64 {
+    let t0 = Instant::now();
+    black_box(f());
+    let once = t0.elapsed().as_secs_f64().max(1e-9);
+    let reps = ((0.2 / once) as usize).clamp(3, 1001);
+    let mut times: Vec<f64> = (0..reps)
+        .map(|_| {
+            let t = Instant::now();
+            black_box(f());
+            t.elapsed().as_secs_f64()
+        })
+        .collect();
+    times.sort_by(f64::total_cmp);
+    times[reps / 2]
+}
+
+fn main() {
+    let mut text = String::new();
+    std::io::stdin().read_to_string(&mut text).expect("stdin");
+    let job: Job = serde_json::from_str(&text).expect("a comparison job");
+    let [ms, mu, kt, ct] = job.vehicle;
+    let vehicle = Vehicle {
+        sprung_mass: ms,
+        unsprung_mass: mu,
+        tyre_stiffness: kt,
+        tyre_damping: ct,
+    };
+    let road = Road {
+        roughness: job.road[0],
+        speed: job.road[1],
+    };
+    let designs: Vec<ParallelIsd> = job
+        .designs
+        .iter()
+        .map(|&[spring, damper, inertance]| ParallelIsd {
+            spring,
+            damper,
+            inertance,
+        })
+        .collect();
+    let opt = |x: Result<f64, isd_tf::Unbounded>| x.ok();
+
+    // H2: the three r.m.s. measures per design, from the parameters.
+    let measures = |d: &ParallelIsd| QuarterCar::new(&vehicle, &d.admittance()).rms_measures(&road);
+    let h2: Vec<Value> = designs
+        .iter()
+        .map(|d| {
+            let m = measures(d);
+            json!([opt(m.comfort), opt(m.tyre_load), opt(m.travel)])
+        })
+        .collect();
+    let h2_time = per_item(&designs, measures);
+    // The same measures for a family of designs on one vehicle: compiled once
+    // as exact rational functions of (k, c, b), then evaluated per design.
+    let leaves = [
+        ParallelIsd::SPRING,
+        ParallelIsd::DAMPER,
+        ParallelIsd::INERTER,
+    ];
+    let compiled = isd_tf::RmsFunctions::new(&vehicle, &designs[0].network(), &leaves, &road)
+        .expect("three variables compile");
+    let h2_compiled: Vec<Value> = job
+        .designs
+        .iter()
+        .map(|x| {
+            let m = compiled.eval(x);
+            json!([opt(m.comfort), opt(m.tyre_load), opt(m.travel)])
+        })
+        .collect();
+    let h2_compiled_time = per_item(&job.designs, |x| compiled.eval(x));
+
+    // Frequency response of body acceleration per road displacement.
+    let car = QuarterCar::new(&vehicle, &designs[0].admittance());
+    let tf = car.tf(Output::BodyAcceleration);
+    let omegas: Vec<f64> = job
+        .frequencies
+        .iter()
+        .map(|f| 2.0 * std::f64::consts::PI * f)
+        .collect();
+    let response: Vec<[f64; 2]> = omegas
+        .iter()
+        .map(|&w| {
+            let h = tf.eval_jw(w);
+            [h.re, h.im]
+        })
+        .collect();
+    let freq_time = per_item(&omegas, |&w| tf.eval_jw(w));
+
+    // Step response peaks, exact.
+    let step = StepInput {
+        height: job.step[0],
+        duration: job.step[1],
+        rise_time: 0.0,
+    };
+    let peaks: Vec<Value> = designs
+        .iter()
+        .take(20)
+        .map(|d| {
+            let p = QuarterCar::new(&vehicle, &d.admittance())
+                .step_peaks(&step)
+                .ok();
+            json!(p.map(|p| [
+                p.sprung_displacement.value,
+                p.sprung_acceleration.value,
+                p.unsprung_displacement.value,
+                p.unsprung_acceleration.value
+            ]))
+        })
+        .collect();
+    let step_time = per_item(&designs[..20], |d| {
+        QuarterCar::new(&vehicle, &d.admittance()).step_peaks(&step)
+    });
+
+    // Pitch × mass sweep of the first design (compiled rational functions in b).
+    let (pitches, masses, radius) = &job.sweep;
+    let sweep = isd_opt::Sweep::new(
+        &vehicle,
+        &designs[0].network(),
+        ParallelIsd::INERTER,
+        (*radius, FlywheelShape::Disc),
+        &road,
+        (
+            isd_opt::Range {
+                min: pitches[0],
+                max: *pitches.last().unwrap(),
+                points: pitches.len(),
+            },
+            isd_opt::Range {
+                min: masses[0],
+                max: *masses.last().unwrap(),
+                points: masses.len(),
+            },
+        ),
+    )
+    .expect("one variable compiles");
+    let grid: Vec<Value> = (0..pitches.len())
+        .flat_map(|i| (0..masses.len()).map(move |j| (i, j)))
+        .map(|(i, j)| {
+            let p = sweep.point(i, j);
+            json!([
+                p.inertance,
+                opt(p.measures.comfort),
+                opt(p.measures.tyre_load),
+                opt(p.measures.travel)
+            ])
+        })
+        .collect();
+    let cells: Vec<(usize, usize)> = (0..pitches.len())
+        .flat_map(|i| (0..masses.len()).map(move |j| (i, j)))
+        .collect();
+    let sweep_time = per_item(&cells, |&(i, j)| sweep.point(i, j));
+
+    // Certified optimum of comfort over (damper, inertance).
+    let (c, b) = job.optimise;
+    let problem = Problem {
+        vehicle,
+        base: designs[0].network(),
+        road,
+        variables: vec![
+            Variable {
+                leaf: ParallelIsd::DAMPER,
+                min: c[0],
+                max: c[1],
+            },
+            Variable {
+                leaf: ParallelIsd::INERTER,
+                min: b[0],
+                max: b[1],
+            },
+        ],
+        objective: Objective::Measure(Measure::Comfort),
+        constraints: vec![],
+    };
+    let optimum = problem
+        .solve(&Options::default())
+        .expect("the comparison problem solves");
+    let opt_time = median_time(|| problem.solve(&Options::default()).is_ok());
+    let e = optimum.design.elements();
+
+    println!(
+        "{}",
+        json!({
+            "h2": {"values": h2, "seconds_per_design": h2_time},
+            "h2_compiled": {"values": h2_compiled, "seconds_per_design": h2_compiled_time},
+            "frequency_response": {"values": response, "seconds_per_point": freq_time},
+            "step": {"values": peaks, "seconds_per_design": step_time},
+            "sweep": {"values": grid, "seconds_per_design": sweep_time},
+            "optimise": {
+                "value": optimum.value,
+                "lower_bound": optimum.lower_bound,
+                "damper": e[ParallelIsd::DAMPER].1,
+                "inertance": e[ParallelIsd::INERTER].1,
+                "seconds": opt_time
+            }
+        })
+    );
+}

@@ -1,0 +1,680 @@
+//! `isd`: thin glue from the command line to isd-spec (input), isd-tf
+//! (analysis), isd-opt (search) and isd-report (documents). A library so
+//! that the fuzz targets drive the same parser and dispatch as the binary.
+
+use clap::{Args, Parser, Subcommand};
+use isd_report::FrequencyGrid;
+use std::io::Write;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// Inerter–spring–damper quarter-car suspensions in closed form.
+#[derive(Parser)]
+#[command(name = "isd", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// The design-review report: report.md, report.json and SVG figures in --out (and the paper's claims checked, when the spec gives them).
+    Report(ReportArgs),
+    /// r.m.s. comfort (body acceleration), tyre load, travel and ISO 2631-1 comfort on the spec's random road, and H∞ peaks.
+    Norms(NormsArgs),
+    /// Exact peaks of body and wheel displacement and acceleration after the spec's road step.
+    Step(Common),
+    /// Frequency response (magnitude dB, phase deg) per unit road displacement.
+    Bode(BodeArgs),
+    /// Transfer functions, poles and modes of each design.
+    Tf(Common),
+    /// Pitch × flywheel-mass grid of one design's r.m.s. measures, written to a file.
+    Sweep(SweepArgs),
+    /// Certified global optimum of one design's spring, damper and inerter within bounds.
+    Optimise(OptimiseArgs),
+    /// Non-dominated designs for two r.m.s. measures within bounds, each certified.
+    Pareto(ParetoArgs),
+    /// Print the JSON Schema of spec files.
+    Schema,
+}
+
+#[derive(Args)]
+struct ReportArgs {
+    /// The spec file (JSON).
+    spec: PathBuf,
+    /// The folder to write into (created if missing).
+    #[arg(long)]
+    out: PathBuf,
+}
+
+#[derive(Args)]
+struct SweepArgs {
+    /// The spec file (JSON).
+    spec: PathBuf,
+    /// The design whose inerter is swept (its spring, damper, flywheel radius and shape are kept).
+    #[arg(long)]
+    design: String,
+    /// Pitches MIN:MAX:N in metres, evenly spaced.
+    #[arg(long, allow_hyphen_values = true)]
+    pitch: isd_opt::Range,
+    /// Flywheel masses MIN:MAX:N in kilograms, evenly spaced.
+    #[arg(long, allow_hyphen_values = true)]
+    mass: isd_opt::Range,
+    /// Output file: CSV with a header line, or JSON lines if it ends in .jsonl.
+    #[arg(long)]
+    out: PathBuf,
+}
+
+/// The design, its variables and constraints: what `optimise` and `pareto` share.
+#[derive(Args)]
+struct SearchArgs {
+    /// The spec file (JSON).
+    spec: PathBuf,
+    /// Print one JSON document on stdout.
+    #[arg(long)]
+    json: bool,
+    /// The design to optimise (what is not bounded keeps its value).
+    #[arg(long)]
+    design: String,
+    /// Ball-screw pitch bounds MIN:MAX (m), with --mass; radius and shape from the design's inerter.
+    #[arg(long, requires = "mass", conflicts_with_all = ["inertance", "pitch_catalogue"])]
+    pitch: Option<isd_opt::Interval>,
+    /// Flywheel mass bounds MIN:MAX (kg), with --pitch or --pitch-catalogue.
+    #[arg(long)]
+    mass: Option<isd_opt::Interval>,
+    /// Available pitches (m), comma separated: the best mass for each, and the best overall.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        requires = "mass",
+        conflicts_with = "inertance"
+    )]
+    pitch_catalogue: Option<Vec<f64>>,
+    /// Inertance bounds MIN:MAX (kg).
+    #[arg(long, conflicts_with = "mass")]
+    inertance: Option<isd_opt::Interval>,
+    /// Damper bounds MIN:MAX (N·s/m).
+    #[arg(long)]
+    damper: Option<isd_opt::Interval>,
+    /// Spring bounds MIN:MAX (N/m).
+    #[arg(long)]
+    spring: Option<isd_opt::Interval>,
+    /// A network element's bounds, PATH=MIN:MAX in its unit (N/m, N·s/m or kg), the path as in the spec
+    /// below "network", e.g. parallel[1].series[0].damper=500:5000; repeatable.
+    #[arg(long = "element", value_parser = parse_element)]
+    elements: Vec<(String, isd_opt::Interval)>,
+    /// MEASURE<=LIMIT (SI units), or MEASURE<=passive for the design without inerter; repeatable.
+    #[arg(long = "constraint", value_parser = parse_constraint)]
+    constraints: Vec<(isd_tf::Measure, isd_opt::Limit)>,
+    /// Stop raising the relaxation order once the relative gap is at most this.
+    #[arg(long, default_value_t = 1e-6)]
+    tolerance: f64,
+}
+
+#[derive(Args)]
+struct OptimiseArgs {
+    #[command(flatten)]
+    search: SearchArgs,
+    /// comfort, tyre_load, travel or comfort_iso2631; or weighted, e.g. comfort:1,tyre_load:0.5 (Σ w·(J/J_passive)²).
+    #[arg(long, default_value = "comfort", value_parser = parse_objective)]
+    objective: ObjectiveTerms,
+}
+
+/// `--objective`: measures and their weights.
+#[derive(Clone)]
+struct ObjectiveTerms(Vec<(isd_tf::Measure, f64)>);
+
+#[derive(Args)]
+struct ParetoArgs {
+    #[command(flatten)]
+    search: SearchArgs,
+    /// The two measures, e.g. comfort,tyre_load: the first is minimised for levels of the second.
+    #[arg(long, value_delimiter = ',', value_parser = parse_measure, num_args = 1..)]
+    objectives: Vec<isd_tf::Measure>,
+    /// Number of levels of the second measure.
+    #[arg(long, default_value_t = 11)]
+    points: usize,
+}
+
+fn parse_measure(s: &str) -> Result<isd_tf::Measure, String> {
+    isd_tf::Measure::EVERY
+        .into_iter()
+        .find(|m| m.name() == s.trim())
+        .ok_or_else(|| {
+            format!("{s:?} is not a measure (comfort, tyre_load, travel, comfort_iso2631)")
+        })
+}
+
+fn parse_objective(s: &str) -> Result<ObjectiveTerms, String> {
+    let terms = s
+        .split(',')
+        .map(|term| {
+            let (name, weight) = term.split_once(':').unwrap_or((term, "1"));
+            let w: f64 = weight
+                .trim()
+                .parse()
+                .ok()
+                .filter(|w: &f64| w.is_finite() && *w > 0.0)
+                .ok_or_else(|| format!("weight {weight:?} of {name:?} is not a positive number"))?;
+            Ok((parse_measure(name)?, w))
+        })
+        .collect::<Result<Vec<_>, String>>()?;
+    Ok(ObjectiveTerms(terms))
+}
+
+fn parse_element(s: &str) -> Result<(String, isd_opt::Interval), String> {
+    let (path, bounds) = s.split_once('=').ok_or_else(|| {
+        format!("{s:?}: expected PATH=MIN:MAX, e.g. parallel[1].series[0].damper=500:5000")
+    })?;
+    let bounds = bounds
+        .parse()
+        .map_err(|e| format!("{s:?}: bounds {bounds:?}: {e}"))?;
+    Ok((path.trim().to_string(), bounds))
+}
+
+fn parse_constraint(s: &str) -> Result<(isd_tf::Measure, isd_opt::Limit), String> {
+    let (name, limit) = s.split_once("<=").ok_or_else(|| {
+        format!("{s:?}: expected MEASURE<=LIMIT, e.g. tyre_load<=passive or travel<=0.01")
+    })?;
+    let limit = match limit.trim() {
+        "passive" => isd_opt::Limit::Passive,
+        v => isd_opt::Limit::Value(
+            v.parse()
+                .ok()
+                .filter(|v: &f64| v.is_finite() && *v > 0.0)
+                .ok_or_else(|| format!("limit {v:?} is not a positive number or \"passive\""))?,
+        ),
+    };
+    Ok((parse_measure(name)?, limit))
+}
+
+#[derive(Args)]
+struct Common {
+    /// The spec file (JSON).
+    spec: PathBuf,
+    /// Print one JSON document on stdout.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Args)]
+struct NormsArgs {
+    #[command(flatten)]
+    common: Common,
+    /// Count only frequencies FMIN:FMAX (Hz) in the r.m.s. measures.
+    #[arg(long)]
+    band: Option<isd_opt::Interval>,
+}
+
+#[derive(Args)]
+struct BodeArgs {
+    #[command(flatten)]
+    common: Common,
+    /// Print CSV (one row per design and frequency).
+    #[arg(long, conflicts_with = "json")]
+    csv: bool,
+    /// Frequencies in Hz, comma separated.
+    #[arg(long, value_delimiter = ',', conflicts_with_all = ["fmin", "fmax", "points"])]
+    frequencies: Option<Vec<f64>>,
+    /// Lowest frequency of the log grid (Hz).
+    #[arg(long, default_value_t = 0.1)]
+    fmin: f64,
+    /// Highest frequency of the log grid (Hz).
+    #[arg(long, default_value_t = 100.0)]
+    fmax: f64,
+    /// Number of points of the log grid.
+    #[arg(long, default_value_t = 301)]
+    points: usize,
+}
+
+/// Most points of a log frequency grid (the response is built in memory).
+const MAX_BODE_POINTS: usize = 1_000_000;
+
+/// A failure and the exit status it gets.
+pub struct Failure {
+    /// 2 for bad input, 1 for an I/O failure.
+    pub status: u8,
+    /// What went wrong, naming the file and field.
+    pub message: String,
+}
+
+fn usage(message: String) -> Failure {
+    Failure { status: 2, message }
+}
+
+impl BodeArgs {
+    fn grid(&self) -> Result<FrequencyGrid, Failure> {
+        let ok = |f: f64| f.is_finite() && f > 0.0;
+        if let Some(list) = &self.frequencies {
+            if let Some(f) = list.iter().find(|f| !ok(**f)) {
+                return Err(usage(format!(
+                    "--frequencies: {f} is not a positive frequency in Hz"
+                )));
+            }
+            return Ok(FrequencyGrid::List(list.clone()));
+        }
+        if !ok(self.fmin) {
+            return Err(usage(format!(
+                "--fmin must be a positive frequency in Hz (got {})",
+                self.fmin
+            )));
+        }
+        if !(ok(self.fmax) && self.fmax > self.fmin) {
+            return Err(usage(format!(
+                "--fmax must exceed --fmin (got {} ≤ {})",
+                self.fmax, self.fmin
+            )));
+        }
+        if !(2..=MAX_BODE_POINTS).contains(&self.points) {
+            return Err(usage(format!(
+                "--points must be from 2 to {MAX_BODE_POINTS} (got {}): the response is held in memory; \
+                 use sweep-like batches for more",
+                self.points
+            )));
+        }
+        Ok(FrequencyGrid::Log {
+            fmin: self.fmin,
+            fmax: self.fmax,
+            points: self.points,
+        })
+    }
+}
+
+fn load(common: &Common) -> Result<isd_spec::Model, Failure> {
+    isd_spec::load(&common.spec).map_err(|e| usage(e.to_string()))
+}
+
+fn json<T: serde::Serialize>(doc: &T) -> String {
+    serde_json::to_string_pretty(doc).expect("documents serialise") + "\n"
+}
+
+/// Runs a parsed command line: what goes to stdout, or the failure.
+pub fn run(cli: Cli) -> Result<String, Failure> {
+    Ok(match cli.command {
+        Command::Norms(n) => {
+            let band = match n.band {
+                Some(b) if !(b.min > 0.0 && b.max > b.min) => {
+                    return Err(usage(format!(
+                        "--band: need 0 < FMIN < FMAX (got {}:{})",
+                        b.min, b.max
+                    )));
+                }
+                b => b.map(|b| (b.min, b.max)),
+            };
+            let doc = isd_report::norms(&load(&n.common)?, band);
+            if n.common.json {
+                json(&doc)
+            } else {
+                doc.to_text()
+            }
+        }
+        Command::Step(c) => {
+            let doc = isd_report::step(&load(&c)?);
+            if c.json { json(&doc) } else { doc.to_text() }
+        }
+        Command::Tf(c) => {
+            let doc = isd_report::tf(&load(&c)?);
+            if c.json { json(&doc) } else { doc.to_text() }
+        }
+        Command::Bode(b) => {
+            let grid = b.grid()?;
+            let doc = isd_report::bode(&load(&b.common)?, &grid);
+            if b.common.json {
+                json(&doc)
+            } else if b.csv {
+                // CSV stays data; what is missing is said on stderr
+                for w in &doc.warnings {
+                    eprintln!("isd: warning: {w}");
+                }
+                doc.to_csv()
+            } else {
+                doc.to_text()
+            }
+        }
+        Command::Sweep(a) => sweep(&a)?,
+        Command::Report(a) => {
+            let model = isd_spec::load(&a.spec).map_err(|e| usage(e.to_string()))?;
+            let report = isd_report::report(&model);
+            report.write(&a.out).map_err(|e| Failure {
+                status: 1,
+                message: format!("{}: {e}", a.out.display()),
+            })?;
+            // Unbounded quantities are part of the report (its Warnings section), not errors.
+            let mut out = format!(
+                "wrote {} files to {} ({} notes on unbounded or uncomputed quantities in report.md)\n",
+                report.files.len(),
+                a.out.display(),
+                report.doc.warnings.len()
+            );
+            for v in &report.doc.summary.verdicts {
+                out += &format!("- {v}\n");
+            }
+            out
+        }
+        Command::Optimise(a) => {
+            let study = a.search.study(a.objective.0.clone())?;
+            let doc =
+                isd_report::optimise(&study.run().map_err(|e| usage(format!("optimise: {e}")))?);
+            if a.search.json {
+                json(&doc)
+            } else {
+                doc.to_text()
+            }
+        }
+        Command::Pareto(a) => {
+            let [first, second] = a.objectives[..] else {
+                return Err(usage(format!(
+                    "--objectives: give two measures, e.g. comfort,tyre_load (got {})",
+                    a.objectives.len()
+                )));
+            };
+            if first == second || a.points < 2 {
+                return Err(usage(
+                    "--objectives must differ and --points be at least 2".into(),
+                ));
+            }
+            let study = a.search.study(vec![(first, 1.0)])?;
+            let front = study
+                .pareto(first, second, a.points)
+                .map_err(|e| usage(format!("pareto: {e}")))?;
+            let doc = isd_report::pareto(first, second, &front, a.points);
+            if a.search.json {
+                json(&doc)
+            } else {
+                doc.to_text()
+            }
+        }
+        Command::Schema => json(&isd_spec::schema()),
+    })
+}
+
+/// The leaf of `design` with a role (`--spring`, `--damper`, `--inertance`,
+/// `--pitch`), or a message saying how to name one with `--element`.
+fn role(
+    design: &isd_spec::Design,
+    index: usize,
+    spec: &std::path::Path,
+    (flag, kind): (&str, isd_tf::Element),
+    leaf: Option<usize>,
+) -> Result<usize, Failure> {
+    leaf.ok_or_else(|| {
+        let network = design.network();
+        let paths: Vec<String> = network
+            .leaf_paths()
+            .into_iter()
+            .zip(network.elements())
+            .filter(|(_, e)| e.0 == kind)
+            .map(|(p, _)| p)
+            .collect();
+        usage(format!(
+            "{flag}: {}: designs[{index}] ({:?}) has {} {}s in its network ({paths:?}); bound one with \
+             --element PATH=MIN:MAX",
+            spec.display(),
+            design.name,
+            paths.len(),
+            kind.name()
+        ))
+    })
+}
+
+/// The ball screw of the inerter `--pitch`/`--mass` vary, and its leaf.
+fn ball_screw(
+    design: &isd_spec::Design,
+    index: usize,
+    spec: &std::path::Path,
+    flag: &str,
+) -> Result<(usize, isd_opt::BallScrew), Failure> {
+    let leaf = role(
+        design,
+        index,
+        spec,
+        (flag, isd_tf::Element::Inerter),
+        design.roles.inerter,
+    )?;
+    let file = spec.display();
+    let at = match design.suspension {
+        isd_spec::Suspension::Parallel(_) => format!("designs[{index}].inerter"),
+        isd_spec::Suspension::Network(ref n) => {
+            format!("designs[{index}].network.{}", n.leaf_paths()[leaf])
+        }
+    };
+    let Some((_, radius, shape)) = design.geometry.and_then(|g| g.flywheel) else {
+        return Err(usage(format!(
+            "{flag}: {file}: {at} must give flywheel_mass and flywheel_radius to vary pitch and flywheel \
+             mass (or use --inertance)"
+        )));
+    };
+    if design.added_mass != isd_spec::AddedMass::default() {
+        return Err(usage(format!(
+            "{flag}: {file}: {at} sets flywheel_mass_on, so the mass it adds to the \
+             vehicle would change with the flywheel mass, which pitch × mass searches hold out of the model; \
+             vary --inertance instead or drop flywheel_mass_on"
+        )));
+    }
+    Ok((leaf, isd_opt::BallScrew { radius, shape }))
+}
+
+/// The design named by `--design`, or a message listing the spec's designs.
+fn find_design<'m>(
+    model: &'m isd_spec::Model,
+    spec: &std::path::Path,
+    name: &str,
+) -> Result<(usize, &'m isd_spec::Design), Failure> {
+    model
+        .designs
+        .iter()
+        .enumerate()
+        .find(|(_, d)| d.name == name)
+        .ok_or_else(|| {
+            let names: Vec<&str> = model.designs.iter().map(|d| d.name.as_str()).collect();
+            usage(format!(
+                "--design: {} has no design {name:?} (it has {names:?})",
+                spec.display()
+            ))
+        })
+}
+
+impl SearchArgs {
+    /// The study these arguments ask for.
+    fn study(&self, objective: Vec<(isd_tf::Measure, f64)>) -> Result<isd_opt::Study, Failure> {
+        use isd_opt::InerterBounds;
+        use isd_tf::Element;
+        let model = isd_spec::load(&self.spec).map_err(|e| usage(e.to_string()))?;
+        let (index, design) = find_design(&model, &self.spec, &self.design)?;
+        if !(self.tolerance > 0.0 && self.tolerance < 1.0) {
+            return Err(usage(format!(
+                "--tolerance must be in (0, 1) (got {})",
+                self.tolerance
+            )));
+        }
+        let spec = &self.spec;
+        let roles = design.roles;
+        let mut elements = Vec::new();
+        for (flag, kind, leaf, bounds) in [
+            ("--spring", Element::Spring, roles.spring, self.spring),
+            ("--damper", Element::Damper, roles.damper, self.damper),
+            (
+                "--inertance",
+                Element::Inerter,
+                roles.inerter,
+                self.inertance,
+            ),
+        ] {
+            if let Some(b) = bounds {
+                elements.push((role(design, index, spec, (flag, kind), leaf)?, b));
+            }
+        }
+        let network = design.network();
+        let paths = network.leaf_paths();
+        for (path, bounds) in &self.elements {
+            let Some(leaf) = paths.iter().position(|p| p == path) else {
+                return Err(usage(format!(
+                    "--element: {}: designs[{index}] ({:?}) has no element {path:?} (its elements: {paths:?})",
+                    spec.display(),
+                    design.name
+                )));
+            };
+            if let Some((other, _)) = elements.iter().find(|(l, _)| *l == leaf) {
+                return Err(usage(format!(
+                    "--element: {path} is bounded twice (also as element {})",
+                    paths[*other]
+                )));
+            }
+            elements.push((leaf, *bounds));
+        }
+        let inerter = match (&self.pitch, &self.pitch_catalogue, &self.mass) {
+            (Some(pitch), _, Some(mass)) => {
+                if pitch.min <= 0.0 {
+                    return Err(usage("--pitch: MIN must be positive".into()));
+                }
+                let (leaf, screw) = ball_screw(design, index, spec, "--pitch")?;
+                Some((
+                    leaf,
+                    InerterBounds::BallScrew {
+                        screw,
+                        pitch: *pitch,
+                        mass: *mass,
+                    },
+                ))
+            }
+            (_, Some(pitches), Some(mass)) => {
+                if let Some(p) = pitches.iter().find(|p| !(p.is_finite() && **p > 0.0)) {
+                    return Err(usage(format!(
+                        "--pitch-catalogue: {p} is not a positive pitch in metres"
+                    )));
+                }
+                let (leaf, screw) = ball_screw(design, index, spec, "--pitch-catalogue")?;
+                Some((
+                    leaf,
+                    InerterBounds::Catalogue {
+                        screw,
+                        pitches: pitches.clone(),
+                        mass: *mass,
+                    },
+                ))
+            }
+            (None, None, Some(_)) => {
+                return Err(usage("--mass needs --pitch or --pitch-catalogue".into()));
+            }
+            _ => None,
+        };
+        if let Some((leaf, _)) = &inerter {
+            if elements.iter().any(|e| e.0 == *leaf) {
+                return Err(usage(format!(
+                    "--pitch/--pitch-catalogue: {} is already bounded by --element",
+                    paths[*leaf]
+                )));
+            }
+        }
+        // An inertance bound on a single inerter is also the searched inerter (for the report).
+        let inerter = inerter.or_else(|| {
+            self.inertance
+                .zip(roles.inerter)
+                .map(|(b, leaf)| (leaf, InerterBounds::Inertance(b)))
+        });
+        if let Some((leaf, InerterBounds::Inertance(_))) = &inerter {
+            elements.retain(|e| e.0 != *leaf);
+        }
+        Ok(isd_opt::Study {
+            vehicle: model.vehicle_for(design),
+            base: network,
+            road: model.road,
+            objective,
+            elements,
+            inerter,
+            constraints: self.constraints.clone(),
+            options: isd_opt::Options {
+                tolerance: self.tolerance,
+                ..Default::default()
+            },
+        })
+    }
+}
+
+/// Runs a sweep into `--out` (through a temporary file renamed at the end,
+/// so an interrupted run never leaves a truncated file behind) and returns
+/// the summary for stdout.
+fn sweep(a: &SweepArgs) -> Result<String, Failure> {
+    use std::io::IsTerminal;
+    let model = isd_spec::load(&a.spec).map_err(|e| usage(e.to_string()))?;
+    let file = a.spec.display();
+    let (index, design) = find_design(&model, &a.spec, &a.design)?;
+    let (leaf, screw) = ball_screw(design, index, &a.spec, "--mass")?;
+    let sweep = isd_opt::Sweep::new(
+        &model.vehicle_for(design),
+        &design.network(),
+        leaf,
+        (screw.radius, screw.shape),
+        &model.road,
+        (a.pitch, a.mass),
+    )
+    .map_err(|e| usage(format!("--design: {file}: designs[{index}]: {e}")))?;
+    let format = isd_report::SweepFormat::for_path(&a.out);
+    let io_error = |e: std::io::Error| Failure {
+        status: 1,
+        message: format!("{}: {e}", a.out.display()),
+    };
+    let partial = a.out.with_extension("partial");
+    // Ctrl-C stops the sweep between blocks; the partial file is removed
+    // and the output file is never created, so nothing truncated is left.
+    static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+    let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::SeqCst));
+    let bar = if std::io::stderr().is_terminal() {
+        indicatif::ProgressBar::new(sweep.len() as u64)
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    let written = (|| -> std::io::Result<isd_opt::SweepSummary> {
+        let mut w = std::io::BufWriter::new(std::fs::File::create(&partial)?);
+        if let Some(h) = format.header() {
+            w.write_all(h.as_bytes())?;
+        }
+        let found = sweep.run(
+            |s, p| format.write_row(s, p),
+            |rows, done| {
+                if INTERRUPTED.load(Ordering::SeqCst) {
+                    return Err(std::io::Error::new(
+                        std::io::ErrorKind::Interrupted,
+                        "interrupted",
+                    ));
+                }
+                for r in rows {
+                    w.write_all(r.as_bytes())?;
+                }
+                bar.set_position(done as u64);
+                Ok(())
+            },
+        )?;
+        w.flush()?;
+        Ok(found)
+    })();
+    bar.finish_and_clear();
+    let found = match written {
+        Ok(found) => found,
+        Err(e) => {
+            let _ = std::fs::remove_file(&partial);
+            return Err(if e.kind() == std::io::ErrorKind::Interrupted {
+                Failure {
+                    status: 130,
+                    message: format!("interrupted: {} was not written", a.out.display()),
+                }
+            } else {
+                io_error(e)
+            });
+        }
+    };
+    std::fs::rename(&partial, &a.out).map_err(io_error)?;
+    for (k, name) in ["comfort", "tyre_load", "travel"].iter().enumerate() {
+        if let (n @ 1.., Some(why)) = (found.unbounded[k], found.reason[k]) {
+            eprintln!(
+                "isd: warning: {name} is unbounded at {n} of {} designs (left empty or null): {why}",
+                sweep.len()
+            );
+        }
+    }
+    Ok(format!(
+        "wrote {} designs to {}\n",
+        sweep.len(),
+        a.out.display()
+    ))
+}
