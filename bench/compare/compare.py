@@ -191,7 +191,80 @@ def main():
                  f"{sum(reached)} of 8 starts reach the certified value {o['value']:.9f} to 1e-6 (isd: c = {o['damper']:.2f}, "
                  f"b = {o['inertance']:.3f}, lower bound {o['lower_bound']:.9f}); {evals[0]} objective evaluations"))
 
-    write(rows)
+    write(rows, criterion_table(isd["compiled_flops"]))
+
+
+# criterion benchmarks (target/criterion, from `cargo bench`): directory,
+# items per iteration, what it is, estimated flops per item and how counted.
+CRITERION = [
+    ("rms_measures_one_design_from_parameters", 1, "three r.m.s. measures from (k, c, b): quarter car built, H2 by the n = 4 closed form", 350,
+     "≈ 350: polynomial products of the quarter car (~80), the H2 matrix and its determinant (~60), three numerators and norms (~70 each)"),
+    ("rms_measures_compiled_rational_k_c_b", 1, "the same from the rational functions compiled in (k, c, b)", "k_c_b",
+     "5 per term of the compiled polynomials (counted by bench/compare) + power table + Routh"),
+    ("rms_measures_compiled_rational_b_tyre_damped", 1, "the same compiled in b alone (the sweep's inner loop)", "b",
+     "as above, one variable"),
+    ("rms_measures_network_isd_layout", 1, "a network's admittance from its tree, then the three measures", 900,
+     "≈ 900: the tree's polynomial algebra (~300) and the n = 6 H2 closed form (~600)"),
+    ("rms_measures_comfort_iso2631_one_design", 1, "ISO 2631-1 comfort (order-4 quarter car times the 5/8 Wk filter)", 2500,
+     "≈ 2500: the n = 12 H2 closed form (elimination on a 12 × 12 Hurwitz-type matrix, ~n³/3 · 2)"),
+    ("frequency_response/complex_gain_per_point", 1000, "complex frequency response, per point", 41,
+     "41: Horner at jω for a degree-5 numerator and degree-4 denominator (3 flops per coefficient) and a complex division (11)"),
+    ("step_peaks_one_design_3s", 1, "exact step peaks of one design, 3 s window", 120000,
+     "≈ 1.2e5: ~1400 samples (32 per period of the fastest mode) × 4 outputs × ~20 flops, plus Newton refinements"),
+    ("step_energy_body_acceleration", 1, "step energy of the body acceleration", 300, "≈ 300: strictly proper part and one n = 4 H2 norm"),
+    ("certified optimum, 1 variable (inertance)", 1, "certified optimum, one variable", None, "dominated by the SDP (Clarabel) and its verification"),
+    ("certified optimum, 2 variables (damper, inertance)", 1, "certified optimum, two variables", None, "as above"),
+    ("sweep/1000x1000_csv_in_memory", 1_000_000, "sweep, per design, CSV formatted in memory", "b", "compiled in b; formatting the row dominates"),
+    ("report/paper_2022_in_memory", 1, "the seed paper's design-review report, in memory", None, "22 figures, 20 claims × 6 readings, the optimum"),
+]
+
+
+def peak_flops():
+    """Double-precision peak of one core: clock × flops per cycle (2 FMA units × vector width × 2)."""
+    mhz, width = 0.0, 1
+    try:
+        text = open("/proc/cpuinfo").read()
+        mhz = float(next(l for l in text.splitlines() if l.startswith("cpu MHz")).split(":")[1])
+        flags = next(l for l in text.splitlines() if l.startswith("flags"))
+        width = 8 if "avx512f" in flags else 4 if "avx2" in flags else 2
+    except (OSError, StopIteration, ValueError):
+        pass
+    return mhz * 1e6 * 2 * width * 2, mhz, width
+
+
+def criterion_table(compiled):
+    import os
+    peak, mhz, width = peak_flops()
+    lines = [
+        "## Where the time goes (criterion)",
+        "",
+        f"Medians from `cargo bench` (`just bench`) on the same machine, against one core's double-precision peak "
+        f"of {peak / 1e9:.1f} GFLOP/s ({mhz:.0f} MHz × 2 FMA units × {width} lanes × 2). Flop counts are operation "
+        "counts of the code path (estimates where marked ≈).",
+        "",
+        "| hot path | median per item | flops per item | GFLOP/s | % of peak | count |",
+        "|---|---:|---:|---:|---:|---|",
+    ]
+    found = False
+    for path, items, what, flops, how in CRITERION:
+        f = os.path.join("target/criterion", path, "new/estimates.json")
+        if not os.path.exists(f):
+            continue
+        found = True
+        t = json.load(open(f))["median"]["point_estimate"] * 1e-9 / items
+        if isinstance(flops, str):
+            flops = compiled[flops]
+        rate = (flops / t) if flops else None
+        lines.append(
+            f"| {what} | {fmt(t)} | {flops if flops else '—'} | {rate / 1e9:.2f} | {100 * rate / peak:.1f} % | {how} |"
+            if rate else f"| {what} | {fmt(t)} | — | — | — | {how} |"
+        )
+    lines += [
+        "",
+        "The scalar paths are latency-bound: a handful of dependent multiply–adds per item (Horner chains, one "
+        "design's small determinants), far from the vector peak; the sweep spreads designs over both cores with rayon.",
+    ]
+    return lines if found else ["(Run `cargo bench` first for the criterion table.)"]
 
 
 def machine():
@@ -208,7 +281,7 @@ def machine():
     return cpu, os.cpu_count(), rustc
 
 
-def write(rows):
+def write(rows, criterion):
     cpu, cores, rustc = machine()
     lines = [
         "# Benchmarks: isd against python-control and scipy",
@@ -235,7 +308,7 @@ def write(rows):
         "fine time stepping in the property tests. The difference in that row is the peer's sampling error.",
         "- The H2 measures agree to the accuracy of the Lyapunov solution python-control uses.",
         "",
-    ]
+    ] + criterion
     open("BENCHMARKS.md", "w").write("\n".join(lines) + "\n")
     print("\n".join(lines))
 

@@ -217,9 +217,27 @@ fn main() {
     let opt_time = median_time(|| problem.solve(&Options::default()).is_ok());
     let e = optimum.design.elements();
 
+    // Operation counts of the compiled evaluations, for BENCHMARKS.md: each
+    // term is a coefficient times four power-table entries and an add (5
+    // flops), plus the power table, Routh's test, three divisions and roots.
+    let flops = |leaves: &[usize]| {
+        let vars: Vec<(usize, f64, f64)> = leaves.iter().map(|&i| (i, 0.0, 1.0)).collect();
+        let sym = QuarterCar::with_ring(&vehicle, &designs[0].network().symbolic_admittance(&vars));
+        let mut terms: usize = sym.characteristic().coeffs().iter().map(|c| c.len()).sum();
+        let mut den = 0;
+        for m in Measure::ALL {
+            if let Ok(r) = sym.squared_rms_rational(m, &road) {
+                terms += r.num.len();
+                den = r.den.len();
+            }
+        }
+        5 * (terms + den) + 7 * leaves.len() + 40
+    };
+
     println!(
         "{}",
         json!({
+            "compiled_flops": {"k_c_b": flops(&leaves), "b": flops(&[ParallelIsd::INERTER])},
             "h2": {"values": h2, "seconds_per_design": h2_time},
             "h2_compiled": {"values": h2_compiled, "seconds_per_design": h2_compiled_time},
             "frequency_response": {"values": response, "seconds_per_point": freq_time},

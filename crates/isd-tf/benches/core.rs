@@ -97,7 +97,34 @@ fn step(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, measures, frequency_response, step);
+/// The network path: admittance of the ISD layout derived from its tree,
+/// then the three measures and the ISO 2631-1 weighted comfort; and the
+/// step energy of the body acceleration (strictly proper part, H2).
+fn networks(c: &mut Criterion) {
+    use isd_tf::{Measure, Network};
+    let net = Network::Parallel(vec![
+        Network::Spring(5e4),
+        Network::Series(vec![
+            Network::Inerter(100.0),
+            Network::Parallel(vec![Network::Spring(2e4), Network::Damper(3e3)]),
+        ]),
+    ]);
+    c.bench_function("rms_measures/network_isd_layout", |b| {
+        b.iter(|| {
+            let car = QuarterCar::new(&VEHICLE, &black_box(&net).admittance());
+            black_box(car.rms_measures(&Road::SMITH_WANG))
+        })
+    });
+    let car = QuarterCar::new(&VEHICLE, &DESIGN.admittance());
+    c.bench_function("rms_measures/comfort_iso2631_one_design", |b| {
+        b.iter(|| black_box(&car).rms(Measure::ComfortIso2631, &Road::SMITH_WANG))
+    });
+    c.bench_function("step_energy/body_acceleration", |b| {
+        b.iter(|| black_box(&car).step_energy(Output::BodyAcceleration))
+    });
+}
+
+criterion_group!(benches, measures, frequency_response, step, networks);
 criterion_main!(benches, p);
 
 fn parts(c: &mut Criterion) {
