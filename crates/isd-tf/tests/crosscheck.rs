@@ -1294,3 +1294,32 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    /// Extreme but valid parameters (masses 1 kg–10 t, stiffnesses up to
+    /// 1e9 N/m, inertances 1e-6–1e5 kg): the exact step response is either
+    /// refused with a reason, or its squared accelerations and travel,
+    /// integrated in closed form from the modes over a window in which the
+    /// response has decayed, equal the step energies of the H2 closed form —
+    /// two independent routes — wherever the H2 system is not flagged
+    /// ill-conditioned.
+    #[test]
+    fn extreme_step_responses_are_accurate_or_refused((v, d) in extreme()) {
+        let car = QuarterCar::new(&v, &d.admittance());
+        let Some(k) = car.h2_condition_number() else { return Ok(()) };
+        prop_assume!(k * f64::EPSILON <= ILL_CONDITIONED);
+        let poles = car.characteristic().roots().unwrap();
+        let slowest = poles.iter().map(|p| -p.re).fold(f64::INFINITY, f64::min);
+        prop_assume!(slowest > 0.0 && slowest.is_finite());
+        let outputs = [Output::BodyAcceleration, Output::SuspensionTravel, Output::TyreLoad];
+        let input = StepInput { height: 1.0, duration: 40.0 / slowest, rise_time: 0.0 };
+        let Ok(r) = car.step_response(&outputs, &input) else { return Ok(()) };
+        for (i, o) in outputs.iter().enumerate() {
+            let Ok(e) = car.step_energy(*o) else { continue };
+            let m = r.integral_of_square(i);
+            prop_assert!((m / e - 1.0).abs() < 1e-6, "{o:?}: modal {m} vs H2 {e} for {v:?} {d:?}");
+        }
+    }
+}
