@@ -426,6 +426,7 @@ pub fn pitch_penalty(sweep: &PitchSweep, reference: &Design) -> Option<PitchPena
             ..sweep.base
         })
         && model.vehicle_for(reference) == model.vehicle_for(sweep.design);
+    // b is expanded as b10·x, x of unit size across the sweep.
     let b10 = sweep.inertance(0.01);
     let scale = b10;
     let sym = sweep.symbolic(scale);

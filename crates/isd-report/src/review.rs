@@ -491,6 +491,46 @@ fn summary(
     SummaryDoc { best, verdicts }
 }
 
+/// Something with a value and its change against the reference.
+trait Changed {
+    fn value_and_change(&self) -> (Option<f64>, Option<f64>);
+}
+
+impl Changed for Valued {
+    fn value_and_change(&self) -> (Option<f64>, Option<f64>) {
+        (self.value, self.change_percent)
+    }
+}
+
+impl Changed for PeakValued {
+    fn value_and_change(&self) -> (Option<f64>, Option<f64>) {
+        (self.value, self.change_percent)
+    }
+}
+
+/// One markdown row per design: each column `(key, scale, decimals)` as
+/// "value (change)".
+fn change_rows<'d, C: Changed + 'd>(
+    designs: &'d [ReviewDesign],
+    get: impl Fn(&'d ReviewDesign, &str) -> &'d C,
+    columns: &[(&str, f64, usize)],
+) -> String {
+    let mut s = String::new();
+    for d in designs {
+        s += &format!("| {} |", d.design.name);
+        for &(key, scale, digits) in columns {
+            let (value, change) = get(d, key).value_and_change();
+            s += &format!(
+                " {} ({}) |",
+                num(value.map(|x| x * scale), digits),
+                signed(change)
+            );
+        }
+        s.push('\n');
+    }
+    s
+}
+
 /// The sentence with its first letter in capitals.
 fn capitalised(s: &str) -> String {
     let mut c = s.chars();
@@ -903,45 +943,29 @@ impl ReviewDoc {
         }
 
         s += "\n## r.m.s. on the random road\n\nValue, and change against the reference.\n\n| design | comfort m/s² | tyre load N | travel mm | ISO 2631 Wk m/s² |\n|---|---:|---:|---:|---:|\n";
-        for d in &self.designs {
-            let cell = |m: &str, scale: f64, digits: usize| {
-                let v = &d.rms[m];
-                format!(
-                    "{} ({})",
-                    num(v.value.map(|x| x * scale), digits),
-                    signed(v.change_percent)
-                )
-            };
-            s += &format!(
-                "| {} | {} | {} | {} | {} |\n",
-                d.design.name,
-                cell("comfort", 1.0, 4),
-                cell("tyre_load", 1.0, 2),
-                cell("travel", 1e3, 3),
-                cell("comfort_iso2631", 1.0, 4)
-            );
-        }
+        s += &change_rows(
+            &self.designs,
+            |d, m| &d.rms[m],
+            &[
+                ("comfort", 1.0, 4),
+                ("tyre_load", 1.0, 2),
+                ("travel", 1e3, 3),
+                ("comfort_iso2631", 1.0, 4),
+            ],
+        );
         s += "\nComfort (unweighted) is unbounded wherever the tyre damper, fed by the road velocity, and an inerter pass white road velocity straight to the body acceleration; the ISO 2631-1 weighted measure stays finite.\n";
 
         s += "\n## Step-response peaks\n\nsup |y| over the window (the model as written), and change against the reference.\n\n| design | sprung displacement mm | sprung acceleration m/s² | unsprung displacement mm | unsprung acceleration m/s² |\n|---|---:|---:|---:|---:|\n";
-        for d in &self.designs {
-            let cell = |m: &str, scale: f64, digits: usize| {
-                let v = &d.step[m];
-                format!(
-                    "{} ({})",
-                    num(v.value.map(|x| x * scale), digits),
-                    signed(v.change_percent)
-                )
-            };
-            s += &format!(
-                "| {} | {} | {} | {} | {} |\n",
-                d.design.name,
-                cell("sprung_displacement", 1e3, 2),
-                cell("sprung_acceleration", 1.0, 2),
-                cell("unsprung_displacement", 1e3, 2),
-                cell("unsprung_acceleration", 1.0, 2)
-            );
-        }
+        s += &change_rows(
+            &self.designs,
+            |d, m| &d.step[m],
+            &[
+                ("sprung_displacement", 1e3, 2),
+                ("sprung_acceleration", 1.0, 2),
+                ("unsprung_displacement", 1e3, 2),
+                ("unsprung_acceleration", 1.0, 2),
+            ],
+        );
 
         s += "\n## H∞ peaks\n\nLargest gain per metre of road and its frequency.\n\n| design | body acceleration (m/s²)/m | suspension travel m/m | tyre load N/m |\n|---|---:|---:|---:|\n";
         for d in &self.designs {
