@@ -1335,3 +1335,47 @@ fn ten_thousand_designs() {
         );
     }
 }
+
+/// A design whose H2 system is beyond double precision (nearly undamped modes
+/// six decades apart: a 3 µkg inerter between two dampers on a stiff
+/// spring): no number is printed for it, each withheld measure says why,
+/// and the well-conditioned design beside it is unaffected.
+#[test]
+fn measures_beyond_double_precision_are_withheld() {
+    let path = std::env::temp_dir().join(format!("isd-ill-{}.json", std::process::id()));
+    std::fs::write(
+        &path,
+        r#"{"name": "ill", "vehicle": {"sprung_mass": 6.17825655189319, "unsprung_mass": 846.3387768705734,
+             "tyre_stiffness": 60278.30501494436, "tyre_damping": 0.0},
+            "designs": [
+              {"name": "far-apart", "network": {"parallel": [{"inerter": 123.6209429073928}, {"spring": 362236356.652359},
+                {"series": [{"damper": 43.89915240119483}, {"inerter": 3.0435842609478515e-6}, {"damper": 157.94637393926314}]}]}},
+              {"name": "passive", "spring": 50000.0, "damper": 3000.0}],
+            "road": {"roughness": 5e-7, "speed": 25.0}}"#,
+    )
+    .unwrap();
+    let doc = json(&["norms", path.to_str().unwrap(), "--json"]);
+    std::fs::remove_file(&path).ok();
+    let (far, passive) = (&doc["designs"][0], &doc["designs"][1]);
+    let warnings: Vec<&str> = doc["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|w| w.as_str().unwrap())
+        .collect();
+    for key in ["comfort", "tyre_load", "travel", "comfort_iso2631"] {
+        assert!(far[key].is_null(), "{key}: {}", far[key]);
+        assert!(
+            warnings.iter().any(|w| w.contains("\"far-apart\"")
+                && w.contains(key)
+                && w.contains("not computed")),
+            "{key}: {warnings:?}"
+        );
+        assert!(passive[key].as_f64().unwrap() > 0.0, "{key}");
+    }
+    assert!(
+        warnings
+            .iter()
+            .any(|w| w.contains("too ill-conditioned for double precision"))
+    );
+}

@@ -120,8 +120,11 @@ def main():
     py, t_py = timed(lambda: [measures(*d) for d in designs[:100]], reps=1)
     t_py /= 100
     ours = np.array(isd["h2"]["values"][:100], float)
-    rows.append(("three r.m.s. (H2) measures, per design, from its parameters", rel(ours, py), isd["h2"]["seconds_per_design"], t_py,
-                 "python-control `norm(sys, 2)` on a state-space model, ×3"))
+    rows.append(("three r.m.s. (H2) measures, per design, from its parameters (the seed layout's closed form)", rel(ours, py),
+                 isd["h2"]["seconds_per_design"], t_py, "python-control `norm(sys, 2)` on a state-space model, ×3"))
+    ours = np.array(isd["h2_general"]["values"][:100], float)
+    rows.append(("the same by the general path of every network (polynomial algebra, H2 solver)", rel(ours, py),
+                 isd["h2_general"]["seconds_per_design"], t_py, "as above"))
     ours = np.array(isd["h2_compiled"]["values"][:100], float)
     rows.append(("the same, compiled once as exact rational functions of (k, c, b)", rel(ours, py),
                  isd["h2_compiled"]["seconds_per_design"], t_py, "as above"))
@@ -197,8 +200,10 @@ def main():
 # criterion benchmarks (target/criterion, from `cargo bench`): directory,
 # items per iteration, what it is, estimated flops per item and how counted.
 CRITERION = [
-    ("rms_measures_one_design_from_parameters", 1, "three r.m.s. measures from (k, c, b): quarter car built, H2 by the n = 4 closed form", 350,
-     "≈ 350: polynomial products of the quarter car (~80), the H2 matrix and its determinant (~60), three numerators and norms (~70 each)"),
+    ("rms_measures_parallel_closed_form_from_parameters", 1, "three r.m.s. measures from (k, c, b), the seed layout's closed form", 140,
+     "140, counted: the coefficients of Δ and the three numerators (36), the quartic's H2 weights (42), three norms (17 each), roots (9)"),
+    ("rms_measures_one_design_from_parameters", 1, "the same by the general path: quarter car built, H2 solver (LU) on Δ", 350,
+     "≈ 350: polynomial products of the quarter car (~80), the H2 matrix and its LU (~60), three numerators and norms (~70 each)"),
     ("rms_measures_compiled_rational_k_c_b", 1, "the same from the rational functions compiled in (k, c, b)", "k_c_b",
      "5 per term of the compiled polynomials (counted by bench/compare) + power table + Routh"),
     ("rms_measures_compiled_rational_b_tyre_damped", 1, "the same compiled in b alone (the sweep's inner loop)", "b",

@@ -80,16 +80,16 @@ fn main() {
         .collect();
     let opt = |x: Result<f64, isd_tf::Unbounded>| x.ok();
 
-    // H2: the three r.m.s. measures per design, from the parameters.
-    let measures = |d: &ParallelIsd| QuarterCar::new(&vehicle, &d.admittance()).rms_measures(&road);
-    let h2: Vec<Value> = designs
-        .iter()
-        .map(|d| {
-            let m = measures(d);
-            json!([opt(m.comfort), opt(m.tyre_load), opt(m.travel)])
-        })
-        .collect();
-    let h2_time = per_item(&designs, measures);
+    // H2: the three r.m.s. measures per design, from the parameters — by the
+    // seed layout's closed form, and by the general path every network takes
+    // (the quarter car's polynomial algebra and the H2 solver).
+    let values = |m: isd_tf::RmsMeasures| json!([opt(m.comfort), opt(m.tyre_load), opt(m.travel)]);
+    let closed_form = |d: &ParallelIsd| d.rms_measures(&vehicle, &road);
+    let h2: Vec<Value> = designs.iter().map(|d| values(closed_form(d))).collect();
+    let h2_time = per_item(&designs, closed_form);
+    let general = |d: &ParallelIsd| QuarterCar::new(&vehicle, &d.admittance()).rms_measures(&road);
+    let h2_general: Vec<Value> = designs.iter().map(|d| values(general(d))).collect();
+    let h2_general_time = per_item(&designs, general);
     // The same measures for a family of designs on one vehicle: compiled once
     // as exact rational functions of (k, c, b), then evaluated per design.
     let leaves = [
@@ -102,10 +102,7 @@ fn main() {
     let h2_compiled: Vec<Value> = job
         .designs
         .iter()
-        .map(|x| {
-            let m = compiled.eval(x);
-            json!([opt(m.comfort), opt(m.tyre_load), opt(m.travel)])
-        })
+        .map(|x| values(compiled.eval(x)))
         .collect();
     let h2_compiled_time = per_item(&job.designs, |x| compiled.eval(x));
 
@@ -239,6 +236,7 @@ fn main() {
         json!({
             "compiled_flops": {"k_c_b": flops(&leaves), "b": flops(&[ParallelIsd::INERTER])},
             "h2": {"values": h2, "seconds_per_design": h2_time},
+            "h2_general": {"values": h2_general, "seconds_per_design": h2_general_time},
             "h2_compiled": {"values": h2_compiled, "seconds_per_design": h2_compiled_time},
             "frequency_response": {"values": response, "seconds_per_point": freq_time},
             "step": {"values": peaks, "seconds_per_design": step_time},

@@ -22,7 +22,8 @@ pub struct NormsDoc {
     pub band_hz: Option<[f64; 2]>,
     /// One entry per design, in spec order.
     pub designs: Vec<NormsDesign>,
-    /// Why a measure is `null`, one line per case.
+    /// Why a measure is `null`, or how few of its digits are right, one
+    /// line per case.
     pub warnings: Vec<String>,
 }
 
@@ -32,15 +33,16 @@ pub struct NormsDesign {
     /// The design.
     #[serde(flatten)]
     pub design: DesignInfo,
-    /// r.m.s. body acceleration (m/s²); `null` when unbounded.
+    /// r.m.s. body acceleration (m/s²); `null` when unbounded, or when no
+    /// digit of it can be computed in double precision (a warning says which).
     pub comfort: Option<f64>,
-    /// r.m.s. dynamic tyre load k_t(z_u − z_r) (N); `null` when unbounded.
+    /// r.m.s. dynamic tyre load k_t(z_u − z_r) (N); `null` as for comfort.
     pub tyre_load: Option<f64>,
-    /// r.m.s. suspension travel (m); `null` when unbounded.
+    /// r.m.s. suspension travel (m); `null` as for comfort.
     pub travel: Option<f64>,
     /// r.m.s. of the ISO 2631-1 Wk-weighted body acceleration (m/s²), same
     /// road as comfort; finite where comfort is not (tyre damping and an
-    /// inerter); `null` only for an unstable design.
+    /// inerter); `null` for an unstable design (or as for comfort).
     pub comfort_iso2631: Option<f64>,
     /// H∞ peak of each output per unit road displacement, by output name.
     pub hinf: BTreeMap<&'static str, HinfDoc>,
@@ -75,42 +77,57 @@ pub fn norms(model: &Model, band: Option<(f64, f64)>) -> NormsDoc {
         .quarter_cars()
         .map(|(d, car)| {
             let full = car.rms_measures(&road);
-            if let Some(k) = car.h2_condition_number().filter(|k| k * f64::EPSILON > ILL_CONDITIONED) {
-                warnings.push(format!(
-                    "design {:?}: the r.m.s. measures are ill-conditioned (condition number {k:.1e}): expect a relative error up to {:.0e}",
-                    d.name,
-                    k * f64::EPSILON
-                ));
-            }
-            let mut report = |name: &str, value: Result<Option<f64>, Unbounded>, advice: &str| match value {
-                Ok(Some(v)) => Some(v),
-                Ok(None) => {
-                    warnings.push(format!(
-                        "design {:?}: band-limited {name} not computed: repeated poles (no closed form is attempted)",
-                        d.name
-                    ));
-                    None
-                }
-                Err(why) => {
-                    warnings.push(format!("design {:?}: {name} is unbounded: {why}{advice}", d.name));
-                    None
-                }
-            };
             let mut measure = |m: Measure| {
                 let value = match band {
                     None => full.get(m).unwrap_or_else(|| car.rms(m, &road)).map(Some),
                     Some((lo, hi)) => road.band_rms(&car.measure_tf(m), lo, hi),
                 };
-                let why = value.as_ref().err().map_or("", |w| advice(m, *w));
-                report(m.name(), value, why)
+                let value = match value {
+                    Ok(Some(v)) => v,
+                    Ok(None) => {
+                        warnings.push(format!(
+                            "design {:?}: band-limited {} not computed: repeated poles (no closed form is attempted)",
+                            d.name,
+                            m.name()
+                        ));
+                        return None;
+                    }
+                    Err(why) => {
+                        let status = match why {
+                            Unbounded::NumericallySingular => "not computed",
+                            _ => "is unbounded",
+                        };
+                        warnings.push(format!("design {:?}: {} {status}: {why}{}", d.name, m.name(), advice(m, why)));
+                        return None;
+                    }
+                };
+                // The closed form's own error bound: a number with fewer than
+                // eight right digits is flagged, one with none is withheld.
+                match car.rms_error_bound(m).filter(|_| band.is_none()) {
+                    Some(bound) if bound >= 1.0 => {
+                        warnings.push(format!(
+                            "design {:?}: {} not computed: its H2 system is too ill-conditioned for double precision \
+                             (relative error bound {bound:.1e}; modes decades apart in frequency, some nearly undamped)",
+                            d.name,
+                            m.name()
+                        ));
+                        None
+                    }
+                    Some(bound) if bound > ILL_CONDITIONED => {
+                        warnings.push(format!(
+                            "design {:?}: {} is ill-conditioned: expect a relative error up to {bound:.0e}",
+                            d.name,
+                            m.name()
+                        ));
+                        Some(value)
+                    }
+                    _ => Some(value),
+                }
             };
-            let (comfort, tyre_load, travel) =
-                (measure(Measure::Comfort), measure(Measure::TyreLoad), measure(Measure::Travel));
-            let iso = match band {
-                None => car.rms(Measure::ComfortIso2631, &road).map(Some),
-                Some((lo, hi)) => road.band_rms(&car.measure_tf(Measure::ComfortIso2631), lo, hi),
-            };
-            let comfort_iso2631 = report("comfort_iso2631", iso, "");
+            let comfort = measure(Measure::Comfort);
+            let tyre_load = measure(Measure::TyreLoad);
+            let travel = measure(Measure::Travel);
+            let comfort_iso2631 = measure(Measure::ComfortIso2631);
             let hinf = Output::ALL
                 .into_iter()
                 .map(|o| {
@@ -165,7 +182,7 @@ impl NormsDoc {
         );
         let f = |v: Option<f64>, scale: f64, prec: usize| match v {
             Some(v) => format!("{:.*}", prec, v * scale),
-            None => "unbounded".into(),
+            None => "—".into(),
         };
         for d in &self.designs {
             s += &format!(

@@ -25,6 +25,9 @@ fn measures(c: &mut Criterion) {
             black_box(car.rms_measures(&Road::SMITH_WANG))
         })
     });
+    c.bench_function("rms_measures/parallel_closed_form_from_parameters", |b| {
+        b.iter(|| black_box(DESIGN).rms_measures(black_box(&VEHICLE), &Road::SMITH_WANG))
+    });
     let car = QuarterCar::new(&VEHICLE, &DESIGN.admittance());
     c.bench_function("rms_measures/one_design_prebuilt", |b| {
         b.iter(|| black_box(&car).rms_measures(&Road::SMITH_WANG))

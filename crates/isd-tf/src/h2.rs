@@ -31,6 +31,11 @@ pub enum Unbounded {
     /// The denominator is of higher order than [`MAX_ORDER`] (not a physical
     /// bound: the solver's stack size).
     OrderTooHigh,
+    /// The H2 system is singular to double precision although the
+    /// denominator passed Routh's test in floating point: a mode exactly on
+    /// the imaginary axis (the norm is infinite) cannot be told from modes
+    /// too many decades apart for double precision.
+    NumericallySingular,
 }
 
 impl fmt::Display for Unbounded {
@@ -49,6 +54,9 @@ impl fmt::Display for Unbounded {
                 "the system is not asymptotically stable (a pole on or right of the imaginary axis)"
             }
             Unbounded::OrderTooHigh => "the model order exceeds the solver's limit of 16",
+            Unbounded::NumericallySingular => {
+                "the H2 system is singular to double precision: a mode on the imaginary axis (unbounded) or modes too many decades apart to resolve"
+            }
         })
     }
 }
@@ -84,6 +92,13 @@ fn h2_rhs<R: Ring>(b: &[R], m: usize) -> R {
         }
     }
     c
+}
+
+/// `Σ |b_i||b_l|` over the products of [`h2_rhs`]: bounds its rounding.
+fn h2_rhs_abs(b: &[f64], m: usize) -> f64 {
+    (0..b.len().min(2 * m + 1))
+        .filter_map(|i| b.get(2 * m - i).map(|bl| b[i] * bl))
+        .sum()
 }
 
 /// Routh's test: `true` when every root of `den` (ascending coefficients) is
@@ -160,14 +175,16 @@ pub struct H2Solver {
     inv_diag: [f64; MAX_ORDER],
     /// Row permutation of the partial pivoting.
     perm: [u8; MAX_ORDER],
-    /// `‖M‖₁`, for the condition estimate.
-    norm1: f64,
+    /// The scaled, monic denominator `M` is built from (for the error bound).
+    den: [f64; MAX_ORDER + 1],
 }
 
-/// The power of two nearest to `|x|^(1/n)`, from the exponent bits.
-fn pow2_root(x: f64, n: usize) -> f64 {
+/// A power of two near `|x|^(1/n)` (within a factor `√2`), from the
+/// exponent bits in integer arithmetic.
+pub(crate) fn pow2_root(x: f64, n: usize) -> f64 {
     let e = ((x.abs().to_bits() >> 52) & 0x7ff) as i64 - 1023;
-    let k = (e as f64 / n as f64).round() as i64;
+    let n = n as i64;
+    let k = (2 * e + n).div_euclid(2 * n);
     f64::from_bits(((k.clamp(-1000, 1000) + 1023) as u64) << 52)
 }
 
@@ -197,12 +214,7 @@ impl H2Solver {
             w *= w0;
         }
         let mut lu = [0.0; MAX_ORDER * MAX_ORDER];
-        let mut col_sums = [0.0; MAX_ORDER];
-        h2_matrix(&scaled[..=n], |i, j, v| {
-            col_sums[j] += v.abs();
-            lu[i * n + j] = v
-        });
-        let norm1 = col_sums.iter().fold(0.0f64, |m, &c| m.max(c));
+        h2_matrix(&scaled[..=n], |i, j, v| lu[i * n + j] = v);
         let mut perm = [0u8; MAX_ORDER];
         for (i, p) in perm.iter_mut().enumerate().take(n) {
             *p = i as u8;
@@ -239,15 +251,55 @@ impl H2Solver {
             lu,
             inv_diag,
             perm,
-            norm1,
+            den: scaled,
         })
     }
 
     /// `‖num/den‖₂²`, or why it is infinite.
     pub fn norm_squared(&self, num: &Poly) -> Result<f64, Unbounded> {
+        Ok(self.system(num)?.map_or(0.0, |s| s.h2))
+    }
+
+    /// First-order bound on the relative error of
+    /// [`H2Solver::norm_squared`] for `num`: the componentwise (Skeel)
+    /// sensitivity of the solved component to the rounding of every
+    /// coefficient of `M` and `c` (one unit roundoff `u` each) and to the
+    /// backward error of the elimination (`n·u·|L||U|`),
+    /// `u·Σᵢ |yᵢ|((|M| + n·Pᵀ|L||U|)|x| + |c|)ᵢ / |x_{n−1}|` with `y` the
+    /// last row of `M⁻¹`. Invariant to the scaling of the rows, so much
+    /// tighter than a normwise condition number. Large for nearly undamped
+    /// modes many decades apart; `0` for a zero numerator.
+    pub fn error_bound(&self, num: &Poly) -> Result<f64, Unbounded> {
+        let Some(sys) = self.system(num)? else {
+            return Ok(0.0);
+        };
+        let n = self.n;
+        let mut m = [0.0; MAX_ORDER * MAX_ORDER];
+        h2_matrix(&self.den[..=n], |i, j, v| m[i * n + j] = v);
+        let y = self.solve_transposed(n - 1);
+        // |U||x|, then |L|(|U||x|): the backward error of the elimination,
+        // row k of PM.
+        let lu = &self.lu;
+        let mut ux = [0.0; MAX_ORDER];
+        for (k, v) in ux.iter_mut().enumerate().take(n) {
+            *v = (k..n).map(|j| (lu[k * n + j] * sys.x[j]).abs()).sum();
+        }
+        let mut sum = 0.0;
+        for k in 0..n {
+            let lux: f64 = (0..k).map(|j| lu[k * n + j].abs() * ux[j]).sum::<f64>() + ux[k];
+            let i = self.perm[k] as usize;
+            let mx: f64 = (0..n).map(|j| (m[i * n + j] * sys.x[j]).abs()).sum();
+            sum += y[i].abs() * (mx + n as f64 * lux + sys.c_abs[i]);
+        }
+        Ok(f64::EPSILON * sum / sys.x[n - 1].abs())
+    }
+
+    /// The scaled right-hand side and solution for `num` (`None` for the
+    /// zero numerator), or why the norm is infinite.
+    fn system(&self, num: &Poly) -> Result<Option<System>, Unbounded> {
         let n = self.n;
         match num.degree() {
-            None => return Ok(0.0),
+            None => return Ok(None),
             Some(d) if d > n => return Err(Unbounded::Improper),
             Some(d) if d == n => return Err(Unbounded::DirectFeedthrough),
             _ => {}
@@ -265,18 +317,23 @@ impl H2Solver {
         for s in &mut scaled[..b.len()] {
             *s *= inv;
         }
+        let abs = scaled.map(f64::abs);
         let mut c = [0.0; MAX_ORDER];
-        for (m, cm) in c.iter_mut().enumerate().take(n) {
-            *cm = h2_rhs(&scaled[..b.len()], m);
+        let mut c_abs = [0.0; MAX_ORDER];
+        for m in 0..n {
+            c[m] = h2_rhs(&scaled[..b.len()], m);
+            c_abs[m] = h2_rhs_abs(&abs[..b.len()], m);
         }
-        let h2 = self.solve(&c)[n - 1] * self.w0 * bmax * bmax;
-        // A denominator that passed Routh's test in floating point while an
-        // exact pole pair sits on the imaginary axis makes M singular: no
-        // finite, nonnegative norm comes out, and none is claimed.
+        let x = self.solve(&c);
+        let h2 = x[n - 1] * self.w0 * bmax * bmax;
+        // A denominator that passed Routh's test in floating point while
+        // `M` is singular to working precision (an exact pole pair on the
+        // imaginary axis, or modes decades apart) gives no finite,
+        // nonnegative norm, and none is claimed.
         if h2.is_finite() && h2 >= 0.0 {
-            Ok(h2)
+            Ok(Some(System { x, c_abs, h2 }))
         } else {
-            Err(Unbounded::NotAsymptoticallyStable)
+            Err(Unbounded::NumericallySingular)
         }
     }
 
@@ -299,28 +356,37 @@ impl H2Solver {
         x
     }
 
-    /// The 1-norm condition number `‖M‖₁‖M⁻¹‖₁` of the H2 system (exact
-    /// `‖M⁻¹‖₁`, by `n` solves). Its product with the unit roundoff bounds
-    /// the relative error of every norm of this denominator: large for
-    /// nearly undamped modes far apart in frequency.
-    pub fn condition_number(&self) -> f64 {
+    /// Row `k` of `M⁻¹`: solves `Mᵀ y = e_k` with the stored factors
+    /// (`PM = LU`, so `Mᵀ = UᵀLᵀP`).
+    fn solve_transposed(&self, k: usize) -> [f64; MAX_ORDER] {
         let n = self.n;
-        let mut inv_norm = 0.0f64;
-        for j in 0..n {
-            let mut e = [0.0; MAX_ORDER];
-            e[j] = 1.0;
-            let col = self.solve(&e);
-            inv_norm = inv_norm.max(col[..n].iter().map(|x| x.abs()).sum());
+        let lu = &self.lu;
+        let mut z = [0.0; MAX_ORDER];
+        z[k] = 1.0;
+        for i in 0..n {
+            let s: f64 = (0..i).map(|j| lu[j * n + i] * z[j]).sum();
+            z[i] = (z[i] - s) * self.inv_diag[i];
         }
-        self.norm1 * inv_norm
+        for i in (0..n).rev() {
+            let s: f64 = (i + 1..n).map(|j| lu[j * n + i] * z[j]).sum();
+            z[i] -= s;
+        }
+        let mut y = [0.0; MAX_ORDER];
+        for i in 0..n {
+            y[self.perm[i] as usize] = z[i];
+        }
+        y
     }
+}
 
-    /// `true` when [`H2Solver::condition_number`] times the unit roundoff
-    /// exceeds `1e-8`: the norms of this denominator may have fewer than
-    /// eight correct digits.
-    pub fn is_ill_conditioned(&self) -> bool {
-        self.condition_number() * f64::EPSILON > ILL_CONDITIONED
-    }
+/// The solved H2 system of one numerator.
+struct System {
+    /// Solution of `M x = c`.
+    x: [f64; MAX_ORDER],
+    /// `Σ |bᵢ||b_l|` over the products making `c_m`: bounds its rounding.
+    c_abs: [f64; MAX_ORDER],
+    /// `‖num/den‖₂²`.
+    h2: f64,
 }
 
 /// Relative error bound above which a result is reported as ill-conditioned.

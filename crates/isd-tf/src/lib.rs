@@ -29,6 +29,7 @@ mod multipoly;
 mod network;
 mod poly;
 mod quarter_car;
+mod quartic;
 mod ring;
 mod step;
 mod tf;

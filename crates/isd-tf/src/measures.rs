@@ -100,8 +100,16 @@ impl QuarterCar {
         // Stability is decided on Δ itself: a marginal pole pair of Δ can
         // pass Routh's test in floating point once Δ is multiplied by a
         // weighting filter's denominator.
-        if measure.weighting().is_some() && !is_hurwitz(self.characteristic().coeffs()) {
-            return Err(Unbounded::NotAsymptoticallyStable);
+        if measure.weighting().is_some() {
+            if !is_hurwitz(self.characteristic().coeffs()) {
+                return Err(Unbounded::NotAsymptoticallyStable);
+            }
+            // The weighting filter is stable, so the product of the two
+            // denominators is too: a failure now is numerical.
+            return road.rms(&self.measure_tf(measure)).map_err(|e| match e {
+                Unbounded::NotAsymptoticallyStable => Unbounded::NumericallySingular,
+                e => e,
+            });
         }
         road.rms(&self.measure_tf(measure))
     }
@@ -122,12 +130,13 @@ impl QuarterCar {
         }
     }
 
-    /// Condition number of the H2 system of `Δ(s)` (see
-    /// [`H2Solver::condition_number`]); `None` when `Δ` is not stable.
-    pub fn h2_condition_number(&self) -> Option<f64> {
-        H2Solver::new(self.characteristic())
-            .ok()
-            .map(|s| s.condition_number())
+    /// First-order bound on the relative error of [`QuarterCar::rms`]'s
+    /// squared value for `measure` ([`H2Solver::error_bound`]); `None` when
+    /// the measure is not finite. Above [`ILL_CONDITIONED`](crate::ILL_CONDITIONED)
+    /// fewer than eight digits are right; at or above 1 none is.
+    pub fn rms_error_bound(&self, measure: Measure) -> Option<f64> {
+        let tf = self.measure_tf(measure);
+        H2Solver::new(&tf.den).ok()?.error_bound(&tf.num).ok()
     }
 
     /// Squared H2 norm of an output from road velocity (no road factor).

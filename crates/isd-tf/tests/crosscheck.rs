@@ -175,7 +175,7 @@ fn lyapunov_h2(tf: &Tf) -> f64 {
 /// apart) floating-point Lyapunov solvers lose digits; this does not.
 fn exact_h2(v: &Vehicle, d: &ParallelIsd, o: Output) -> Option<f64> {
     use num_rational::BigRational as Q;
-    use num_traits::{ToPrimitive, Zero};
+    use num_traits::Zero;
     let q = |x: f64| Q::from_float(x).unwrap();
     let mul = |p: &[Q], r: &[Q]| {
         let mut out = vec![Q::zero(); p.len() + r.len() - 1];
@@ -237,6 +237,17 @@ fn exact_h2(v: &Vehicle, d: &ParallelIsd, o: Output) -> Option<f64> {
         Output::BodyAcceleration => [z()].into_iter().chain(mul(&t, &p)).collect(),
         _ => unreachable!(),
     });
+    exact_h2_of(&den, &num)
+}
+
+/// Exact ‖num/den‖₂² (ascending coefficients, `den` trimmed) by the H2
+/// linear system in rational arithmetic; `None` when not strictly proper.
+fn exact_h2_of(
+    den: &[num_rational::BigRational],
+    num: &[num_rational::BigRational],
+) -> Option<f64> {
+    use num_rational::BigRational as Q;
+    use num_traits::{ToPrimitive, Zero};
     let n = den.len() - 1;
     if num.len() > n {
         return None;
@@ -742,9 +753,9 @@ proptest! {
         }
         let m = car.rms_measures(&Road::SMITH_WANG);
         // accurate, or flagged: the error bound says how many digits to trust
-        let bound = car.h2_condition_number().map_or(0.0, |k| k * f64::EPSILON);
-        let tol = 1e-7f64.max(10.0 * bound);
         for meas in Measure::ALL {
+            let bound = car.rms_error_bound(meas).unwrap_or(0.0);
+            let tol = 1e-9f64.max(10.0 * bound);
             let reference = exact_h2(&v, &d, meas.output());
             match (m.get(meas).unwrap(), reference) {
                 (Ok(x), Some(y)) => {
@@ -753,6 +764,40 @@ proptest! {
                 }
                 (Err(Unbounded::DirectFeedthrough), None) => {}
                 (x, y) => prop_assert!(false, "{meas:?}: {x:?} vs {y:?}"),
+            }
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(500))]
+
+    /// The seed layout's straight-line fast path equals the exact
+    /// (rational-arithmetic) H2 norms and says "unbounded" for the same
+    /// reason as the general path, on physical and extreme parameters.
+    #[test]
+    fn parallel_closed_form_matches_exact_values(
+        (v, d) in prop_oneof![physical(), extreme()],
+        zero in 0usize..6,
+    ) {
+        // exact zeros where they change the structure: spring, damper, both dampers
+        let (v, d) = match zero {
+            0 => (v, ParallelIsd { spring: 0.0, ..d }),
+            1 => (Vehicle { tyre_damping: 0.0, ..v }, ParallelIsd { damper: 0.0, ..d }),
+            _ => (v, d),
+        };
+        let car = QuarterCar::new(&v, &d.admittance());
+        let fast = d.rms_measures(&v, &Road::SMITH_WANG);
+        let general = car.rms_measures(&Road::SMITH_WANG);
+        for meas in Measure::ALL {
+            let bound = car.rms_error_bound(meas).unwrap_or(0.0);
+            let tol = 1e-9f64.max(10.0 * bound);
+            match (fast.get(meas).unwrap(), general.get(meas).unwrap()) {
+                (Ok(x), Ok(_)) => {
+                    let y = Road::SMITH_WANG.rms_factor() * exact_h2(&v, &d, meas.output()).unwrap().sqrt();
+                    prop_assert!((x - y).abs() <= tol * y, "{meas:?}: {x} vs exact {y}, bound {bound:e}");
+                }
+                (x, y) => prop_assert_eq!(x, y, "{:?}", meas),
             }
         }
     }
@@ -1308,8 +1353,9 @@ proptest! {
     #[test]
     fn extreme_step_responses_are_accurate_or_refused((v, d) in extreme()) {
         let car = QuarterCar::new(&v, &d.admittance());
-        let Some(k) = car.h2_condition_number() else { return Ok(()) };
-        prop_assume!(k * f64::EPSILON <= ILL_CONDITIONED);
+        let bounds: Option<Vec<f64>> = Measure::ALL.iter().map(|&m| car.rms_error_bound(m)).collect();
+        let Some(bounds) = bounds else { return Ok(()) };
+        prop_assume!(bounds.iter().all(|&b| b <= ILL_CONDITIONED));
         let poles = car.characteristic().roots().unwrap();
         let slowest = poles.iter().map(|p| -p.re).fold(f64::INFINITY, f64::min);
         prop_assume!(slowest > 0.0 && slowest.is_finite());
@@ -1320,6 +1366,73 @@ proptest! {
             let Ok(e) = car.step_energy(*o) else { continue };
             let m = r.integral_of_square(i);
             prop_assert!((m / e - 1.0).abs() < 1e-6, "{o:?}: modal {m} vs H2 {e} for {v:?} {d:?}");
+        }
+    }
+}
+
+/// Networks of 2–6 elements with extreme values: springs 1 N/m – 1e9 N/m,
+/// dampers 1e-2 – 1e6 N·s/m, inerters 1e-6 – 1e5 kg.
+fn extreme_network() -> impl Strategy<Value = Network> {
+    let leaf = prop_oneof![
+        log_uniform(1.0, 1e9).prop_map(Network::Spring),
+        log_uniform(1e-2, 1e6).prop_map(Network::Damper),
+        log_uniform(1e-6, 1e5).prop_map(Network::Inerter),
+    ];
+    leaf.prop_recursive(3, 6, 3, |inner| {
+        prop_oneof![
+            prop::collection::vec(inner.clone(), 2..=3).prop_map(Network::Parallel),
+            prop::collection::vec(inner, 2..=3).prop_map(Network::Series),
+        ]
+    })
+    .prop_filter("carries the static load, at most 6 elements", |n| {
+        n.static_stiffness() > 0.0 && (2..=6).contains(&n.leaves())
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(1000))]
+
+    /// Extreme networks on extreme vehicles, 1e-3 – 1e4 Hz: the frequency
+    /// response from the exact admittance equals the element-by-element
+    /// direct solve, and each H2 measure equals the exact rational solution
+    /// of its H2 system — to 1e-9, or within the error bound the tool
+    /// reports (condition number × unit roundoff; `isd norms` warns when
+    /// it exceeds 1e-8).
+    #[test]
+    fn extreme_networks_stay_accurate_or_flagged(
+        (v, _) in extreme(),
+        net in extreme_network(),
+        f in log_uniform(1e-3, 1e4),
+    ) {
+        use num_rational::BigRational as Q;
+        let car = QuarterCar::new(&v, &net.admittance());
+        let w = std::f64::consts::TAU * f;
+        for o in Output::ALL {
+            let (a, b) = (car.tf(o).eval_jw(w), direct_output(&v, &net, o, Complex64::new(0.0, w)));
+            prop_assert!((a - b).norm() <= 1e-8 * b.norm(), "{o:?} at {f} Hz: {a} vs {b} for {net} on {v:?}");
+        }
+        let exact = |p: &Poly| p.coeffs().iter().map(|&c| Q::from_float(c).unwrap()).collect::<Vec<_>>();
+        for meas in Measure::ALL {
+            let tf = car.velocity_tf(meas.output());
+            let bound = car.rms_error_bound(meas).unwrap_or(0.0);
+            match h2_squared(&tf) {
+                Ok(x) => {
+                    let y = exact_h2_of(&exact(&tf.den), &exact(&tf.num)).unwrap();
+                    prop_assert!((x - y).abs() <= 1e-9f64.max(10.0 * bound) * y.abs(), "{meas:?}: {x} vs exact {y}, bound {bound:e}, {net} on {v:?}");
+                }
+                Err(Unbounded::DirectFeedthrough) => prop_assert!(v.tyre_damping > 0.0 && net.total_inertance() > 0.0),
+                // Singular to double precision: only with a mode (nearly)
+                // on the imaginary axis, damping ratio below 1e-3.
+                Err(Unbounded::NumericallySingular) => {
+                    let poles = car.characteristic().roots().unwrap();
+                    prop_assert!(poles.iter().any(|p| p.re.abs() <= 1e-3 * p.norm()), "{meas:?}: {net}: {poles:?}");
+                }
+                Err(Unbounded::NotAsymptoticallyStable) => {
+                    let poles = car.characteristic().roots().unwrap();
+                    prop_assert!(poles.iter().any(|p| p.re >= -1e-6 * p.norm()), "{net}: {poles:?}");
+                }
+                Err(e) => return Err(TestCaseError::fail(format!("{meas:?}: {e:?} for {net}"))),
+            }
         }
     }
 }
