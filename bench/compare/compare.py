@@ -117,7 +117,7 @@ def main():
     rows = []
 
     # H2: three measures per design.
-    py, t_py = timed(lambda: [measures(*d) for d in designs[:100]], reps=1)
+    py, t_py = timed(lambda: [measures(*d) for d in designs[:100]], reps=5)
     t_py /= 100
     ours = np.array(isd["h2"]["values"][:100], float)
     rows.append(("three r.m.s. (H2) measures, per design, from its parameters (the seed layout's closed form)", rel(ours, py),

@@ -262,13 +262,17 @@ impl H2Solver {
 
     /// First-order bound on the relative error of
     /// [`H2Solver::norm_squared`] for `num`: the componentwise (Skeel)
-    /// sensitivity of the solved component to the rounding of every
-    /// coefficient of `M` and `c` (one unit roundoff `u` each) and to the
-    /// backward error of the elimination (`n·u·|L||U|`),
-    /// `u·Σᵢ |yᵢ|((|M| + n·Pᵀ|L||U|)|x| + |c|)ᵢ / |x_{n−1}|` with `y` the
-    /// last row of `M⁻¹`. Invariant to the scaling of the rows, so much
-    /// tighter than a normwise condition number. Large for nearly undamped
-    /// modes many decades apart; `0` for a zero numerator.
+    /// sensitivity of the solved component to the backward error of the
+    /// refined solve (`(n + 1)·u·|M|`, Skeel 1980) and the rounding of `c`,
+    /// `u·Σᵢ |yᵢ|((n + 1)|M||x| + |c|)ᵢ / |x_{n−1}|` with `y` the last row
+    /// of `M⁻¹` — or the relative size of the refinement step, if larger:
+    /// the theorem holds only where refinement converges, and a large step
+    /// says it may not have. Invariant to the scaling of the rows, so much
+    /// tighter than a normwise condition number — except where that number
+    /// times `u` reaches 1e-3: then the estimate, computed from the same
+    /// factors, is itself unreliable, and the normwise bound is taken when
+    /// larger. Large for nearly undamped modes many decades apart; `0` for
+    /// a zero numerator.
     pub fn error_bound(&self, num: &Poly) -> Result<f64, Unbounded> {
         let Some(sys) = self.system(num)? else {
             return Ok(0.0);
@@ -277,21 +281,31 @@ impl H2Solver {
         let mut m = [0.0; MAX_ORDER * MAX_ORDER];
         h2_matrix(&self.den[..=n], |i, j, v| m[i * n + j] = v);
         let y = self.solve_transposed(n - 1);
-        // |U||x|, then |L|(|U||x|): the backward error of the elimination,
-        // row k of PM.
-        let lu = &self.lu;
-        let mut ux = [0.0; MAX_ORDER];
-        for (k, v) in ux.iter_mut().enumerate().take(n) {
-            *v = (k..n).map(|j| (lu[k * n + j] * sys.x[j]).abs()).sum();
-        }
         let mut sum = 0.0;
-        for k in 0..n {
-            let lux: f64 = (0..k).map(|j| lu[k * n + j].abs() * ux[j]).sum::<f64>() + ux[k];
-            let i = self.perm[k] as usize;
+        for i in 0..n {
             let mx: f64 = (0..n).map(|j| (m[i * n + j] * sys.x[j]).abs()).sum();
-            sum += y[i].abs() * (mx + n as f64 * lux + sys.c_abs[i]);
+            sum += y[i].abs() * ((n + 1) as f64 * mx + sys.c_abs[i]);
         }
-        Ok(f64::EPSILON * sum / sys.x[n - 1].abs())
+        let componentwise = (f64::EPSILON * sum / sys.x[n - 1].abs()).max(sys.correction);
+        // `y` and `x` come from the same factors: when `M` is so
+        // ill-conditioned that they may have few right digits, so may the
+        // estimate, and the normwise bound `‖M‖₁‖M⁻¹‖₁·u` takes over.
+        let norm = (0..n)
+            .map(|j| (0..n).map(|i| m[i * n + j].abs()).sum::<f64>())
+            .fold(0.0, f64::max);
+        let inv_norm = (0..n)
+            .map(|j| {
+                let mut e = [0.0; MAX_ORDER];
+                e[j] = 1.0;
+                self.solve(&e)[..n].iter().map(|v| v.abs()).sum::<f64>()
+            })
+            .fold(0.0, f64::max);
+        let normwise = norm * inv_norm * f64::EPSILON;
+        Ok(if normwise < 1e-3 {
+            componentwise
+        } else {
+            componentwise.max(normwise)
+        })
     }
 
     /// The scaled right-hand side and solution for `num` (`None` for the
@@ -324,14 +338,39 @@ impl H2Solver {
             c[m] = h2_rhs(&scaled[..b.len()], m);
             c_abs[m] = h2_rhs_abs(&abs[..b.len()], m);
         }
-        let x = self.solve(&c);
+        let mut x = self.solve(&c);
+        // One step of iterative refinement in working precision: it makes
+        // the elimination componentwise backward stable (Skeel 1980), so
+        // the error is governed by `M` itself, not by growth in `L` and `U`.
+        let a = &self.den;
+        let mut r = [0.0; MAX_ORDER];
+        for (m, rm) in r.iter_mut().enumerate().take(n) {
+            let mut mx = 0.0;
+            for (j, xj) in x.iter().enumerate().take(n) {
+                if let Some(&aij) = (2 * m).checked_sub(j).and_then(|i| a[..=n].get(i)) {
+                    let e = 2.0 * aij * xj;
+                    mx += if j % 2 == 1 { -e } else { e };
+                }
+            }
+            *rm = c[m] - mx;
+        }
+        let dx = self.solve(&r);
+        for (xi, di) in x.iter_mut().zip(&dx).take(n) {
+            *xi += di;
+        }
+        let correction = (dx[n - 1] / x[n - 1]).abs();
         let h2 = x[n - 1] * self.w0 * bmax * bmax;
         // A denominator that passed Routh's test in floating point while
         // `M` is singular to working precision (an exact pole pair on the
         // imaginary axis, or modes decades apart) gives no finite,
         // nonnegative norm, and none is claimed.
         if h2.is_finite() && h2 >= 0.0 {
-            Ok(Some(System { x, c_abs, h2 }))
+            Ok(Some(System {
+                x,
+                c_abs,
+                correction,
+                h2,
+            }))
         } else {
             Err(Unbounded::NumericallySingular)
         }
@@ -385,6 +424,9 @@ struct System {
     x: [f64; MAX_ORDER],
     /// `Σ |bᵢ||b_l|` over the products making `c_m`: bounds its rounding.
     c_abs: [f64; MAX_ORDER],
+    /// Relative size of the refinement step in `x_{n−1}`: the error of the
+    /// unrefined solve, an upper estimate of the refined one's.
+    correction: f64,
     /// `‖num/den‖₂²`.
     h2: f64,
 }

@@ -1436,3 +1436,21 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(500))]
+
+    /// On the physical ranges every finite measure, the ISO-weighted one
+    /// (an order-9 H2 system) included, has eight or more right digits by
+    /// its own error bound: `isd norms` never flags a physical design.
+    #[test]
+    fn physical_designs_are_never_flagged((v, d) in physical()) {
+        let car = QuarterCar::new(&v, &d.admittance());
+        for m in Measure::EVERY {
+            if car.rms(m, &Road::SMITH_WANG).is_ok() {
+                let bound = car.rms_error_bound(m).unwrap();
+                prop_assert!(bound <= ILL_CONDITIONED, "{m:?}: bound {bound:e} for {v:?}, {d:?}");
+            }
+        }
+    }
+}
