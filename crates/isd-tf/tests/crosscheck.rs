@@ -526,7 +526,10 @@ fn rk4_peaks(v: &Vehicle, d: &ParallelIsd, h: f64, t_end: f64, dt: f64) -> [f64;
         let a = acc(q);
         [q[0], a[0], q[1], a[1]]
     };
-    let steps = (t_end / dt).round() as usize;
+    // whole steps that end exactly at t_end: a peak at the window's end
+    // moves with it
+    let steps = (t_end / dt).ceil() as usize;
+    let dt = t_end / steps as f64;
     let mut hist: Vec<[f64; 4]> = Vec::with_capacity(steps + 1);
     hist.push(sig(q));
     for _ in 0..steps {
@@ -545,7 +548,8 @@ fn rk4_peaks(v: &Vehicle, d: &ParallelIsd, h: f64, t_end: f64, dt: f64) -> [f64;
             .unwrap();
         // parabola through three samples around the sampled maximum (the
         // first three when it is the first sample: the peak may lie just
-        // after t = 0⁺)
+        // after t = 0⁺; the last three when it is the last, where a vertex
+        // beyond the window is no peak of it)
         let c = k.clamp(1, hist.len() - 2);
         let (ym, y0, yp) = (hist[c - 1][j].abs(), hist[c][j].abs(), hist[c + 1][j].abs());
         let den = ym - 2.0 * y0 + yp;
@@ -554,7 +558,7 @@ fn rk4_peaks(v: &Vehicle, d: &ParallelIsd, h: f64, t_end: f64, dt: f64) -> [f64;
             return sampled;
         }
         let x = 0.5 * (ym - yp) / den; // vertex offset in steps from c
-        if c - 1 == 0 && x < -1.0 {
+        if (c - 1 == 0 && x < -1.0) || (c + 2 == hist.len() && x > 1.0) {
             return sampled;
         }
         sampled.max(y0 - 0.125 * (yp - ym).powi(2) / den)
