@@ -19,7 +19,7 @@ pub mod sos;
 mod study;
 
 pub use optimise::{
-    Constraint, Objective, OptError, Optimum, Options, Problem, Variable, WeightedTerm,
+    Constraint, Nearest, Objective, OptError, Optimum, Options, Problem, Variable, WeightedTerm,
 };
 pub use study::{
     BallScrew, CatalogueEntry, InerterBounds, Interval, IntervalError, Limit, ParetoPoint, Study,

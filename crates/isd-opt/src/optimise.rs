@@ -199,11 +199,14 @@ pub enum OptError {
     #[error(
         "the measures cannot be shown bounded throughout the bounds (the H2 denominator is not certified \
          positive: the quarter car may lose asymptotic stability, or a measure grow without limit, inside \
-         them, or the bounds span too many decades for the subdivision); keep the lower bounds of the \
+         them, or the bounds span too many decades for the subdivision); {near}; keep the lower bounds of the \
          springs and of whatever damps the body (a damper, or an inerter in series with the only damper) \
-         positive, and the intervals narrower"
+         positive, and the intervals narrower, or exclude that design"
     )]
-    UnboundedInBox,
+    UnboundedInBox {
+        /// Where in the box the denominator comes closest to zero.
+        near: Nearest,
+    },
     /// The exact rational functions overflow floating point for these bounds.
     #[error("the exact rational functions overflow floating point for these bounds: narrow them")]
     Overflow,
@@ -227,6 +230,44 @@ pub enum OptError {
     Solver(Status),
 }
 
+/// The design in a refused box where the shared H2 denominator comes
+/// closest to zero: the one to look at.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Nearest {
+    /// The free elements there, as (path in the spec's syntax, value in SI).
+    pub elements: Vec<(String, f64)>,
+    /// Why a needed measure is unbounded there, if one is (else the
+    /// measures are finite but grow without limit towards it).
+    pub reason: Option<(Measure, Unbounded)>,
+}
+
+impl std::fmt::Display for Nearest {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        // six significant digits
+        let value = |v: f64| match v {
+            0.0 => "0".to_string(),
+            v => format!(
+                "{v:.*}",
+                (5 - v.abs().log10().floor() as i32).max(0) as usize
+            ),
+        };
+        let at: Vec<String> = self
+            .elements
+            .iter()
+            .map(|(p, v)| format!("{p} = {}", value(*v)))
+            .collect();
+        write!(
+            f,
+            "the denominator comes closest to zero at {}",
+            at.join(", ")
+        )?;
+        match self.reason {
+            Some((m, why)) => write!(f, ", where {} is unbounded: {why}", m.name()),
+            None => write!(f, " (a mode nearly undamped there)"),
+        }
+    }
+}
+
 /// A finite alternative for an unbounded measure.
 fn hint(measure: Measure, reason: Unbounded) -> &'static str {
     match (measure, reason) {
@@ -246,6 +287,82 @@ impl Problem {
             d.set_leaf(leaf, mid + half * ti);
         }
         d
+    }
+
+    /// Where the (normalised) denominator `d` of the exact rational
+    /// functions is least over the box: a grid over `t ∈ [−1, 1]ⁿ` (4001
+    /// points in one variable, 201² in two, 21ⁿ beyond), refined by golden
+    /// sections in one variable, so that an isolated undamped design is
+    /// named to many digits.
+    fn nearest_zero(
+        &self,
+        base: &Network,
+        free: &Free,
+        d: &MultiPoly,
+        needed: &[Measure],
+    ) -> Nearest {
+        let n = free.len();
+        let per_axis: usize = match n {
+            1 => 4001,
+            2 => 201,
+            _ => 21,
+        };
+        let step = 2.0 / (per_axis - 1) as f64;
+        let mut t = vec![0.0; n];
+        let mut best = (f64::INFINITY, vec![0.0; n]);
+        for k in 0..per_axis.pow(n as u32) {
+            let mut rest = k;
+            for ti in t.iter_mut() {
+                *ti = -1.0 + step * (rest % per_axis) as f64;
+                rest /= per_axis;
+            }
+            let v = d.eval(&t);
+            if v < best.0 {
+                best = (v, t.clone());
+            }
+        }
+        // Refine one coordinate at a time within a grid step: golden
+        // sections, then the ends of the bracket (a least value on the
+        // box's boundary is where `d` is not stationary).
+        let mut t = best.1;
+        let g = 0.5 * (5f64.sqrt() - 1.0);
+        for _ in 0..2 {
+            for i in 0..n {
+                let at = |t: &[f64], x: f64| {
+                    let mut u = t.to_vec();
+                    u[i] = x;
+                    d.eval(&u)
+                };
+                let (end_lo, end_hi) = ((t[i] - step).max(-1.0), (t[i] + step).min(1.0));
+                let (mut lo, mut hi) = (end_lo, end_hi);
+                for _ in 0..60 {
+                    let (a, b) = (hi - g * (hi - lo), lo + g * (hi - lo));
+                    if at(&t, a) < at(&t, b) {
+                        hi = b;
+                    } else {
+                        lo = a;
+                    }
+                }
+                let candidates = [t[i], 0.5 * (lo + hi), end_lo, end_hi];
+                t[i] = candidates
+                    .into_iter()
+                    .min_by(|&a, &b| at(&t, a).total_cmp(&at(&t, b)))
+                    .unwrap_or(t[i]);
+            }
+        }
+        let design = self.design_at(base, free, &t);
+        let rms = self.rms(&design);
+        let paths = self.base.leaf_paths();
+        let values = design.elements();
+        Nearest {
+            elements: free
+                .iter()
+                .map(|&(leaf, _, _)| (paths[leaf].clone(), values[leaf].1))
+                .collect(),
+            reason: needed
+                .iter()
+                .find_map(|&m| rms(m).err().map(|why| (m, why))),
+        }
     }
 
     /// The r.m.s. measures of a design, numerically.
@@ -364,7 +481,9 @@ impl Problem {
             d_dense.range(lo, hi, &mut work).0
         });
         if d_min.is_nan() || d_min <= 0.0 {
-            return Err(OptError::UnboundedInBox);
+            return Err(OptError::UnboundedInBox {
+                near: self.nearest_zero(&base, &free, &d, &needed),
+            });
         }
         let relax = Relaxation {
             vars: n,

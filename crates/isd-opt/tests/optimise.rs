@@ -270,7 +270,50 @@ fn an_undamped_corner_is_refused() {
         }],
         Measure::Comfort,
     );
-    assert_eq!(p.solve(&Options::default()), Err(OptError::UnboundedInBox));
+    let Err(OptError::UnboundedInBox { near }) = p.solve(&Options::default()) else {
+        panic!("refused")
+    };
+    // the design to look at: no damper at all, where the body is undamped
+    assert_eq!(near.elements.len(), 1);
+    assert_eq!(near.elements[0].0, "parallel[1].damper");
+    assert!(near.elements[0].1.abs() < 1e-6, "{near}");
+    assert_eq!(
+        near.reason,
+        Some((Measure::Comfort, Unbounded::NotAsymptoticallyStable))
+    );
+}
+
+/// A box containing an isolated undamped design is refused, and the
+/// refusal names it: spring ∥ damper ∥ series(spring k₁, inerter b) has an
+/// undamped mode at b = k₁(m_s + m_u)/k_t (the branch resonating where the
+/// two masses move together on the tyre), 38 kg here.
+#[test]
+fn a_box_with_an_undamped_design_is_refused_naming_it() {
+    let base = Network::Parallel(vec![
+        Network::Spring(50e3),
+        Network::Damper(3000.0),
+        Network::Series(vec![Network::Spring(20e3), Network::Inerter(100.0)]),
+    ]);
+    let p = Problem {
+        vehicle: SMITH_WANG,
+        base,
+        road: Road::SMITH_WANG,
+        variables: vec![Variable {
+            leaf: 3,
+            min: 10.0,
+            max: 250.0,
+        }],
+        objective: Objective::Measure(Measure::Comfort),
+        constraints: vec![],
+    };
+    let Err(OptError::UnboundedInBox { near }) = p.solve(&Options::default()) else {
+        panic!("refused")
+    };
+    let undamped =
+        20e3 * (SMITH_WANG.sprung_mass + SMITH_WANG.unsprung_mass) / SMITH_WANG.tyre_stiffness;
+    assert_eq!(near.elements[0].0, "parallel[2].series[1].inerter");
+    assert!((near.elements[0].1 / undamped - 1.0).abs() < 1e-6, "{near}");
+    assert!(near.to_string().contains("inerter = 38.0000"), "{near}");
 }
 
 fn seed_study(inerter: InerterBounds) -> Study {
