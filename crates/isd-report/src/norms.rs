@@ -76,13 +76,14 @@ pub fn norms(model: &Model, band: Option<(f64, f64)>) -> NormsDoc {
     let designs = model
         .quarter_cars()
         .map(|(d, car)| {
-            let full = car.rms_measures(&road);
             let mut measure = |m: Measure| {
+                // The full measures come with the closed form's own error
+                // bound, from the same solve; band-limited ones without.
                 let value = match band {
-                    None => full.get(m).unwrap_or_else(|| car.rms(m, &road)).map(Some),
-                    Some((lo, hi)) => road.band_rms(&car.measure_tf(m), lo, hi),
+                    None => car.rms_with_error_bound(m, &road).map(|(v, bound)| Some((v, Some(bound)))),
+                    Some((lo, hi)) => road.band_rms(&car.measure_tf(m), lo, hi).map(|v| v.map(|v| (v, None))),
                 };
-                let value = match value {
+                let (value, bound) = match value {
                     Ok(Some(v)) => v,
                     Ok(None) => {
                         warnings.push(format!(
@@ -101,9 +102,9 @@ pub fn norms(model: &Model, band: Option<(f64, f64)>) -> NormsDoc {
                         return None;
                     }
                 };
-                // The closed form's own error bound: a number with fewer than
-                // eight right digits is flagged, one with none is withheld.
-                match car.rms_error_bound(m).filter(|_| band.is_none()) {
+                // A number with fewer than eight right digits is flagged, one
+                // with none is withheld.
+                match bound {
                     Some(bound) if bound >= 1.0 => {
                         warnings.push(format!(
                             "design {:?}: {} not computed: its H2 system is too ill-conditioned for double precision \

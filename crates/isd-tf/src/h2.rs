@@ -260,8 +260,8 @@ impl H2Solver {
         Ok(self.system(num)?.map_or(0.0, |s| s.h2))
     }
 
-    /// First-order bound on the relative error of
-    /// [`H2Solver::norm_squared`] for `num`: the componentwise (Skeel)
+    /// [`H2Solver::norm_squared`] for `num`, with a first-order bound on
+    /// its relative error: the componentwise (Skeel)
     /// sensitivity of the solved component to the backward error of the
     /// refined solve (`(n + 1)·u·|M|`, Skeel 1980) and the rounding of `c`,
     /// `u·Σᵢ |yᵢ|((n + 1)|M||x| + |c|)ᵢ / |x_{n−1}|` with `y` the last row
@@ -273,9 +273,9 @@ impl H2Solver {
     /// factors, is itself unreliable, and the normwise bound is taken when
     /// larger. Large for nearly undamped modes many decades apart; `0` for
     /// a zero numerator.
-    pub fn error_bound(&self, num: &Poly) -> Result<f64, Unbounded> {
+    pub fn norm_squared_with_bound(&self, num: &Poly) -> Result<(f64, f64), Unbounded> {
         let Some(sys) = self.system(num)? else {
-            return Ok(0.0);
+            return Ok((0.0, 0.0));
         };
         let n = self.n;
         let mut m = [0.0; MAX_ORDER * MAX_ORDER];
@@ -301,11 +301,12 @@ impl H2Solver {
             })
             .fold(0.0, f64::max);
         let normwise = norm * inv_norm * f64::EPSILON;
-        Ok(if normwise < 1e-3 {
+        let bound = if normwise < 1e-3 {
             componentwise
         } else {
             componentwise.max(normwise)
-        })
+        };
+        Ok((sys.h2, bound))
     }
 
     /// The scaled right-hand side and solution for `num` (`None` for the
@@ -342,18 +343,9 @@ impl H2Solver {
         // One step of iterative refinement in working precision: it makes
         // the elimination componentwise backward stable (Skeel 1980), so
         // the error is governed by `M` itself, not by growth in `L` and `U`.
-        let a = &self.den;
-        let mut r = [0.0; MAX_ORDER];
-        for (m, rm) in r.iter_mut().enumerate().take(n) {
-            let mut mx = 0.0;
-            for (j, xj) in x.iter().enumerate().take(n) {
-                if let Some(&aij) = (2 * m).checked_sub(j).and_then(|i| a[..=n].get(i)) {
-                    let e = 2.0 * aij * xj;
-                    mx += if j % 2 == 1 { -e } else { e };
-                }
-            }
-            *rm = c[m] - mx;
-        }
+        let mut mx = [0.0; MAX_ORDER];
+        h2_matrix(&self.den[..=n], |i, j, v| mx[i] += v * x[j]);
+        let r: [f64; MAX_ORDER] = std::array::from_fn(|i| c[i] - mx[i]);
         let dx = self.solve(&r);
         for (xi, di) in x.iter_mut().zip(&dx).take(n) {
             *xi += di;

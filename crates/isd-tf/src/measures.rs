@@ -95,23 +95,44 @@ impl QuarterCar {
         }
     }
 
+    /// The H2 solver of a measure's denominator, with its transfer
+    /// function. Stability is decided on Δ itself: a marginal pole pair of
+    /// Δ can pass Routh's test in floating point once Δ is multiplied by a
+    /// weighting filter's denominator — and since the filter is stable, a
+    /// failure of the product is numerical.
+    fn measure_system(&self, measure: Measure) -> Result<(H2Solver, Tf), Unbounded> {
+        let tf = self.measure_tf(measure);
+        if measure.weighting().is_none() {
+            return Ok((H2Solver::new(&tf.den)?, tf));
+        }
+        if !is_hurwitz(self.characteristic().coeffs()) {
+            return Err(Unbounded::NotAsymptoticallyStable);
+        }
+        let solver = H2Solver::new(&tf.den).map_err(|e| match e {
+            Unbounded::NotAsymptoticallyStable => Unbounded::NumericallySingular,
+            e => e,
+        })?;
+        Ok((solver, tf))
+    }
+
     /// r.m.s. of one measure on `road`.
     pub fn rms(&self, measure: Measure, road: &Road) -> Result<f64, Unbounded> {
-        // Stability is decided on Δ itself: a marginal pole pair of Δ can
-        // pass Routh's test in floating point once Δ is multiplied by a
-        // weighting filter's denominator.
-        if measure.weighting().is_some() {
-            if !is_hurwitz(self.characteristic().coeffs()) {
-                return Err(Unbounded::NotAsymptoticallyStable);
-            }
-            // The weighting filter is stable, so the product of the two
-            // denominators is too: a failure now is numerical.
-            return road.rms(&self.measure_tf(measure)).map_err(|e| match e {
-                Unbounded::NotAsymptoticallyStable => Unbounded::NumericallySingular,
-                e => e,
-            });
-        }
-        road.rms(&self.measure_tf(measure))
+        let (solver, tf) = self.measure_system(measure)?;
+        Ok(road.rms_factor() * solver.norm_squared(&tf.num)?.sqrt())
+    }
+
+    /// r.m.s. of one measure on `road` and the first-order bound on the
+    /// relative error of its square ([`H2Solver::norm_squared_with_bound`]),
+    /// from one solve. Above [`ILL_CONDITIONED`](crate::ILL_CONDITIONED)
+    /// fewer than eight digits are right; at or above 1 none is.
+    pub fn rms_with_error_bound(
+        &self,
+        measure: Measure,
+        road: &Road,
+    ) -> Result<(f64, f64), Unbounded> {
+        let (solver, tf) = self.measure_system(measure)?;
+        let (h2, bound) = solver.norm_squared_with_bound(&tf.num)?;
+        Ok((road.rms_factor() * h2.sqrt(), bound))
     }
 
     /// All three measures on `road`, in closed form; the shared
@@ -130,13 +151,14 @@ impl QuarterCar {
         }
     }
 
-    /// First-order bound on the relative error of [`QuarterCar::rms`]'s
-    /// squared value for `measure` ([`H2Solver::error_bound`]); `None` when
-    /// the measure is not finite. Above [`ILL_CONDITIONED`](crate::ILL_CONDITIONED)
-    /// fewer than eight digits are right; at or above 1 none is.
+    /// The error bound of [`QuarterCar::rms_with_error_bound`] alone (it
+    /// does not depend on the road); `None` when the measure is not finite.
     pub fn rms_error_bound(&self, measure: Measure) -> Option<f64> {
-        let tf = self.measure_tf(measure);
-        H2Solver::new(&tf.den).ok()?.error_bound(&tf.num).ok()
+        let (solver, tf) = self.measure_system(measure).ok()?;
+        solver
+            .norm_squared_with_bound(&tf.num)
+            .ok()
+            .map(|(_, bound)| bound)
     }
 
     /// Squared H2 norm of an output from road velocity (no road factor).
