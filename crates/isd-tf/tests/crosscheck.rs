@@ -1059,7 +1059,13 @@ proptest! {
         }
         let car = QuarterCar::new(&v, &numeric.admittance());
         for m in Measure::EVERY {
-            let (Ok(r), Ok(exact)) = (sym.squared_rms_rational(m, &Road::SMITH_WANG), car.rms(m, &Road::SMITH_WANG)) else { continue };
+            let (Ok(r), Ok((exact, bound))) = (sym.squared_rms_rational(m, &Road::SMITH_WANG), car.rms_with_error_bound(m, &Road::SMITH_WANG)) else { continue };
+            // The reference must have the digits compared: a random network
+            // with no damper can leave modes with damping ratios of 1e-8,
+            // where the numeric value is flagged or withheld (its own bound).
+            if bound > ILL_CONDITIONED {
+                continue;
+            }
             let got = r.eval(&point[..vars.len()]).sqrt();
             prop_assert!((got / exact - 1.0).abs() < 1e-7, "{m:?}: {got} vs {exact} for {net} with {vars:?}");
         }
