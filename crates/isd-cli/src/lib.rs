@@ -4,9 +4,10 @@
 
 use clap::{Args, Parser, Subcommand};
 use isd_report::FrequencyGrid;
+mod output;
+
 use std::io::Write;
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Inerter–spring–damper quarter-car suspensions in closed form.
 #[derive(Parser)]
@@ -63,6 +64,9 @@ struct SweepArgs {
     /// Output file: CSV with a header line, or JSON lines if it ends in .jsonl.
     #[arg(long)]
     out: PathBuf,
+    /// Write even when the output looks larger than the free space on its file system.
+    #[arg(long)]
+    force: bool,
 }
 
 /// The design, its variables and constraints: what `optimise` and `pareto` share.
@@ -324,7 +328,7 @@ pub fn run(cli: Cli) -> Result<String, Failure> {
             } else if b.csv {
                 // CSV stays data; what is missing is said on stderr
                 for w in &doc.warnings {
-                    eprintln!("isd: warning: {w}");
+                    warn(w);
                 }
                 doc.to_csv()
             } else {
@@ -334,11 +338,10 @@ pub fn run(cli: Cli) -> Result<String, Failure> {
         Command::Sweep(a) => sweep(&a)?,
         Command::Report(a) => {
             let model = isd_spec::load(&a.spec).map_err(|e| usage(e.to_string()))?;
+            // Computed whole before the first file is written.
             let report = isd_report::report(&model);
-            report.write(&a.out).map_err(|e| Failure {
-                status: 1,
-                message: format!("{}: {e}", a.out.display()),
-            })?;
+            output::catch_signals();
+            output::write_files(&a.out, &report.files, &[&a.spec], "--out")?;
             // Unbounded quantities are part of the report (its Warnings section), not errors.
             let mut out = format!(
                 "wrote {} files to {} ({} notes on unbounded or uncomputed quantities in report.md)\n",
@@ -591,15 +594,22 @@ impl SearchArgs {
     }
 }
 
-/// Runs a sweep into `--out` (through a temporary file renamed at the end,
-/// so an interrupted run never leaves a truncated file behind) and returns
-/// the summary for stdout.
+/// Runs a sweep into `--out` (through a temporary renamed at the end, so an
+/// interrupted or failed run leaves no truncated file and the previous file
+/// as it was) and returns the summary for stdout.
 fn sweep(a: &SweepArgs) -> Result<String, Failure> {
     use std::io::IsTerminal;
     let model = isd_spec::load(&a.spec).map_err(|e| usage(e.to_string()))?;
     let file = a.spec.display();
     let (index, design) = find_design(&model, &a.spec, &a.design)?;
     let (leaf, screw) = ball_screw(design, index, &a.spec, "--mass")?;
+    let Some(points) = a.pitch.points.checked_mul(a.mass.points) else {
+        return Err(usage(format!(
+            "--pitch, --mass: a grid of {} × {} points is more than this machine can count",
+            a.pitch.points, a.mass.points
+        )));
+    };
+    let out = output::OutputFile::new(&a.out, &[&a.spec], "--out")?;
     let sweep = isd_opt::Sweep::new(
         &model.vehicle_for(design),
         &design.network(),
@@ -610,33 +620,42 @@ fn sweep(a: &SweepArgs) -> Result<String, Failure> {
     )
     .map_err(|e| usage(format!("--design: {file}: designs[{index}]: {e}")))?;
     let format = isd_report::SweepFormat::for_path(&a.out);
-    let io_error = |e: std::io::Error| Failure {
-        status: 1,
-        message: format!("{}: {e}", a.out.display()),
-    };
-    let partial = a.out.with_extension("partial");
-    // Ctrl-C stops the sweep between blocks; the partial file is removed
-    // and the output file is never created, so nothing truncated is left.
-    static INTERRUPTED: AtomicBool = AtomicBool::new(false);
-    let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::SeqCst));
+    if let Some(free) = out.free_space().filter(|_| !a.force) {
+        // Size from the widest of a few rows, with a margin for longer digits.
+        let mut row = String::new();
+        for (i, j) in [(0, 0), (a.pitch.points - 1, a.mass.points - 1)] {
+            let mut r = String::new();
+            format.write_row(&mut r, &sweep.point(i, j));
+            row = row.max(r);
+        }
+        let estimate = (row.len() as f64 * 1.1 + 8.0) * points as f64;
+        if estimate > free as f64 {
+            return Err(usage(format!(
+                "--out: the sweep writes about {} ({points} rows) but {} has only {} free; \
+                 use --force to write it anyway",
+                bytes(estimate),
+                a.out.display(),
+                bytes(free as f64)
+            )));
+        }
+    }
+    // A signal stops the sweep between blocks; the temporary is removed and
+    // the output is left as it was.
+    output::catch_signals();
     let bar = if std::io::stderr().is_terminal() {
-        indicatif::ProgressBar::new(sweep.len() as u64)
+        indicatif::ProgressBar::new(points as u64)
     } else {
         indicatif::ProgressBar::hidden()
     };
-    let written = (|| -> std::io::Result<isd_opt::SweepSummary> {
-        let mut w = std::io::BufWriter::new(std::fs::File::create(&partial)?);
+    let found = out.write(|w| {
         if let Some(h) = format.header() {
             w.write_all(h.as_bytes())?;
         }
-        let found = sweep.run(
+        sweep.run(
             |s, p| format.write_row(s, p),
             |rows, done| {
-                if INTERRUPTED.load(Ordering::SeqCst) {
-                    return Err(std::io::Error::new(
-                        std::io::ErrorKind::Interrupted,
-                        "interrupted",
-                    ));
+                if output::interrupted().is_some() {
+                    return Err(output::interruption());
                 }
                 for r in rows {
                     w.write_all(r.as_bytes())?;
@@ -644,37 +663,33 @@ fn sweep(a: &SweepArgs) -> Result<String, Failure> {
                 bar.set_position(done as u64);
                 Ok(())
             },
-        )?;
-        w.flush()?;
-        Ok(found)
-    })();
+        )
+    });
     bar.finish_and_clear();
-    let found = match written {
-        Ok(found) => found,
-        Err(e) => {
-            let _ = std::fs::remove_file(&partial);
-            return Err(if e.kind() == std::io::ErrorKind::Interrupted {
-                Failure {
-                    status: 130,
-                    message: format!("interrupted: {} was not written", a.out.display()),
-                }
-            } else {
-                io_error(e)
-            });
-        }
-    };
-    std::fs::rename(&partial, &a.out).map_err(io_error)?;
-    for (k, name) in ["comfort", "tyre_load", "travel"].iter().enumerate() {
+    let found = found?;
+    for (k, measure) in isd_tf::Measure::ALL.iter().enumerate() {
         if let (n @ 1.., Some(why)) = (found.unbounded[k], found.reason[k]) {
-            eprintln!(
-                "isd: warning: {name} is unbounded at {n} of {} designs (left empty or null): {why}",
-                sweep.len()
-            );
+            warn(&format!(
+                "{} is unbounded at {n} of {points} designs (left empty or null): {why}",
+                measure.name()
+            ));
         }
     }
-    Ok(format!(
-        "wrote {} designs to {}\n",
-        sweep.len(),
-        a.out.display()
-    ))
+    Ok(format!("wrote {points} designs to {}\n", a.out.display()))
+}
+
+/// A byte count for people.
+fn bytes(n: f64) -> String {
+    match n {
+        n if n >= 1e12 => format!("{:.1} TB", n / 1e12),
+        n if n >= 1e9 => format!("{:.1} GB", n / 1e9),
+        n if n >= 1e6 => format!("{:.1} MB", n / 1e6),
+        n => format!("{:.0} kB", (n / 1e3).ceil()),
+    }
+}
+
+/// A warning on stderr; a stderr that cannot be written (`2> /dev/full`)
+/// is no reason to fail the command whose result went to stdout.
+pub fn warn(message: &str) {
+    let _ = writeln!(std::io::stderr(), "isd: warning: {message}");
 }

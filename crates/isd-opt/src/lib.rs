@@ -143,8 +143,10 @@ impl SweepSummary {
     }
 }
 
-/// Rows computed in parallel before they are handed on.
-const BLOCK_ROWS: usize = 64;
+/// Grid points computed before they are handed on, and per parallel task:
+/// memory stays bounded by one block whatever the grid's shape.
+const BLOCK_POINTS: usize = 1 << 16;
+const TASK_POINTS: usize = 1 << 10;
 
 impl Sweep {
     /// Compiles the measures of `design` as functions of the inertance of
@@ -168,9 +170,9 @@ impl Sweep {
         })
     }
 
-    /// Number of grid points.
+    /// Number of grid points (saturating: callers check that the product fits).
     pub fn len(&self) -> usize {
-        self.pitch.points * self.mass.points
+        self.pitch.points.saturating_mul(self.mass.points)
     }
 
     /// `true` for an empty grid (never: ranges have at least one point).
@@ -191,26 +193,31 @@ impl Sweep {
         }
     }
 
-    /// Runs the sweep, pitch-major: `format` turns one pitch row into text
-    /// (in parallel), `sink` receives the rows in order, a block at a time,
-    /// with the number of points done so far. Memory stays bounded by one
-    /// block whatever the grid size.
+    /// Runs the sweep, pitch-major: `format` turns one point into text (in
+    /// parallel), `sink` receives the text in order, a block of points at a
+    /// time, with the number of points done so far. Memory stays bounded by
+    /// one block whatever the grid's size or shape.
     pub fn run<E>(
         &self,
         format: impl Fn(&mut String, &SweepPoint) + Sync,
         mut sink: impl FnMut(&[String], usize) -> Result<(), E>,
     ) -> Result<SweepSummary, E> {
-        let rows: Vec<usize> = (0..self.pitch.points).collect();
-        let mut done = 0;
+        let total = self.len();
+        let columns = self.mass.points;
         let mut summary = SweepSummary::default();
-        for block in rows.chunks(BLOCK_ROWS) {
-            let (text, found): (Vec<String>, Vec<SweepSummary>) = block
-                .par_iter()
-                .map(|&i| {
-                    let mut s = String::with_capacity(self.mass.points * 96);
+        let mut start = 0;
+        while start < total {
+            let end = start.saturating_add(BLOCK_POINTS).min(total);
+            let tasks = (end - start).div_ceil(TASK_POINTS);
+            let (text, found): (Vec<String>, Vec<SweepSummary>) = (0..tasks)
+                .into_par_iter()
+                .map(|t| {
+                    let lo = start + t * TASK_POINTS;
+                    let hi = (lo + TASK_POINTS).min(end);
+                    let mut s = String::with_capacity((hi - lo) * 96);
                     let mut found = SweepSummary::default();
-                    for j in 0..self.mass.points {
-                        let p = self.point(i, j);
+                    for k in lo..hi {
+                        let p = self.point(k / columns, k % columns);
                         found.add(&p.measures);
                         format(&mut s, &p);
                     }
@@ -218,8 +225,8 @@ impl Sweep {
                 })
                 .unzip();
             summary = found.iter().fold(summary, SweepSummary::merge);
-            done += block.len() * self.mass.points;
-            sink(&text, done)?;
+            start = end;
+            sink(&text, end)?;
         }
         Ok(summary)
     }

@@ -30,6 +30,28 @@ pub use sweep::SweepFormat;
 pub use tf::{ModeDoc, ModesDoc, TfDesign, TfDoc, TfPair, tf};
 
 use isd_spec::{Design, Suspension};
+
+/// A number for people, in bounded digits: as written where that is short,
+/// in exponent form for very large or small magnitudes (`1e308`, not 309 digits).
+pub(crate) fn num(v: f64) -> String {
+    let a = v.abs();
+    if v == 0.0 || (1e-4..1e7).contains(&a) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
+/// `v` with `decimals` decimals in a table column, in exponent form beyond
+/// 1e9 (bounded width) and below the last decimal shown.
+pub(crate) fn fixed(v: f64, decimals: usize) -> String {
+    let a = v.abs();
+    if v == 0.0 || (a < 1e9 && a >= 0.5 * 10f64.powi(-(decimals as i32))) {
+        format!("{v:.decimals$}")
+    } else {
+        format!("{v:.3e}")
+    }
+}
 use serde::Serialize;
 
 /// What every per-design entry says about the design itself.

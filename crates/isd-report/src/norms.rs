@@ -83,6 +83,11 @@ pub fn norms(model: &Model, band: Option<(f64, f64)>) -> NormsDoc {
                     None => car.rms_with_error_bound(m, &road).map(|(v, bound)| Some((v, Some(bound)))),
                     Some((lo, hi)) => road.band_rms(&car.measure_tf(m), lo, hi).map(|v| v.map(|v| (v, None))),
                 };
+                // No `inf` or NaN is ever a value: beyond the range is said so.
+                let value = value.and_then(|v| match v {
+                    Some((x, b)) => Unbounded::check(x).map(|x| Some((x, b))),
+                    None => Ok(None),
+                });
                 let (value, bound) = match value {
                     Ok(Some(v)) => v,
                     Ok(None) => {
@@ -94,10 +99,7 @@ pub fn norms(model: &Model, band: Option<(f64, f64)>) -> NormsDoc {
                         return None;
                     }
                     Err(why) => {
-                        let status = match why {
-                            Unbounded::NumericallySingular => "not computed",
-                            _ => "is unbounded",
-                        };
+                        let status = if why.is_infinite() { "is unbounded" } else { "not computed" };
                         warnings.push(format!("design {:?}: {} {status}: {why}{}", d.name, m.name(), advice(m, why)));
                         return None;
                     }
@@ -135,13 +137,14 @@ pub fn norms(model: &Model, band: Option<(f64, f64)>) -> NormsDoc {
                     let doc = match hinf_peak(&car.tf(o)) {
                         Ok(p) => HinfDoc { gain: Some(p.gain), frequency_hz: p.frequency_hz },
                         Err(why) => {
+                            let status = if why.is_infinite() { "is unbounded" } else { "not computed" };
                             let why = match why {
                                 Unbounded::Improper => "its gain per road displacement grows without bound with frequency \
                                     (tyre damping fed by the road velocity, and an inerter for the body)"
                                     .to_string(),
                                 other => other.to_string(),
                             };
-                            warnings.push(format!("design {:?}: H∞ peak of {} is unbounded: {why}", d.name, o.name()));
+                            warnings.push(format!("design {:?}: H∞ peak of {} {status}: {why}", d.name, o.name()));
                             HinfDoc { gain: None, frequency_hz: None }
                         }
                     };
@@ -168,9 +171,12 @@ impl NormsDoc {
             "{}: r.m.s. responses on a white-velocity road, κ = {:e} m³/cycle, V = {} m/s{}\n\n",
             self.spec,
             self.road_roughness,
-            self.road_speed,
-            self.band_hz
-                .map_or(String::new(), |[lo, hi]| format!(", band {lo}–{hi} Hz"))
+            crate::num(self.road_speed),
+            self.band_hz.map_or(String::new(), |[lo, hi]| format!(
+                ", band {}–{} Hz",
+                crate::num(lo),
+                crate::num(hi)
+            ))
         );
         s += &format!(
             "{:<20} {:>14} {:>16} {:>14} {:>12} {:>18}\n",
@@ -182,14 +188,14 @@ impl NormsDoc {
             "ISO 2631 Wk m/s²"
         );
         let f = |v: Option<f64>, scale: f64, prec: usize| match v {
-            Some(v) => format!("{:.*}", prec, v * scale),
+            Some(v) => crate::fixed(v * scale, prec),
             None => "—".into(),
         };
         for d in &self.designs {
             s += &format!(
-                "{:<20} {:>14.3} {:>16} {:>14} {:>12} {:>18}\n",
+                "{:<20} {:>14} {:>16} {:>14} {:>12} {:>18}\n",
                 d.design.name,
-                d.design.inertance,
+                crate::fixed(d.design.inertance, 3),
                 f(d.comfort, 1.0, 5),
                 f(d.tyre_load, 1.0, 3),
                 f(d.travel, 1e3, 4),

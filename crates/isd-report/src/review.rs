@@ -12,7 +12,6 @@ use isd_spec::{Design, Model, Paper};
 use isd_tf::{Output, QuarterCar, StepInput, ball_screw_inertance};
 use serde::Serialize;
 use std::collections::BTreeMap;
-use std::path::Path;
 
 /// A value and its change against the reference design.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -121,17 +120,6 @@ pub struct Report {
     pub files: Vec<(String, String)>,
 }
 
-impl Report {
-    /// Writes every file into `dir` (created if missing).
-    pub fn write(&self, dir: &Path) -> std::io::Result<()> {
-        std::fs::create_dir_all(dir)?;
-        for (name, text) in &self.files {
-            std::fs::write(dir.join(name), text)?;
-        }
-        Ok(())
-    }
-}
-
 const STEP_NAMES: [&str; 4] = paper::QUANTITIES;
 
 /// A file-name-safe form of a design name.
@@ -145,6 +133,60 @@ fn slug(name: &str) -> String {
             }
         })
         .collect()
+}
+
+/// Longest figure file name kept as it is (bytes, before `.svg`); file systems allow 255.
+const MAX_STEM: usize = 96;
+
+/// The report's file names: file-system safe, short enough, and unique even
+/// on file systems that fold case. A name that would collide with an earlier
+/// one, or is too long, gets a short suffix from a hash of the design name,
+/// stable from run to run.
+#[derive(Default)]
+struct FileNames(std::collections::HashSet<String>);
+
+impl FileNames {
+    /// Takes `name` as it is (report.md, report.json, fixed figure names).
+    fn reserve(&mut self, name: &str) {
+        self.0.insert(name.to_lowercase());
+    }
+
+    /// `KIND-DESIGN.svg`, made unique.
+    fn figure(&mut self, kind: &str, design: &str) -> String {
+        let full = format!("{kind}-{}", slug(design));
+        let mut stem: String = full.clone();
+        if stem.len() > MAX_STEM {
+            let mut cut = MAX_STEM;
+            while !stem.is_char_boundary(cut) {
+                cut -= 1;
+            }
+            stem.truncate(cut);
+        }
+        let hash = fnv1a(design.as_bytes());
+        let mut candidate = if stem.len() < full.len() {
+            format!("{stem}-{hash:08x}.svg")
+        } else {
+            format!("{stem}.svg")
+        };
+        let mut k = 1u32;
+        while self.0.contains(&candidate.to_lowercase()) {
+            candidate = if k == 1 {
+                format!("{stem}-{hash:08x}.svg")
+            } else {
+                format!("{stem}-{hash:08x}-{k}.svg")
+            };
+            k += 1;
+        }
+        self.reserve(&candidate);
+        candidate
+    }
+}
+
+/// 32-bit FNV-1a: a stable hash for file-name suffixes (not for security).
+fn fnv1a(bytes: &[u8]) -> u32 {
+    bytes.iter().fold(0x811c_9dc5u32, |h, &b| {
+        (h ^ u32::from(b)).wrapping_mul(0x0100_0193)
+    })
 }
 
 /// Builds the report of a spec.
@@ -262,6 +304,15 @@ pub fn report(model: &Model) -> Report {
     };
 
     let mut files: Vec<(String, String)> = Vec::new();
+    let mut names = FileNames::default();
+    for fixed in [
+        "report.md",
+        "report.json",
+        "pitch-sweep.svg",
+        "mass-sweep.svg",
+    ] {
+        names.reserve(fixed);
+    }
     let mut plots_made: Vec<PlotDoc> = Vec::new();
     let mut add = |file: String,
                    title: String,
@@ -283,7 +334,7 @@ pub fn report(model: &Model) -> Report {
             let modes = designs[i].modes.as_ref();
             let title = format!("Frequency response: {} against {}", d.name, reference.0);
             add(
-                format!("bode-{}.svg", slug(&d.name)),
+                names.figure("bode", &d.name),
                 title.clone(),
                 bode_figure(&title, reference, (&d.name, car), modes),
                 &mut warnings,
@@ -293,7 +344,7 @@ pub fn report(model: &Model) -> Report {
                 model.step.height, d.name, reference.0
             );
             add(
-                format!("step-{}.svg", slug(&d.name)),
+                names.figure("step", &d.name),
                 title.clone(),
                 step_figure(&title, reference, (&d.name, car), &model.step),
                 &mut warnings,

@@ -91,19 +91,21 @@ impl StepDoc {
     /// A table for people.
     pub fn to_text(&self) -> String {
         let ramp = if self.rise_time > 0.0 {
-            format!(" ramped over {} s", self.rise_time)
+            format!(" ramped over {} s", crate::num(self.rise_time))
         } else {
             " (ideal step; the tyre damper sees the road velocity)".into()
         };
         let mut s = format!(
             "{}: peaks over (0, {}] s after a {} m road step{ramp}\n\n",
-            self.spec, self.duration, self.height
+            self.spec,
+            crate::num(self.duration),
+            crate::num(self.height)
         );
         s += &format!(
             "{:<20} {:>12} {:>14} {:>12} {:>14}\n",
             "design", "|zs| mm", "|zs''| m/s²", "|zu| mm", "|zu''| m/s²"
         );
-        let f = |v: Option<f64>, scale: f64| v.map_or("-".into(), |v| format!("{:.4}", v * scale));
+        let f = |v: Option<f64>, scale: f64| v.map_or("-".into(), |v| crate::fixed(v * scale, 4));
         for d in &self.designs {
             s += &format!(
                 "{:<20} {:>12} {:>14} {:>12} {:>14}\n",

@@ -65,7 +65,7 @@ pub fn load(path: &Path) -> Result<Model, SpecError> {
 /// Parses and validates spec text; `file` names it in errors.
 pub fn parse(file: &str, text: &str) -> Result<Model, SpecError> {
     let de = &mut serde_json::Deserializer::from_str(text);
-    let spec: Spec = serde_path_to_error::deserialize(de).map_err(|e| {
+    let spec: Spec = serde_path_to_error::deserialize(&mut *de).map_err(|e| {
         let inner = e.inner();
         let location = match inner.classify() {
             serde_json::error::Category::Syntax | serde_json::error::Category::Eof => {
@@ -84,6 +84,13 @@ pub fn parse(file: &str, text: &str) -> Result<Model, SpecError> {
             location,
             message,
         }
+    })?;
+    // Exactly one JSON value: `{…} garbage` and `{…}{…}` are errors.
+    de.end().map_err(|e| SpecError {
+        file: file.to_string(),
+        location: format!("line {} column {}:", e.line(), e.column()),
+        message: "unexpected characters after the spec's closing brace (a spec is one JSON object)"
+            .into(),
     })?;
     spec.validate().map_err(|(location, message)| SpecError {
         file: file.to_string(),

@@ -251,9 +251,12 @@ impl Spec {
             return Err(("designs".into(), "must list at least one design".into()));
         }
         let mut designs = Vec::with_capacity(self.designs.len());
+        // Names seen so far and where: the check is O(n) expected, not O(n²).
+        let mut seen: std::collections::HashMap<&str, usize> =
+            std::collections::HashMap::with_capacity(self.designs.len());
         for (i, d) in self.designs.iter().enumerate() {
             let design = d.validate(&format!("designs[{i}]"))?;
-            if let Some(j) = self.designs[..i].iter().position(|e| e.name == d.name) {
+            if let Some(j) = seen.insert(d.name.as_str(), i) {
                 return Err((
                     format!("designs[{i}].name"),
                     format!("repeats the name {:?} of designs[{j}]", d.name),
@@ -609,8 +612,13 @@ impl InerterSpec {
 
 impl ReportSpec {
     fn validate(&self, designs: &[Design]) -> Result<Report, Invalid> {
+        let index: std::collections::HashMap<&str, usize> = designs
+            .iter()
+            .enumerate()
+            .map(|(i, d)| (d.name.as_str(), i))
+            .collect();
         let find = |path: &str, name: &str| {
-            designs.iter().position(|d| d.name == name).ok_or_else(|| {
+            index.get(name).copied().ok_or_else(|| {
                 let names: Vec<&str> = designs.iter().map(|d| d.name.as_str()).collect();
                 (
                     path.to_string(),
@@ -636,9 +644,10 @@ impl ReportSpec {
                     ]),
                 };
                 let mut claims = Vec::with_capacity(p.claims.len());
+                let mut ids = std::collections::HashSet::with_capacity(p.claims.len());
                 for (i, c) in p.claims.iter().enumerate() {
                     let at = format!("report.paper.claims[{i}]");
-                    if p.claims[..i].iter().any(|d| d.id == c.id) {
+                    if !ids.insert(c.id.as_str()) {
                         return Err((format!("{at}.id"), format!("repeats the id {:?}", c.id)));
                     }
                     if !c.percent.is_finite() {

@@ -5,8 +5,11 @@ use serde::Deserialize;
 
 /// A spec file: a vehicle, the designs to compare, the road and the step.
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
+#[serde(remote = "Self", deny_unknown_fields)]
 pub struct Spec {
+    /// The JSON Schema the file follows (editors add it for completion); not used.
+    #[serde(rename = "$schema", default)]
+    pub schema: Option<String>,
     /// Name of the study.
     pub name: String,
     /// The quarter-car vehicle.
@@ -27,7 +30,7 @@ pub struct Spec {
 
 /// The design-review report's extras.
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
+#[serde(remote = "Self", deny_unknown_fields)]
 pub struct ReportSpec {
     /// The design changes are measured against (default: the first design without an inerter).
     #[serde(default)]
@@ -42,7 +45,7 @@ pub struct ReportSpec {
 
 /// A paper's stated numbers, checked claim by claim.
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
+#[serde(remote = "Self", deny_unknown_fields)]
 pub struct PaperSpec {
     /// Citation.
     pub title: String,
@@ -61,7 +64,7 @@ pub struct PaperSpec {
 
 /// The paper's nominal ball screw.
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
+#[serde(remote = "Self", deny_unknown_fields)]
 pub struct NominalSpec {
     /// Screw pitch (m).
     pub pitch: f64,
@@ -76,7 +79,7 @@ pub struct NominalSpec {
 /// One claim: the paper's percent change of a step-response quantity of a
 /// design against the reference design.
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
+#[serde(remote = "Self", deny_unknown_fields)]
 pub struct ClaimSpec {
     /// Identifier, e.g. `sprung_displacement_b250`.
     pub id: String,
@@ -104,7 +107,7 @@ pub enum QuantitySpec {
 
 /// A certified optimisation of a design's inertance for the report.
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
+#[serde(remote = "Self", deny_unknown_fields)]
 pub struct ReportOptimiseSpec {
     /// The design whose inertance is optimised (parallel layout).
     pub design: String,
@@ -116,7 +119,7 @@ pub struct ReportOptimiseSpec {
 
 /// Masses and tyre (SI units).
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
+#[serde(remote = "Self", deny_unknown_fields)]
 pub struct VehicleSpec {
     /// Quarter body mass (kg), > 0.
     pub sprung_mass: f64,
@@ -132,7 +135,7 @@ pub struct VehicleSpec {
 /// One design: spring and damper in parallel, optionally an inerter too;
 /// or any spring–damper–inerter `network`.
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
+#[serde(remote = "Self", deny_unknown_fields)]
 pub struct DesignSpec {
     /// Unique name.
     pub name: String,
@@ -180,7 +183,7 @@ pub enum InerterLeaf {
 /// An inerter: `inertance`, or `pitch` with `flywheel_mass` + `flywheel_radius`
 /// (optional `flywheel_shape`), or `pitch` with `flywheel_inertia`.
 #[derive(Debug, Clone, Default, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
+#[serde(remote = "Self", deny_unknown_fields)]
 pub struct InerterSpec {
     /// Inertance b (kg), ≥ 0.
     pub inertance: Option<f64>,
@@ -225,7 +228,7 @@ pub enum FlywheelShapeSpec {
 
 /// White-velocity random road: a roughness, or an ISO 8608 class.
 #[derive(Debug, Clone, Default, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
+#[serde(remote = "Self", deny_unknown_fields)]
 pub struct RoadSpec {
     /// Roughness κ (m³/cycle) of the two-sided displacement spectrum κ/n², > 0;
     /// default 5e-7 (Smith & Wang). Not with `class`.
@@ -256,7 +259,7 @@ pub enum RoadClassSpec {
 
 /// Road step input.
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
+#[serde(remote = "Self", deny_unknown_fields)]
 pub struct StepSpec {
     /// Step height (m), ≠ 0; default 0.11.
     #[serde(default = "default_height")]
@@ -285,3 +288,55 @@ impl Default for StepSpec {
         }
     }
 }
+
+/// Reads a spec struct from its fields: what serde's derive generates, kept
+/// (with `remote = "Self"`) as an inherent function so that [`Deserialize`]
+/// can insist on a JSON object.
+trait FromFields: Sized {
+    fn from_fields<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error>;
+}
+
+/// Visits a JSON object, and only an object, into `T`.
+struct Object<T>(std::marker::PhantomData<T>);
+
+impl<'de, T: FromFields> serde::de::Visitor<'de> for Object<T> {
+    type Value = T;
+    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str("a JSON object with named fields")
+    }
+    fn visit_map<A: serde::de::MapAccess<'de>>(self, map: A) -> Result<T, A::Error> {
+        T::from_fields(serde::de::value::MapAccessDeserializer::new(map))
+    }
+}
+
+/// Spec structs are objects with named fields: serde's derive would also
+/// take a struct's fields by position from an array (`["m", [250, 35, …]]`),
+/// which a spec must never be.
+macro_rules! objects_only {
+    ($($t:ident),* $(,)?) => {$(
+        impl FromFields for $t {
+            fn from_fields<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+                $t::deserialize(d)
+            }
+        }
+        impl<'de> Deserialize<'de> for $t {
+            fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+                d.deserialize_map(Object::<$t>(std::marker::PhantomData))
+            }
+        }
+    )*};
+}
+
+objects_only!(
+    Spec,
+    ReportSpec,
+    PaperSpec,
+    NominalSpec,
+    ClaimSpec,
+    ReportOptimiseSpec,
+    VehicleSpec,
+    DesignSpec,
+    InerterSpec,
+    RoadSpec,
+    StepSpec
+);

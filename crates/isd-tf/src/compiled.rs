@@ -248,7 +248,7 @@ impl RmsFunctions {
         let value = |k: usize| -> Result<f64, Unbounded> {
             stable?;
             match &self.forms[k] {
-                Form::Rational(num, den) => Ok((num.eval(&pw) / dens[*den]).sqrt()),
+                Form::Rational(num, den) => Unbounded::check((num.eval(&pw) / dens[*den]).sqrt()),
                 Form::Feedthrough(lead) if lead.eval(&pw) != 0.0 => {
                     Err(Unbounded::DirectFeedthrough)
                 }

@@ -48,6 +48,15 @@ fn magnitude_squared(p: &Poly) -> Poly {
 /// assert!((p.frequency_hz.unwrap() * 2.0 * std::f64::consts::PI - 0.98f64.sqrt()).abs() < 1e-12);
 /// ```
 pub fn hinf_peak(tf: &Tf) -> Result<HinfPeak, Unbounded> {
+    if tf
+        .num
+        .coeffs()
+        .iter()
+        .chain(tf.den.coeffs())
+        .any(|c| !c.is_finite())
+    {
+        return Err(Unbounded::Overflow);
+    }
     let (Some(dn), Some(dd)) = (tf.num.degree(), tf.den.degree()) else {
         return Ok(HinfPeak {
             gain: 0.0,
@@ -139,6 +148,15 @@ const CLUSTERED: f64 = 1e-7;
 /// inside when poles are repeated to within 1e-7 (no closed form is
 /// attempted then).
 pub fn band_h2_squared(tf: &Tf, omega_lo: f64, omega_hi: f64) -> Result<Option<f64>, Unbounded> {
+    if tf
+        .num
+        .coeffs()
+        .iter()
+        .chain(tf.den.coeffs())
+        .any(|c| !c.is_finite())
+    {
+        return Err(Unbounded::Overflow);
+    }
     let (Some(dn), Some(dd)) = (tf.num.degree(), tf.den.degree()) else {
         return Ok(Some(0.0));
     };
@@ -177,7 +195,20 @@ pub fn band_h2_squared(tf: &Tf, omega_lo: f64, omega_hi: f64) -> Result<Option<f
         }
         acc
     };
-    let integral = (antiderivative(omega_hi) - antiderivative(omega_lo)).re;
+    // A limit beyond any finite frequency (f·2π overflowing) is the limit ω → ∞:
+    // log(jω − p) − log(−jω − p) → jπ, and the feedthrough d₀²ω diverges.
+    let at = |w: f64| -> Result<Complex64, Unbounded> {
+        if w.is_finite() {
+            Ok(antiderivative(w))
+        } else if d0 != 0.0 {
+            Err(Unbounded::DirectFeedthrough)
+        } else {
+            Ok(poles.iter().fold(Complex64::new(0.0, 0.0), |acc, &p| {
+                acc + tf.num.eval_complex(p) / ddash.eval_complex(p) * t(-p) * PI
+            }))
+        }
+    };
+    let integral = (at(omega_hi)? - at(omega_lo)?).re;
     Ok(Some(integral.max(0.0) / PI))
 }
 

@@ -36,6 +36,29 @@ pub enum Unbounded {
     /// the imaginary axis (the norm is infinite) cannot be told from modes
     /// too many decades apart for double precision.
     NumericallySingular,
+    /// The value is finite in exact arithmetic but beyond the floating-point
+    /// range (parameters near 1e308).
+    Overflow,
+}
+
+impl Unbounded {
+    /// `true` when the quantity is infinite; `false` when it exists but
+    /// could not be computed here (order too high, ill-conditioned, overflow).
+    pub fn is_infinite(self) -> bool {
+        !matches!(
+            self,
+            Unbounded::OrderTooHigh | Unbounded::NumericallySingular | Unbounded::Overflow
+        )
+    }
+
+    /// `Ok(v)` for a finite `v`, else `Err(Overflow)`: no `inf` is ever reported as a value.
+    pub fn check(v: f64) -> Result<f64, Unbounded> {
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(Unbounded::Overflow)
+        }
+    }
 }
 
 impl fmt::Display for Unbounded {
@@ -53,7 +76,12 @@ impl fmt::Display for Unbounded {
             Unbounded::NotAsymptoticallyStable => {
                 "the system is not asymptotically stable (a pole on or right of the imaginary axis)"
             }
-            Unbounded::OrderTooHigh => "the model order exceeds the solver's limit of 16",
+            Unbounded::OrderTooHigh => {
+                "the model's order exceeds the H2 solver's limit of 16 (the quantity itself may be finite)"
+            }
+            Unbounded::Overflow => {
+                "the value exceeds the floating-point range (parameters beyond double precision)"
+            }
             Unbounded::NumericallySingular => {
                 "the H2 system is singular to double precision: a mode on the imaginary axis (unbounded) or modes too many decades apart to resolve"
             }
@@ -193,6 +221,10 @@ impl H2Solver {
     /// test) and factors its system.
     pub fn new(den: &Poly) -> Result<Self, Unbounded> {
         let a = den.coeffs();
+        // Coefficients beyond the range (a spring of 1e308 N/m) say nothing of stability.
+        if a.iter().any(|c| !c.is_finite()) {
+            return Err(Unbounded::Overflow);
+        }
         let Some(n) = den.degree() else {
             return Err(Unbounded::NotAsymptoticallyStable);
         };
@@ -544,11 +576,12 @@ impl Road {
     /// Factor from `‖T‖₂` (road velocity to output) to r.m.s. output:
     /// `2π·√(κV)`.
     pub fn rms_factor(&self) -> f64 {
-        2.0 * std::f64::consts::PI * (self.roughness * self.speed).sqrt()
+        // √κ·√V: the product κV may overflow where the factor does not.
+        2.0 * std::f64::consts::PI * self.roughness.sqrt() * self.speed.sqrt()
     }
 
     /// r.m.s. of an output whose velocity transfer function is `tf`.
     pub fn rms(&self, tf: &Tf) -> Result<f64, Unbounded> {
-        Ok(self.rms_factor() * h2_squared(tf)?.sqrt())
+        Unbounded::check(self.rms_factor() * h2_squared(tf)?.sqrt())
     }
 }

@@ -105,6 +105,14 @@ impl QuarterCar {
         if measure.weighting().is_none() {
             return Ok((H2Solver::new(&tf.den)?, tf));
         }
+        if self
+            .characteristic()
+            .coeffs()
+            .iter()
+            .any(|c| !c.is_finite())
+        {
+            return Err(Unbounded::Overflow);
+        }
         if !is_hurwitz(self.characteristic().coeffs()) {
             return Err(Unbounded::NotAsymptoticallyStable);
         }
@@ -118,7 +126,7 @@ impl QuarterCar {
     /// r.m.s. of one measure on `road`.
     pub fn rms(&self, measure: Measure, road: &Road) -> Result<f64, Unbounded> {
         let (solver, tf) = self.measure_system(measure)?;
-        Ok(road.rms_factor() * solver.norm_squared(&tf.num)?.sqrt())
+        Unbounded::check(road.rms_factor() * solver.norm_squared(&tf.num)?.sqrt())
     }
 
     /// r.m.s. of one measure on `road` and the first-order bound on the
@@ -132,7 +140,7 @@ impl QuarterCar {
     ) -> Result<(f64, f64), Unbounded> {
         let (solver, tf) = self.measure_system(measure)?;
         let (h2, bound) = solver.norm_squared_with_bound(&tf.num)?;
-        Ok((road.rms_factor() * h2.sqrt(), bound))
+        Ok((Unbounded::check(road.rms_factor() * h2.sqrt())?, bound))
     }
 
     /// All three measures on `road`, in closed form; the shared
@@ -142,7 +150,7 @@ impl QuarterCar {
         let rms = |m: Measure| {
             let solver = solver.as_ref().map_err(|e| *e)?;
             let h2 = solver.norm_squared(&self.velocity_numerator(m.output()))?;
-            Ok(road.rms_factor() * h2.sqrt())
+            Unbounded::check(road.rms_factor() * h2.sqrt())
         };
         RmsMeasures {
             comfort: rms(Measure::Comfort),

@@ -33,6 +33,15 @@ pub enum StepError {
     TooManyOscillations,
     /// The poles could not be computed (eigenvalue iteration failed).
     NoPoles,
+    /// A response value exceeds the floating-point range (a huge step
+    /// height, or a ramp so steep that the accelerations during it overflow).
+    Overflow,
+    /// The response could not be evaluated to any digit (a result that is
+    /// not a number): the coefficients are beyond double precision.
+    NotFinite,
+    /// An output's transfer function exceeds the relative degree a road
+    /// ramp can drive without impulses (none of the quarter car's do).
+    Improper,
 }
 
 impl fmt::Display for StepError {
@@ -48,6 +57,15 @@ impl fmt::Display for StepError {
             StepError::NoPoles => f.write_str(
                 "the poles could not be computed (coefficients span too many orders of magnitude)",
             ),
+            StepError::Overflow => f.write_str(
+                "the response exceeds the floating-point range (step height or ramp steepness beyond double precision)",
+            ),
+            StepError::NotFinite => f.write_str(
+                "the response cannot be evaluated in double precision (the modal coefficients are not finite)",
+            ),
+            StepError::Improper => f.write_str(
+                "an output's transfer function is improper by more than one degree, which a road ramp drives with impulses",
+            ),
         }
     }
 }
@@ -62,7 +80,10 @@ const SAMPLES_PER_PERIOD: f64 = 32.0;
 /// Poles closer than this (relative) are refused.
 const CLUSTER_TOL: f64 = 1e-7;
 
-/// `y(t) = a + b·(t − start) + Σ wᵢ Re(cᵢ e^{pᵢ (t − start)})` on one piece.
+/// `y(t) = a + b·u + Σ wᵢ Re(cᵢ f(pᵢ u))` on one piece, `u = t − start`, with
+/// `f(z) = e^z` or, on a [`Segment::shifted`] segment, `f(z) = e^z − 1 − z`
+/// (the ramp's form: exact for a ramp of any length, where the classical
+/// form cancels catastrophically as the rise time goes to 0).
 #[derive(Clone, Debug, PartialEq)]
 struct Piece {
     a: f64,
@@ -75,6 +96,8 @@ struct Piece {
 struct Segment {
     start: f64,
     end: f64,
+    /// Pieces in the shifted form `e^z − 1 − z`.
+    shifted: bool,
     /// One entry per output, in the order of `StepResponse::outputs`.
     pieces: Vec<Piece>,
 }
@@ -94,6 +117,9 @@ pub struct Peak {
 #[derive(Clone, Debug, PartialEq)]
 pub struct StepResponse {
     outputs: Vec<Output>,
+    /// The step height: the response is computed for a unit step and scaled,
+    /// so that it stays finite up to the floating-point range.
+    height: f64,
     /// Upper-half-plane poles (one per conjugate pair) and their weights.
     poles: Vec<(Complex64, f64)>,
     segments: Vec<Segment>,
@@ -129,6 +155,9 @@ impl QuarterCar {
         input: &StepInput,
     ) -> Result<StepResponse, StepError> {
         let delta = self.characteristic();
+        if delta.coeffs().iter().any(|c| !c.is_finite()) {
+            return Err(StepError::Overflow);
+        }
         let roots = delta.roots().ok_or(StepError::NoPoles)?;
         check_separation(&roots)?;
         let d_delta = delta.derivative();
@@ -137,74 +166,93 @@ impl QuarterCar {
             .filter(|p| p.im >= 0.0)
             .map(|&p| (p, if p.im > 0.0 { 2.0 } else { 1.0 }))
             .collect();
-        let h = input.height;
         let tau = input.rise_time;
         let tfs: Vec<_> = outputs.iter().map(|&o| self.tf(o)).collect();
         // H(p)/(p Δ'(p)) without the factor Δ: N(p) / (p Δ'(p)).
         let residue = |num: &crate::Poly, p: Complex64, power: i32| {
             num.eval_complex(p) / (p.powi(power) * d_delta.eval_complex(p))
         };
-        let segments = if tau <= 0.0 {
+        // Unit height; `height` scales the result.
+        let step = |tf: &crate::Tf| Piece {
+            a: tf.dc_gain(),
+            b: 0.0,
+            c: poles.iter().map(|&(p, _)| residue(&tf.num, p, 1)).collect(),
+        };
+        let steep = tau > 0.0 && !(1.0 / tau).is_finite();
+        let segments = if tau <= 0.0 || steep {
+            // A ramp shorter than 1/f64::MAX s is the ideal step, exactly
+            // (the rise is below any representable time), except for the
+            // outputs it drives with a jump of order 1/τ.
+            if steep && tfs.iter().any(|tf| at_infinity(tf, &delta).0 != 0.0) {
+                return Err(StepError::Overflow);
+            }
             vec![Segment {
                 start: 0.0,
                 end: input.duration,
-                pieces: tfs
-                    .iter()
-                    .map(|tf| Piece {
-                        a: h * tf.dc_gain(),
-                        b: 0.0,
-                        c: poles
-                            .iter()
-                            .map(|&(p, _)| h * residue(&tf.num, p, 1))
-                            .collect(),
-                    })
-                    .collect(),
+                shifted: false,
+                pieces: tfs.iter().map(step).collect(),
             }]
         } else {
-            let slope = h / tau;
-            let rise = tfs
-                .iter()
-                .map(|tf| {
-                    let (n0, d0) = (tf.num.eval(0.0), delta.eval(0.0));
-                    let g1 =
-                        (tf.num.derivative().eval(0.0) * d0 - n0 * d_delta.eval(0.0)) / (d0 * d0);
-                    Piece {
-                        a: slope * g1,
-                        b: slope * tf.dc_gain(),
-                        c: poles
-                            .iter()
-                            .map(|&(p, _)| slope * residue(&tf.num, p, 2))
-                            .collect(),
-                    }
-                })
-                .collect();
+            // y = (1/τ)·[e + d₀·u + Σ r₂ (e^{pu} − 1 − pu)] during the ramp,
+            // where e and d₀ (the expansion of H(s)/s² at infinity) are the
+            // sums of its residues, computed exactly from the coefficients.
+            let mut rise = Vec::with_capacity(tfs.len());
+            for tf in &tfs {
+                let (e, d0) = at_infinity(tf, &delta);
+                if !e.is_finite() {
+                    return Err(StepError::Improper);
+                }
+                rise.push(Piece {
+                    a: e / tau,
+                    b: d0 / tau,
+                    c: poles
+                        .iter()
+                        .map(|&(p, _)| residue(&tf.num, p, 2) / tau)
+                        .collect(),
+                });
+            }
+            // After it: the ramp's modes, each weighted by (e^{pτ} − 1)/τ = p·φ₁(pτ).
             let settle = tfs
                 .iter()
                 .map(|tf| Piece {
-                    a: h * tf.dc_gain(),
+                    a: tf.dc_gain(),
                     b: 0.0,
                     c: poles
                         .iter()
-                        .map(|&(p, _)| slope * residue(&tf.num, p, 2) * ((p * tau).exp() - 1.0))
+                        .map(|&(p, _)| residue(&tf.num, p, 2) * p * phi1(p * tau))
                         .collect(),
                 })
                 .collect();
             let mut segs = vec![Segment {
                 start: 0.0,
                 end: tau.min(input.duration),
+                shifted: true,
                 pieces: rise,
             }];
             if tau < input.duration {
                 segs.push(Segment {
                     start: tau,
                     end: input.duration,
+                    shifted: false,
                     pieces: settle,
                 });
             }
             segs
         };
+        let finite = segments
+            .iter()
+            .flat_map(|s| &s.pieces)
+            .all(|p| p.a.is_finite() && p.b.is_finite() && p.c.iter().all(|c| c.is_finite()));
+        if !finite {
+            return Err(if segments.iter().any(|s| s.shifted) {
+                StepError::Overflow
+            } else {
+                StepError::NotFinite
+            });
+        }
         Ok(StepResponse {
             outputs: outputs.to_vec(),
+            height: input.height,
             poles,
             segments,
             duration: input.duration,
@@ -250,19 +298,84 @@ fn check_separation(roots: &[Complex64]) -> Result<(), StepError> {
 }
 
 impl Piece {
-    /// `y`, `y'` and `y''` at local time `u` from the pole exponentials `e`.
+    /// `y`, `y'` and `y''` at local time `u` from each pole's basis (see [`basis`]).
     #[inline]
-    fn eval(&self, u: f64, poles: &[(Complex64, f64)], e: &[Complex64]) -> [f64; 3] {
+    fn eval(&self, u: f64, poles: &[(Complex64, f64)], f: &[[Complex64; 3]]) -> [f64; 3] {
         let mut y = [self.a + self.b * u, self.b, 0.0];
-        for ((c, &(p, w)), &ei) in self.c.iter().zip(poles).zip(e) {
-            let t0 = c * ei;
-            let t1 = t0 * p;
-            let t2 = t1 * p;
-            y[0] += w * t0.re;
-            y[1] += w * t1.re;
-            y[2] += w * t2.re;
+        for ((c, &(p, w)), fi) in self.c.iter().zip(poles).zip(f) {
+            let cp = c * p;
+            y[0] += w * (c * fi[0]).re;
+            y[1] += w * (cp * fi[1]).re;
+            y[2] += w * (cp * p * fi[2]).re;
         }
         y
+    }
+}
+
+/// The functions a piece's value, slope and curvature take of each pole at
+/// local time `u`: `e^{pu}` thrice, or `(e^{pu} − 1 − pu, e^{pu} − 1, e^{pu})`
+/// on a shifted segment.
+#[inline]
+fn basis(f: &mut [[Complex64; 3]], poles: &[(Complex64, f64)], u: f64, shifted: bool) {
+    for (fi, &(p, _)) in f.iter_mut().zip(poles) {
+        let z = p * u;
+        let e = z.exp();
+        *fi = if shifted {
+            [expm2(z), expm1(z), e]
+        } else {
+            [e, e, e]
+        };
+    }
+}
+
+/// `e^z − 1`, accurate near 0 (`e^x cos y − 1 = expm1(x) cos y − 2 sin²(y/2)`).
+fn expm1(z: Complex64) -> Complex64 {
+    let (sin, cos) = z.im.sin_cos();
+    let half = (0.5 * z.im).sin();
+    Complex64::new(z.re.exp_m1() * cos - 2.0 * half * half, z.re.exp() * sin)
+}
+
+/// `e^z − 1 − z`, accurate near 0 (its Taylor series there).
+fn expm2(z: Complex64) -> Complex64 {
+    if z.norm() < 0.5 {
+        let mut term = 0.5 * z * z;
+        let mut sum = term;
+        for k in 3..=20 {
+            term *= z / k as f64;
+            sum += term;
+        }
+        sum
+    } else {
+        expm1(z) - z
+    }
+}
+
+/// `(e^z − 1)/z`, 1 at 0.
+fn phi1(z: Complex64) -> Complex64 {
+    if z.norm() < 1e-5 {
+        1.0 + z * (0.5 + z / 6.0)
+    } else {
+        expm1(z) / z
+    }
+}
+
+/// The coefficients of `1/s` and `1/s²` in the expansion of `H(s)/s²` at
+/// infinity, `H = N/Δ`: the sums of the residues of `H(s)/s²` and of
+/// `H(s)/s`. Not finite when `H` is improper by more than one degree.
+fn at_infinity(tf: &crate::Tf, delta: &crate::Poly) -> (f64, f64) {
+    let (n, d) = (tf.num.coeffs(), delta.coeffs());
+    let (Some(nn), Some(nd)) = (tf.num.degree(), delta.degree()) else {
+        return (0.0, 0.0);
+    };
+    match nn as isize - nd as isize {
+        k if k < 0 => (0.0, 0.0),
+        0 => (0.0, n[nn] / d[nd]),
+        1 => {
+            let e = n[nn] / d[nd];
+            let below = if nd >= 1 { d[nd - 1] } else { 0.0 };
+            (e, (n[nn - 1] - e * below) / d[nd])
+        }
+        _ => (f64::INFINITY, f64::INFINITY),
     }
 }
 
@@ -283,31 +396,21 @@ impl StepResponse {
             .find(|s| t > s.start)
             .unwrap_or(&self.segments[0]);
         let u = t - seg.start;
-        let e = self.exponentials(u);
+        let mut f = vec![[Complex64::new(0.0, 0.0); 3]; self.poles.len()];
+        basis(&mut f, &self.poles, u, seg.shifted);
         seg.pieces
             .iter()
-            .map(|p| p.eval(u, &self.poles, &e)[0])
+            .map(|p| self.height * p.eval(u, &self.poles, &f)[0])
             .collect()
-    }
-
-    fn exponentials(&self, u: f64) -> Vec<Complex64> {
-        self.poles.iter().map(|&(p, _)| (p * u).exp()).collect()
     }
 
     /// `sup |y|` of every output over `(0, T]`, each extremum refined to full
     /// precision by safeguarded Newton iteration on `y' = 0`.
     pub fn peaks(&self) -> Result<Vec<Peak>, StepError> {
-        let mut best: Vec<Peak> = self
-            .outputs
-            .iter()
-            .map(|_| Peak {
-                value: -1.0,
-                time: 0.0,
-                signed_value: 0.0,
-            })
-            .collect();
+        // No placeholder can leak: every output starts from its value at 0⁺.
+        let mut best: Vec<Option<Peak>> = vec![None; self.outputs.len()];
         let n = self.poles.len();
-        let mut e = vec![Complex64::new(0.0, 0.0); n];
+        let mut f = vec![[Complex64::new(0.0, 0.0); 3]; n];
         let mut prev: Vec<[f64; 3]> = vec![[0.0; 3]; self.outputs.len()];
         let mut prev_u = 0.0;
         let mut samples = 0usize;
@@ -326,15 +429,14 @@ impl StepResponse {
             let mut u = 0.0;
             let mut first = true;
             loop {
-                for (ei, &(p, _)) in e.iter_mut().zip(&self.poles) {
-                    *ei = (p * u).exp();
-                }
+                basis(&mut f, &self.poles, u, seg.shifted);
                 let t = seg.start + u;
                 for (k, piece) in seg.pieces.iter().enumerate() {
-                    let y = piece.eval(u, &self.poles, &e);
+                    let y = piece.eval(u, &self.poles, &f);
                     consider(&mut best[k], t, y[0]);
                     if !first && prev[k][1] * y[1] < 0.0 {
-                        let (ur, yr) = refine(piece, &self.poles, prev_u, u, prev[k][1]);
+                        let (ur, yr) =
+                            refine(piece, &self.poles, seg.shifted, prev_u, u, prev[k][1]);
                         consider(&mut best[k], seg.start + ur, yr);
                     }
                     prev[k] = y;
@@ -363,7 +465,22 @@ impl StepResponse {
                 }
             }
         }
-        Ok(best)
+        let h = self.height;
+        best.into_iter()
+            .map(|b| {
+                let b = b.ok_or(StepError::NotFinite)?;
+                let peak = Peak {
+                    value: b.value * h.abs(),
+                    time: b.time,
+                    signed_value: b.signed_value * h,
+                };
+                if peak.value.is_finite() {
+                    Ok(peak)
+                } else {
+                    Err(StepError::Overflow)
+                }
+            })
+            .collect()
     }
 
     /// Window length `T`.
@@ -379,12 +496,23 @@ impl StepResponse {
         for seg in &self.segments {
             let len = seg.end - seg.start;
             let piece = &seg.pieces[k];
+            // The classical form of a shifted piece: a − Σ w Re c, b − Σ w Re(c p).
+            let (a, b) = if seg.shifted {
+                piece
+                    .c
+                    .iter()
+                    .zip(&self.poles)
+                    .fold((piece.a, piece.b), |(a, b), (c, &(p, w))| {
+                        (a - w * c.re, b - w * (c * p).re)
+                    })
+            } else {
+                (piece.a, piece.b)
+            };
             let mut exps: Vec<(Complex64, Complex64)> = Vec::with_capacity(2 * self.poles.len());
             for (&c, &(p, w)) in piece.c.iter().zip(&self.poles) {
                 exps.push((0.5 * w * c, p));
                 exps.push((0.5 * w * c.conj(), p.conj()));
             }
-            let (a, b) = (piece.a, piece.b);
             let mut sum = Complex64::new(
                 a * a * len + a * b * len * len + b * b * len * len * len / 3.0,
                 0.0,
@@ -397,7 +525,7 @@ impl StepResponse {
             }
             total += sum.re;
         }
-        total
+        self.height * self.height * total
     }
 }
 
@@ -421,25 +549,31 @@ fn e1(lambda: Complex64, len: f64) -> Complex64 {
     }
 }
 
-fn consider(best: &mut Peak, t: f64, y: f64) {
-    if y.abs() > best.value {
-        *best = Peak {
+fn consider(best: &mut Option<Peak>, t: f64, y: f64) {
+    // NaN never wins; an output that is NaN everywhere stays `None`.
+    if y.abs() > best.map_or(-1.0, |b| b.value) {
+        *best = Some(Peak {
             value: y.abs(),
             time: t,
             signed_value: y,
-        };
+        });
     }
 }
 
 /// Root of `y'` in `[lo, hi]` (local times, `y'(lo)` has sign of `d_lo`):
 /// Newton steps kept inside a shrinking bracket, bisection otherwise.
-fn refine(piece: &Piece, poles: &[(Complex64, f64)], lo: f64, hi: f64, d_lo: f64) -> (f64, f64) {
+fn refine(
+    piece: &Piece,
+    poles: &[(Complex64, f64)],
+    shifted: bool,
+    lo: f64,
+    hi: f64,
+    d_lo: f64,
+) -> (f64, f64) {
     let (mut lo, mut hi) = (lo, hi);
-    let mut e = vec![Complex64::new(0.0, 0.0); poles.len()];
-    let at = |u: f64, e: &mut Vec<Complex64>| {
-        for (ei, &(p, _)) in e.iter_mut().zip(poles) {
-            *ei = (p * u).exp();
-        }
+    let mut e = vec![[Complex64::new(0.0, 0.0); 3]; poles.len()];
+    let at = |u: f64, e: &mut Vec<[Complex64; 3]>| {
+        basis(e, poles, u, shifted);
         piece.eval(u, poles, e)
     };
     let s_lo = d_lo.signum();

@@ -1,0 +1,289 @@
+//! Files the commands write, so that no file a user owns is lost or replaced
+//! by accident: every regular file is written into a uniquely named
+//! temporary beside it (created exclusively) and renamed over the target only
+//! when complete; a device or FIFO named as output is written into, never
+//! replaced; an output that is one of the inputs is refused, whatever its
+//! spelling (`./spec.json`, a symbolic or a hard link).
+
+use crate::Failure;
+use std::io::{self, Write};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Arc, LazyLock, Once};
+
+/// The last of SIGINT, SIGTERM or SIGHUP caught while a file is written (0: none).
+static SIGNAL: LazyLock<Arc<AtomicUsize>> = LazyLock::new(|| Arc::new(AtomicUsize::new(0)));
+
+/// From now on SIGINT, SIGTERM and SIGHUP stop the command at its next check
+/// of [`interrupted`] instead of killing it, so that its temporaries are removed.
+pub fn catch_signals() {
+    static ONCE: Once = Once::new();
+    ONCE.call_once(|| {
+        use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
+        for signal in [SIGINT, SIGTERM, SIGHUP] {
+            // A failed registration leaves the default: the process dies and
+            // its temporary is orphaned, but no user file is touched.
+            let _ = signal_hook::flag::register_usize(signal, Arc::clone(&SIGNAL), signal as usize);
+        }
+    });
+}
+
+/// The signal that asked the command to stop, if any.
+pub fn interrupted() -> Option<i32> {
+    match SIGNAL.load(Ordering::SeqCst) {
+        0 => None,
+        s => Some(s as i32),
+    }
+}
+
+/// An error that stops a write because a signal arrived.
+pub fn interruption() -> io::Error {
+    io::Error::new(io::ErrorKind::Interrupted, "interrupted")
+}
+
+fn signal_name(signal: i32) -> &'static str {
+    match signal {
+        signal_hook::consts::SIGINT => "SIGINT",
+        signal_hook::consts::SIGTERM => "SIGTERM",
+        signal_hook::consts::SIGHUP => "SIGHUP",
+        _ => "a signal",
+    }
+}
+
+/// How an output path is written.
+#[derive(Debug)]
+enum Sink {
+    /// A device, FIFO or socket: opened and written into, never replaced.
+    Special,
+    /// A regular file (or none yet): a temporary in `dir` renamed to `target`.
+    Replace { target: PathBuf, dir: PathBuf },
+}
+
+/// An output file checked before anything is computed.
+#[derive(Debug)]
+pub struct OutputFile {
+    /// The path as the user gave it (for messages).
+    path: PathBuf,
+    sink: Sink,
+}
+
+fn io_failure(path: &Path, e: io::Error) -> Failure {
+    Failure {
+        status: 1,
+        message: format!("{}: {e}", path.display()),
+    }
+}
+
+/// `Err` when `out` is the same file as one of `inputs` (by identity, not spelling).
+pub fn refuse_input(out: &Path, inputs: &[&Path], flag: &str) -> Result<(), Failure> {
+    for input in inputs {
+        if same_file::is_same_file(out, input).unwrap_or(false) {
+            return Err(Failure {
+                status: 2,
+                message: format!(
+                    "{flag}: {} is the input {}: writing it would replace the input; choose another path",
+                    out.display(),
+                    input.display()
+                ),
+            });
+        }
+    }
+    Ok(())
+}
+
+impl OutputFile {
+    /// Checks `path` as the output named by `flag`: not a folder, not one of
+    /// `inputs`, and where a symbolic link points (its target is replaced, as
+    /// `>` in a shell writes through it).
+    pub fn new(path: &Path, inputs: &[&Path], flag: &str) -> Result<Self, Failure> {
+        let usage = |message: String| Failure { status: 2, message };
+        refuse_input(path, inputs, flag)?;
+        let sink = match std::fs::metadata(path) {
+            Ok(m) if m.is_dir() => {
+                return Err(usage(format!("{flag}: {} is a folder", path.display())));
+            }
+            Ok(m) if !m.is_file() => Sink::Special,
+            Ok(_) => {
+                let target = std::fs::canonicalize(path).map_err(|e| io_failure(path, e))?;
+                let dir = target.parent().map(Path::to_path_buf).unwrap_or_default();
+                Sink::Replace { target, dir }
+            }
+            Err(e) if e.kind() == io::ErrorKind::NotFound => {
+                if std::fs::symlink_metadata(path).is_ok() {
+                    return Err(usage(format!(
+                        "{flag}: {} is a symbolic link to a missing file",
+                        path.display()
+                    )));
+                }
+                let name = path
+                    .file_name()
+                    .ok_or_else(|| usage(format!("{flag}: {} names no file", path.display())))?;
+                let parent = match path.parent() {
+                    Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+                    _ => PathBuf::from("."),
+                };
+                let dir = std::fs::canonicalize(&parent).map_err(|e| io_failure(&parent, e))?;
+                Sink::Replace {
+                    target: dir.join(name),
+                    dir,
+                }
+            }
+            Err(e) => return Err(io_failure(path, e)),
+        };
+        Ok(Self {
+            path: path.to_path_buf(),
+            sink,
+        })
+    }
+
+    /// Bytes free for this output on its file system, where that can be told
+    /// (`None` for a device or FIFO, which is written straight).
+    pub fn free_space(&self) -> Option<u64> {
+        match &self.sink {
+            Sink::Special => None,
+            Sink::Replace { dir, .. } => rustix::fs::statvfs(dir.as_path())
+                .ok()
+                .map(|s| s.f_bavail.saturating_mul(s.f_frsize)),
+        }
+    }
+
+    /// Writes the file with `fill`: complete and renamed into place, or not
+    /// at all (the temporary removed). A signal caught by [`catch_signals`]
+    /// that `fill` reports as [`interruption`] exits 128 + its number.
+    pub fn write<T>(
+        &self,
+        fill: impl FnOnce(&mut dyn Write) -> io::Result<T>,
+    ) -> Result<T, Failure> {
+        let fail = |e: io::Error| self.failure(e);
+        match &self.sink {
+            Sink::Special => {
+                let file = std::fs::OpenOptions::new()
+                    .write(true)
+                    .open(&self.path)
+                    .map_err(fail)?;
+                let mut w = io::BufWriter::with_capacity(1 << 16, file);
+                let out = fill(&mut w).map_err(fail)?;
+                w.flush().map_err(fail)?;
+                Ok(out)
+            }
+            Sink::Replace { target, dir } => {
+                let temp = Temporary::new(target, dir).map_err(fail)?;
+                let mut w = io::BufWriter::with_capacity(1 << 16, temp.file.as_file());
+                let out = fill(&mut w).map_err(fail)?;
+                w.flush().map_err(fail)?;
+                drop(w);
+                temp.persist().map_err(fail)?;
+                Ok(out)
+            }
+        }
+    }
+
+    fn failure(&self, e: io::Error) -> Failure {
+        match (e.kind(), interrupted()) {
+            (io::ErrorKind::Interrupted, Some(signal)) => Failure {
+                status: 128 + signal as u8,
+                message: format!(
+                    "interrupted by {}: {} was not written",
+                    signal_name(signal),
+                    self.path.display()
+                ),
+            },
+            _ => io_failure(&self.path, e),
+        }
+    }
+}
+
+/// A complete file's content waiting in a temporary beside its target.
+struct Temporary {
+    file: tempfile::NamedTempFile,
+    target: PathBuf,
+}
+
+impl Temporary {
+    /// An empty temporary `.NAME.XXXXXX.partial` in `dir`, created exclusively.
+    fn new(target: &Path, dir: &Path) -> io::Result<Self> {
+        let name = target
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        // Keep the prefix short: the temporary's name must fit where the target's does.
+        let prefix: String = format!(".{}", name.chars().take(32).collect::<String>());
+        let file = tempfile::Builder::new()
+            .prefix(&format!("{prefix}."))
+            .suffix(".partial")
+            .tempfile_in(dir)?;
+        Ok(Self {
+            file,
+            target: target.to_path_buf(),
+        })
+    }
+
+    /// Flushes to disk, gives the usual permissions (the replaced file's, or
+    /// rw-r--r--) and renames over the target.
+    fn persist(self) -> io::Result<()> {
+        let file = self.file.as_file();
+        file.sync_all()?;
+        let permissions = match std::fs::metadata(&self.target) {
+            Ok(m) => m.permissions(),
+            Err(_) => {
+                use std::os::unix::fs::PermissionsExt;
+                std::fs::Permissions::from_mode(0o644)
+            }
+        };
+        file.set_permissions(permissions)?;
+        self.file.persist(&self.target).map_err(|e| e.error)?;
+        Ok(())
+    }
+}
+
+/// Writes several files into `dir` (created if missing) as one step: every
+/// file is first written whole to its temporary, and only then are they all
+/// renamed into place, so a full disk or a signal leaves the previous files
+/// as they were. No file may be one of `inputs`.
+pub fn write_files(
+    dir: &Path,
+    files: &[(String, String)],
+    inputs: &[&Path],
+    flag: &str,
+) -> Result<(), Failure> {
+    std::fs::create_dir_all(dir).map_err(|e| io_failure(dir, e))?;
+    let real = std::fs::canonicalize(dir).map_err(|e| io_failure(dir, e))?;
+    let mut temps = Vec::with_capacity(files.len());
+    for (name, _) in files {
+        let target = dir.join(name);
+        refuse_input(&target, inputs, flag)?;
+        if let Ok(m) = std::fs::symlink_metadata(&target) {
+            if m.is_dir() {
+                return Err(Failure {
+                    status: 2,
+                    message: format!("{flag}: {} is a folder", target.display()),
+                });
+            }
+        }
+    }
+    for (name, text) in files {
+        if let Some(signal) = interrupted() {
+            return Err(Failure {
+                status: 128 + signal as u8,
+                message: format!(
+                    "interrupted by {}: nothing was written to {}",
+                    signal_name(signal),
+                    dir.display()
+                ),
+            });
+        }
+        let target = real.join(name);
+        let fail = |e: io::Error| io_failure(&dir.join(name), e);
+        let temp = Temporary::new(&target, &real).map_err(fail)?;
+        let mut w = io::BufWriter::new(temp.file.as_file());
+        w.write_all(text.as_bytes()).map_err(fail)?;
+        w.flush().map_err(fail)?;
+        drop(w);
+        temps.push(temp);
+    }
+    for temp in temps {
+        let shown = dir.join(temp.target.file_name().unwrap_or_default());
+        temp.persist().map_err(|e| io_failure(&shown, e))?;
+    }
+    Ok(())
+}
