@@ -233,6 +233,11 @@ struct BodeArgs {
 
 /// Most points of a log frequency grid (the response is built in memory).
 const MAX_BODE_POINTS: usize = 1_000_000;
+/// Most frequency points summed over the designs (each holds three complex
+/// responses in memory: about 60 bytes, so at most about 250 MB).
+const MAX_BODE_TOTAL: usize = 4_000_000;
+/// Most levels of a Pareto front (each is a certified optimisation).
+const MAX_PARETO_POINTS: usize = 1_000;
 
 /// A failure and the exit status it gets.
 pub struct Failure {
@@ -322,7 +327,19 @@ pub fn run(cli: Cli) -> Result<String, Failure> {
         }
         Command::Bode(b) => {
             let grid = b.grid()?;
-            let doc = isd_report::bode(&load(&b.common)?, &grid);
+            let model = load(&b.common)?;
+            let points = match &grid {
+                FrequencyGrid::List(f) => f.len(),
+                FrequencyGrid::Log { points, .. } => *points,
+            };
+            if points.saturating_mul(model.designs.len()) > MAX_BODE_TOTAL {
+                return Err(usage(format!(
+                    "--points: {points} frequencies × {} designs is more than {MAX_BODE_TOTAL} responses in all \
+                     (held in memory): use fewer points or designs per run",
+                    model.designs.len()
+                )));
+            }
+            let doc = isd_report::bode(&model, &grid);
             if b.common.json {
                 json(&doc)
             } else if b.csv {
@@ -371,10 +388,11 @@ pub fn run(cli: Cli) -> Result<String, Failure> {
                     a.objectives.len()
                 )));
             };
-            if first == second || a.points < 2 {
-                return Err(usage(
-                    "--objectives must differ and --points be at least 2".into(),
-                ));
+            if first == second || !(2..=MAX_PARETO_POINTS).contains(&a.points) {
+                return Err(usage(format!(
+                    "--objectives must differ and --points be from 2 to {MAX_PARETO_POINTS} (got {})",
+                    a.points
+                )));
             }
             let study = a.search.study(vec![(first, 1.0)])?;
             let front = study
@@ -469,9 +487,18 @@ fn find_design<'m>(
         .enumerate()
         .find(|(_, d)| d.name == name)
         .ok_or_else(|| {
-            let names: Vec<&str> = model.designs.iter().map(|d| d.name.as_str()).collect();
+            let shown: Vec<&str> = model
+                .designs
+                .iter()
+                .take(12)
+                .map(|d| d.name.as_str())
+                .collect();
+            let more = match model.designs.len().saturating_sub(shown.len()) {
+                0 => String::new(),
+                n => format!(" and {n} more"),
+            };
             usage(format!(
-                "--design: {} has no design {name:?} (it has {names:?})",
+                "--design: {} has no design {name:?} (it has {shown:?}{more})",
                 spec.display()
             ))
         })

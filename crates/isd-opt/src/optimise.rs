@@ -207,6 +207,17 @@ pub enum OptError {
         /// Where in the box the denominator comes closest to zero.
         near: Nearest,
     },
+    /// A measure whose H2 denominator differs from the others' (the
+    /// Wk-weighted comfort beside a plain measure) in one problem.
+    #[error(
+        "{measure} cannot yet be combined with measures of another H2 denominator in one problem \
+         (comfort_iso2631 is weighted by the Wk filter, the others are not): optimise it alone, or \
+         combine only comfort, tyre_load and travel", measure = .measure.name()
+    )]
+    MixedDenominators {
+        /// The measure that does not share the denominator.
+        measure: Measure,
+    },
     /// The exact rational functions overflow floating point for these bounds.
     #[error("the exact rational functions overflow floating point for these bounds: narrow them")]
     Overflow,
@@ -436,10 +447,9 @@ impl Problem {
             match &den {
                 None => den = Some(d),
                 Some(existing) if *existing == d => {}
-                // The H2 denominator depends on Δ(s) alone, shared by every output.
-                Some(_) => {
-                    unreachable!("r.m.s. measures of one quarter car share their denominator")
-                }
+                // The plain measures share the H2 denominator of Δ(s); the
+                // Wk-weighted comfort has its own (Δ times the filter's).
+                Some(_) => return Err(OptError::MixedDenominators { measure: m }),
             }
             Ok(num)
         };
@@ -458,7 +468,9 @@ impl Problem {
             .iter()
             .map(|c| numerator(c.measure))
             .collect::<Result<_, _>>()?;
-        let den = den.expect("at least one measure");
+        let Some(den) = den else {
+            return Err(OptError::Variables("the objective names no measure".into()));
+        };
 
         let n = free.len();
         let g: Vec<MultiPoly> = self

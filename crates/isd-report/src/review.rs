@@ -122,6 +122,26 @@ pub struct Report {
 
 const STEP_NAMES: [&str; 4] = paper::QUANTITIES;
 
+/// Text from the spec (names, and messages that quote them) made safe for
+/// markdown: no table cell, line, link or HTML tag can be opened by it.
+fn md(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '\\' | '|' | '[' | ']' | '`' | '*' => {
+                out.push('\\');
+                out.push(c);
+            }
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '\n' | '\r' => out.push(' '),
+            c if c.is_control() => out.push(' '),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
 /// A file-name-safe form of a design name.
 fn slug(name: &str) -> String {
     name.chars()
@@ -568,7 +588,7 @@ fn change_rows<'d, C: Changed + 'd>(
 ) -> String {
     let mut s = String::new();
     for d in designs {
-        s += &format!("| {} |", d.design.name);
+        s += &format!("| {} |", md(&d.design.name));
         for &(key, scale, digits) in columns {
             let (value, change) = get(d, key).value_and_change();
             s += &format!(
@@ -937,7 +957,7 @@ fn mass_figure(
 impl ReviewDoc {
     /// report.md.
     pub fn to_markdown(&self) -> String {
-        let mut s = format!("# Design review: {}\n\n", self.spec);
+        let mut s = format!("# Design review: {}\n\n", md(&self.spec));
         s += &format!(
             "Random road: white road velocity, κ = {:e} m³/cycle at V = {} m/s. Road step: {} m, peaks over (0, {}] s{}. \
              Changes are against **{}**.\n\n",
@@ -950,15 +970,15 @@ impl ReviewDoc {
             } else {
                 " (ideal step; the tyre damper sees the road velocity)".into()
             },
-            self.reference.as_deref().unwrap_or("no reference design")
+            md(self.reference.as_deref().unwrap_or("no reference design"))
         );
         s += "## Summary\n\n";
         for v in &self.summary.verdicts {
-            s += &format!("- {v}\n");
+            s += &format!("- {}\n", md(v));
         }
         s += "\n| measure | best design |\n|---|---|\n";
         for (m, d) in &self.summary.best {
-            s += &format!("| {m} | {} |\n", d.as_deref().unwrap_or("none bounded"));
+            s += &format!("| {m} | {} |\n", md(d.as_deref().unwrap_or("none bounded")));
         }
 
         s += "\n## Designs\n\n| design | inertance kg | pitch mm | flywheel kg | body mode Hz | ζ | wheel hop Hz | ζ |\n|---|---:|---:|---:|---:|---:|---:|---:|\n";
@@ -978,7 +998,7 @@ impl ReviewDoc {
             };
             s += &format!(
                 "| {} | {:.2} | {} | {} | {} | {} | {} | {} |\n",
-                d.design.name,
+                md(&d.design.name),
                 d.design.inertance,
                 d.design
                     .pitch
@@ -1030,7 +1050,7 @@ impl ReviewDoc {
             };
             s += &format!(
                 "| {} | {} | {} | {} |\n",
-                d.design.name,
+                md(&d.design.name),
                 cell("body_acceleration"),
                 cell("suspension_travel"),
                 cell("tyre_load")
@@ -1054,7 +1074,7 @@ impl ReviewDoc {
                 num(o.passive_value, 6)
             );
             for n in o.notes.iter().chain(&o.warnings) {
-                s += &format!("\n{n}\n");
+                s += &format!("\n{}\n", md(n));
             }
         }
 
@@ -1163,13 +1183,14 @@ impl ReviewDoc {
         if !self.plots.is_empty() {
             s += "\n## Figures\n\n";
             for p in &self.plots {
-                s += &format!("### {}\n\n![{}]({})\n\n", p.title, p.title, p.file);
+                let title = md(&p.title);
+                s += &format!("### {title}\n\n![{title}]({})\n\n", p.file);
             }
         }
         if !self.warnings.is_empty() {
             s += "\n## Warnings\n\n";
             for w in &self.warnings {
-                s += &format!("- {w}\n");
+                s += &format!("- {}\n", md(w));
             }
         }
         s

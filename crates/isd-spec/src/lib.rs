@@ -21,8 +21,8 @@ mod model;
 mod raw;
 
 pub use model::{
-    AddedMass, Claim, Design, InerterGeometry, Model, Paper, Report, ReportOptimise, Roles,
-    Suspension,
+    AddedMass, Claim, Design, InerterGeometry, MAX_NETWORK_ELEMENTS, Model, Paper, Report,
+    ReportOptimise, Roles, Suspension,
 };
 pub use raw::{
     ClaimSpec, DesignSpec, FlywheelShapeSpec, InerterLeaf, InerterSpec, NetworkSpec, NominalSpec,
@@ -71,7 +71,10 @@ pub fn parse(file: &str, text: &str) -> Result<Model, SpecError> {
             serde_json::error::Category::Syntax | serde_json::error::Category::Eof => {
                 format!("line {} column {}:", inner.line(), inner.column())
             }
-            _ => format!("{}:", e.path()),
+            _ => match e.path().to_string().as_str() {
+                "." => "(top level):".to_string(),
+                path => format!("{path}:"),
+            },
         };
         // serde_json appends " at line L column C"; the path says where.
         let message = inner.to_string();

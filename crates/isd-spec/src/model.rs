@@ -342,6 +342,16 @@ impl DesignSpec {
                 }
             }
             let path = format!("{at}.network");
+            let elements = network.elements();
+            if elements > MAX_NETWORK_ELEMENTS {
+                return Err((
+                    path,
+                    format!(
+                        "has {elements} elements; at most {MAX_NETWORK_ELEMENTS} are supported (the model's order, \
+                         and its cost, grow with every element)"
+                    ),
+                ));
+            }
             let mut added_mass = AddedMass::default();
             let mut screws = Vec::new();
             let network = network.validate(&path, &mut added_mass, &mut screws)?;
@@ -436,7 +446,21 @@ impl DesignSpec {
     }
 }
 
+/// Most elements (leaves) of one network: far beyond any suspension layout,
+/// and a bound on the polynomial algebra a spec can ask for.
+pub const MAX_NETWORK_ELEMENTS: usize = 64;
+
 impl NetworkSpec {
+    /// Number of leaves (springs, dampers, inerters).
+    fn elements(&self) -> usize {
+        match self {
+            NetworkSpec::Parallel(list) | NetworkSpec::Series(list) => {
+                list.iter().map(NetworkSpec::elements).sum()
+            }
+            _ => 1,
+        }
+    }
+
     /// The network, every node checked; errors name the node by its path.
     /// `screws` receives the geometry of each ball-screw inerter.
     fn validate(
@@ -619,10 +643,14 @@ impl ReportSpec {
             .collect();
         let find = |path: &str, name: &str| {
             index.get(name).copied().ok_or_else(|| {
-                let names: Vec<&str> = designs.iter().map(|d| d.name.as_str()).collect();
+                let names: Vec<&str> = designs.iter().take(12).map(|d| d.name.as_str()).collect();
+                let more = match designs.len().saturating_sub(names.len()) {
+                    0 => String::new(),
+                    n => format!(" and {n} more"),
+                };
                 (
                     path.to_string(),
-                    format!("names no design {name:?} (the designs are {names:?})"),
+                    format!("names no design {name:?} (the designs are {names:?}{more})"),
                 )
             })
         };

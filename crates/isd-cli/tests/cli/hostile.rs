@@ -1,0 +1,623 @@
+//! The tool used as a hostile or careless user would (issue 12): every case
+//! ends with a right result or a clear refusal — no panic, no user file
+//! replaced, lost or corrupted, no wrong number with exit status 0.
+
+use crate::util::*;
+use std::path::Path;
+
+const MIN: &str = r#"{"name":"m","vehicle":{"sprung_mass":250,"unsprung_mass":35,"tyre_stiffness":150000},"designs":[{"name":"passive","spring":50000,"damper":3000}]}"#;
+
+fn stderr(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> String {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p.display().to_string()
+}
+
+/// `MIN` with its single design replaced and extra top-level keys.
+fn min_with(design: &str, extra: &str) -> String {
+    format!(
+        r#"{{"name":"m","vehicle":{{"sprung_mass":250,"unsprung_mass":35,"tyre_stiffness":150000}},"designs":[{design}]{extra}}}"#
+    )
+}
+
+fn sweep_args<'a>(spec: &'a str, pitch: &'a str, out: &'a str) -> Vec<&'a str> {
+    vec![
+        "sweep",
+        spec,
+        "--design",
+        "ball-screw",
+        "--pitch",
+        pitch,
+        "--mass",
+        "0.5:2:5",
+        "--out",
+        out,
+    ]
+}
+
+/// Files in `dir` whose names say they are temporaries.
+fn temporaries(dir: &Path) -> Vec<String> {
+    std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".partial"))
+        .collect()
+}
+
+#[cfg(unix)]
+fn is_char_device(p: &str) -> bool {
+    use std::os::unix::fs::FileTypeExt;
+    std::fs::metadata(p).unwrap().file_type().is_char_device()
+}
+
+#[test]
+#[cfg(unix)]
+fn a_device_as_output_is_written_into_never_replaced() {
+    let seed = spec("paper-2022.json");
+    let out = isd(&sweep_args(&seed, "0.01:0.04:5", "/dev/null"));
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(is_char_device("/dev/null"), "/dev/null is still the device");
+    let out = isd(&sweep_args(&seed, "0.01:0.04:5", "/dev/full"));
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "a full device is an I/O failure"
+    );
+    assert!(stderr(&out).contains("/dev/full"), "{}", stderr(&out));
+    assert!(is_char_device("/dev/full"));
+}
+
+#[test]
+#[cfg(unix)]
+fn an_output_that_is_an_input_is_refused_whatever_its_spelling() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(spec("paper-2022.json")).unwrap();
+    let input = write(dir.path(), "spec.json", &text);
+    std::os::unix::fs::symlink(&input, dir.path().join("link.json")).unwrap();
+    std::fs::hard_link(&input, dir.path().join("hard.json")).unwrap();
+    let dotted = dir.path().join(".").join("spec.json").display().to_string();
+    for name in [
+        dotted.clone(),
+        dir.path().join("link.json").display().to_string(),
+        dir.path().join("hard.json").display().to_string(),
+    ] {
+        let out = isd(&sweep_args(&input, "0.01:0.04:5", &name));
+        assert_eq!(out.status.code(), Some(2), "{name}: {}", stderr(&out));
+        let err = stderr(&out);
+        assert!(
+            err.contains(&name) && err.contains(&input),
+            "names both paths: {err}"
+        );
+    }
+    // the report's folder holding the spec as report.json
+    let report_dir = dir.path().join("r");
+    std::fs::create_dir(&report_dir).unwrap();
+    let as_json = write(&report_dir, "report.json", &text);
+    let out = isd(&["report", &as_json, "--out", report_dir.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert_eq!(
+        std::fs::read_to_string(&as_json).unwrap(),
+        text,
+        "the spec is untouched"
+    );
+    assert!(
+        !report_dir.join("report.md").exists(),
+        "nothing written on refusal"
+    );
+    assert_eq!(std::fs::read_to_string(&input).unwrap(), text);
+}
+
+#[test]
+#[cfg(unix)]
+fn sweep_temporaries_are_unique_and_never_touch_a_users_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let seed = spec("paper-2022.json");
+    // the old temporary name, a user's file, and a planted link
+    let users = write(dir.path(), "grid.partial", "mine\n");
+    let victim = write(dir.path(), "victim.txt", "precious\n");
+    std::os::unix::fs::symlink(&victim, dir.path().join("g.partial")).unwrap();
+    for out in ["grid.csv", "g.jsonl", "g.csv"] {
+        let path = dir.path().join(out).display().to_string();
+        let run = isd(&sweep_args(&seed, "0.01:0.04:5", &path));
+        assert!(run.status.success(), "{}", stderr(&run));
+    }
+    assert_eq!(std::fs::read_to_string(&users).unwrap(), "mine\n");
+    assert_eq!(std::fs::read_to_string(&victim).unwrap(), "precious\n");
+    assert!(
+        temporaries(dir.path())
+            .iter()
+            .all(|n| n == "grid.partial" || n == "g.partial")
+    );
+    // two sweeps at once into one file: the file is one complete run
+    let path = dir.path().join("both.csv").display().to_string();
+    let spawn = || {
+        Command::new(env!("CARGO_BIN_EXE_isd"))
+            .args([
+                "sweep",
+                &seed,
+                "--design",
+                "ball-screw",
+                "--pitch",
+                "0.005:0.04:400",
+                "--mass",
+                "0.1:3:400",
+                "--out",
+                &path,
+            ])
+            .output()
+            .unwrap()
+    };
+    let (a, b) = std::thread::scope(|s| {
+        let a = s.spawn(spawn);
+        let b = s.spawn(spawn);
+        (a.join().unwrap(), b.join().unwrap())
+    });
+    assert!(a.status.success() && b.status.success());
+    let text = std::fs::read_to_string(&path).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), 1 + 400 * 400);
+    assert!(
+        lines[1..].iter().all(|l| l.split(',').count() == 6),
+        "no torn row"
+    );
+    assert!(
+        temporaries(dir.path())
+            .iter()
+            .all(|n| n == "grid.partial" || n == "g.partial")
+    );
+}
+
+/// Starts a large sweep, sends `signal` and checks that nothing is left.
+#[cfg(unix)]
+fn signalled_sweep_leaves_nothing(signal: &str, status: i32) {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("grid.csv");
+    let child = Command::new(env!("CARGO_BIN_EXE_isd"))
+        .args(["sweep", &spec("paper-2022.json"), "--design", "ball-screw"])
+        .args([
+            "--pitch",
+            "0.005:0.04:20000",
+            "--mass",
+            "0.1:3:20000",
+            "--force",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // wait until the temporary exists: the sweep is writing
+    for _ in 0..200 {
+        if !temporaries(dir.path()).is_empty() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let killed = Command::new("kill")
+        .args([signal, &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let result = child.wait_with_output().unwrap();
+    assert_eq!(result.status.code(), Some(status), "{}", stderr(&result));
+    assert!(stderr(&result).contains("was not written"));
+    assert!(!out.exists());
+    assert!(
+        temporaries(dir.path()).is_empty(),
+        "{:?}",
+        temporaries(dir.path())
+    );
+}
+
+#[test]
+#[cfg(unix)]
+fn sigterm_and_sighup_clean_up_as_sigint_does() {
+    signalled_sweep_leaves_nothing("-TERM", 143);
+    signalled_sweep_leaves_nothing("-HUP", 129);
+    signalled_sweep_leaves_nothing("-INT", 130);
+}
+
+#[test]
+#[cfg(unix)]
+fn a_report_never_writes_through_a_planted_link_and_names_each_figure_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let victim = write(dir.path(), "victim.txt", "precious\n");
+    let out = dir.path().join("out");
+    std::fs::create_dir(&out).unwrap();
+    std::os::unix::fs::symlink(&victim, out.join("report.md")).unwrap();
+    let long = "x".repeat(247);
+    let names = [
+        "passive",
+        "a/b",
+        "a-b",
+        "a b",
+        "A-B",
+        long.as_str(),
+        "tab|le <script>alert(1)</script>\nnext",
+    ];
+    let designs: Vec<String> = names
+        .iter()
+        .enumerate()
+        .map(|(i, n)| {
+            let name = serde_json::to_string(n).unwrap();
+            if i == 0 {
+                format!(r#"{{"name":{name},"spring":50000,"damper":3000}}"#)
+            } else {
+                format!(r#"{{"name":{name},"spring":50000,"damper":3000,"inerter":{{"inertance":{}}}}}"#, 10 * i)
+            }
+        })
+        .collect();
+    let text = min_with(&designs.join(","), "");
+    let spec_path = write(dir.path(), "names.json", &text);
+    let run = isd(&["report", &spec_path, "--out", out.to_str().unwrap()]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    assert_eq!(std::fs::read_to_string(&victim).unwrap(), "precious\n");
+    assert!(
+        std::fs::symlink_metadata(out.join("report.md"))
+            .unwrap()
+            .is_file()
+    );
+    let written = String::from_utf8_lossy(&run.stdout);
+    let files: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert!(
+        written.starts_with(&format!("wrote {} files", files.len())),
+        "{written} vs {files:?}"
+    );
+    // 2 figures for each of the 6 designs against the reference, report.md and .json
+    assert_eq!(files.len(), 2 * 6 + 2, "{files:?}");
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    let doc: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    for plot in doc["plots"].as_array().unwrap() {
+        let file = plot["file"].as_str().unwrap();
+        assert!(out.join(file).is_file(), "{file} exists");
+        assert!(md.contains(&format!("]({file})")), "report.md links {file}");
+    }
+    // markdown: no raw tag, no broken table
+    assert!(!md.contains("<script>"));
+    for line in md.lines().filter(|l| l.starts_with("| tab")) {
+        let cells = line.replace("\\|", "").matches('|').count();
+        let header = md
+            .lines()
+            .find(|h| h.starts_with("| design |") && h.matches('|').count() == cells);
+        assert!(header.is_some(), "row keeps its columns: {line}");
+    }
+}
+
+#[test]
+fn stdout_write_failures_exit_1_and_a_closed_pipe_is_quiet() {
+    let full = std::fs::File::create("/dev/full").unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_isd"))
+        .args(["tf", &spec("paper-2022.json"), "--json"])
+        .stdout(full)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(stderr(&out).contains("stdout"), "{}", stderr(&out));
+    let mut child = Command::new(env!("CARGO_BIN_EXE_isd"))
+        .args([
+            "bode",
+            &spec("paper-2022.json"),
+            "--csv",
+            "--points",
+            "200000",
+        ])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let result = child.wait_with_output().unwrap();
+    assert_eq!(result.status.code(), Some(0));
+    assert!(!stderr(&result).contains("error"), "{}", stderr(&result));
+}
+
+#[test]
+fn a_spec_is_exactly_one_json_object_with_named_fields() {
+    let dir = tempfile::tempdir().unwrap();
+    for (text, needle) in [
+        (format!("{MIN} garbage"), "line 1 column"),
+        (format!("{MIN}{MIN}"), "line 1 column"),
+        (
+            r#"["m",[250,35,150000,0],[["p",50000,3000,null,null]]]"#.to_string(),
+            "JSON object",
+        ),
+        (
+            MIN.replace(
+                r#"{"sprung_mass":250,"unsprung_mass":35,"tyre_stiffness":150000}"#,
+                "[250,35,150000,0]",
+            ),
+            "vehicle",
+        ),
+        (
+            MIN.replace(
+                r#"{"name":"passive","spring":50000,"damper":3000}"#,
+                r#"["passive",50000,3000]"#,
+            ),
+            "designs[0]",
+        ),
+    ] {
+        let path = write(dir.path(), "bad.json", &text);
+        let out = isd(&["norms", &path]);
+        assert_eq!(out.status.code(), Some(2), "{text}: {}", stderr(&out));
+        assert!(
+            stderr(&out).contains(needle) && stderr(&out).contains(&path),
+            "{}",
+            stderr(&out)
+        );
+    }
+    let with_schema = MIN.replacen(
+        '{',
+        r#"{"$schema":"https://example.invalid/isd.schema.json","#,
+        1,
+    );
+    let path = write(dir.path(), "schema.json", &with_schema);
+    assert!(
+        isd(&["norms", &path]).status.success(),
+        "editors' $schema key is accepted"
+    );
+}
+
+/// `isd step --json` on `text`: the document, or `None` with the reason.
+fn step_doc(text: &str) -> Value {
+    let dir = tempfile::tempdir().unwrap();
+    let path = write(dir.path(), "s.json", text);
+    let out = isd(&["step", &path, "--json"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let text_out = isd(&["step", &path]);
+    let shown = String::from_utf8_lossy(&text_out.stdout);
+    assert!(
+        !shown.contains("inf") && !shown.contains("NaN") && !shown.contains("-1.0000"),
+        "{shown}"
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+const PEAKS: [&str; 4] = [
+    "peak_sprung_displacement",
+    "peak_sprung_acceleration",
+    "peak_unsprung_displacement",
+    "peak_unsprung_acceleration",
+];
+
+#[test]
+fn step_peaks_are_right_or_withheld_with_the_reason() {
+    let passive = r#"{"name":"p","spring":50000,"damper":3000}"#;
+    // a vanishing spring: never a placeholder
+    let doc = step_doc(&min_with(
+        r#"{"name":"p","spring":1e-200,"damper":3000}"#,
+        "",
+    ));
+    for k in PEAKS {
+        let v = &doc["designs"][0][k];
+        assert!(v.is_null() || v.as_f64().unwrap() >= 0.0, "{k}: {v}");
+        if v.is_null() {
+            assert!(
+                !doc["warnings"].as_array().unwrap().is_empty(),
+                "a null says why"
+            );
+        }
+    }
+    // continuous in the rise time down to 0 (displacements; no tyre damping, so accelerations too)
+    let ideal = step_doc(&min_with(passive, ""));
+    for rise in ["1e-20", "1e-300", "5e-324"] {
+        let ramp = step_doc(&min_with(
+            passive,
+            &format!(r#","step":{{"rise_time":{rise}}}"#),
+        ));
+        for k in PEAKS {
+            let (a, b) = (
+                ramp["designs"][0][k].as_f64().unwrap(),
+                ideal["designs"][0][k].as_f64().unwrap(),
+            );
+            assert!((a - b).abs() <= 1e-9 * b, "{rise} {k}: {a} vs {b}");
+        }
+    }
+    // huge heights scale exactly, or are withheld for overflow
+    let huge = step_doc(&min_with(passive, r#","step":{"height":1e300}"#));
+    let ratio = huge["designs"][0]["peak_sprung_displacement"]
+        .as_f64()
+        .unwrap()
+        / ideal["designs"][0]["peak_sprung_displacement"]
+            .as_f64()
+            .unwrap();
+    assert!((ratio / (1e300 / 0.11) - 1.0).abs() < 1e-12);
+    let over = step_doc(&min_with(passive, r#","step":{"height":1e308}"#));
+    assert!(over["designs"][0]["peak_unsprung_acceleration"].is_null());
+    assert!(
+        over["warnings"][0]
+            .as_str()
+            .unwrap()
+            .contains("floating-point range")
+    );
+}
+
+#[test]
+fn measures_beyond_the_range_say_so_and_bands_may_reach_infinity() {
+    let dir = tempfile::tempdir().unwrap();
+    let sw = spec("smith-wang-2004.json");
+    let wide = json(&["norms", &sw, "--json", "--band", "0.5:2.9e307"]);
+    let finite = json(&["norms", &sw, "--json", "--band", "0.5:1e9"]);
+    for (a, b) in wide["designs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(finite["designs"].as_array().unwrap())
+    {
+        for k in ["tyre_load", "travel"] {
+            let (x, y) = (a[k].as_f64().unwrap(), b[k].as_f64().unwrap());
+            assert!(x > 0.0 && (x - y).abs() <= 1e-6 * y, "{k}: {x} vs {y}");
+        }
+    }
+    let road = write(
+        dir.path(),
+        "road.json",
+        &min_with(
+            r#"{"name":"p","spring":50000,"damper":3000}"#,
+            r#","road":{"speed":1e308,"roughness":1e308}"#,
+        ),
+    );
+    let doc = json(&["norms", &road, "--json"]);
+    assert!(doc["designs"][0]["comfort"].is_null());
+    assert!(
+        doc["warnings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|w| w.as_str().unwrap().contains("floating-point range"))
+    );
+    let spring = write(
+        dir.path(),
+        "spring.json",
+        &min_with(r#"{"name":"p","spring":1e308,"damper":3000}"#, ""),
+    );
+    let doc = json(&["norms", &spring, "--json"]);
+    let warnings = doc["warnings"].to_string();
+    assert!(
+        warnings.contains("floating-point range")
+            && !warnings.contains("not asymptotically stable"),
+        "{warnings}"
+    );
+    // order above the H2 solver's limit: not computed, not "unbounded"
+    let branches: Vec<String> = (0..14)
+        .map(|i| {
+            format!(
+                r#"{{"series":[{{"spring":{}}},{{"damper":{}}}]}}"#,
+                1e4 + 1e3 * i as f64,
+                500 + 100 * i
+            )
+        })
+        .collect();
+    let high = write(
+        dir.path(),
+        "high.json",
+        &min_with(
+            &format!(
+                r#"{{"name":"n","network":{{"parallel":[{{"spring":30000}},{}]}}}}"#,
+                branches.join(",")
+            ),
+            "",
+        ),
+    );
+    let doc = json(&["norms", &high, "--json"]);
+    let warnings = doc["warnings"].to_string();
+    assert!(
+        warnings.contains("not computed") && !warnings.contains("comfort is unbounded"),
+        "{warnings}"
+    );
+}
+
+#[test]
+fn resources_are_bounded_before_anything_is_allocated() {
+    let dir = tempfile::tempdir().unwrap();
+    let seed = spec("paper-2022.json");
+    let out = dir.path().join("g.csv").display().to_string();
+    for pitch in ["0.01:0.04:4294967296", "0.01:0.04:18446744073709551615"] {
+        let run = isd(&sweep_args(&seed, pitch, &out));
+        assert_eq!(run.status.code(), Some(2), "{pitch}: {}", stderr(&run));
+    }
+    let run = isd(&[
+        "sweep",
+        &seed,
+        "--design",
+        "ball-screw",
+        "--pitch",
+        "0.01:0.04:1000000",
+        "--mass",
+        "0.5:2:1000000",
+        "--out",
+        &out,
+    ]);
+    assert_eq!(run.status.code(), Some(2));
+    assert!(stderr(&run).contains("--force"), "{}", stderr(&run));
+    assert!(!Path::new(&out).exists());
+    // bode: points × designs
+    let designs: Vec<String> = (0..1001)
+        .map(|i| format!(r#"{{"name":"d{i}","spring":50000,"damper":3000}}"#))
+        .collect();
+    let many = write(dir.path(), "many.json", &min_with(&designs.join(","), ""));
+    let run = isd(&["bode", &many, "--csv", "--points", "1000000"]);
+    assert_eq!(run.status.code(), Some(2), "{}", stderr(&run));
+    let run = isd(&[
+        "pareto",
+        &seed,
+        "--design",
+        "passive",
+        "--inertance",
+        "0:500",
+        "--objectives",
+        "comfort_iso2631,tyre_load",
+        "--points",
+        "100000",
+    ]);
+    assert_eq!(run.status.code(), Some(2));
+    // 10⁵ designs validate in O(n), and a message lists a bounded number of them
+    let designs: Vec<String> = (0..100_000)
+        .map(|i| format!(r#"{{"name":"d{i}","spring":50000,"damper":3000}}"#))
+        .collect();
+    let big = write(dir.path(), "big.json", &min_with(&designs.join(","), ""));
+    let run = isd(&[
+        "optimise",
+        &big,
+        "--design",
+        "missing",
+        "--inertance",
+        "0:100",
+    ]);
+    assert_eq!(run.status.code(), Some(2));
+    assert!(
+        stderr(&run).len() < 1000 && stderr(&run).contains("99988 more"),
+        "{}",
+        stderr(&run)
+    );
+    // a network far beyond any layout is refused by its path, not built
+    let branches: Vec<String> = (0..20_000)
+        .map(|_| r#"{"series":[{"spring":1000},{"damper":100}]}"#.to_string())
+        .collect();
+    let huge = write(
+        dir.path(),
+        "huge.json",
+        &min_with(
+            &format!(
+                r#"{{"name":"n","network":{{"parallel":[{{"spring":30000}},{}]}}}}"#,
+                branches.join(",")
+            ),
+            "",
+        ),
+    );
+    let run = isd(&["tf", &huge]);
+    assert_eq!(run.status.code(), Some(2));
+    assert!(
+        stderr(&run).contains("designs[0].network") && stderr(&run).contains("at most"),
+        "{}",
+        stderr(&run)
+    );
+}
+
+#[test]
+fn requests_that_used_to_panic_end_with_a_message() {
+    let dir = tempfile::tempdir().unwrap();
+    let min = write(dir.path(), "min.json", MIN);
+    let run = isd(&[
+        "optimise",
+        &min,
+        "--design",
+        "passive",
+        "--objective",
+        "tyre_load",
+        "--inertance",
+        "0:250",
+        "--constraint",
+        "comfort_iso2631<=2",
+    ]);
+    assert_eq!(run.status.code(), Some(2), "{}", stderr(&run));
+    assert!(!stderr(&run).contains("panicked"), "{}", stderr(&run));
+    assert!(stderr(&run).contains("comfort_iso2631"), "{}", stderr(&run));
+}

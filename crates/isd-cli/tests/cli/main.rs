@@ -1,0 +1,16 @@
+//! End-to-end tests of the `isd` binary, one file per command (ripgrep's
+//! layout: this file is only the index; shared fixtures are in `util`).
+
+mod bode;
+mod hostile;
+mod large;
+mod network;
+mod norms;
+mod optimise;
+mod pareto;
+mod report;
+mod spec;
+mod step;
+mod sweep;
+mod tf;
+mod util;

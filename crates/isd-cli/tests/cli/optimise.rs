@@ -1,0 +1,372 @@
+//! `isd optimise`: certified optima, catalogue, constraints, refusals.
+
+use crate::util::*;
+
+#[test]
+fn optimise_gives_the_contract_keys_and_a_certified_bound() {
+    let sw = spec("smith-wang-2004.json");
+    let doc = json(&[
+        "optimise",
+        &sw,
+        "--json",
+        "--design",
+        "passive",
+        "--objective",
+        "comfort",
+        "--damper",
+        "500:5000",
+        "--inertance",
+        "0:250",
+    ]);
+    for key in [
+        "objective",
+        "value",
+        "lower_bound",
+        "gap",
+        "passive_value",
+        "improvement_percent",
+        "design",
+    ] {
+        assert!(doc.get(key).is_some(), "missing {key}: {doc}");
+    }
+    for key in ["spring", "damper", "inertance"] {
+        assert!(doc["design"][key].is_number(), "design.{key}");
+    }
+    assert!(
+        doc["design"].get("pitch").is_none(),
+        "pitch only when it was a variable"
+    );
+    let (value, lb) = (
+        doc["value"].as_f64().unwrap(),
+        doc["lower_bound"].as_f64().unwrap(),
+    );
+    assert!(lb <= value && (value - lb) / value < 1e-3, "{doc}");
+    assert!(doc["solver"]["certified"].as_bool().unwrap());
+    // The inerter cannot do worse than the best passive design it contains.
+    assert!(doc["improvement_percent"].as_f64().unwrap() > 0.0);
+    // The design's own numbers agree with `isd norms` of the same design.
+    let comfort = value;
+    let d = &doc["design"];
+    let text = format!(
+        r#"{{"name": "o", "vehicle": {{"sprung_mass": 250.0, "unsprung_mass": 35.0, "tyre_stiffness": 150000.0, "tyre_damping": 0.0}},
+           "designs": [{{"name": "best", "spring": {}, "damper": {}, "inerter": {{"inertance": {}}}}}],
+           "road": {{"roughness": 5e-7, "speed": 25.0}}}}"#,
+        d["spring"], d["damper"], d["inertance"]
+    );
+    let (out, _) = with_spec("norms", &text);
+    let norms: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!((norms["designs"][0]["comfort"].as_f64().unwrap() / comfort - 1.0).abs() < 1e-12);
+}
+
+#[test]
+fn optimise_pitch_mass_catalogue_and_constraints() {
+    let sw = spec("smith-wang-2004.json");
+    let base = [
+        "optimise",
+        &sw,
+        "--json",
+        "--design",
+        "ball-screw",
+        "--damper",
+        "500:5000",
+        "--mass",
+        "0.2:2",
+    ];
+    let doc = json(&[&base[..], &["--pitch", "0.01:0.04"]].concat());
+    let (p, m) = (
+        doc["design"]["pitch"].as_f64().unwrap(),
+        doc["design"]["flywheel_mass"].as_f64().unwrap(),
+    );
+    assert!((0.01..=0.04).contains(&p) && (0.2..=2.0).contains(&m));
+    assert!(
+        doc["notes"][0]
+            .as_str()
+            .unwrap()
+            .contains("lightest flywheel")
+    );
+    let cat = json(
+        &[
+            &base[..],
+            &[
+                "--pitch-catalogue",
+                "0.005,0.01,0.016,0.02,0.025,0.032,0.04",
+            ],
+        ]
+        .concat(),
+    );
+    assert_eq!(cat["catalogue"].as_array().unwrap().len(), 7);
+    assert!(cat["value"].as_f64().unwrap() >= doc["lower_bound"].as_f64().unwrap() * (1.0 - 1e-9));
+    let constrained = json(
+        &[
+            &base[..],
+            &["--pitch", "0.01:0.04", "--constraint", "travel<=passive"],
+        ]
+        .concat(),
+    );
+    let c = &constrained["constraints"][0];
+    assert_eq!(c["measure"], "travel");
+    assert!(c["value"].as_f64().unwrap() <= c["limit"].as_f64().unwrap() * (1.0 + 1e-9));
+}
+
+#[test]
+fn optimise_refuses_what_it_cannot_answer() {
+    let paper = spec("paper-2022.json");
+    let sw = spec("smith-wang-2004.json");
+    let cases: [(&[&str], &str); 6] = [
+        // Comfort with tyre damping and an inerter: unbounded, with the alternative named.
+        (
+            &[
+                "optimise",
+                &paper,
+                "--design",
+                "isd",
+                "--inertance",
+                "10:300",
+            ],
+            "tyre_load or travel",
+        ),
+        (
+            &[
+                "optimise", &sw, "--design", "passive", "--damper", "5000:100",
+            ],
+            "--damper",
+        ),
+        (
+            &["optimise", &sw, "--design", "passive", "--mass", "1:2"],
+            "--mass needs --pitch",
+        ),
+        (
+            &["optimise", &sw, "--design", "nope", "--damper", "100:200"],
+            "no design \"nope\"",
+        ),
+        (
+            &[
+                "optimise",
+                &sw,
+                "--design",
+                "passive",
+                "--pitch",
+                "0.01:0.02",
+                "--mass",
+                "1:2",
+            ],
+            "flywheel_radius",
+        ),
+        (
+            &["optimise", &sw, "--design", "passive", "--damper", "0:3000"],
+            "cannot be shown bounded",
+        ),
+    ];
+    for (args, needle) in cases {
+        let out = isd(args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn optimise_iso2631_comfort_on_the_seed_vehicle() {
+    let doc = json(&[
+        "optimise",
+        &spec("paper-2022.json"),
+        "--json",
+        "--design",
+        "isd",
+        "--objective",
+        "comfort_iso2631",
+        "--inertance",
+        "0:500",
+    ]);
+    let (value, lb) = (
+        doc["value"].as_f64().unwrap(),
+        doc["lower_bound"].as_f64().unwrap(),
+    );
+    assert!(
+        doc["solver"]["certified"].as_bool().unwrap() && lb <= value,
+        "{doc}"
+    );
+    assert!(doc["improvement_percent"].as_f64().unwrap() > 0.0);
+    // The value is the seed-vehicle measure at the design, as `isd norms` computes it.
+    let b = doc["design"]["inertance"].as_f64().unwrap();
+    let text = format!(
+        r#"{{"name": "o", "vehicle": {{"sprung_mass": 118.0, "unsprung_mass": 30.0, "tyre_stiffness": 200000.0, "tyre_damping": 2000.0}},
+           "designs": [{{"name": "best", "spring": 100000.0, "damper": 1000.0, "inerter": {{"inertance": {b}}}}}]}}"#
+    );
+    let (out, _) = with_spec("norms", &text);
+    let norms: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!((norms["designs"][0]["comfort_iso2631"].as_f64().unwrap() / value - 1.0).abs() < 1e-12);
+}
+
+#[test]
+fn optimise_pareto_and_sweep_vary_network_elements() {
+    let layouts = spec("layouts-smith-wang.json");
+    // The only damper and inerter of the ISD layout, by role; a spring by path.
+    let doc = json(&[
+        "optimise",
+        &layouts,
+        "--json",
+        "--design",
+        "isd",
+        "--damper",
+        "500:8000",
+        "--inertance",
+        "20:300",
+    ]);
+    assert_eq!(doc["solver"]["certified"], true, "{doc}");
+    assert!(doc["gap"].as_f64().unwrap() <= 1e-3, "{doc}");
+    let design = &doc["design"];
+    assert!(
+        design["network"]
+            .as_str()
+            .unwrap()
+            .starts_with("parallel(spring 50000, series(inerter")
+    );
+    let elements = design["elements"].as_object().unwrap();
+    assert_eq!(elements.len(), 4);
+    let c = elements["parallel[1].series[1].parallel[1].damper"]
+        .as_f64()
+        .unwrap();
+    let b = elements["parallel[1].series[0].inerter"].as_f64().unwrap();
+    assert!((500.0..=8000.0).contains(&c) && (20.0..=300.0).contains(&b));
+    assert_eq!(design["inertance"].as_f64(), Some(b));
+    // The passive limit of the ISD layout is the spring alone: undamped, so no comparison, said so.
+    assert!(doc["passive_value"].is_null());
+    let warnings = doc["warnings"].as_array().unwrap();
+    assert!(
+        warnings
+            .iter()
+            .any(|w| w.as_str().unwrap().contains("no passive comparison")),
+        "{doc}"
+    );
+
+    // The optimum is the value the analysis commands give for that network.
+    let vehicle = r#""vehicle": {"sprung_mass": 250.0, "unsprung_mass": 35.0, "tyre_stiffness": 150000.0, "tyre_damping": 0.0}"#;
+    let k = elements["parallel[1].series[1].parallel[0].spring"]
+        .as_f64()
+        .unwrap();
+    let text = format!(
+        r#"{{"name": "t", {vehicle}, "designs": [{{"name": "n", "network":
+        {{"parallel": [{{"spring": 50000}}, {{"series": [{{"inerter": {b}}}, {{"parallel": [{{"spring": {k}}}, {{"damper": {c}}}]}}]}}]}}}}],
+        "road": {{"roughness": 5e-7, "speed": 25.0}}}}"#
+    );
+    let (out, _) = with_spec("norms", &text);
+    let norms: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let comfort = norms["designs"][0]["comfort"].as_f64().unwrap();
+    assert!(
+        (comfort / doc["value"].as_f64().unwrap() - 1.0).abs() < 1e-9,
+        "{comfort} vs {doc}"
+    );
+
+    // An element by its path.
+    let by_path = json(&[
+        "optimise",
+        &layouts,
+        "--json",
+        "--design",
+        "isd",
+        "--element",
+        "parallel[1].series[1].parallel[0].spring=5000:60000",
+    ]);
+    assert_eq!(by_path["solver"]["certified"], true, "{by_path}");
+    let k2 = by_path["design"]["elements"]["parallel[1].series[1].parallel[0].spring"]
+        .as_f64()
+        .unwrap();
+    assert!((5000.0..=60000.0).contains(&k2));
+
+    // Ambiguous roles and unknown paths say how to name an element.
+    for (args, needle) in [
+        (vec!["--spring", "1e4:1e5"], "has 2 springs"),
+        (
+            vec!["--element", "parallel[9].spring=1:2"],
+            "has no element \"parallel[9].spring\"",
+        ),
+        (
+            vec!["--element", "parallel[0].spring"],
+            "expected PATH=MIN:MAX",
+        ),
+        (
+            vec![
+                "--damper",
+                "1:2",
+                "--element",
+                "parallel[1].series[1].parallel[1].damper=1:2",
+            ],
+            "bounded twice",
+        ),
+    ] {
+        let mut a = vec!["optimise", layouts.as_str(), "--design", "isd"];
+        a.extend(args);
+        let out = isd(&a);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{err}");
+        assert!(err.contains(needle), "{err:?} should contain {needle:?}");
+    }
+
+    // A Pareto front of the series damper–inerter layout, each point a network.
+    let front = json(&[
+        "pareto",
+        &layouts,
+        "--json",
+        "--design",
+        "series-damper-inerter",
+        "--damper",
+        "500:8000",
+        "--objectives",
+        "comfort,tyre_load",
+        "--points",
+        "4",
+    ]);
+    let points = front["points"].as_array().unwrap();
+    assert!(points.len() >= 2, "{front}");
+    assert!(
+        points
+            .iter()
+            .all(|p| p["design"]["elements"].as_object().unwrap().len() == 3)
+    );
+
+    // A ball-screw inerter inside a network: the sweep varies it.
+    let text = format!(
+        r#"{{"name": "t", {vehicle}, "designs": [{{"name": "n", "network":
+        {{"parallel": [{{"spring": 50000}}, {{"damper": 2000}}, {{"series": [{{"spring": 1e6}},
+        {{"inerter": {{"pitch": 0.02, "flywheel_mass": 1.0, "flywheel_radius": 0.05}}}}]}}]}}}}]}}"#
+    );
+    let (_, file) = with_spec("norms", &text);
+    let out_csv =
+        std::env::temp_dir().join(format!("isd-network-sweep-{}.csv", std::process::id()));
+    let out = isd(&[
+        "sweep",
+        &file,
+        "--design",
+        "n",
+        "--pitch",
+        "0.01:0.04:3",
+        "--mass",
+        "0.5:2:2",
+        "--out",
+        out_csv.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let csv = std::fs::read_to_string(&out_csv).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 6, "{csv}");
+    std::fs::remove_file(&out_csv).ok();
+    // A flywheel carried by the wheel would change the masses with the flywheel mass: refused.
+    let out = isd(&[
+        "sweep",
+        &layouts,
+        "--design",
+        "non-ideal-ball-screw",
+        "--pitch",
+        "0.01:0.04:3",
+        "--mass",
+        "0.5:2:2",
+        "--out",
+        "/tmp/isd-never-written.csv",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("flywheel_mass_on"));
+}

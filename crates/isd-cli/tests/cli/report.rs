@@ -1,0 +1,106 @@
+//! `isd report`: the committed seed report and its spec section.
+
+use crate::util::*;
+
+/// `reports/paper-2022/` is the report of `specs/paper-2022.json`: regenerated
+/// here and compared file by file (JSON numbers to 1e-9 relative, everything
+/// else exactly), so that it never goes stale.
+#[test]
+fn the_committed_seed_report_is_current() {
+    let out = std::env::temp_dir().join(format!("isd-report-{}", std::process::id()));
+    let run = isd(&[
+        "report",
+        &spec("paper-2022.json"),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    assert!(
+        run.stderr.is_empty(),
+        "no warnings: {}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let committed = root().join("reports/paper-2022");
+    let names = |dir: &std::path::Path| {
+        let mut v: Vec<String> = std::fs::read_dir(dir)
+            .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    };
+    let stale = "reports/paper-2022 is stale: run `cargo run --release -- report specs/paper-2022.json --out reports/paper-2022` and commit";
+    assert_eq!(names(&out), names(&committed), "{stale}");
+    fn same(a: &Value, b: &Value) -> bool {
+        match (a, b) {
+            (Value::Number(x), Value::Number(y)) => {
+                let (x, y) = (x.as_f64().unwrap(), y.as_f64().unwrap());
+                (x - y).abs() <= 1e-9 * x.abs().max(y.abs())
+            }
+            (Value::Array(x), Value::Array(y)) => {
+                x.len() == y.len() && x.iter().zip(y).all(|(a, b)| same(a, b))
+            }
+            (Value::Object(x), Value::Object(y)) => {
+                x.len() == y.len() && x.iter().all(|(k, v)| y.get(k).is_some_and(|w| same(v, w)))
+            }
+            _ => a == b,
+        }
+    }
+    for name in names(&committed) {
+        let (new, old) = (
+            std::fs::read_to_string(out.join(&name)).unwrap(),
+            std::fs::read_to_string(committed.join(&name)).unwrap(),
+        );
+        if name.ends_with(".json") {
+            let (a, b): (Value, Value) = (
+                serde_json::from_str(&new).unwrap(),
+                serde_json::from_str(&old).unwrap(),
+            );
+            assert!(same(&a, &b), "{name}: {stale}");
+        } else {
+            assert!(new == old, "{name}: {stale}");
+        }
+    }
+    std::fs::remove_dir_all(&out).ok();
+}
+
+#[test]
+fn report_rejects_bad_report_sections_by_path() {
+    for (section, needle) in [
+        (
+            r#"{"reference": "nope"}"#,
+            "report.reference names no design \"nope\"",
+        ),
+        (
+            r#"{"paper": {"title": "t", "claims": [{"id": "a", "design": "c", "quantity": "sprung_displacement", "percent": 1}]}}"#,
+            "report.paper.claims[0].design names no design \"c\"",
+        ),
+        (
+            r#"{"paper": {"title": "t", "claims": [], "pitch_sweep": ["passive"]}}"#,
+            "report.paper.pitch_sweep[0] \"passive\" must be a parallel design with a ball-screw inerter",
+        ),
+        (
+            r#"{"optimise": {"design": "b", "objective": "comfort", "inertance": [5, 1]}}"#,
+            "report.optimise.inertance must be [min, max]",
+        ),
+        (
+            r#"{"optimise": {"design": "b", "objective": "comfy", "inertance": [0, 1]}}"#,
+            "report.optimise.objective \"comfy\" is not",
+        ),
+        (r#"{"colour": 1}"#, "report.colour: unknown field `colour`"),
+    ] {
+        let text = GOOD.trim_end().trim_end_matches('}').to_string()
+            + &format!(r#", "report": {section}}}"#);
+        let (out, file) = with_spec("norms", &text);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{section}: {err}");
+        assert!(
+            err.contains(needle) && err.contains(&file),
+            "{err:?} should contain {needle:?}"
+        );
+    }
+}

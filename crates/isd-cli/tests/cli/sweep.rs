@@ -1,0 +1,197 @@
+//! `isd sweep`: the pitch × mass grid into a file.
+
+use crate::util::*;
+
+#[test]
+fn sweep_writes_the_grid_and_agrees_with_norms() {
+    let dir = std::env::temp_dir().join(format!("isd-sweep-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = dir.join("grid.csv");
+    let (_, path) = with_spec("tf", GOOD);
+    let out = isd(&[
+        "sweep",
+        &path,
+        "--design",
+        "b",
+        "--pitch",
+        "0.01:0.04:4",
+        "--mass",
+        "0.5:2:3",
+        "--out",
+        csv.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(
+        lines[0],
+        "pitch,flywheel_mass,inertance,comfort,tyre_load,travel"
+    );
+    assert_eq!(lines.len(), 1 + 4 * 3);
+    // row (pitch 0.02, mass 1.25): the same numbers as `isd norms` of that design
+    let row: Vec<f64> = lines[1 + 3 + 1]
+        .split(',')
+        .map(|x| x.parse().unwrap())
+        .collect();
+    assert_eq!((row[0], row[1]), (0.02, 1.25));
+    let at_row = GOOD.replace("\"flywheel_mass\": 1.5", "\"flywheel_mass\": 1.25");
+    let (out, _) = with_spec("norms", &at_row);
+    let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let d = &doc["designs"][1];
+    for (k, key) in ["inertance", "comfort", "tyre_load", "travel"]
+        .iter()
+        .enumerate()
+    {
+        let want = d[key].as_f64().unwrap();
+        assert!(
+            (row[2 + k] - want).abs() <= 1e-9 * want,
+            "{key}: {} vs {want}",
+            row[2 + k]
+        );
+    }
+    // JSON lines, with the seed's tyre damping: comfort is null and a warning says why
+    let jsonl = dir.join("grid.jsonl");
+    let out = isd(&[
+        "sweep",
+        &spec("paper-2022.json"),
+        "--design",
+        "ball-screw",
+        "--pitch",
+        "0.01:0.02:2",
+        "--mass",
+        "1:1:1",
+        "--out",
+        jsonl.to_str().unwrap(),
+    ]);
+    assert!(out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("comfort is unbounded at 2 of 2"));
+    let rows: Vec<Value> = std::fs::read_to_string(&jsonl)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(rows.len(), 2);
+    assert!(rows[0]["comfort"].is_null() && rows[0]["tyre_load"].as_f64().unwrap() > 0.0);
+    assert!(!jsonl.with_extension("partial").exists());
+}
+
+#[test]
+fn sweep_rejects_bad_requests() {
+    let p = spec("paper-2022.json");
+    for (args, needle) in [
+        (
+            vec![
+                "--design",
+                "nope",
+                "--pitch",
+                "0.01:0.02:2",
+                "--mass",
+                "1:2:2",
+            ],
+            "no design",
+        ),
+        (
+            vec![
+                "--design",
+                "isd",
+                "--pitch",
+                "0.01:0.02:2",
+                "--mass",
+                "1:2:2",
+            ],
+            "designs[1].inerter must give flywheel_mass",
+        ),
+        (
+            vec![
+                "--design",
+                "ball-screw",
+                "--pitch",
+                "0.02:0.01:2",
+                "--mass",
+                "1:2:2",
+            ],
+            "MAX must not be below MIN",
+        ),
+        (
+            vec![
+                "--design",
+                "ball-screw",
+                "--pitch",
+                "0.01:0.02",
+                "--mass",
+                "1:2:2",
+            ],
+            "MIN:MAX:N",
+        ),
+        (
+            vec![
+                "--design",
+                "ball-screw",
+                "--pitch",
+                "0.01:0.02:2",
+                "--mass",
+                "-1:2:2",
+            ],
+            "positive",
+        ),
+        (
+            vec![
+                "--design",
+                "ball-screw",
+                "--pitch",
+                "0.01:0.02:0",
+                "--mass",
+                "1:2:2",
+            ],
+            "at least 1",
+        ),
+    ] {
+        let mut a = vec!["sweep", p.as_str()];
+        a.extend(args.iter());
+        a.extend(["--out", "/tmp/isd-never-written.csv"]);
+        let out = isd(&a);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(needle), "{err:?} should contain {needle:?}");
+    }
+}
+
+/// Ctrl-C during a long sweep: exit status 130, and neither the output file
+/// nor the partial file is left behind.
+#[test]
+fn an_interrupted_sweep_leaves_no_file() {
+    let out = std::env::temp_dir().join(format!("isd-interrupted-{}.csv", std::process::id()));
+    let child = Command::new(env!("CARGO_BIN_EXE_isd"))
+        .args(["sweep", &spec("paper-2022.json"), "--design", "ball-screw"])
+        .args([
+            "--pitch",
+            "0.005:0.04:10000",
+            "--mass",
+            "0.1:3:10000",
+            "--force",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("isd starts");
+    std::thread::sleep(std::time::Duration::from_millis(700));
+    let killed = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let result = child.wait_with_output().unwrap();
+    assert_eq!(
+        result.status.code(),
+        Some(130),
+        "{}",
+        String::from_utf8_lossy(&result.stderr)
+    );
+    assert!(String::from_utf8_lossy(&result.stderr).contains("was not written"));
+    assert!(!out.exists() && !out.with_extension("partial").exists());
+}
