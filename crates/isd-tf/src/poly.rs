@@ -202,6 +202,12 @@ impl Poly<f64> {
     /// constant term) are returned exactly. `None` when the eigenvalue
     /// iteration does not converge (coefficients spanning hundreds of orders
     /// of magnitude).
+    ///
+    /// Roots of very different sizes (a spring of 1e-200 N/m beside the
+    /// tyre: moduli 1e-204 and 1e2) are found in groups: the upper convex
+    /// hull of `(k, log|c_k|)` (the Newton polygon) tells each group's
+    /// modulus, and each group is solved from its own balanced
+    /// sub-polynomial before Newton polishes every root on the whole.
     pub fn roots(&self) -> Option<Vec<Complex64>> {
         let Some(n) = self.degree() else {
             return Some(Vec::new());
@@ -213,7 +219,25 @@ impl Poly<f64> {
         if m == 0 {
             return Some(roots);
         }
-        let c = reduced.coeffs();
+        let dp = reduced.derivative();
+        let groups = newton_groups(reduced.coeffs());
+        // A group's roots start off by the neglected neighbours (a relative
+        // 1e-12 or less): more Newton steps than for the whole polynomial.
+        let steps = if groups.len() == 1 { 3 } else { 8 };
+        for (lo, hi) in groups {
+            let c = &reduced.coeffs()[lo..=hi];
+            let scale = (c[0] / c[hi - lo]).abs().powf(1.0 / (hi - lo) as f64);
+            for z in Poly::new(c.iter().copied()).balanced_roots(hi - lo)? {
+                roots.push(polish(&reduced, &dp, z, scale, steps));
+            }
+        }
+        roots.iter().all(|z| z.is_finite()).then_some(roots)
+    }
+
+    /// The `m` roots of this polynomial (degree `m`, `c₀ ≠ 0`) from the
+    /// companion matrix scaled by `ω₀ = |c₀/cₘ|^(1/m)`.
+    fn balanced_roots(&self, m: usize) -> Option<Vec<Complex64>> {
+        let c = self.coeffs();
         let w0 = (c[0] / c[m]).abs().powf(1.0 / m as f64);
         // monic scaled polynomial: σ^m + Σ d_i σ^i, d_i = c_i ω₀^(i-m) / c_m
         let d: Vec<f64> = (0..m)
@@ -229,23 +253,83 @@ impl Poly<f64> {
             }
         });
         let eig = companion.eigenvalues().ok()?;
-        let dp = reduced.derivative();
-        for z in eig {
-            let mut z = Complex64::new(z.re, z.im) * w0;
-            for _ in 0..3 {
-                let f = reduced.eval_complex(z);
-                let g = dp.eval_complex(z);
-                if g.norm() == 0.0 {
-                    break;
-                }
-                let step = f / g;
-                if !step.is_finite() || step.norm() > 1e-3 * z.norm().max(w0) {
-                    break;
-                }
-                z -= step;
-            }
-            roots.push(z);
-        }
-        roots.iter().all(|z| z.is_finite()).then_some(roots)
+        Some(
+            eig.into_iter()
+                .map(|z| Complex64::new(z.re, z.im) * w0)
+                .collect(),
+        )
     }
+}
+
+/// Up to `steps` Newton steps on `p` from `z`, each kept only while it is a
+/// small correction against `|z|` or the group's modulus `scale` (a step
+/// that would jump to another root is refused).
+fn polish(p: &Poly, dp: &Poly, mut z: Complex64, scale: f64, steps: usize) -> Complex64 {
+    for _ in 0..steps {
+        let f = p.eval_complex(z);
+        let g = dp.eval_complex(z);
+        if g.norm() == 0.0 {
+            break;
+        }
+        // The plain quotient, unless its intermediates leave the normal range
+        // (roots near 1e-60 and below): then the scaled one.
+        let tiny = 1e-150;
+        let step = if f.norm() > tiny && g.norm() > tiny {
+            f / g
+        } else {
+            f.fdiv(g)
+        };
+        if !step.is_finite() || step.norm() > 1e-3 * z.norm().max(scale) {
+            break;
+        }
+        z -= step;
+    }
+    z
+}
+
+/// Index ranges `(lo, hi)` of the coefficients whose sub-polynomials hold
+/// the roots of one size: the edges of the Newton polygon (upper hull of
+/// `(k, log₂|c_k|)`), adjacent edges merged unless their moduli differ by
+/// more than a factor `2^SPLIT_BITS`. One range `(0, n)` when the roots are
+/// of comparable size (the usual case: the whole polynomial, as before).
+fn newton_groups(c: &[f64]) -> Vec<(usize, usize)> {
+    /// Roots whose moduli differ by more than 2^40 ≈ 1e12 are solved apart.
+    const SPLIT_BITS: f64 = 40.0;
+    let points: Vec<(usize, f64)> = c
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| **v != 0.0)
+        .map(|(k, v)| (k, v.abs().log2()))
+        .collect();
+    let mut hull: Vec<(usize, f64)> = Vec::with_capacity(points.len());
+    for &p in &points {
+        while hull.len() >= 2 {
+            let (a, b) = (hull[hull.len() - 2], hull[hull.len() - 1]);
+            // drop b when it lies on or below the chord from a to p
+            let cross = (b.0 - a.0) as f64 * (p.1 - a.1) - (b.1 - a.1) * (p.0 - a.0) as f64;
+            if cross >= 0.0 {
+                hull.pop();
+            } else {
+                break;
+            }
+        }
+        hull.push(p);
+    }
+    // log₂ of each edge's root modulus, increasing along the hull
+    let mut groups: Vec<(usize, usize, f64)> = Vec::new();
+    for e in hull.windows(2) {
+        let (i, j) = (e[0].0, e[1].0);
+        let log_r = (e[0].1 - e[1].1) / (j - i) as f64;
+        match groups.last_mut() {
+            Some(g) if log_r - g.2 <= SPLIT_BITS => {
+                g.1 = j;
+                g.2 = log_r;
+            }
+            _ => groups.push((i, j, log_r)),
+        }
+    }
+    if groups.is_empty() {
+        return vec![(0, c.len() - 1)];
+    }
+    groups.into_iter().map(|(i, j, _)| (i, j)).collect()
 }

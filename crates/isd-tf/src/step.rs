@@ -170,7 +170,11 @@ impl QuarterCar {
         let tfs: Vec<_> = outputs.iter().map(|&o| self.tf(o)).collect();
         // H(p)/(p Δ'(p)) without the factor Δ: N(p) / (p Δ'(p)).
         let residue = |num: &crate::Poly, p: Complex64, power: i32| {
-            num.eval_complex(p) / (p.powi(power) * d_delta.eval_complex(p))
+            let (a, b) = (num.eval_complex(p), p.powi(power) * d_delta.eval_complex(p));
+            // p·Δ'(p) may be as small as 1e-195, whose square underflows in
+            // the plain division: then the scaled one.
+            let q = a / b;
+            if q.is_finite() { q } else { a.fdiv(b) }
         };
         // Unit height; `height` scales the result.
         let step = |tf: &crate::Tf| Piece {

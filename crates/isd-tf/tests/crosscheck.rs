@@ -1464,3 +1464,90 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(500))]
+
+    /// Roots of every size at once (moduli log-uniform over 1e-150 – 1e4,
+    /// real or in conjugate pairs): each is recovered to 1e-9 relative from
+    /// the expanded polynomial, where a single balanced companion matrix
+    /// fails (the Newton polygon splits the groups).
+    #[test]
+    fn roots_of_widely_different_sizes_are_each_accurate(
+        groups in proptest::collection::vec((-150.0f64..4.0, 0.0f64..1.0, any::<bool>()), 2..5)
+    ) {
+        // one root (or pair) per group, the groups at least 1e6 apart, so
+        // that the product's coefficients keep every root's digits
+        let mut exps: Vec<f64> = groups.iter().map(|g| g.0).collect();
+        exps.sort_by(f64::total_cmp);
+        prop_assume!(exps.windows(2).all(|w| w[1] - w[0] > 6.0));
+        let mut want: Vec<Complex64> = Vec::new();
+        let mut p = Poly::new([1.0]);
+        for (e, angle, pair) in &groups {
+            let r = 10f64.powf(*e);
+            if *pair {
+                let z = Complex64::from_polar(r, std::f64::consts::PI * (0.55 + 0.4 * angle));
+                p = &p * &Poly::new([z.norm_sqr(), -2.0 * z.re, 1.0]);
+                want.extend([z, z.conj()]);
+            } else {
+                p = &p * &Poly::new([r, 1.0]);
+                want.push(Complex64::new(-r, 0.0));
+            }
+        }
+        // every coefficient a normal number (no underflow in building the test)
+        prop_assume!(p.coeffs().iter().all(|c| c.abs() >= f64::MIN_POSITIVE));
+        let got = p.roots().expect("roots");
+        prop_assert_eq!(got.len(), want.len());
+        for w in &want {
+            let best = got.iter().map(|g| (g - w).norm() / w.norm()).fold(f64::INFINITY, f64::min);
+            prop_assert!(best < 1e-9, "root {w} recovered to {best:.1e} from {:?}", p.coeffs());
+        }
+    }
+
+    /// A vanishing spring (the body hangs on the damper alone): the step
+    /// peaks tend continuously to their limit, down to 1e-200 N/m, where a
+    /// pole of 1e-204 s⁻¹ sits beside the tyre's.
+    #[test]
+    fn step_peaks_are_continuous_as_the_spring_vanishes((v, d) in physical(), e in 12.0f64..200.0) {
+        let peaks = |k: f64| {
+            QuarterCar::new(&v, &ParallelIsd { spring: k, ..d }.admittance())
+                .step_peaks(&StepInput { height: 0.1, duration: 2.0, rise_time: 0.0 })
+        };
+        let (Ok(tiny), Ok(small)) = (peaks(10f64.powf(-e)), peaks(1e-12)) else {
+            return Ok(());
+        };
+        for (a, b) in [
+            (tiny.sprung_displacement, small.sprung_displacement),
+            (tiny.sprung_acceleration, small.sprung_acceleration),
+            (tiny.unsprung_displacement, small.unsprung_displacement),
+            (tiny.unsprung_acceleration, small.unsprung_acceleration),
+        ] {
+            prop_assert!((a.value - b.value).abs() <= 1e-8 * b.value, "{} vs {}", a.value, b.value);
+        }
+    }
+
+    /// A road ramp as its rise time goes to 0: the displacement peaks tend
+    /// to the ideal step's (the accelerations with tyre damping grow as
+    /// c_t·h/(m_u·τ) during the ramp, which is the model's answer).
+    #[test]
+    fn ramp_peaks_tend_to_the_ideal_step((v, d) in physical(), e in 12.0f64..300.0) {
+        let car = QuarterCar::new(&v, &d.admittance());
+        let at = |tau: f64| car.step_peaks(&StepInput { height: 0.1, duration: 2.0, rise_time: tau });
+        let (Ok(ramp), Ok(step)) = (at(10f64.powf(-e)), at(0.0)) else { return Ok(()) };
+        for (a, b) in [
+            (ramp.sprung_displacement, step.sprung_displacement),
+            (ramp.unsprung_displacement, step.unsprung_displacement),
+        ] {
+            prop_assert!((a.value - b.value).abs() <= 1e-9 * b.value, "{} vs {}", a.value, b.value);
+        }
+        // the body acceleration jumps only through tyre damping and an inerter together
+        if v.tyre_damping == 0.0 || d.inertance == 0.0 {
+            let (a, b) = (ramp.sprung_acceleration.value, step.sprung_acceleration.value);
+            prop_assert!((a - b).abs() <= 1e-9 * b, "{a} vs {b}");
+        }
+        if v.tyre_damping == 0.0 {
+            let (a, b) = (ramp.unsprung_acceleration.value, step.unsprung_acceleration.value);
+            prop_assert!((a - b).abs() <= 1e-9 * b, "{a} vs {b}");
+        }
+    }
+}
