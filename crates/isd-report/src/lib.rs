@@ -129,10 +129,12 @@ impl DesignInfo {
                 self.static_stiffness.unwrap_or(0.0)
             ),
             (None, Some(k), Some(c)) => format!(
-                "spring {k} N/m, damper {c} N·s/m, inertance {:.4} kg",
-                self.inertance
+                "spring {} N/m, damper {} N·s/m, inertance {} kg",
+                num(k),
+                num(c),
+                fixed(self.inertance, 4)
             ),
-            _ => format!("inertance {:.4} kg", self.inertance),
+            _ => format!("inertance {} kg", fixed(self.inertance, 4)),
         }
     }
 }

@@ -46,6 +46,10 @@ pub struct NormsDesign {
     pub comfort_iso2631: Option<f64>,
     /// H∞ peak of each output per unit road displacement, by output name.
     pub hinf: BTreeMap<&'static str, HinfDoc>,
+    /// The measures that are `null` because they are infinite (not merely
+    /// not computed), for documents built on this one.
+    #[serde(skip)]
+    pub unbounded: Vec<Measure>,
 }
 
 /// The largest gain of one output over frequency.
@@ -76,6 +80,7 @@ pub fn norms(model: &Model, band: Option<(f64, f64)>) -> NormsDoc {
     let designs = model
         .quarter_cars()
         .map(|(d, car)| {
+            let mut unbounded = Vec::new();
             let mut measure = |m: Measure| {
                 // The full measures come with the closed form's own error
                 // bound, from the same solve; band-limited ones without.
@@ -99,7 +104,12 @@ pub fn norms(model: &Model, band: Option<(f64, f64)>) -> NormsDoc {
                         return None;
                     }
                     Err(why) => {
-                        let status = if why.is_infinite() { "is unbounded" } else { "not computed" };
+                        let status = if why.is_infinite() {
+                            unbounded.push(m);
+                            "is unbounded"
+                        } else {
+                            "not computed"
+                        };
                         warnings.push(format!("design {:?}: {} {status}: {why}{}", d.name, m.name(), advice(m, why)));
                         return None;
                     }
@@ -151,7 +161,7 @@ pub fn norms(model: &Model, band: Option<(f64, f64)>) -> NormsDoc {
                     (o.name(), doc)
                 })
                 .collect();
-            NormsDesign { design: DesignInfo::of(d), comfort, tyre_load, travel, comfort_iso2631, hinf }
+            NormsDesign { design: DesignInfo::of(d), comfort, tyre_load, travel, comfort_iso2631, hinf, unbounded }
         })
         .collect();
     NormsDoc {

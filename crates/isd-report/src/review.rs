@@ -9,7 +9,7 @@ use crate::paper::{
 use crate::plots::{self, Panel, Series};
 use crate::{DesignInfo, ModesDoc, OptimiseDoc};
 use isd_spec::{Design, Model, Paper};
-use isd_tf::{Output, QuarterCar, StepInput, ball_screw_inertance};
+use isd_tf::{Measure, Output, QuarterCar, StepInput, ball_screw_inertance};
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -20,6 +20,10 @@ pub struct Valued {
     pub value: Option<f64>,
     /// `100·(value/reference − 1)` (%).
     pub change_percent: Option<f64>,
+    /// `true` when `value` is `null` because the measure is infinite (not
+    /// merely not computed); omitted otherwise.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub unbounded: bool,
 }
 
 /// A step-response peak and its change.
@@ -222,6 +226,12 @@ pub fn report(model: &Model) -> Report {
         let n = &norms.designs[i];
         [n.comfort, n.tyre_load, n.travel, n.comfort_iso2631]
     };
+    const RMS: [Measure; 4] = [
+        Measure::Comfort,
+        Measure::TyreLoad,
+        Measure::Travel,
+        Measure::ComfortIso2631,
+    ];
     let step_of = |i: usize| -> [(Option<f64>, Option<f64>); 4] {
         let s = &steps.designs[i];
         [
@@ -253,6 +263,7 @@ pub fn report(model: &Model) -> Report {
                             Valued {
                                 value: rms[k],
                                 change_percent: pct(rms[k], rms0.and_then(|r| r[k])),
+                                unbounded: norms.designs[i].unbounded.contains(&RMS[k]),
                             },
                         )
                     })
@@ -565,11 +576,18 @@ fn summary(
 /// Something with a value and its change against the reference.
 trait Changed {
     fn value_and_change(&self) -> (Option<f64>, Option<f64>);
+    /// The value is infinite (shown as such, not as "not computed").
+    fn unbounded(&self) -> bool {
+        false
+    }
 }
 
 impl Changed for Valued {
     fn value_and_change(&self) -> (Option<f64>, Option<f64>) {
         (self.value, self.change_percent)
+    }
+    fn unbounded(&self) -> bool {
+        self.unbounded
     }
 }
 
@@ -590,12 +608,13 @@ fn change_rows<'d, C: Changed + 'd>(
     for d in designs {
         s += &format!("| {} |", md(&d.design.name));
         for &(key, scale, digits) in columns {
-            let (value, change) = get(d, key).value_and_change();
-            s += &format!(
-                " {} ({}) |",
-                num(value.map(|x| x * scale), digits),
-                signed(change)
-            );
+            let cell = get(d, key);
+            let (value, change) = cell.value_and_change();
+            let shown = match value {
+                None if cell.unbounded() => "unbounded".to_string(),
+                v => num(v.map(|x| x * scale), digits),
+            };
+            s += &format!(" {shown} ({}) |", signed(change));
         }
         s.push('\n');
     }
@@ -611,12 +630,19 @@ fn capitalised(s: &str) -> String {
 
 /// A number with `digits` decimals, or "unbounded".
 fn num(v: Option<f64>, digits: usize) -> String {
-    v.map_or("unbounded".into(), |v| format!("{v:.digits$}"))
+    // `None` is unbounded or not computed: the Warnings section says which.
+    v.map_or("—".into(), |v| crate::fixed(v, digits))
 }
 
-/// A percent change with its sign, or "—".
+/// A percent change with its sign, or "—"; exponent form beyond ±10⁶ %.
 fn signed(v: Option<f64>) -> String {
-    v.map_or("—".into(), |v| format!("{v:+.1} %"))
+    v.map_or("—".into(), |v| {
+        if v.abs() < 1e6 {
+            format!("{v:+.1} %")
+        } else {
+            format!("{v:+.2e} %")
+        }
+    })
 }
 
 /// `(frequency, dB)` and `(frequency, degrees)` with the phase unwrapped.
@@ -1024,7 +1050,10 @@ impl ReviewDoc {
                 ("comfort_iso2631", 1.0, 4),
             ],
         );
-        s += "\nComfort (unweighted) is unbounded wherever the tyre damper, fed by the road velocity, and an inerter pass white road velocity straight to the body acceleration; the ISO 2631-1 weighted measure stays finite.\n";
+        // Only where it applies: some design's plain comfort is infinite.
+        if self.designs.iter().any(|d| d.rms["comfort"].unbounded) {
+            s += "\nComfort (unweighted) is unbounded wherever the tyre damper, fed by the road velocity, and an inerter pass white road velocity straight to the body acceleration; the ISO 2631-1 weighted measure stays finite.\n";
+        }
 
         s += "\n## Step-response peaks\n\nsup |y| over the window (the model as written), and change against the reference.\n\n| design | sprung displacement mm | sprung acceleration m/s² | unsprung displacement mm | unsprung acceleration m/s² |\n|---|---:|---:|---:|---:|\n";
         s += &change_rows(

@@ -99,8 +99,13 @@ pub fn tf(model: &Model) -> TfDoc {
         .map(|(d, car)| {
             let modes = car.modes();
             if modes.is_none() {
+                let why = if car.characteristic().coeffs().iter().all(|c| c.is_finite()) {
+                    "the eigenvalue iteration did not converge"
+                } else {
+                    "the characteristic polynomial's coefficients exceed the floating-point range"
+                };
                 warnings.push(format!(
-                    "design {:?}: the poles could not be computed",
+                    "design {:?}: the poles could not be computed: {why}",
                     d.name
                 ));
             }
@@ -132,10 +137,18 @@ fn poly_text(c: &[f64]) -> String {
         .iter()
         .enumerate()
         .filter(|(_, v)| **v != 0.0)
-        .map(|(i, v)| match n - 1 - i {
-            0 => format!("{v:.6e}"),
-            1 => format!("{v:.6e} s"),
-            p => format!("{v:.6e} s^{p}"),
+        .map(|(i, v)| {
+            // A coefficient beyond the range is said so, never printed as `inf`.
+            let v = if v.is_finite() {
+                format!("{v:.6e}")
+            } else {
+                "(beyond the floating-point range)".into()
+            };
+            match n - 1 - i {
+                0 => v,
+                1 => format!("{v} s"),
+                p => format!("{v} s^{p}"),
+            }
         })
         .collect();
     if terms.is_empty() {
@@ -167,7 +180,7 @@ impl TfDoc {
                 s += &format!("   {name:<22} num = {}\n", poly_text(&pair.num));
             }
             let Some(modes) = &d.modes else {
-                s += "   modes: the poles could not be computed\n";
+                s += "   modes: the poles could not be computed (see the warnings)\n";
                 continue;
             };
             s += "   modes:\n";
@@ -188,6 +201,9 @@ impl TfDoc {
                 );
             }
         }
-        s
+        for w in &self.warnings {
+            s += &format!("\nwarning: {w}");
+        }
+        s.trim_end().to_string() + "\n"
     }
 }
