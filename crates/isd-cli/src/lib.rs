@@ -120,13 +120,30 @@ struct OptimiseArgs {
     #[command(flatten)]
     search: SearchArgs,
     /// comfort, tyre_load, travel or comfort_iso2631; or weighted, e.g. comfort:1,tyre_load:0.5 (Σ w·(J/J_passive)²).
-    #[arg(long, default_value = "comfort", value_parser = parse_objective)]
+    #[arg(long, default_value_t = ObjectiveTerms(vec![(isd_tf::Measure::Comfort, 1.0)]), value_parser = parse_objective)]
     objective: ObjectiveTerms,
 }
 
 /// `--objective`: measures and their weights.
 #[derive(Clone)]
 struct ObjectiveTerms(Vec<(isd_tf::Measure, f64)>);
+
+impl std::fmt::Display for ObjectiveTerms {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let terms: Vec<String> = self
+            .0
+            .iter()
+            .map(|(m, w)| {
+                if *w == 1.0 {
+                    m.to_string()
+                } else {
+                    format!("{m}:{w}")
+                }
+            })
+            .collect();
+        f.write_str(&terms.join(","))
+    }
+}
 
 #[derive(Args)]
 struct ParetoArgs {
@@ -141,12 +158,9 @@ struct ParetoArgs {
 }
 
 fn parse_measure(s: &str) -> Result<isd_tf::Measure, String> {
-    isd_tf::Measure::EVERY
-        .into_iter()
-        .find(|m| m.name() == s.trim())
-        .ok_or_else(|| {
-            format!("{s:?} is not a measure (comfort, tyre_load, travel, comfort_iso2631)")
-        })
+    s.trim()
+        .parse()
+        .map_err(|e: isd_tf::UnknownMeasure| e.to_string())
 }
 
 fn parse_objective(s: &str) -> Result<ObjectiveTerms, String> {

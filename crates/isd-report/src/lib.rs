@@ -19,7 +19,7 @@ pub use bode::{BodeDesign, BodeDoc, FrequencyGrid, Response, bode};
 pub use norms::{HinfDoc, NormsDesign, NormsDoc, norms};
 pub use optimise::{
     CatalogueDoc, ConstraintDoc, OptimalDesign, OptimiseDoc, ParetoDoc, ParetoPointDoc, SolverDoc,
-    measure_unit, optimise, pareto,
+    optimise, pareto,
 };
 pub use paper::{ClaimDoc, ConsistencyDoc, CrossingDoc, NominalDoc, PitchPenaltyDoc};
 pub use review::{

@@ -112,20 +112,12 @@ pub struct OptimiseDoc {
 
 fn unit(o: &Objective) -> &'static str {
     match o {
-        Objective::Measure(m) => measure_unit(*m),
+        Objective::Measure(m) => m.unit(),
         Objective::Weighted(_) => "1",
     }
 }
 
 /// SI unit of a measure.
-pub fn measure_unit(m: Measure) -> &'static str {
-    match m {
-        Measure::Comfort | Measure::ComfortIso2631 => "m/s^2",
-        Measure::TyreLoad => "N",
-        Measure::Travel => "m",
-    }
-}
-
 fn design(
     o: &Optimum,
     inertance: Option<f64>,
@@ -354,7 +346,7 @@ pub fn pareto(first: Measure, second: Measure, front: &[ParetoPoint], asked: usi
     }
     ParetoDoc {
         objectives: [first.name(), second.name()],
-        units: [measure_unit(first), measure_unit(second)],
+        units: [first.unit(), second.unit()],
         points,
         warnings,
     }

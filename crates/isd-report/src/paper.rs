@@ -514,7 +514,7 @@ pub fn pitch_penalty(sweep: &PitchSweep, reference: &Design) -> Option<PitchPena
     let verdict = penalty_verdict(&[
         ("step energy", &step_energy),
         ("step peak", &step_peak),
-        ("comfort_iso2631", &comfort_iso2631),
+        (isd_tf::Measure::ComfortIso2631.name(), &comfort_iso2631),
     ]);
     Some(PitchPenaltyDoc {
         inertance_times_pitch_squared: sweep.k,

@@ -46,7 +46,7 @@ pub struct ReviewDesign {
     /// Modes; `null` when the poles could not be computed.
     pub modes: Option<ModesDoc>,
     /// r.m.s. measures on the spec's road: comfort, tyre_load, travel, comfort_iso2631.
-    pub rms: BTreeMap<&'static str, Valued>,
+    pub rms: BTreeMap<Measure, Valued>,
     /// Step-response peaks (the model as written).
     pub step: BTreeMap<&'static str, PeakValued>,
     /// H∞ peak of each output per unit road displacement.
@@ -57,7 +57,7 @@ pub struct ReviewDesign {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SummaryDoc {
     /// The design with the least value of each r.m.s. measure (bounded ones only).
-    pub best: BTreeMap<&'static str, Option<String>>,
+    pub best: BTreeMap<Measure, Option<String>>,
     /// The verdicts, one sentence each.
     pub verdicts: Vec<String>,
 }
@@ -254,16 +254,16 @@ pub fn report(model: &Model) -> Report {
             ReviewDesign {
                 design: norms.designs[i].design.clone(),
                 modes: tfs.designs[i].modes.clone(),
-                rms: ["comfort", "tyre_load", "travel", "comfort_iso2631"]
+                rms: RMS
                     .into_iter()
                     .enumerate()
-                    .map(|(k, name)| {
+                    .map(|(k, m)| {
                         (
-                            name,
+                            m,
                             Valued {
                                 value: rms[k],
                                 change_percent: pct(rms[k], rms0.and_then(|r| r[k])),
-                                unbounded: norms.designs[i].unbounded.contains(&RMS[k]),
+                                unbounded: norms.designs[i].unbounded.contains(&m),
                             },
                         )
                     })
@@ -502,25 +502,24 @@ fn summary(
     penalty: Option<&PitchPenaltyDoc>,
     optimum: Option<&OptimiseDoc>,
 ) -> SummaryDoc {
-    let best: BTreeMap<&'static str, Option<String>> =
-        ["comfort_iso2631", "comfort", "tyre_load", "travel"]
-            .into_iter()
-            .map(|m| {
-                let b = designs
-                    .iter()
-                    .filter_map(|d| d.rms[m].value.map(|v| (v, &d.design.name)))
-                    .min_by(|a, b| a.0.total_cmp(&b.0))
-                    .map(|(_, n)| n.clone());
-                (m, b)
-            })
-            .collect();
+    let best: BTreeMap<Measure, Option<String>> = Measure::EVERY
+        .into_iter()
+        .map(|m| {
+            let b = designs
+                .iter()
+                .filter_map(|d| d.rms[&m].value.map(|v| (v, &d.design.name)))
+                .min_by(|a, b| a.0.total_cmp(&b.0))
+                .map(|(_, n)| n.clone());
+            (m, b)
+        })
+        .collect();
     let mut verdicts = Vec::new();
-    if let Some(name) = &best["comfort_iso2631"] {
+    if let Some(name) = &best[&Measure::ComfortIso2631] {
         let d = designs
             .iter()
             .find(|d| &d.design.name == name)
             .expect("named");
-        let v = &d.rms["comfort_iso2631"];
+        let v = &d.rms[&Measure::ComfortIso2631];
         verdicts.push(format!(
             "Best ride comfort (ISO 2631-1 Wk-weighted r.m.s. body acceleration on the spec's road): {name}, {} m/s²{}.",
             num(v.value, 4),
@@ -599,10 +598,10 @@ impl Changed for PeakValued {
 
 /// One markdown row per design: each column `(key, scale, decimals)` as
 /// "value (change)".
-fn change_rows<'d, C: Changed + 'd>(
+fn change_rows<'d, K: Copy, C: Changed + 'd>(
     designs: &'d [ReviewDesign],
-    get: impl Fn(&'d ReviewDesign, &str) -> &'d C,
-    columns: &[(&str, f64, usize)],
+    get: impl Fn(&'d ReviewDesign, K) -> &'d C,
+    columns: &[(K, f64, usize)],
 ) -> String {
     let mut s = String::new();
     for d in designs {
@@ -1042,16 +1041,20 @@ impl ReviewDoc {
         s += "\n## r.m.s. on the random road\n\nValue, and change against the reference.\n\n| design | comfort m/s² | tyre load N | travel mm | ISO 2631 Wk m/s² |\n|---|---:|---:|---:|---:|\n";
         s += &change_rows(
             &self.designs,
-            |d, m| &d.rms[m],
+            |d, m| &d.rms[&m],
             &[
-                ("comfort", 1.0, 4),
-                ("tyre_load", 1.0, 2),
-                ("travel", 1e3, 3),
-                ("comfort_iso2631", 1.0, 4),
+                (Measure::Comfort, 1.0, 4),
+                (Measure::TyreLoad, 1.0, 2),
+                (Measure::Travel, 1e3, 3),
+                (Measure::ComfortIso2631, 1.0, 4),
             ],
         );
         // Only where it applies: some design's plain comfort is infinite.
-        if self.designs.iter().any(|d| d.rms["comfort"].unbounded) {
+        if self
+            .designs
+            .iter()
+            .any(|d| d.rms[&Measure::Comfort].unbounded)
+        {
             s += "\nComfort (unweighted) is unbounded wherever the tyre damper, fed by the road velocity, and an inerter pass white road velocity straight to the body acceleration; the ISO 2631-1 weighted measure stays finite.\n";
         }
 
@@ -1080,9 +1083,9 @@ impl ReviewDoc {
             s += &format!(
                 "| {} | {} | {} | {} |\n",
                 md(&d.design.name),
-                cell("body_acceleration"),
-                cell("suspension_travel"),
-                cell("tyre_load")
+                cell(Output::BodyAcceleration.name()),
+                cell(Output::SuspensionTravel.name()),
+                cell(Output::TyreLoad.name())
             );
         }
 

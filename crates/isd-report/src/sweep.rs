@@ -1,6 +1,7 @@
 //! `isd sweep` rows: CSV with a header line, or JSON lines.
 
 use isd_opt::SweepPoint;
+use isd_tf::Measure;
 use std::fmt::Write;
 
 /// How sweep rows are written.
@@ -22,9 +23,13 @@ impl SweepFormat {
     }
 
     /// The header line (CSV only).
-    pub fn header(self) -> Option<&'static str> {
+    pub fn header(self) -> Option<String> {
+        let names: Vec<&str> = Measure::ALL.iter().map(|m| m.name()).collect();
         match self {
-            SweepFormat::Csv => Some("pitch,flywheel_mass,inertance,comfort,tyre_load,travel\n"),
+            SweepFormat::Csv => Some(format!(
+                "pitch,flywheel_mass,inertance,{}\n",
+                names.join(",")
+            )),
             SweepFormat::JsonLines => None,
         }
     }
@@ -51,7 +56,7 @@ impl SweepFormat {
                     "{{\"pitch\":{},\"flywheel_mass\":{},\"inertance\":{}",
                     p.pitch, p.flywheel_mass, p.inertance
                 );
-                for (k, v) in ["comfort", "tyre_load", "travel"].iter().zip(vals) {
+                for (k, v) in Measure::ALL.iter().zip(vals) {
                     match v {
                         Some(v) => {
                             let _ = write!(out, ",\"{k}\":{v:?}");

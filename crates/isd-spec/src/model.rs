@@ -766,17 +766,9 @@ impl ReportSpec {
                         "must be a parallel spring–damper–inerter design".into(),
                     ));
                 }
-                let objective = Measure::EVERY
-                    .into_iter()
-                    .find(|m| m.name() == o.objective)
-                    .ok_or_else(|| {
-                        (
-                            "report.optimise.objective".to_string(),
-                            format!(
-                                "{:?} is not comfort, tyre_load, travel or comfort_iso2631",
-                                o.objective
-                            ),
-                        )
+                let objective: Measure =
+                    o.objective.parse().map_err(|e: isd_tf::UnknownMeasure| {
+                        ("report.optimise.objective".to_string(), e.to_string())
                     })?;
                 let [lo, hi] = o.inertance;
                 if !(lo.is_finite() && hi.is_finite() && lo >= 0.0 && hi > lo) {

@@ -6,8 +6,16 @@ use crate::multipoly::{MultiPoly, Rational};
 use crate::quarter_car::{Output, QuarterCar};
 use crate::tf::Tf;
 
-/// A named r.m.s. measure.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+/// A named r.m.s. measure: its name (as in specs, flags and JSON), unit and
+/// parsing live here and nowhere else.
+///
+/// ```
+/// use isd_tf::Measure;
+/// let m: Measure = "comfort_iso2631".parse().unwrap();
+/// assert_eq!((m.to_string(), m.unit()), ("comfort_iso2631".to_string(), "m/s²"));
+/// assert!("comfrot".parse::<Measure>().unwrap_err().to_string().contains("tyre_load"));
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Measure {
     /// r.m.s. body acceleration (m/s²).
     Comfort,
@@ -49,7 +57,7 @@ impl Measure {
         }
     }
 
-    /// Snake-case name used in specs and JSON.
+    /// Snake-case name used in specs, flags and JSON.
     pub fn name(self) -> &'static str {
         match self {
             Measure::Comfort => "comfort",
@@ -57,6 +65,43 @@ impl Measure {
             Measure::Travel => "travel",
             Measure::ComfortIso2631 => "comfort_iso2631",
         }
+    }
+
+    /// SI unit of the measure's value.
+    pub fn unit(self) -> &'static str {
+        match self {
+            Measure::Comfort | Measure::ComfortIso2631 => "m/s²",
+            Measure::TyreLoad => "N",
+            Measure::Travel => "m",
+        }
+    }
+}
+
+impl std::fmt::Display for Measure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// A name that is not a [`Measure`].
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{0:?} is not a measure (comfort, tyre_load, travel or comfort_iso2631)")]
+pub struct UnknownMeasure(pub String);
+
+impl std::str::FromStr for Measure {
+    type Err = UnknownMeasure;
+    fn from_str(s: &str) -> Result<Self, UnknownMeasure> {
+        Measure::EVERY
+            .into_iter()
+            .find(|m| m.name() == s)
+            .ok_or_else(|| UnknownMeasure(s.to_string()))
+    }
+}
+
+#[cfg(feature = "serde")]
+impl serde::Serialize for Measure {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.name())
     }
 }
 
