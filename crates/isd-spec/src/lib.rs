@@ -51,13 +51,34 @@ impl fmt::Display for SpecError {
     }
 }
 
+/// Largest spec file read (bytes): a spec of 10⁶ designs is about 60 MB;
+/// a path such as `/dev/zero` must not grow memory without bound.
+pub const MAX_SPEC_BYTES: u64 = 256 << 20;
+
 /// Reads and validates a spec file.
 pub fn load(path: &Path) -> Result<Model, SpecError> {
+    use std::io::Read;
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| SpecError {
+    let error = |message: String| SpecError {
         file: file.clone(),
         location: "(file)".into(),
-        message: format!("cannot be read: {e}"),
+        message,
+    };
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)
+        .and_then(|f| f.take(MAX_SPEC_BYTES + 1).read_to_end(&mut bytes))
+        .map_err(|e| error(format!("cannot be read: {e}")))?;
+    if bytes.len() as u64 > MAX_SPEC_BYTES {
+        return Err(error(format!(
+            "is larger than {} MiB: not a spec (or split it)",
+            MAX_SPEC_BYTES >> 20
+        )));
+    }
+    let text = String::from_utf8(bytes).map_err(|e| {
+        error(format!(
+            "is not UTF-8 text (invalid byte at offset {})",
+            e.utf8_error().valid_up_to()
+        ))
     })?;
     parse(&file, &text)
 }

@@ -621,3 +621,21 @@ fn requests_that_used_to_panic_end_with_a_message() {
     assert!(!stderr(&run).contains("panicked"), "{}", stderr(&run));
     assert!(stderr(&run).contains("comfort_iso2631"), "{}", stderr(&run));
 }
+
+#[test]
+#[cfg(unix)]
+fn endless_or_binary_spec_files_are_refused_with_bounded_memory() {
+    let out = isd(&["norms", "/dev/zero"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        stderr(&out).contains("/dev/zero") && stderr(&out).contains("MiB"),
+        "{}",
+        stderr(&out)
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let binary = dir.path().join("b.json");
+    std::fs::write(&binary, [0x7b, 0xff, 0xfe, 0x7d]).unwrap();
+    let out = isd(&["norms", binary.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("UTF-8"), "{}", stderr(&out));
+}
