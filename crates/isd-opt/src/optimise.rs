@@ -908,9 +908,6 @@ struct Refinement<'a, 'l> {
     iterations: u32,
 }
 
-/// Wall-clock budget of a refinement: beyond it the bound so far is reported.
-const REFINE_TIME: std::time::Duration = std::time::Duration::from_secs(10);
-
 impl Refinement<'_, '_> {
     /// A verified lower bound of `p/d` on the sub-box `[lo, hi]` (`+∞` when
     /// certified infeasible); its relaxation's minimiser estimate polishes
@@ -968,13 +965,12 @@ impl Refinement<'_, '_> {
     }
 
     /// Splits the weakest box until the bound meets the incumbent within
-    /// the tolerance, `budget` relaxations were solved or [`REFINE_TIME`]
-    /// passed; returns the bound.
+    /// the tolerance or `budget` relaxations were solved (a count, never a
+    /// time: the result does not depend on the machine's speed); returns the bound.
     fn run(&mut self, root: f64, budget: usize) -> f64 {
         let mut leaves: Vec<(Vec<f64>, Vec<f64>, f64)> =
             vec![(vec![-1.0; self.n], vec![1.0; self.n], root)];
         let mut solved = 0;
-        let started = std::time::Instant::now();
         loop {
             let (k, weakest) = leaves
                 .iter()
@@ -983,10 +979,7 @@ impl Refinement<'_, '_> {
                 .min_by(|a, b| a.1.total_cmp(&b.1))
                 .expect("at least one leaf");
             let incumbent = self.best.as_ref().map_or(f64::INFINITY, |b| b.1);
-            if incumbent - weakest <= self.tolerance * incumbent.abs()
-                || solved + 2 > budget
-                || started.elapsed() > REFINE_TIME
-            {
+            if incumbent - weakest <= self.tolerance * incumbent.abs() || solved + 2 > budget {
                 return weakest;
             }
             let (lo, hi, _) = leaves.swap_remove(k);

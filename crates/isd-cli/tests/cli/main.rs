@@ -8,6 +8,7 @@ mod network;
 mod norms;
 mod optimise;
 mod pareto;
+mod readme;
 mod report;
 mod spec;
 mod step;
