@@ -85,6 +85,8 @@ pub struct CriterionDoc {
 pub struct ReviewDoc {
     /// Spec name.
     pub spec: String,
+    /// What was reviewed: vehicle, road, step and designs, the defaults named.
+    pub reviewed: ReviewedDoc,
     /// The design changes are measured against; `null` when there is none.
     pub reference: Option<String>,
     /// Road roughness κ (m³/cycle) and speed (m/s) of the r.m.s. measures.
@@ -114,6 +116,195 @@ pub struct ReviewDoc {
     pub plots: Vec<PlotDoc>,
     /// What could not be computed, and why.
     pub warnings: Vec<String>,
+}
+
+/// What a report reviewed, as the spec gave it (SI units).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ReviewedDoc {
+    /// Sprung mass (kg).
+    pub sprung_mass: f64,
+    /// Unsprung mass (kg).
+    pub unsprung_mass: f64,
+    /// Tyre stiffness (N/m).
+    pub tyre_stiffness: f64,
+    /// Tyre damping (N·s/m).
+    pub tyre_damping: f64,
+    /// The ISO 8608 road class, when the road was given as one.
+    pub road_class: Option<&'static str>,
+    /// Road roughness κ (m³/cycle).
+    pub road_roughness: f64,
+    /// Road speed (m/s).
+    pub road_speed: f64,
+    /// Step height (m).
+    pub step_height: f64,
+    /// Window of the step peaks (s).
+    pub step_duration: f64,
+    /// Rise time of the road ramp (s); 0 for an ideal step.
+    pub step_rise_time: f64,
+    /// The inputs the spec left to their defaults, by spec path (`step.height`).
+    pub defaults: Vec<&'static str>,
+    /// Every design's suspension for people, rounded to 6 significant digits
+    /// (the exact values are in `designs`).
+    pub suspensions: Vec<SuspensionDoc>,
+}
+
+/// One design's suspension as a line for people.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SuspensionDoc {
+    /// The design.
+    pub design: String,
+    /// `spring 50000 N/m ∥ damper 3000 N·s/m ∥ inertance 250 kg`, or the network.
+    pub elements: String,
+    /// Static stiffness (N/m): what carries the body's weight.
+    pub static_stiffness: f64,
+    /// The ball screw, when the spec gave one: `pitch 20 mm, flywheel 1.5 kg × 0.059 m`.
+    pub ball_screw: Option<String>,
+}
+
+impl ReviewedDoc {
+    fn of(model: &Model) -> Self {
+        let v = &model.vehicle;
+        let d = model.defaults;
+        let defaults = [
+            (d.road_roughness, "road.roughness"),
+            (d.road_speed, "road.speed"),
+            (d.step_height, "step.height"),
+            (d.step_duration, "step.duration"),
+            (d.step_rise_time, "step.rise_time"),
+        ]
+        .into_iter()
+        .filter_map(|(used, path)| used.then_some(path))
+        .collect();
+        let round = |x: f64| crate::num(format!("{x:.5e}").parse().unwrap_or(x));
+        let suspensions = model
+            .designs
+            .iter()
+            .map(|d| {
+                let elements = match &d.suspension {
+                    isd_spec::Suspension::Parallel(p) => {
+                        let mut e = format!(
+                            "spring {} N/m ∥ damper {} N·s/m",
+                            round(p.spring),
+                            round(p.damper)
+                        );
+                        if p.inertance > 0.0 {
+                            e += &format!(" ∥ inerter {} kg", round(p.inertance));
+                        }
+                        e
+                    }
+                    isd_spec::Suspension::Network(n) => format!("{n:.6} (N/m, N·s/m, kg)"),
+                };
+                let ball_screw = d.geometry.map(|g| match g.flywheel {
+                    Some((mass, radius, _)) => format!(
+                        "pitch {} mm, flywheel {} kg, radius {} m",
+                        round(g.pitch * 1e3),
+                        round(mass),
+                        round(radius)
+                    ),
+                    None => format!(
+                        "pitch {} mm, flywheel inertia {} kg·m²",
+                        round(g.pitch * 1e3),
+                        round(g.flywheel_inertia)
+                    ),
+                });
+                SuspensionDoc {
+                    design: d.name.clone(),
+                    elements,
+                    static_stiffness: d.network().static_stiffness(),
+                    ball_screw,
+                }
+            })
+            .collect();
+        Self {
+            sprung_mass: v.sprung_mass,
+            unsprung_mass: v.unsprung_mass,
+            tyre_stiffness: v.tyre_stiffness,
+            tyre_damping: v.tyre_damping,
+            road_class: model.road_class.map(|c| c.letter()),
+            road_roughness: model.road.roughness,
+            road_speed: model.road.speed,
+            step_height: model.step.height,
+            step_duration: model.step.duration,
+            step_rise_time: model.step.rise_time,
+            defaults,
+            suspensions,
+        }
+    }
+
+    /// The "What was reviewed" section of report.md.
+    fn to_markdown(&self) -> String {
+        let default = |path: &str| {
+            if self.defaults.contains(&path) {
+                " (default)"
+            } else {
+                ""
+            }
+        };
+        let n = crate::num;
+        let mut s = String::from(
+            "## What was reviewed
+
+",
+        );
+        s += &format!(
+            "- **Vehicle** (quarter car): sprung mass {} kg, unsprung mass {} kg, tyre stiffness {} N/m, {}.
+",
+            n(self.sprung_mass),
+            n(self.unsprung_mass),
+            n(self.tyre_stiffness),
+            if self.tyre_damping > 0.0 {
+                format!("tyre damping {} N·s/m (fed by the road velocity)", n(self.tyre_damping))
+            } else {
+                "no tyre damping".into()
+            }
+        );
+        let road = match self.road_class {
+            Some(c) => format!(
+                "ISO 8608 class {c} (κ = {:e} m³/cycle)",
+                self.road_roughness
+            ),
+            None => format!(
+                "roughness κ = {:e} m³/cycle{}",
+                self.road_roughness,
+                default("road.roughness")
+            ),
+        };
+        s += &format!(
+            "- **Random road** (r.m.s. measures): white road velocity, {road}, at V = {} m/s{}.
+",
+            n(self.road_speed),
+            default("road.speed")
+        );
+        s += &format!(
+            "- **Road step** (step peaks): height {} m{}, peaks over (0, {}] s{}, {}.
+",
+            n(self.step_height),
+            default("step.height"),
+            n(self.step_duration),
+            default("step.duration"),
+            if self.step_rise_time > 0.0 {
+                format!("ramped over {} s", n(self.step_rise_time))
+            } else {
+                format!("an ideal step{}", default("step.rise_time"))
+            }
+        );
+        s += "
+| design | suspension | static stiffness N/m | ball screw |
+|---|---|---:|---|
+";
+        for d in &self.suspensions {
+            s += &format!(
+                "| {} | {} | {} | {} |
+",
+                md(&d.design),
+                md(&d.elements),
+                n(d.static_stiffness),
+                md(d.ball_screw.as_deref().unwrap_or("—"))
+            );
+        }
+        s + "
+"
+    }
 }
 
 /// The report: its document and the files it makes.
@@ -434,6 +625,7 @@ pub fn report(model: &Model) -> Report {
     let warnings = grouped(warnings);
     let doc = ReviewDoc {
         spec: model.name.clone(),
+        reviewed: ReviewedDoc::of(model),
         reference: reference.map(|k| model.designs[k].name.clone()),
         road: [model.road.roughness, model.road.speed],
         step: [model.step.height, model.step.duration, model.step.rise_time],
@@ -524,7 +716,8 @@ fn summary(
             "Best ride comfort (ISO 2631-1 Wk-weighted r.m.s. body acceleration on the spec's road): {name}, {} m/s²{}.",
             num(v.value, 4),
             match (v.change_percent, reference) {
-                (Some(c), Some(r)) => format!(" ({} against {r})", signed(Some(c))),
+                (Some(c), Some(r)) if r != name => format!(" ({} against {r})", signed(Some(c))),
+                (_, Some(r)) if r == name => " (the reference itself: no other design does better)".to_string(),
                 _ => String::new(),
             }
         ));
@@ -636,6 +829,8 @@ fn num(v: Option<f64>, digits: usize) -> String {
 /// A percent change with its sign, or "—"; exponent form beyond ±10⁶ %.
 fn signed(v: Option<f64>) -> String {
     v.map_or("—".into(), |v| {
+        // no "-0.0 %": a change that rounds to zero is shown as +0.0 %
+        let v = if v.abs() < 0.05 { 0.0 } else { v };
         if v.abs() < 1e6 {
             format!("{v:+.1} %")
         } else {
@@ -983,27 +1178,35 @@ impl ReviewDoc {
     /// report.md.
     pub fn to_markdown(&self) -> String {
         let mut s = format!("# Design review: {}\n\n", md(&self.spec));
-        s += &format!(
-            "Random road: white road velocity, κ = {:e} m³/cycle at V = {} m/s. Road step: {} m, peaks over (0, {}] s{}. \
-             Changes are against **{}**.\n\n",
-            self.road[0],
-            self.road[1],
-            self.step[0],
-            self.step[1],
-            if self.step[2] > 0.0 {
-                format!(", rise time {} s", self.step[2])
-            } else {
-                " (ideal step; the tyre damper sees the road velocity)".into()
-            },
-            md(self.reference.as_deref().unwrap_or("no reference design"))
-        );
+        s += &match &self.reference {
+            Some(r) => format!("Changes are against **{}**.\n\n", md(r)),
+            None => "No design serves as the reference (none is without an inerter, and report.reference names none): \
+                     values are given without changes.\n\n"
+                .to_string(),
+        };
+        s += &self.reviewed.to_markdown();
         s += "## Summary\n\n";
         for v in &self.summary.verdicts {
             s += &format!("- {}\n", md(v));
         }
         s += "\n| measure | best design |\n|---|---|\n";
         for (m, d) in &self.summary.best {
-            s += &format!("| {m} | {} |\n", md(d.as_deref().unwrap_or("none bounded")));
+            // Best only among the designs where the measure is finite: say so.
+            let bounded = self
+                .designs
+                .iter()
+                .filter(|x| x.rms[m].value.is_some())
+                .count();
+            let unbounded = self.designs.iter().filter(|x| x.rms[m].unbounded).count();
+            let note = match (bounded, unbounded) {
+                (_, 0) => String::new(),
+                (1, u) => format!(" (the only design where it is bounded; {u} unbounded)"),
+                (b, u) => format!(" (best of the {b} where it is bounded; {u} unbounded)"),
+            };
+            s += &format!(
+                "| {m} | {}{note} |\n",
+                md(d.as_deref().unwrap_or("none bounded"))
+            );
         }
 
         s += "\n## Designs\n\n| design | inertance kg | pitch mm | flywheel kg | body mode Hz | ζ | wheel hop Hz | ζ |\n|---|---:|---:|---:|---:|---:|---:|---:|\n";
@@ -1049,6 +1252,37 @@ impl ReviewDoc {
                 (Measure::ComfortIso2631, 1.0, 4),
             ],
         );
+        // A measure equal across the designs, said and, where known, explained.
+        for m in Measure::EVERY {
+            let values: Vec<f64> = self
+                .designs
+                .iter()
+                .filter_map(|d| d.rms[&m].value)
+                .collect();
+            let equal = values.len() == self.designs.len()
+                && values.len() > 1
+                && values
+                    .iter()
+                    .all(|v| (v - values[0]).abs() <= 1e-9 * values[0].abs());
+            if !equal {
+                continue;
+            }
+            let dampers: Vec<Option<f64>> = self.designs.iter().map(|d| d.design.damper).collect();
+            let why = if m == Measure::Travel
+                && self.reviewed.tyre_damping == 0.0
+                && dampers.iter().all(|c| c.is_some() && *c == dampers[0])
+            {
+                ": with no tyre damping, r.m.s. travel under white road velocity depends on neither the spring nor \
+                 the inerter of the parallel layout (its square is inversely proportional to the damping), and every \
+                 design here has the same damper"
+            } else {
+                ""
+            };
+            s += &format!(
+                "\n{} is the same for every design{why}.\n",
+                capitalised(m.name())
+            );
+        }
         // Only where it applies: some design's plain comfort is infinite.
         if self
             .designs

@@ -21,8 +21,8 @@ mod model;
 mod raw;
 
 pub use model::{
-    AddedMass, Claim, Design, InerterGeometry, MAX_NETWORK_ELEMENTS, Model, Paper, Report,
-    ReportOptimise, Roles, Suspension,
+    AddedMass, Claim, Defaults, Design, InerterGeometry, MAX_NETWORK_ELEMENTS, Model, Paper,
+    Report, ReportOptimise, Roles, Suspension,
 };
 pub use raw::{
     ClaimSpec, DesignSpec, FlywheelShapeSpec, InerterLeaf, InerterSpec, NetworkSpec, NominalSpec,

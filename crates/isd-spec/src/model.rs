@@ -22,8 +22,28 @@ pub struct Model {
     pub road: Road,
     /// Road step.
     pub step: StepInput,
+    /// The ISO 8608 class the road was given as, if any.
+    pub road_class: Option<isd_tf::RoadClass>,
+    /// Which inputs the spec left to their defaults.
+    pub defaults: Defaults,
     /// What the design-review report adds.
     pub report: Report,
+}
+
+/// Which inputs a spec left to their defaults (`true`: the default was used),
+/// so that a report can say so.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Defaults {
+    /// Road roughness κ = 5e-7 m³/cycle (Smith & Wang).
+    pub road_roughness: bool,
+    /// Road speed 25 m/s.
+    pub road_speed: bool,
+    /// Step height 0.11 m (the seed paper's).
+    pub step_height: bool,
+    /// Step window 3 s.
+    pub step_duration: bool,
+    /// Rise time 0 (an ideal step).
+    pub step_rise_time: bool,
 }
 
 /// The report's extras, validated: designs by index into [`Model::designs`].
@@ -265,7 +285,16 @@ impl Spec {
             designs.push(design);
         }
         let r = self.road.clone().unwrap_or_default();
+        let s = self.step.clone().unwrap_or_default();
+        let defaults = Defaults {
+            road_roughness: r.roughness.is_none() && r.class.is_none(),
+            road_speed: r.speed.is_none(),
+            step_height: s.height.is_none(),
+            step_duration: s.duration.is_none(),
+            step_rise_time: s.rise_time.is_none(),
+        };
         let speed = positive("road.speed", r.speed.unwrap_or(25.0))?;
+        let mut road_class = None;
         let road = match (r.roughness, r.class) {
             (Some(_), Some(_)) => {
                 return Err((
@@ -286,6 +315,7 @@ impl Spec {
                     S::G => C::G,
                     S::H => C::H,
                 };
+                road_class = Some(class);
                 class.road(speed)
             }
             (roughness, None) => Road {
@@ -293,17 +323,17 @@ impl Spec {
                 speed,
             },
         };
-        let s = self.step.clone().unwrap_or_default();
-        if !(s.height.is_finite() && s.height != 0.0) {
+        let height = s.height.unwrap_or(0.11);
+        if !(height.is_finite() && height != 0.0) {
             return Err((
                 "step.height".into(),
-                format!("must be a non-zero number (got {})", s.height),
+                format!("must be a non-zero number (got {height})"),
             ));
         }
         let step = StepInput {
-            height: s.height,
-            duration: positive("step.duration", s.duration)?,
-            rise_time: non_negative("step.rise_time", s.rise_time)?,
+            height,
+            duration: positive("step.duration", s.duration.unwrap_or(3.0))?,
+            rise_time: non_negative("step.rise_time", s.rise_time.unwrap_or(0.0))?,
         };
         let mut report = self
             .report
@@ -318,6 +348,8 @@ impl Spec {
             designs,
             road,
             step,
+            road_class,
+            defaults,
             report,
         })
     }

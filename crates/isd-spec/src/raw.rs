@@ -258,35 +258,18 @@ pub enum RoadClassSpec {
 }
 
 /// Road step input.
-#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[derive(Debug, Clone, Default, Deserialize, JsonSchema)]
 #[serde(remote = "Self", deny_unknown_fields)]
 pub struct StepSpec {
     /// Step height (m), ≠ 0; default 0.11.
-    #[serde(default = "default_height")]
-    pub height: f64,
+    #[serde(default)]
+    pub height: Option<f64>,
     /// Window over which peaks are taken (s), > 0; default 3.
-    #[serde(default = "default_duration")]
-    pub duration: f64,
+    #[serde(default)]
+    pub duration: Option<f64>,
     /// Rise time of a road ramp (s), ≥ 0; default 0 (ideal step).
     #[serde(default)]
-    pub rise_time: f64,
-}
-
-fn default_height() -> f64 {
-    0.11
-}
-fn default_duration() -> f64 {
-    3.0
-}
-
-impl Default for StepSpec {
-    fn default() -> Self {
-        Self {
-            height: default_height(),
-            duration: default_duration(),
-            rise_time: 0.0,
-        }
-    }
+    pub rise_time: Option<f64>,
 }
 
 /// Reads a spec struct from its fields: what serde's derive generates, kept

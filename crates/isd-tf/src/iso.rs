@@ -88,6 +88,11 @@ impl RoadClass {
         RoadClass::H,
     ];
 
+    /// The class's letter, "A" … "H".
+    pub fn letter(self) -> &'static str {
+        ["A", "B", "C", "D", "E", "F", "G", "H"][self as usize]
+    }
+
     /// The class's geometric-mean displacement PSD at `n₀`, `G_d(n₀)`
     /// (m³ = m²/(cycle/m)), one-sided: `16·4ᵏ·10⁻⁶` for class `k = 0 (A) … 7 (H)`.
     pub fn displacement_psd(self) -> f64 {

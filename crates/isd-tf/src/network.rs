@@ -439,22 +439,33 @@ impl Network {
 }
 
 impl std::fmt::Display for Network {
-    /// `parallel(spring 36000, series(damper 2400, inerter 120))`.
+    /// `parallel(spring 36000, series(damper 2400, inerter 120))`: every value
+    /// exactly, or to `p` significant digits with `{:.p}` (for people).
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let value = |v: f64| match f.precision() {
+            // the shortest form of v rounded to p significant digits
+            Some(p) => format!("{:.*e}", p.max(1) - 1, v)
+                .parse::<f64>()
+                .map_or(v.to_string(), |r| r.to_string()),
+            None => v.to_string(),
+        };
         let list = |f: &mut std::fmt::Formatter<'_>, name: &str, b: &[Network]| {
             write!(f, "{name}(")?;
             for (i, n) in b.iter().enumerate() {
                 if i > 0 {
                     f.write_str(", ")?;
                 }
-                write!(f, "{n}")?;
+                match f.precision() {
+                    Some(p) => write!(f, "{n:.p$}")?,
+                    None => write!(f, "{n}")?,
+                }
             }
             f.write_str(")")
         };
         match self {
-            Network::Spring(k) => write!(f, "spring {k}"),
-            Network::Damper(c) => write!(f, "damper {c}"),
-            Network::Inerter(b) => write!(f, "inerter {b}"),
+            Network::Spring(k) => write!(f, "spring {}", value(*k)),
+            Network::Damper(c) => write!(f, "damper {}", value(*c)),
+            Network::Inerter(b) => write!(f, "inerter {}", value(*b)),
             Network::Parallel(b) => list(f, "parallel", b),
             Network::Series(b) => list(f, "series", b),
         }

@@ -7,10 +7,21 @@ use crate::util::*;
 /// else exactly), so that it never goes stale.
 #[test]
 fn the_committed_seed_report_is_current() {
-    let out = std::env::temp_dir().join(format!("isd-report-{}", std::process::id()));
+    committed_report_is_current("paper-2022");
+}
+
+/// `reports/example-car/`: a car that is not the paper's (no tyre damping,
+/// an ISO 8608 class C road, a network design, defaults left to the tool).
+#[test]
+fn the_committed_example_car_report_is_current() {
+    committed_report_is_current("example-car");
+}
+
+fn committed_report_is_current(name: &str) {
+    let out = std::env::temp_dir().join(format!("isd-report-{name}-{}", std::process::id()));
     let run = isd(&[
         "report",
-        &spec("paper-2022.json"),
+        &spec(&format!("{name}.json")),
         "--out",
         out.to_str().unwrap(),
     ]);
@@ -24,7 +35,7 @@ fn the_committed_seed_report_is_current() {
         "no warnings: {}",
         String::from_utf8_lossy(&run.stderr)
     );
-    let committed = root().join("reports/paper-2022");
+    let committed = root().join("reports").join(name);
     let names = |dir: &std::path::Path| {
         let mut v: Vec<String> = std::fs::read_dir(dir)
             .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
@@ -33,7 +44,9 @@ fn the_committed_seed_report_is_current() {
         v.sort();
         v
     };
-    let stale = "reports/paper-2022 is stale: run `cargo run --release -- report specs/paper-2022.json --out reports/paper-2022` and commit";
+    let stale = format!(
+        "reports/{name} is stale: run `cargo run --release -- report specs/{name}.json --out reports/{name}` and commit"
+    );
     assert_eq!(names(&out), names(&committed), "{stale}");
     fn same(a: &Value, b: &Value) -> bool {
         match (a, b) {
