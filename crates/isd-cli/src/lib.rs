@@ -2,6 +2,8 @@
 //! (analysis), isd-opt (search) and isd-report (documents). A library so
 //! that the fuzz targets drive the same parser and dispatch as the binary.
 
+#![deny(missing_docs)]
+
 use clap::{Args, Parser, Subcommand};
 use isd_report::FrequencyGrid;
 mod output;

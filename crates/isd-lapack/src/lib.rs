@@ -29,6 +29,8 @@
 //! and the SVD. The workspace sizes returned by queries are the reference
 //! LAPACK minimums; faer's own scratch memory is allocated internally.
 
+#![deny(missing_docs)]
+
 #![allow(clippy::too_many_arguments, clippy::missing_safety_doc)]
 
 mod blas;

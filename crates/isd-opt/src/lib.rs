@@ -1,10 +1,22 @@
 //! # isd-opt
 //!
-//! Search over inerter designs. This release has the pitch × flywheel-mass
-//! sweep: every grid point's inertance `b = (2π/p)²·I_f(m, r)` goes through
-//! the r.m.s. measures compiled as exact rational functions of `b`
-//! ([`isd_tf::RmsFunctions`]), rows in parallel with rayon, streamed to the
-//! caller in order with bounded memory.
+//! Search and certified optimisation over suspension designs:
+//!
+//! - [`Study`] — what `isd optimise` and `isd pareto` ask: a design's
+//!   elements bounded (`--spring`, `--damper`, `--inertance`, `--element`, a
+//!   ball screw's pitch and flywheel mass or a pitch catalogue), an objective
+//!   (one measure or a weighted sum), constraints; [`Study::run`] gives the
+//!   certified optimum, [`Study::pareto`] a certified front.
+//! - [`Problem`] — the optimisation itself: the measures as exact rational
+//!   functions of the free elements, a moment (SOS) relaxation solved by
+//!   Clarabel ([`sos`]), its lower bound verified a posteriori by Bernstein
+//!   enclosures, and branch and bound over sub-boxes where the first
+//!   relaxation is not tight. Every budget is a count, never a time.
+//! - [`Sweep`] — the pitch × flywheel-mass grid: every point's inertance
+//!   `b = (2π/p)²·I_f(m, r)` through the measures compiled as rational
+//!   functions of `b` ([`isd_tf::RmsFunctions`]), in parallel with rayon,
+//!   streamed to the caller in order, a bounded block of points at a time.
+#![deny(missing_docs)]
 
 use isd_tf::{
     CompileError, FlywheelShape, Measure, Network, RmsFunctions, RmsMeasures, Road, Unbounded,

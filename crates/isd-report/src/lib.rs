@@ -5,6 +5,8 @@
 //! people. Unbounded quantities are `None` (JSON `null`) with a warning that
 //! says why — never NaN or a huge number.
 
+#![deny(missing_docs)]
+
 mod bode;
 mod norms;
 mod optimise;

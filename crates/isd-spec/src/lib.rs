@@ -17,6 +17,8 @@
 //! assert!(err.to_string().contains("designs[0]") && err.to_string().contains("dampr"));
 //! ```
 
+#![deny(missing_docs)]
+
 mod model;
 mod raw;
 

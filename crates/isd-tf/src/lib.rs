@@ -18,6 +18,8 @@
 //! assert!(comfort > 0.5 && comfort < 3.0); // m/s²
 //! ```
 
+#![deny(missing_docs)]
+
 mod compiled;
 mod energy;
 mod frequency;
