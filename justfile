@@ -6,7 +6,7 @@ run:
 
 # Every test (unit, property, doc and end-to-end), as CI runs them
 test:
-    cargo test --workspace --locked
+    cargo test --release --workspace --locked
 
 # criterion benchmarks of the hot paths
 bench:

@@ -30,7 +30,6 @@
 //! LAPACK minimums; faer's own scratch memory is allocated internally.
 
 #![deny(missing_docs)]
-
 #![allow(clippy::too_many_arguments, clippy::missing_safety_doc)]
 
 mod blas;

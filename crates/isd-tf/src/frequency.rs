@@ -48,13 +48,7 @@ fn magnitude_squared(p: &Poly) -> Poly {
 /// assert!((p.frequency_hz.unwrap() * 2.0 * std::f64::consts::PI - 0.98f64.sqrt()).abs() < 1e-12);
 /// ```
 pub fn hinf_peak(tf: &Tf) -> Result<HinfPeak, Unbounded> {
-    if tf
-        .num
-        .coeffs()
-        .iter()
-        .chain(tf.den.coeffs())
-        .any(|c| !c.is_finite())
-    {
+    if tf.overflows() {
         return Err(Unbounded::Overflow);
     }
     let (Some(dn), Some(dd)) = (tf.num.degree(), tf.den.degree()) else {
@@ -148,13 +142,7 @@ const CLUSTERED: f64 = 1e-7;
 /// inside when poles are repeated to within 1e-7 (no closed form is
 /// attempted then).
 pub fn band_h2_squared(tf: &Tf, omega_lo: f64, omega_hi: f64) -> Result<Option<f64>, Unbounded> {
-    if tf
-        .num
-        .coeffs()
-        .iter()
-        .chain(tf.den.coeffs())
-        .any(|c| !c.is_finite())
-    {
+    if tf.overflows() {
         return Err(Unbounded::Overflow);
     }
     let (Some(dn), Some(dd)) = (tf.num.degree(), tf.den.degree()) else {

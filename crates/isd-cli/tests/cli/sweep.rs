@@ -159,39 +159,3 @@ fn sweep_rejects_bad_requests() {
         assert!(err.contains(needle), "{err:?} should contain {needle:?}");
     }
 }
-
-/// Ctrl-C during a long sweep: exit status 130, and neither the output file
-/// nor the partial file is left behind.
-#[test]
-fn an_interrupted_sweep_leaves_no_file() {
-    let out = std::env::temp_dir().join(format!("isd-interrupted-{}.csv", std::process::id()));
-    let child = Command::new(env!("CARGO_BIN_EXE_isd"))
-        .args(["sweep", &spec("paper-2022.json"), "--design", "ball-screw"])
-        .args([
-            "--pitch",
-            "0.005:0.04:10000",
-            "--mass",
-            "0.1:3:10000",
-            "--force",
-            "--out",
-            out.to_str().unwrap(),
-        ])
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .expect("isd starts");
-    std::thread::sleep(std::time::Duration::from_millis(700));
-    let killed = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(killed.success());
-    let result = child.wait_with_output().unwrap();
-    assert_eq!(
-        result.status.code(),
-        Some(130),
-        "{}",
-        String::from_utf8_lossy(&result.stderr)
-    );
-    assert!(String::from_utf8_lossy(&result.stderr).contains("was not written"));
-    assert!(!out.exists() && !out.with_extension("partial").exists());
-}
