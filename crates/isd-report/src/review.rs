@@ -1214,20 +1214,20 @@ impl ReviewDoc {
             let (b, w) = match &d.modes {
                 Some(m) => (
                     (
-                        format!("{:.3}", m.body.frequency_hz),
-                        format!("{:.3}", m.body.damping_ratio),
+                        crate::fixed(m.body.frequency_hz, 3),
+                        crate::fixed(m.body.damping_ratio, 3),
                     ),
                     (
-                        format!("{:.3}", m.wheel_hop.frequency_hz),
-                        format!("{:.3}", m.wheel_hop.damping_ratio),
+                        crate::fixed(m.wheel_hop.frequency_hz, 3),
+                        crate::fixed(m.wheel_hop.damping_ratio, 3),
                     ),
                 ),
                 None => (("—".into(), "—".into()), ("—".into(), "—".into())),
             };
             s += &format!(
-                "| {} | {:.2} | {} | {} | {} | {} | {} | {} |\n",
+                "| {} | {} | {} | {} | {} | {} | {} | {} |\n",
                 md(&d.design.name),
-                d.design.inertance,
+                crate::fixed(d.design.inertance, 2),
                 d.design
                     .pitch
                     .map_or("—".into(), |p| format!("{:.1}", p * 1e3)),

@@ -132,9 +132,53 @@ fn h2_rhs_abs(b: &[f64], m: usize) -> f64 {
 /// Routh's test: `true` when every root of `den` (ascending coefficients) is
 /// in the open left half-plane.
 pub fn is_hurwitz(den: &[f64]) -> bool {
+    // Routh's recurrence can overflow on coefficients near 1e300 (an
+    // inertance of 1e300 kg); the test is invariant under s = 2ᵉσ and a
+    // positive factor, so it is repeated on the balanced coefficients.
+    routh(den)
+        .unwrap_or_else(|| den.iter().all(|c| c.is_finite()) && routh(&balanced(den)) == Some(true))
+}
+
+/// `den` (ascending) under `s = 2ᵉσ` with `e` balancing the end
+/// coefficients, divided by a power of two so that the largest is near 1:
+/// exact, since only exponents change.
+fn balanced(den: &[f64]) -> Vec<f64> {
+    let n = den.len() - 1;
+    let log = |c: f64| c.abs().log2();
+    let e = if n > 0 && den[0] != 0.0 && den[n] != 0.0 {
+        ((log(den[0]) - log(den[n])) / n as f64).round() as i32
+    } else {
+        0
+    };
+    let top = den
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| **c != 0.0)
+        .map(|(k, c)| log(*c) + (e * k as i32) as f64)
+        .fold(f64::NEG_INFINITY, f64::max)
+        .round() as i32;
+    den.iter()
+        .enumerate()
+        .map(|(k, &c)| times_power_of_two(c, e * k as i32 - top))
+        .collect()
+}
+
+/// `x·2ᵖ` without overflow in the factor (steps of at most 2⁵⁰⁰).
+fn times_power_of_two(mut x: f64, mut p: i32) -> f64 {
+    while p != 0 {
+        let step = p.clamp(-500, 500);
+        x *= 2f64.powi(step);
+        p -= step;
+    }
+    x
+}
+
+/// Routh's test on `den` (ascending): `None` when an intermediate leaves the
+/// floating-point range, so that the answer says nothing.
+fn routh(den: &[f64]) -> Option<bool> {
     let n = den.len() - 1;
     if n > MAX_ORDER {
-        return false;
+        return Some(false);
     }
     let sign = den[n].signum();
     // Routh rows in descending powers, two at a time.
@@ -143,7 +187,7 @@ pub fn is_hurwitz(den: &[f64]) -> bool {
     for k in 0..=n {
         let v = den[n - k] * sign;
         if v <= 0.0 {
-            return false;
+            return Some(false);
         }
         if k % 2 == 0 {
             r0[k / 2] = v;
@@ -156,8 +200,11 @@ pub fn is_hurwitz(den: &[f64]) -> bool {
     let (mut older, mut newer) = (&mut r0, &mut r1);
     for row in 1..n {
         let pivot = newer[0];
-        if pivot <= 0.0 || !pivot.is_finite() {
-            return false;
+        if !pivot.is_finite() {
+            return None;
+        }
+        if pivot <= 0.0 {
+            return Some(false);
         }
         let ratio = older[0] / pivot;
         let len = (n - row) / 2 + 1;
@@ -168,7 +215,10 @@ pub fn is_hurwitz(den: &[f64]) -> bool {
         std::mem::swap(&mut older, &mut newer);
     }
     let r1 = newer;
-    r1[0] > 0.0 || n == 0
+    if !r1[0].is_finite() {
+        return None;
+    }
+    Some(r1[0] > 0.0 || n == 0)
 }
 
 /// `‖T‖₂² = (1/2π) ∫ |T(jω)|² dω` in closed form (python-control's

@@ -223,12 +223,18 @@ impl Poly<f64> {
         let groups = newton_groups(reduced.coeffs());
         // A group's roots start off by the neglected neighbours (a relative
         // 1e-12 or less): more Newton steps than for the whole polynomial.
-        let steps = if groups.len() == 1 { 3 } else { 8 };
+        // Their corrections are up to 2^-SPLIT_BITS relative, so a larger step
+        // is allowed than the 1e-3 that guards the whole polynomial's.
+        let (steps, guard) = if groups.len() == 1 {
+            (3, 1e-3)
+        } else {
+            (12, 0.1)
+        };
         for (lo, hi) in groups {
             let c = &reduced.coeffs()[lo..=hi];
             let scale = (c[0] / c[hi - lo]).abs().powf(1.0 / (hi - lo) as f64);
             for z in Poly::new(c.iter().copied()).balanced_roots(hi - lo)? {
-                roots.push(polish(&reduced, &dp, z, scale, steps));
+                roots.push(polish(&reduced, &dp, z, scale, (steps, guard)));
             }
         }
         roots.iter().all(|z| z.is_finite()).then_some(roots)
@@ -262,9 +268,15 @@ impl Poly<f64> {
 }
 
 /// Up to `steps` Newton steps on `p` from `z`, each kept only while it is a
-/// small correction against `|z|` or the group's modulus `scale` (a step
-/// that would jump to another root is refused).
-fn polish(p: &Poly, dp: &Poly, mut z: Complex64, scale: f64, steps: usize) -> Complex64 {
+/// correction below `guard` times `|z|` or the group's modulus `scale` (a
+/// step that would jump to another root is refused).
+fn polish(
+    p: &Poly,
+    dp: &Poly,
+    mut z: Complex64,
+    scale: f64,
+    (steps, guard): (usize, f64),
+) -> Complex64 {
     for _ in 0..steps {
         let f = p.eval_complex(z);
         let g = dp.eval_complex(z);
@@ -279,7 +291,7 @@ fn polish(p: &Poly, dp: &Poly, mut z: Complex64, scale: f64, steps: usize) -> Co
         } else {
             f.fdiv(g)
         };
-        if !step.is_finite() || step.norm() > 1e-3 * z.norm().max(scale) {
+        if !step.is_finite() || step.norm() > guard * z.norm().max(scale) {
             break;
         }
         z -= step;
@@ -293,8 +305,10 @@ fn polish(p: &Poly, dp: &Poly, mut z: Complex64, scale: f64, steps: usize) -> Co
 /// more than a factor `2^SPLIT_BITS`. One range `(0, n)` when the roots are
 /// of comparable size (the usual case: the whole polynomial, as before).
 fn newton_groups(c: &[f64]) -> Vec<(usize, usize)> {
-    /// Roots whose moduli differ by more than 2^40 ≈ 1e12 are solved apart.
-    const SPLIT_BITS: f64 = 40.0;
+    /// Roots whose moduli differ by more than 2^10 ≈ 1000 are solved apart:
+    /// each group's sub-polynomial then starts its roots within about 1e-3,
+    /// which Newton's method on the whole polynomial polishes to full precision.
+    const SPLIT_BITS: f64 = 10.0;
     let points: Vec<(usize, f64)> = c
         .iter()
         .enumerate()

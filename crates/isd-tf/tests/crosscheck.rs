@@ -1468,23 +1468,29 @@ proptest! {
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(500))]
 
-    /// Roots of every size at once (moduli log-uniform over 1e-150 – 1e4,
-    /// real or in conjugate pairs): each is recovered to 1e-9 relative from
+    /// Roots of every size at once (the largest up to 1e3, groups 10^2 –
+    /// 10^30 apart down to 1e-290, real or in conjugate pairs): each is recovered to 1e-9 relative from
     /// the expanded polynomial, where a single balanced companion matrix
     /// fails (the Newton polygon splits the groups).
     #[test]
     fn roots_of_widely_different_sizes_are_each_accurate(
-        groups in proptest::collection::vec((-150.0f64..4.0, 0.0f64..1.0, any::<bool>()), 2..5)
+        top in -2.0f64..3.0,
+        groups in proptest::collection::vec((2.0f64..30.0, 0.0f64..1.0, any::<bool>()), 2..5)
     ) {
-        // one root (or pair) per group, the groups at least 1e6 apart, so
-        // that the product's coefficients keep every root's digits
-        let mut exps: Vec<f64> = groups.iter().map(|g| g.0).collect();
-        exps.sort_by(f64::total_cmp);
-        prop_assume!(exps.windows(2).all(|w| w[1] - w[0] > 6.0));
+        // one root (or pair) per group, the largest 10^top, each next one
+        // 10^2 – 10^30 smaller, so that the product's coefficients keep
+        // every root's digits; groups stop before the product underflows
+        let mut e = top;
+        let mut product = 0.0;
         let mut want: Vec<Complex64> = Vec::new();
         let mut p = Poly::new([1.0]);
-        for (e, angle, pair) in &groups {
-            let r = 10f64.powf(*e);
+        for (gap, angle, pair) in &groups {
+            let r = 10f64.powf(e);
+            product += if *pair { 2.0 * e } else { e };
+            if product < -290.0 {
+                break;
+            }
+            e -= gap;
             if *pair {
                 let z = Complex64::from_polar(r, std::f64::consts::PI * (0.55 + 0.4 * angle));
                 p = &p * &Poly::new([z.norm_sqr(), -2.0 * z.re, 1.0]);
@@ -1494,8 +1500,9 @@ proptest! {
                 want.push(Complex64::new(-r, 0.0));
             }
         }
+        prop_assume!(want.len() >= 2);
         // every coefficient a normal number (no underflow in building the test)
-        prop_assume!(p.coeffs().iter().all(|c| c.abs() >= f64::MIN_POSITIVE));
+        prop_assume!(p.coeffs().iter().all(|c| c.abs() >= f64::MIN_POSITIVE && c.is_finite()));
         let got = p.roots().expect("roots");
         prop_assert_eq!(got.len(), want.len());
         for w in &want {

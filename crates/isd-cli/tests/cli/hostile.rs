@@ -639,3 +639,117 @@ fn endless_or_binary_spec_files_are_refused_with_bounded_memory() {
     assert_eq!(out.status.code(), Some(2));
     assert!(stderr(&out).contains("UTF-8"), "{}", stderr(&out));
 }
+
+/// A small tmpfs, mounted for the test where the machine lets it (root in a
+/// sandbox that permits mounts, as here and in CI); unmounted on drop.
+struct SmallDisk(tempfile::TempDir);
+
+impl SmallDisk {
+    fn mount(size: &str) -> Option<Self> {
+        let dir = tempfile::tempdir().ok()?;
+        let ok = Command::new("mount")
+            .args(["-t", "tmpfs", "-o", &format!("size={size}"), "tmpfs"])
+            .arg(dir.path())
+            .stderr(std::process::Stdio::null())
+            .status()
+            .is_ok_and(|s| s.success());
+        ok.then_some(SmallDisk(dir))
+    }
+
+    /// Fills the disk until `left` KiB remain.
+    fn fill(&self, left: u64) {
+        let out = Command::new("df")
+            .args(["--output=avail", "-k"])
+            .arg(self.0.path())
+            .output()
+            .unwrap();
+        let avail: u64 = String::from_utf8_lossy(&out.stdout)
+            .lines()
+            .last()
+            .unwrap()
+            .trim()
+            .parse()
+            .unwrap();
+        let bytes = vec![0u8; (avail.saturating_sub(left) * 1024) as usize];
+        let n = std::fs::read_dir(self.0.path()).map_or(0, |d| d.count());
+        let _ = std::fs::write(self.0.path().join(format!("filler-{n}")), bytes);
+    }
+}
+
+impl Drop for SmallDisk {
+    fn drop(&mut self) {
+        let _ = Command::new("umount").arg(self.0.path()).status();
+    }
+}
+
+#[test]
+fn a_full_disk_leaves_the_previous_files_as_they_were() {
+    let Some(disk) = SmallDisk::mount("3m") else {
+        eprintln!("skipped: this machine does not let the test mount a tmpfs");
+        return;
+    };
+    let dir = disk.0.path();
+    let report = dir.join("r");
+    let first = isd(&[
+        "report",
+        &spec("example-car.json"),
+        "--out",
+        report.to_str().unwrap(),
+    ]);
+    assert!(first.status.success(), "{}", stderr(&first));
+    let before: Vec<(std::path::PathBuf, Vec<u8>)> = std::fs::read_dir(&report)
+        .unwrap()
+        .map(|e| {
+            let p = e.unwrap().path();
+            let bytes = std::fs::read(&p).unwrap();
+            (p, bytes)
+        })
+        .collect();
+    let grid = dir.join("grid.csv");
+    std::fs::write(&grid, "previous\n").unwrap();
+    disk.fill(300);
+    // a larger report does not fit: nothing of it is written, the old one stays
+    let second = isd(&[
+        "report",
+        &spec("paper-2022.json"),
+        "--out",
+        report.to_str().unwrap(),
+    ]);
+    assert_eq!(second.status.code(), Some(1), "{}", stderr(&second));
+    assert!(
+        stderr(&second).contains("No space left"),
+        "{}",
+        stderr(&second)
+    );
+    for (p, bytes) in &before {
+        assert_eq!(
+            &std::fs::read(p).unwrap(),
+            bytes,
+            "{} is as it was",
+            p.display()
+        );
+    }
+    assert_eq!(std::fs::read_dir(&report).unwrap().count(), before.len());
+    assert!(temporaries(&report).is_empty());
+    // a sweep that does not fit leaves the previous file
+    let run = isd(&sweep_args(
+        &spec("paper-2022.json"),
+        "0.005:0.04:2000",
+        grid.to_str().unwrap(),
+    )
+    .into_iter()
+    .chain(["--force"])
+    .collect::<Vec<_>>());
+    assert_eq!(run.status.code(), Some(1), "{}", stderr(&run));
+    assert_eq!(std::fs::read_to_string(&grid).unwrap(), "previous\n");
+    assert!(temporaries(dir).is_empty(), "{:?}", temporaries(dir));
+    // and a document to stdout on the full disk fails loudly
+    disk.fill(0);
+    let file = std::fs::File::create(dir.join("tf.json")).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_isd"))
+        .args(["tf", &spec("paper-2022.json"), "--json"])
+        .stdout(file)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+}
