@@ -296,7 +296,8 @@ pub struct CrossingDoc {
     pub crossing_inertance: Option<f64>,
     /// Pitch at the crossing (m), `b·p²` held at the sweep's value.
     pub crossing_pitch: Option<f64>,
-    /// The measure's change at the sweep's 10 mm pitch (%).
+    /// The measure's change at the claim's smaller pitch (%): 10 mm in the
+    /// seed paper, whence the key's name.
     pub value_at_10mm_percent: Option<f64>,
     /// Every positive inertance where the measure equals the reference value (kg), ascending.
     pub all_crossings_inertance: Vec<f64>,
@@ -306,9 +307,13 @@ pub struct CrossingDoc {
     pub note: String,
 }
 
-/// The pitch-10 mm penalty by three measures.
+/// A paper's claimed pitch penalty checked by three measures.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PitchPenaltyDoc {
+    /// The pitch where the paper says the body acceleration is still below the reference (m).
+    pub claimed_below_at_pitch: f64,
+    /// The pitch where it says it is above (m).
+    pub claimed_above_at_pitch: f64,
     /// `b·p²` of the sweep (kg·m²).
     pub inertance_times_pitch_squared: f64,
     /// Step-response energy of the body acceleration after `t = 0⁺`.
@@ -414,7 +419,11 @@ fn crossings(num: &MultiPoly, den: &MultiPoly, level: f64, structural_zero: bool
 }
 
 /// The three crossings along the sweep; `reference` is the reference design.
-pub fn pitch_penalty(sweep: &PitchSweep, reference: &Design) -> Option<PitchPenaltyDoc> {
+pub fn pitch_penalty(
+    sweep: &PitchSweep,
+    reference: &Design,
+    claim: isd_spec::PitchPenalty,
+) -> Option<PitchPenaltyDoc> {
     let model = sweep.model;
     let reference_car = QuarterCar::new(
         &model.vehicle_for(reference),
@@ -426,8 +435,9 @@ pub fn pitch_penalty(sweep: &PitchSweep, reference: &Design) -> Option<PitchPena
             ..sweep.base
         })
         && model.vehicle_for(reference) == model.vehicle_for(sweep.design);
-    // b is expanded as b10·x, x of unit size across the sweep.
-    let b10 = sweep.inertance(0.01);
+    // b is expanded as b10·x, x of unit size across the sweep; b10 is the
+    // inertance at the claim's smaller pitch.
+    let b10 = sweep.inertance(claim.above_at);
     let scale = b10;
     let sym = sweep.symbolic(scale);
     let body = Output::BodyAcceleration;
@@ -447,6 +457,7 @@ pub fn pitch_penalty(sweep: &PitchSweep, reference: &Design) -> Option<PitchPena
         "positive real roots of N(b) − E_passive·D(b) = 0, with E(b) = N(b)/D(b) the exact step energy of the body \
          acceleration after t = 0⁺ (companion-matrix eigenvalues, Newton-polished)",
         pitch_of,
+        claim,
     );
 
     // ISO 2631-1 comfort: exact rational in b, squared.
@@ -465,6 +476,7 @@ pub fn pitch_penalty(sweep: &PitchSweep, reference: &Design) -> Option<PitchPena
         "positive real roots of N(b) − J_passive²·D(b) = 0, with J(b)² = N(b)/D(b) the exact squared Wk-weighted \
          r.m.s. body acceleration on the spec's road",
         pitch_of,
+        claim,
     );
 
     // Step peak: a supremum over time, not rational in b.
@@ -507,16 +519,22 @@ pub fn pitch_penalty(sweep: &PitchSweep, reference: &Design) -> Option<PitchPena
         roots,
         peak(&sweep.car(b10)).map(|v| change(v, peak_ref)),
         "the peak is a supremum over time, not a rational function of b: root of peak(b) − peak_passive by \
-         bisection to 1e-12 relative, bracketed by sign changes at pitches from 10 mm to 0.32 m (each value the \
-         exact modal peak)",
+         bisection to 1e-12 relative, bracketed by sign changes at pitches from the claim's smaller one to 32 times it \
+         (each value the exact modal peak)",
         pitch_of,
+        claim,
     );
-    let verdict = penalty_verdict(&[
-        ("step energy", &step_energy),
-        ("step peak", &step_peak),
-        (isd_tf::Measure::ComfortIso2631.name(), &comfort_iso2631),
-    ]);
+    let verdict = penalty_verdict(
+        &[
+            ("step energy", &step_energy),
+            ("step peak", &step_peak),
+            (isd_tf::Measure::ComfortIso2631.name(), &comfort_iso2631),
+        ],
+        claim,
+    );
     Some(PitchPenaltyDoc {
+        claimed_below_at_pitch: claim.below_at,
+        claimed_above_at_pitch: claim.above_at,
         inertance_times_pitch_squared: sweep.k,
         step_energy,
         step_peak,
@@ -530,17 +548,21 @@ fn crossing_doc(
     at_10mm: Option<f64>,
     method: &str,
     pitch_of: impl Fn(f64) -> f64,
+    claim: isd_spec::PitchPenalty,
 ) -> CrossingDoc {
     let first = roots.first().copied();
+    let (hi, lo) = (mm(claim.below_at), mm(claim.above_at));
     let note = match first {
         Some(b) => {
             let p = pitch_of(b) * 1e3;
-            let place = if p > 20.0 {
-                "above 20 mm: the measure is already above the passive value at the paper's 20 mm"
-            } else if p > 10.0 {
-                "between 20 and 10 mm, where the paper places the penalty"
+            let place = if p > claim.below_at * 1e3 {
+                format!(
+                    "above {hi} mm: the measure is already above the passive value at the paper's {hi} mm"
+                )
+            } else if p > claim.above_at * 1e3 {
+                format!("between {hi} and {lo} mm, where the paper places the penalty")
             } else {
-                "below 10 mm: the measure is still below the passive value at 10 mm"
+                format!("below {lo} mm: the measure is still below the passive value at {lo} mm")
             };
             format!("returns to the passive value at b = {b:.2} kg, pitch {p:.2} mm, {place}")
         }
@@ -556,10 +578,22 @@ fn crossing_doc(
     }
 }
 
-fn penalty_verdict(measures: &[(&str, &CrossingDoc)]) -> String {
+/// A pitch in millimetres for text: `20`, `12.5`.
+fn mm(pitch: f64) -> String {
+    crate::num(
+        format!("{:.6e}", pitch * 1e3)
+            .parse()
+            .unwrap_or(pitch * 1e3),
+    )
+}
+
+fn penalty_verdict(measures: &[(&str, &CrossingDoc)], claim: isd_spec::PitchPenalty) -> String {
     let agree: Vec<&str> = measures
         .iter()
-        .filter(|(_, c)| c.crossing_pitch.is_some_and(|p| p < 0.02 && p > 0.01))
+        .filter(|(_, c)| {
+            c.crossing_pitch
+                .is_some_and(|p| p < claim.below_at && p > claim.above_at)
+        })
         .map(|(n, _)| *n)
         .collect();
     let parts: Vec<String> = measures
@@ -569,15 +603,14 @@ fn penalty_verdict(measures: &[(&str, &CrossingDoc)]) -> String {
             None => format!("{n} never crosses"),
         })
         .collect();
+    let (hi, lo) = (mm(claim.below_at), mm(claim.above_at));
+    let said = format!(
+        "The paper's claim (acceleration below passive down to {hi} mm, above it at {lo} mm)"
+    );
     let head = if agree.is_empty() {
-        "The paper's claim (acceleration below passive down to 20 mm, above it at 10 mm) holds under none of \
-         the three measures"
-            .to_string()
+        format!("{said} holds under none of the three measures")
     } else {
-        format!(
-            "The paper's claim (acceleration below passive down to 20 mm, above it at 10 mm) holds under {}",
-            agree.join(" and ")
-        )
+        format!("{said} holds under {}", agree.join(" and "))
     };
     format!("{head}: {}.", parts.join("; "))
 }

@@ -514,8 +514,11 @@ pub fn report(model: &Model) -> Report {
                 .collect();
             let claims = paper::claims(model, p, k, &readings);
             let consistency = paper::consistency(model, p, &claims);
-            let penalty =
-                PitchSweep::new(model, p).and_then(|s| paper::pitch_penalty(&s, &model.designs[k]));
+            // Only where the paper claims a crossing, at its pitches.
+            let penalty = p.pitch_penalty.and_then(|claim| {
+                PitchSweep::new(model, p)
+                    .and_then(|s| paper::pitch_penalty(&s, &model.designs[k], claim))
+            });
             (claims, consistency, p.nominal.map(paper::nominal), penalty)
         }
         (Some(p), None) => {
@@ -1078,7 +1081,15 @@ fn pitch_figure(
 ) -> Option<Result<String, String>> {
     let sweep = PitchSweep::new(model, paper)?;
     let mm = |c: Curve| -> Curve { c.into_iter().map(|(p, y)| (p * 1e3, y)).collect() };
-    let curves = paper::pitch_curves(&sweep, reference, 0.005, 0.05, 181).map(mm);
+    // From half the sweep's smallest pitch to 1.25 times its largest.
+    let pitches: Vec<f64> = paper
+        .pitch_sweep
+        .iter()
+        .filter_map(|&i| model.designs[i].geometry.map(|g| g.pitch))
+        .collect();
+    let lo = 0.5 * pitches.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = 1.25 * pitches.iter().copied().fold(0.0, f64::max);
+    let curves = paper::pitch_curves(&sweep, reference, lo, hi, 181).map(mm);
     let pitch_of = |name: &str| -> Option<f64> {
         let d = model.design(name)?;
         paper
@@ -1417,9 +1428,10 @@ impl ReviewDoc {
             );
         }
         if let Some(p) = &self.pitch_penalty {
+            let lo = crate::num(p.claimed_above_at_pitch * 1e3);
             s += &format!(
-                "\n## The 10 mm acceleration penalty\n\nAlong the pitch sweep b = {:.4} kg·m² / p², where does the body acceleration return to the passive value?\n\n\
-                 | measure | crossing inertance kg | crossing pitch mm | change at 10 mm |\n|---|---:|---:|---:|\n",
+                "\n## The {lo} mm acceleration penalty\n\nAlong the pitch sweep b = {:.4} kg·m² / p², where does the body acceleration return to the passive value?\n\n\
+                 | measure | crossing inertance kg | crossing pitch mm | change at {lo} mm |\n|---|---:|---:|---:|\n",
                 p.inertance_times_pitch_squared
             );
             for (name, c) in [

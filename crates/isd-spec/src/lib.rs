@@ -24,12 +24,12 @@ mod raw;
 
 pub use model::{
     AddedMass, Claim, Defaults, Design, InerterGeometry, MAX_NETWORK_ELEMENTS, Model, Paper,
-    Report, ReportOptimise, Roles, Suspension,
+    PitchPenalty, Report, ReportOptimise, Roles, Suspension,
 };
 pub use raw::{
     ClaimSpec, DesignSpec, FlywheelShapeSpec, InerterLeaf, InerterSpec, NetworkSpec, NominalSpec,
-    PaperSpec, QuantitySpec, ReportOptimiseSpec, ReportSpec, RoadClassSpec, RoadSpec, Spec,
-    StepSpec, VehicleSpec,
+    PaperSpec, PitchPenaltySpec, QuantitySpec, ReportOptimiseSpec, ReportSpec, RoadClassSpec,
+    RoadSpec, Spec, StepSpec, VehicleSpec,
 };
 
 use std::fmt;

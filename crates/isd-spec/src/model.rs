@@ -72,6 +72,18 @@ pub struct Paper {
     pub pitch_sweep: Vec<usize>,
     /// Designs of the flywheel-mass sweep (same spring, damper, pitch, radius and shape).
     pub mass_sweep: Vec<usize>,
+    /// The claimed crossing along the pitch sweep, when the paper makes one.
+    pub pitch_penalty: Option<PitchPenalty>,
+}
+
+/// A paper's claimed crossing along its pitch sweep: the body acceleration
+/// is below the reference's at `below_at` and above it at `above_at`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PitchPenalty {
+    /// The larger pitch (m), where the paper says the inerter still helps.
+    pub below_at: f64,
+    /// The smaller pitch (m), where the paper says it hurts.
+    pub above_at: f64,
 }
 
 /// One claim of a paper.
@@ -779,12 +791,38 @@ impl ReportSpec {
                         ));
                     }
                 }
+                let pitch_penalty = match &p.pitch_penalty {
+                    None => None,
+                    Some(pp) => {
+                        let at = "report.paper.pitch_penalty.between";
+                        let [below_at, above_at] = pp.between;
+                        positive(&format!("{at}[0]"), below_at)?;
+                        positive(&format!("{at}[1]"), above_at)?;
+                        if below_at <= above_at {
+                            return Err((
+                                at.into(),
+                                format!(
+                                    "the first pitch must be the larger (got {below_at} ≤ {above_at})"
+                                ),
+                            ));
+                        }
+                        if pitch_sweep.is_empty() {
+                            return Err((
+                                at.into(),
+                                "needs the pitch sweep (report.paper.pitch_sweep) it is about"
+                                    .into(),
+                            ));
+                        }
+                        Some(PitchPenalty { below_at, above_at })
+                    }
+                };
                 Some(Paper {
                     title: p.title.clone(),
                     nominal,
                     claims,
                     pitch_sweep,
                     mass_sweep,
+                    pitch_penalty,
                 })
             }
         };

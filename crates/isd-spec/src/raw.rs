@@ -60,6 +60,19 @@ pub struct PaperSpec {
     /// Designs of the paper's flywheel-mass sweep (fixed pitch and radius).
     #[serde(default)]
     pub mass_sweep: Vec<String>,
+    /// The paper's claim about where, along the pitch sweep, the body
+    /// acceleration crosses the reference: checked when given.
+    #[serde(default)]
+    pub pitch_penalty: Option<PitchPenaltySpec>,
+}
+
+/// A claimed crossing along the pitch sweep: the body acceleration is below
+/// the reference's at the first pitch and above it at the second.
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(remote = "Self", deny_unknown_fields)]
+pub struct PitchPenaltySpec {
+    /// `[below_at, above_at]` pitches (m), the first larger: e.g. `[0.02, 0.01]`.
+    pub between: [f64; 2],
 }
 
 /// The paper's nominal ball screw.
@@ -314,6 +327,7 @@ objects_only!(
     Spec,
     ReportSpec,
     PaperSpec,
+    PitchPenaltySpec,
     NominalSpec,
     ClaimSpec,
     ReportOptimiseSpec,
