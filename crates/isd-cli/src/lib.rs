@@ -475,7 +475,8 @@ fn ball_screw(
             format!("designs[{index}].network.{}", n.leaf_paths()[leaf])
         }
     };
-    let Some((_, radius, shape)) = design.geometry.and_then(|g| g.flywheel) else {
+    let Some(isd_spec::Flywheel { radius, shape, .. }) = design.geometry.and_then(|g| g.flywheel)
+    else {
         return Err(usage(format!(
             "{flag}: {file}: {at} must give flywheel_mass and flywheel_radius to vary pitch and flywheel \
              mass (or use --inertance)"

@@ -25,7 +25,8 @@ pub use optimise::{
 };
 pub use paper::{ClaimDoc, ConsistencyDoc, CrossingDoc, NominalDoc, PitchPenaltyDoc};
 pub use review::{
-    PeakValued, PlotDoc, Report, ReviewDesign, ReviewDoc, SummaryDoc, Valued, report,
+    PeakValued, PlotDoc, Report, ReviewDesign, ReviewDoc, ReviewedDoc, RoadValues, StepValues,
+    SummaryDoc, SuspensionDoc, Valued, report,
 };
 pub use step::{StepDesign, StepDoc, step};
 pub use sweep::SweepFormat;
@@ -116,8 +117,8 @@ impl DesignInfo {
             added_unsprung_mass: Some(d.added_mass.unsprung).filter(|m| *m > 0.0),
             pitch: g.map(|g| g.pitch),
             flywheel_inertia: g.map(|g| g.flywheel_inertia),
-            flywheel_mass: g.and_then(|g| g.flywheel.map(|f| f.0)),
-            flywheel_radius: g.and_then(|g| g.flywheel.map(|f| f.1)),
+            flywheel_mass: g.and_then(|g| g.flywheel.map(|f| f.mass)),
+            flywheel_radius: g.and_then(|g| g.flywheel.map(|f| f.radius)),
         }
     }
 }

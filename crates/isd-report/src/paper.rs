@@ -248,7 +248,8 @@ pub struct NominalDoc {
 }
 
 /// Checks the nominal numbers `[pitch, mass, size, inertance]`.
-pub fn nominal([pitch, mass, size, stated]: [f64; 4]) -> NominalDoc {
+pub fn nominal(n: isd_spec::Nominal) -> NominalDoc {
+    let (pitch, mass, size, stated) = (n.pitch, n.flywheel_mass, n.flywheel_size, n.inertance);
     let b = |inertia: f64| ball_screw_inertance(pitch, inertia);
     let radius = b(0.5 * mass * size * size);
     let diameter = b(0.5 * mass * 0.25 * size * size);

@@ -89,10 +89,10 @@ pub struct ReviewDoc {
     pub reviewed: ReviewedDoc,
     /// The design changes are measured against; `null` when there is none.
     pub reference: Option<String>,
-    /// Road roughness κ (m³/cycle) and speed (m/s) of the r.m.s. measures.
-    pub road: [f64; 2],
-    /// Step height (m), window (s) and rise time (s).
-    pub step: [f64; 3],
+    /// The road of the r.m.s. measures.
+    pub road: RoadValues,
+    /// The road step.
+    pub step: StepValues,
     /// Summary and verdicts.
     pub summary: SummaryDoc,
     /// Every design.
@@ -116,6 +116,26 @@ pub struct ReviewDoc {
     pub plots: Vec<PlotDoc>,
     /// What could not be computed, and why.
     pub warnings: Vec<String>,
+}
+
+/// A white-velocity road.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct RoadValues {
+    /// Roughness κ (m³/cycle).
+    pub roughness: f64,
+    /// Speed (m/s).
+    pub speed: f64,
+}
+
+/// A road step.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct StepValues {
+    /// Height (m).
+    pub height: f64,
+    /// Window of the peaks (s).
+    pub duration: f64,
+    /// Rise time of the ramp (s); 0 for an ideal step.
+    pub rise_time: f64,
 }
 
 /// What a report reviewed, as the spec gave it (SI units).
@@ -195,11 +215,11 @@ impl ReviewedDoc {
                     isd_spec::Suspension::Network(n) => format!("{n:.6} (N/m, N·s/m, kg)"),
                 };
                 let ball_screw = d.geometry.map(|g| match g.flywheel {
-                    Some((mass, radius, _)) => format!(
+                    Some(f) => format!(
                         "pitch {} mm, flywheel {} kg, radius {} m",
                         round(g.pitch * 1e3),
-                        round(mass),
-                        round(radius)
+                        round(f.mass),
+                        round(f.radius)
                     ),
                     None => format!(
                         "pitch {} mm, flywheel inertia {} kg·m²",
@@ -630,8 +650,15 @@ pub fn report(model: &Model) -> Report {
         spec: model.name.clone(),
         reviewed: ReviewedDoc::of(model),
         reference: reference.map(|k| model.designs[k].name.clone()),
-        road: [model.road.roughness, model.road.speed],
-        step: [model.step.height, model.step.duration, model.step.rise_time],
+        road: RoadValues {
+            roughness: model.road.roughness,
+            speed: model.road.speed,
+        },
+        step: StepValues {
+            height: model.step.height,
+            duration: model.step.duration,
+            rise_time: model.step.rise_time,
+        },
         summary,
         designs,
         optimum,
@@ -1140,7 +1167,7 @@ fn mass_figure(
     let design = &model.designs[*paper.mass_sweep.first()?];
     let base = design.suspension.parallel()?;
     let g = design.geometry?;
-    let (_, radius, shape) = g.flywheel?;
+    let isd_spec::Flywheel { radius, shape, .. } = g.flywheel?;
     let vehicle = model.vehicle_for(design);
     let reference_car = QuarterCar::new(
         &model.vehicle_for(reference),
@@ -1163,7 +1190,7 @@ fn mass_figure(
             .mass_sweep
             .iter()
             .find(|&&i| model.designs[i].name == name)
-            .and_then(|&i| model.designs[i].geometry?.flywheel.map(|f| f.0))
+            .and_then(|&i| model.designs[i].geometry?.flywheel.map(|f| f.mass))
     };
     let panels = sweep_panels(
         "flywheel mass (kg)",

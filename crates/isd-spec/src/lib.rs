@@ -23,8 +23,8 @@ mod model;
 mod raw;
 
 pub use model::{
-    AddedMass, Claim, Defaults, Design, InerterGeometry, MAX_NETWORK_ELEMENTS, Model, Paper,
-    PitchPenalty, Report, ReportOptimise, Roles, Suspension,
+    AddedMass, Claim, Defaults, Design, Flywheel, InerterGeometry, MAX_NETWORK_ELEMENTS, Model,
+    Nominal, Paper, PitchPenalty, Report, ReportOptimise, Roles, Suspension,
 };
 pub use raw::{
     ClaimSpec, DesignSpec, FlywheelShapeSpec, InerterLeaf, InerterSpec, NetworkSpec, NominalSpec,

@@ -63,9 +63,8 @@ pub struct Report {
 pub struct Paper {
     /// Citation.
     pub title: String,
-    /// The stated ball screw: pitch (m), flywheel mass (kg), flywheel size
-    /// as stated (m), and the inertance stated to follow (kg).
-    pub nominal: Option<[f64; 4]>,
+    /// The stated ball screw and the inertance stated to follow.
+    pub nominal: Option<Nominal>,
     /// The claims.
     pub claims: Vec<Claim>,
     /// Designs of the pitch sweep (same spring, damper and flywheel inertia).
@@ -84,6 +83,30 @@ pub struct PitchPenalty {
     pub below_at: f64,
     /// The smaller pitch (m), where the paper says it hurts.
     pub above_at: f64,
+}
+
+/// A paper's stated ball screw and the inertance it says follows.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Nominal {
+    /// Screw pitch (m).
+    pub pitch: f64,
+    /// Flywheel mass (kg).
+    pub flywheel_mass: f64,
+    /// The flywheel's size as the paper states it (m): radius or diameter.
+    pub flywheel_size: f64,
+    /// The inertance the paper says follows (kg).
+    pub inertance: f64,
+}
+
+/// A flywheel given by its mass, radius and shape.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Flywheel {
+    /// Mass (kg).
+    pub mass: f64,
+    /// Radius (m).
+    pub radius: f64,
+    /// Mass distribution.
+    pub shape: FlywheelShape,
 }
 
 /// One claim of a paper.
@@ -221,8 +244,8 @@ pub struct InerterGeometry {
     pub pitch: f64,
     /// Flywheel moment of inertia (kg·m²).
     pub flywheel_inertia: f64,
-    /// Flywheel mass (kg) and radius (m), when given.
-    pub flywheel: Option<(f64, f64, FlywheelShape)>,
+    /// The flywheel's mass, radius and shape, when given (not only its inertia).
+    pub flywheel: Option<Flywheel>,
 }
 
 impl Model {
@@ -654,7 +677,14 @@ impl InerterSpec {
                     FlywheelShapeSpec::Disc => FlywheelShape::Disc,
                     FlywheelShapeSpec::Ring => FlywheelShape::Ring,
                 };
-                (shape.inertia(m, r), Some((m, r, shape)))
+                (
+                    shape.inertia(m, r),
+                    Some(Flywheel {
+                        mass: m,
+                        radius: r,
+                        shape,
+                    }),
+                )
             }
             (None, None, _) => {
                 return Err((
@@ -708,12 +738,18 @@ impl ReportSpec {
             Some(p) => {
                 let nominal = match &p.nominal {
                     None => None,
-                    Some(n) => Some([
-                        positive("report.paper.nominal.pitch", n.pitch)?,
-                        positive("report.paper.nominal.flywheel_mass", n.flywheel_mass)?,
-                        positive("report.paper.nominal.flywheel_size", n.flywheel_size)?,
-                        positive("report.paper.nominal.inertance", n.inertance)?,
-                    ]),
+                    Some(n) => Some(Nominal {
+                        pitch: positive("report.paper.nominal.pitch", n.pitch)?,
+                        flywheel_mass: positive(
+                            "report.paper.nominal.flywheel_mass",
+                            n.flywheel_mass,
+                        )?,
+                        flywheel_size: positive(
+                            "report.paper.nominal.flywheel_size",
+                            n.flywheel_size,
+                        )?,
+                        inertance: positive("report.paper.nominal.inertance", n.inertance)?,
+                    }),
                 };
                 let mut claims = Vec::with_capacity(p.claims.len());
                 let mut ids = std::collections::HashSet::with_capacity(p.claims.len());
@@ -781,7 +817,7 @@ impl ReportSpec {
                 let mass_sweep = sweep("mass_sweep", &p.mass_sweep, &|a, b| {
                     parallel_same(a, b)
                         && matches!((a.geometry, b.geometry), (Some(x), Some(y))
-                            if x.pitch == y.pitch && matches!((x.flywheel, y.flywheel), (Some(f), Some(g)) if f.1 == g.1 && f.2 == g.2))
+                            if x.pitch == y.pitch && matches!((x.flywheel, y.flywheel), (Some(f), Some(g)) if f.radius == g.radius && f.shape == g.shape))
                 })?;
                 if let Some(&k) = mass_sweep.first() {
                     if designs[k].geometry.and_then(|g| g.flywheel).is_none() {
