@@ -266,6 +266,65 @@ mod tests {
         ));
     }
 
+    /// Memory is one block of points whatever the grid's shape: a single
+    /// pitch row of 200 000 masses arrives in blocks of at most
+    /// `BLOCK_POINTS` points, in order (it was one 200 000-point row).
+    #[test]
+    fn sweep_blocks_are_bounded_whatever_the_shape() {
+        let v = Vehicle {
+            sprung_mass: 250.0,
+            unsprung_mass: 35.0,
+            tyre_stiffness: 150e3,
+            tyre_damping: 0.0,
+        };
+        let d = ParallelIsd {
+            spring: 5e4,
+            damper: 3e3,
+            inertance: 0.0,
+        };
+        for (pitches, masses) in [(1, 200_000), (200_000, 1), (450, 450)] {
+            let s = Sweep::new(
+                &v,
+                &d.network(),
+                ParallelIsd::INERTER,
+                (0.05, FlywheelShape::Disc),
+                &Road::SMITH_WANG,
+                (
+                    Range {
+                        min: 0.01,
+                        max: 0.04,
+                        points: pitches,
+                    },
+                    Range {
+                        min: 0.5,
+                        max: 2.0,
+                        points: masses,
+                    },
+                ),
+            )
+            .unwrap();
+            let (mut seen, mut largest, mut last) = (0, 0, 0);
+            s.run(
+                |out, p| out.push_str(&format!("{}\n", p.inertance)),
+                |block, done| {
+                    let rows: usize = block.iter().map(|t| t.lines().count()).sum();
+                    largest = largest.max(rows);
+                    seen += rows;
+                    assert_eq!(done, seen);
+                    assert!(done > last);
+                    last = done;
+                    Ok::<(), ()>(())
+                },
+            )
+            .unwrap();
+            assert_eq!(seen, pitches * masses);
+            assert!(
+                largest <= BLOCK_POINTS,
+                "{pitches}×{masses}: a block of {largest} points"
+            );
+        }
+    }
+
     #[test]
     fn sweep_points_equal_the_numeric_closed_form() {
         for ct in [0.0, 1500.0] {
