@@ -361,7 +361,7 @@ pub fn run(cli: Cli) -> Result<String, Failure> {
             } else if b.csv {
                 // CSV stays data; what is missing is said on stderr
                 for w in &doc.warnings {
-                    warn(w);
+                    warn(&w.to_string());
                 }
                 doc.to_csv()
             } else {

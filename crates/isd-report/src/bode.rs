@@ -71,7 +71,7 @@ pub struct BodeDoc {
     pub designs: Vec<BodeDesign>,
     /// Where a value is `null` (a transmission zero exactly on a grid
     /// frequency: −∞ dB, undefined phase).
-    pub warnings: Vec<String>,
+    pub warnings: Vec<crate::Warning>,
 }
 
 /// The outputs `bode` reports, in column order.
@@ -97,11 +97,9 @@ pub fn bode(model: &Model, grid: &FrequencyGrid) -> BodeDoc {
                 for &f in &freqs {
                     let p = BodePoint::from_gain(tf.eval_jw(TAU * f));
                     if !p.magnitude_db.is_finite() {
-                        warnings.push(format!(
-                            "design {:?}: {} has a transmission zero at {f} Hz: magnitude and phase are null there",
-                            d.name,
+                        warnings.push(crate::Warning::about(&d.name, format!("{} has a transmission zero at {f} Hz: magnitude and phase are null there",
                             o.name()
-                        ));
+                        )));
                     }
                     let finite = p.magnitude_db.is_finite();
                     r.magnitude_db.push(finite.then_some(p.magnitude_db));

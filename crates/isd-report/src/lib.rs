@@ -34,6 +34,67 @@ pub use tf::{ModeDoc, ModesDoc, TfDesign, TfDoc, TfPair, tf};
 
 use isd_spec::{Design, Suspension};
 
+/// A warning: what could not be computed or is unbounded, and about which
+/// designs. Typed so that it is grouped and rendered once, in each format
+/// (text, markdown, JSON as its text), never parsed back from a string.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Warning {
+    /// The designs it is about (none: the whole document).
+    pub designs: Vec<String>,
+    /// What is wrong, without the designs: `comfort is unbounded: …`.
+    pub message: String,
+}
+
+impl Warning {
+    /// A warning about one design.
+    pub fn about(design: &str, message: String) -> Self {
+        Self {
+            designs: vec![design.to_string()],
+            message,
+        }
+    }
+
+    /// A warning about the whole document.
+    pub fn general(message: String) -> Self {
+        Self {
+            designs: Vec::new(),
+            message,
+        }
+    }
+
+    /// Warnings with the same message as one, listing their designs, in
+    /// order of first appearance.
+    pub fn grouped(warnings: Vec<Warning>) -> Vec<Warning> {
+        let mut out: Vec<Warning> = Vec::new();
+        for w in warnings {
+            match out.iter_mut().find(|o| o.message == w.message) {
+                Some(o) => o.designs.extend(w.designs),
+                None => out.push(w),
+            }
+        }
+        out
+    }
+}
+
+impl std::fmt::Display for Warning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match &self.designs[..] {
+            [] => f.write_str(&self.message),
+            [one] => write!(f, "design {one:?}: {}", self.message),
+            many => {
+                let names: Vec<String> = many.iter().map(|d| format!("{d:?}")).collect();
+                write!(f, "designs {}: {}", names.join(", "), self.message)
+            }
+        }
+    }
+}
+
+impl Serialize for Warning {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_str(self)
+    }
+}
+
 /// A number for people, in bounded digits: as written where that is short,
 /// in exponent form for very large or small magnitudes (`1e308`, not 309 digits).
 pub(crate) fn num(v: f64) -> String {

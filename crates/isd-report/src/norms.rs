@@ -24,7 +24,7 @@ pub struct NormsDoc {
     pub designs: Vec<NormsDesign>,
     /// Why a measure is `null`, or how few of its digits are right, one
     /// line per case.
-    pub warnings: Vec<String>,
+    pub warnings: Vec<crate::Warning>,
 }
 
 /// The measures of one design.
@@ -96,11 +96,9 @@ pub fn norms(model: &Model, band: Option<(f64, f64)>) -> NormsDoc {
                 let (value, bound) = match value {
                     Ok(Some(v)) => v,
                     Ok(None) => {
-                        warnings.push(format!(
-                            "design {:?}: band-limited {} not computed: repeated poles (no closed form is attempted)",
-                            d.name,
+                        warnings.push(crate::Warning::about(&d.name, format!("band-limited {} not computed: repeated poles (no closed form is attempted)",
                             m.name()
-                        ));
+                        )));
                         return None;
                     }
                     Err(why) => {
@@ -110,7 +108,7 @@ pub fn norms(model: &Model, band: Option<(f64, f64)>) -> NormsDoc {
                         } else {
                             "not computed"
                         };
-                        warnings.push(format!("design {:?}: {} {status}: {why}{}", d.name, m.name(), advice(m, why)));
+                        warnings.push(crate::Warning::about(&d.name, format!("{} {status}: {why}{}", m.name(), advice(m, why))));
                         return None;
                     }
                 };
@@ -118,20 +116,16 @@ pub fn norms(model: &Model, band: Option<(f64, f64)>) -> NormsDoc {
                 // with none is withheld.
                 match bound {
                     Some(bound) if bound >= 1.0 => {
-                        warnings.push(format!(
-                            "design {:?}: {} not computed: its H2 system is too ill-conditioned for double precision \
+                        warnings.push(crate::Warning::about(&d.name, format!("{} not computed: its H2 system is too ill-conditioned for double precision \
                              (relative error bound {bound:.1e}; modes decades apart in frequency, some nearly undamped)",
-                            d.name,
                             m.name()
-                        ));
+                        )));
                         None
                     }
                     Some(bound) if bound > ILL_CONDITIONED => {
-                        warnings.push(format!(
-                            "design {:?}: {} is ill-conditioned: expect a relative error up to {bound:.0e}",
-                            d.name,
+                        warnings.push(crate::Warning::about(&d.name, format!("{} is ill-conditioned: expect a relative error up to {bound:.0e}",
                             m.name()
-                        ));
+                        )));
                         Some(value)
                     }
                     _ => Some(value),
@@ -154,7 +148,7 @@ pub fn norms(model: &Model, band: Option<(f64, f64)>) -> NormsDoc {
                                     .to_string(),
                                 other => other.to_string(),
                             };
-                            warnings.push(format!("design {:?}: H∞ peak of {} {status}: {why}", d.name, o.name()));
+                            warnings.push(crate::Warning::about(&d.name, format!("H∞ peak of {} {status}: {why}", o.name())));
                             HinfDoc { gain: None, frequency_hz: None }
                         }
                     };

@@ -7,7 +7,7 @@ use crate::paper::{
     self, ClaimDoc, ConsistencyDoc, Curve, NominalDoc, PitchPenaltyDoc, PitchSweep, Readings,
 };
 use crate::plots::{self, Panel, Series};
-use crate::{DesignInfo, ModesDoc, OptimiseDoc};
+use crate::{DesignInfo, ModesDoc, OptimiseDoc, Warning};
 use isd_spec::{Design, Model, Paper};
 use isd_tf::{Measure, Output, QuarterCar, StepInput, ball_screw_inertance};
 use serde::Serialize;
@@ -115,7 +115,7 @@ pub struct ReviewDoc {
     /// The figures.
     pub plots: Vec<PlotDoc>,
     /// What could not be computed, and why.
-    pub warnings: Vec<String>,
+    pub warnings: Vec<Warning>,
 }
 
 /// A white-velocity road.
@@ -429,7 +429,7 @@ pub fn report(model: &Model) -> Report {
     let norms = crate::norms(model, None);
     let steps = crate::step(model);
     let tfs = crate::tf(model);
-    let mut warnings: Vec<String> = norms.warnings.clone();
+    let mut warnings: Vec<Warning> = norms.warnings.clone();
     warnings.extend(steps.warnings.iter().cloned());
     warnings.extend(tfs.warnings.iter().cloned());
     let reference = model.report.reference;
@@ -519,7 +519,7 @@ pub fn report(model: &Model) -> Report {
         match study.run() {
             Ok(result) => Some(crate::optimise(&result)),
             Err(e) => {
-                warnings.push(format!("optimise {:?}: {e}", design.name));
+                warnings.push(Warning::about(&design.name, format!("optimise: {e}")));
                 None
             }
         }
@@ -542,7 +542,9 @@ pub fn report(model: &Model) -> Report {
             (claims, consistency, p.nominal.map(paper::nominal), penalty)
         }
         (Some(p), None) => {
-            warnings.push("the paper's claims need a reference design (report.reference)".into());
+            warnings.push(Warning::general(
+                "the paper's claims need a reference design (report.reference)".into(),
+            ));
             (Vec::new(), Vec::new(), p.nominal.map(paper::nominal), None)
         }
         _ => (Vec::new(), Vec::new(), None, None),
@@ -562,12 +564,12 @@ pub fn report(model: &Model) -> Report {
     let mut add = |file: String,
                    title: String,
                    svg: Result<String, String>,
-                   warnings: &mut Vec<String>| match svg {
+                   warnings: &mut Vec<Warning>| match svg {
         Ok(svg) => {
             files.push((file.clone(), svg));
             plots_made.push(PlotDoc { file, title });
         }
-        Err(e) => warnings.push(format!("figure {file} not drawn: {e}")),
+        Err(e) => warnings.push(Warning::general(format!("figure {file} not drawn: {e}"))),
     };
     if let Some(k) = reference {
         let cars: Vec<(&Design, QuarterCar)> = model.quarter_cars().collect();
@@ -645,7 +647,7 @@ pub fn report(model: &Model) -> Report {
             ),
         );
     }
-    let warnings = grouped(warnings);
+    let warnings = Warning::grouped(warnings);
     let doc = ReviewDoc {
         spec: model.name.clone(),
         reviewed: ReviewedDoc::of(model),
@@ -683,37 +685,6 @@ pub fn report(model: &Model) -> Report {
     );
     files.insert(0, ("report.md".into(), doc.to_markdown()));
     Report { doc, files }
-}
-
-/// Warnings that differ only in the design they name, as one line listing the designs.
-fn grouped(warnings: Vec<String>) -> Vec<String> {
-    let mut out: Vec<(String, Vec<String>)> = Vec::new();
-    for w in warnings {
-        let (design, rest) = match w
-            .strip_prefix("design \"")
-            .and_then(|r| r.split_once("\": "))
-        {
-            Some((d, rest)) => (Some(d.to_string()), rest.to_string()),
-            None => (None, w.clone()),
-        };
-        match out.iter_mut().find(|(r, _)| *r == rest) {
-            Some((_, ds)) => ds.extend(design),
-            None => out.push((rest, design.into_iter().collect())),
-        }
-    }
-    out.into_iter()
-        .map(|(rest, ds)| match ds.len() {
-            0 => rest,
-            1 => format!("design {:?}: {rest}", ds[0]),
-            _ => format!(
-                "designs {}: {rest}",
-                ds.iter()
-                    .map(|d| format!("{d:?}"))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            ),
-        })
-        .collect()
 }
 
 fn summary(
@@ -1495,7 +1466,7 @@ impl ReviewDoc {
         if !self.warnings.is_empty() {
             s += "\n## Warnings\n\n";
             for w in &self.warnings {
-                s += &format!("- {}\n", md(w));
+                s += &format!("- {}\n", md(&w.to_string()));
             }
         }
         s

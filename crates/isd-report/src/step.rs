@@ -19,7 +19,7 @@ pub struct StepDoc {
     /// One entry per design, in spec order.
     pub designs: Vec<StepDesign>,
     /// Why a value is `null`.
-    pub warnings: Vec<String>,
+    pub warnings: Vec<crate::Warning>,
 }
 
 /// Peaks of one design: sup |·| over (0, T], with the time attained.
@@ -55,9 +55,9 @@ pub fn step(model: &Model) -> StepDoc {
             let peaks = match car.step_peaks(&model.step) {
                 Ok(p) => Some(p),
                 Err(e) => {
-                    warnings.push(format!(
-                        "design {:?}: step response not computed: {e}",
-                        d.name
+                    warnings.push(crate::Warning::about(
+                        &d.name,
+                        format!("step response not computed: {e}"),
                     ));
                     None
                 }

@@ -88,7 +88,7 @@ pub struct TfDoc {
     /// One entry per design.
     pub designs: Vec<TfDesign>,
     /// Why a value is `null`.
-    pub warnings: Vec<String>,
+    pub warnings: Vec<crate::Warning>,
 }
 
 /// Computes the `tf` document.
@@ -104,9 +104,9 @@ pub fn tf(model: &Model) -> TfDoc {
                 } else {
                     "the characteristic polynomial's coefficients exceed the floating-point range"
                 };
-                warnings.push(format!(
-                    "design {:?}: the poles could not be computed: {why}",
-                    d.name
+                warnings.push(crate::Warning::about(
+                    &d.name,
+                    format!("the poles could not be computed: {why}"),
                 ));
             }
             TfDesign {

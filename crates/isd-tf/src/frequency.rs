@@ -2,7 +2,7 @@
 //! peak of a transfer function (largest gain and where), and the r.m.s. of
 //! an output on a white-velocity road restricted to a frequency band.
 
-use crate::h2::{Road, Unbounded, is_hurwitz};
+use crate::h2::{Road, Unbounded, stability};
 use crate::poly::Poly;
 use crate::tf::Tf;
 use num_complex::Complex64;
@@ -60,9 +60,7 @@ pub fn hinf_peak(tf: &Tf) -> Result<HinfPeak, Unbounded> {
     if dn > dd {
         return Err(Unbounded::Improper);
     }
-    if !is_hurwitz(tf.den.coeffs()) {
-        return Err(Unbounded::NotAsymptoticallyStable);
-    }
+    stability(tf.den.coeffs())?;
     let gain = |x: f64| tf.eval_jw(x.max(0.0).sqrt()).norm();
     let (a, b) = (magnitude_squared(&tf.num), magnitude_squared(&tf.den));
     let c = &(&a.derivative() * &b) - &(&a * &b.derivative());
@@ -151,9 +149,7 @@ pub fn band_h2_squared(tf: &Tf, omega_lo: f64, omega_hi: f64) -> Result<Option<f
     if dn > dd {
         return Err(Unbounded::Improper);
     }
-    if !is_hurwitz(tf.den.coeffs()) {
-        return Err(Unbounded::NotAsymptoticallyStable);
-    }
+    stability(tf.den.coeffs())?;
     let Some(poles) = tf.den.roots() else {
         return Ok(None);
     };

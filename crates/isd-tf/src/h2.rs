@@ -132,11 +132,41 @@ fn h2_rhs_abs(b: &[f64], m: usize) -> f64 {
 /// Routh's test: `true` when every root of `den` (ascending coefficients) is
 /// in the open left half-plane.
 pub fn is_hurwitz(den: &[f64]) -> bool {
-    // Routh's recurrence can overflow on coefficients near 1e300 (an
-    // inertance of 1e300 kg); the test is invariant under s = 2ᵉσ and a
-    // positive factor, so it is repeated on the balanced coefficients.
-    routh(den)
-        .unwrap_or_else(|| den.iter().all(|c| c.is_finite()) && routh(&balanced(den)) == Some(true))
+    hurwitz(den) == Some(true)
+}
+
+/// Routh's test that tells when double precision cannot decide: `None` when
+/// a pivot is lost to cancellation (its sign is below the rounding of the
+/// terms it comes from) or leaves the floating-point range even after
+/// balancing — an inertance of 1e300 kg beside 1e5 N/m springs, say.
+pub fn hurwitz(den: &[f64]) -> Option<bool> {
+    if den.iter().any(|c| !c.is_finite()) {
+        return None;
+    }
+    // The test is invariant under s = 2ᵉσ and a positive factor: where the
+    // recurrence overflows, it is repeated on the balanced coefficients.
+    match routh(den) {
+        Err(Lost::Range) => routh(&balanced(den)).ok(),
+        r => r.ok(),
+    }
+}
+
+/// `Ok` for a Hurwitz denominator; not asymptotically stable, or
+/// numerically singular where double precision cannot decide.
+pub(crate) fn stability(den: &[f64]) -> Result<(), Unbounded> {
+    match hurwitz(den) {
+        Some(true) => Ok(()),
+        Some(false) => Err(Unbounded::NotAsymptoticallyStable),
+        None => Err(Unbounded::NumericallySingular),
+    }
+}
+
+/// Why Routh's recurrence could not decide.
+enum Lost {
+    /// An intermediate left the floating-point range.
+    Range,
+    /// A pivot cancelled below its rounding error.
+    Digits,
 }
 
 /// `den` (ascending) under `s = 2ᵉσ` with `e` balancing the end
@@ -173,12 +203,11 @@ fn times_power_of_two(mut x: f64, mut p: i32) -> f64 {
     x
 }
 
-/// Routh's test on `den` (ascending): `None` when an intermediate leaves the
-/// floating-point range, so that the answer says nothing.
-fn routh(den: &[f64]) -> Option<bool> {
+/// Routh's test on `den` (ascending), or why it cannot decide.
+fn routh(den: &[f64]) -> Result<bool, Lost> {
     let n = den.len() - 1;
     if n > MAX_ORDER {
-        return Some(false);
+        return Ok(false);
     }
     let sign = den[n].signum();
     // Routh rows in descending powers, two at a time.
@@ -187,7 +216,7 @@ fn routh(den: &[f64]) -> Option<bool> {
     for k in 0..=n {
         let v = den[n - k] * sign;
         if v <= 0.0 {
-            return Some(false);
+            return Ok(false);
         }
         if k % 2 == 0 {
             r0[k / 2] = v;
@@ -201,13 +230,20 @@ fn routh(den: &[f64]) -> Option<bool> {
     for row in 1..n {
         let pivot = newer[0];
         if !pivot.is_finite() {
-            return None;
+            return Err(Lost::Range);
         }
         if pivot <= 0.0 {
-            return Some(false);
+            return Ok(false);
         }
         let ratio = older[0] / pivot;
         let len = (n - row) / 2 + 1;
+        // The next pivot, and whether its sign survives the rounding of
+        // the two terms it is the difference of.
+        let (a, b) = (older[1], ratio * newer[1]);
+        let next = a - b;
+        if (a != 0.0 || b != 0.0) && next.abs() <= 64.0 * f64::EPSILON * (a.abs() + b.abs()) {
+            return Err(Lost::Digits);
+        }
         for i in 0..len {
             older[i] = older[i + 1] - ratio * newer[i + 1];
         }
@@ -216,9 +252,9 @@ fn routh(den: &[f64]) -> Option<bool> {
     }
     let r1 = newer;
     if !r1[0].is_finite() {
-        return None;
+        return Err(Lost::Range);
     }
-    Some(r1[0] > 0.0 || n == 0)
+    Ok(r1[0] > 0.0 || n == 0)
 }
 
 /// `‖T‖₂² = (1/2π) ∫ |T(jω)|² dω` in closed form (python-control's
@@ -284,9 +320,8 @@ impl H2Solver {
         if n > MAX_ORDER {
             return Err(Unbounded::OrderTooHigh);
         }
-        if !is_hurwitz(a) {
-            return Err(Unbounded::NotAsymptoticallyStable);
-        }
+        // Where Routh's test loses its digits, neither answer can be shown.
+        stability(a)?;
         let w0 = pow2_root(a[0] / a[n], n);
         let lead = a[n] * w0.powi(n as i32);
         let mut scaled = [0.0; MAX_ORDER + 1];

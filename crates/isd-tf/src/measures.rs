@@ -1,6 +1,6 @@
 //! The r.m.s. performance measures of Smith & Wang (2004) for a random road.
 
-use crate::h2::{H2Solver, Road, Unbounded, h2_squared, h2_squared_rational, is_hurwitz};
+use crate::h2::{H2Solver, Road, Unbounded, h2_squared, h2_squared_rational, stability};
 use crate::iso::wk;
 use crate::multipoly::{MultiPoly, Rational};
 use crate::quarter_car::{Output, QuarterCar};
@@ -158,9 +158,7 @@ impl QuarterCar {
         {
             return Err(Unbounded::Overflow);
         }
-        if !is_hurwitz(self.characteristic().coeffs()) {
-            return Err(Unbounded::NotAsymptoticallyStable);
-        }
+        stability(self.characteristic().coeffs())?;
         let solver = H2Solver::new(&tf.den).map_err(|e| match e {
             Unbounded::NotAsymptoticallyStable => Unbounded::NumericallySingular,
             e => e,
