@@ -485,6 +485,20 @@ fn measures_beyond_the_range_say_so_and_bands_may_reach_infinity() {
             && !warnings.contains("not asymptotically stable"),
         "{warnings}"
     );
+    // an inertance of 1e300 kg: Routh's test cannot decide, and says so
+    let heavy = write(
+        dir.path(),
+        "heavy.json",
+        &min_with(
+            r#"{"name":"p","spring":50000,"damper":3000,"inerter":{"inertance":1e300}}"#,
+            "",
+        ),
+    );
+    let warnings = json(&["norms", &heavy, "--json"])["warnings"].to_string();
+    assert!(
+        warnings.contains("not computed") && !warnings.contains("not asymptotically stable"),
+        "{warnings}"
+    );
     // order above the H2 solver's limit: not computed, not "unbounded"
     let branches: Vec<String> = (0..14)
         .map(|i| {
