@@ -271,12 +271,7 @@ mod tests {
     /// `BLOCK_POINTS` points, in order (it was one 200 000-point row).
     #[test]
     fn sweep_blocks_are_bounded_whatever_the_shape() {
-        let v = Vehicle {
-            sprung_mass: 250.0,
-            unsprung_mass: 35.0,
-            tyre_stiffness: 150e3,
-            tyre_damping: 0.0,
-        };
+        let v = Vehicle::SMITH_WANG;
         let d = ParallelIsd {
             spring: 5e4,
             damper: 3e3,

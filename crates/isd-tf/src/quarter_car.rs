@@ -19,6 +19,16 @@ pub struct Vehicle {
     pub tyre_damping: f64,
 }
 
+impl Vehicle {
+    /// Smith & Wang's (2004) quarter car: 250 kg, 35 kg, 150 kN/m, no tyre damping.
+    pub const SMITH_WANG: Vehicle = Vehicle {
+        sprung_mass: 250.0,
+        unsprung_mass: 35.0,
+        tyre_stiffness: 150e3,
+        tyre_damping: 0.0,
+    };
+}
+
 /// A response of the quarter car to the road displacement `z_r`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Output {
