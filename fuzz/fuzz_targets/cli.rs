@@ -64,6 +64,9 @@ fuzz_target!(|data: &[u8]| {
             return;
         }
     }
+    if args.get(1) == Some(&"init") && args.iter().skip(2).any(|a| !a.starts_with('-') && *a != out_file) {
+        return;
+    }
     let small = match args.get(1) {
         Some(&"sweep") => count(after(&args, "--pitch")).saturating_mul(count(after(&args, "--mass"))) <= 400,
         Some(&"pareto") => after(&args, "--points").and_then(|p| p.parse::<usize>().ok()).is_some_and(|p| p <= 3),

@@ -39,7 +39,22 @@ enum Command {
     Pareto(ParetoArgs),
     /// Print the JSON Schema of spec files.
     Schema,
+    /// Write a starting spec for your own car (the example car: edit its vehicle and designs).
+    Init(InitArgs),
 }
+
+#[derive(Args)]
+struct InitArgs {
+    /// The spec file to write.
+    file: PathBuf,
+    /// Replace the file if it exists.
+    #[arg(long)]
+    force: bool,
+}
+
+/// The starting spec `isd init` writes: `specs/example-car.json`, which a
+/// test keeps valid and its report current.
+const TEMPLATE: &str = include_str!("../../../specs/example-car.json");
 
 #[derive(Args)]
 struct ReportArgs {
@@ -422,6 +437,21 @@ pub fn run(cli: Cli) -> Result<String, Failure> {
             }
         }
         Command::Schema => json(&isd_spec::schema()),
+        Command::Init(a) => {
+            if !a.force && std::fs::symlink_metadata(&a.file).is_ok() {
+                return Err(usage(format!(
+                    "{} exists: choose another name, or --force to replace it",
+                    a.file.display()
+                )));
+            }
+            output::OutputFile::new(&a.file, &[], "FILE")?
+                .write(|w| w.write_all(TEMPLATE.as_bytes()))?;
+            let f = a.file.display();
+            format!(
+                "wrote {f}: the example car (400/45 kg, ISO 8608 class C road, four designs); edit its vehicle \
+                 and designs, then run\n  isd norms {f}\n  isd step {f}\n  isd report {f} --out report\n"
+            )
+        }
     })
 }
 

@@ -3,6 +3,7 @@
 
 mod bode;
 mod hostile;
+mod init;
 mod large;
 mod network;
 mod norms;
