@@ -99,7 +99,7 @@ pub fn tf(model: &Model) -> TfDoc {
         .map(|(d, car)| {
             let modes = car.modes();
             if modes.is_none() {
-                let why = if car.characteristic().coeffs().iter().all(|c| c.is_finite()) {
+                let why = if !car.characteristic().overflows() {
                     "the eigenvalue iteration did not converge"
                 } else {
                     "the characteristic polynomial's coefficients exceed the floating-point range"

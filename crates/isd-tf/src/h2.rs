@@ -308,7 +308,7 @@ impl H2Solver {
     pub fn new(den: &Poly) -> Result<Self, Unbounded> {
         let a = den.coeffs();
         // Coefficients beyond the range (a spring of 1e308 N/m) say nothing of stability.
-        if a.iter().any(|c| !c.is_finite()) {
+        if den.overflows() {
             return Err(Unbounded::Overflow);
         }
         let Some(n) = den.degree() else {

@@ -150,12 +150,7 @@ impl QuarterCar {
         if measure.weighting().is_none() {
             return Ok((H2Solver::new(&tf.den)?, tf));
         }
-        if self
-            .characteristic()
-            .coeffs()
-            .iter()
-            .any(|c| !c.is_finite())
-        {
+        if self.characteristic().overflows() {
             return Err(Unbounded::Overflow);
         }
         stability(self.characteristic().coeffs())?;

@@ -194,6 +194,12 @@ impl<R: Ring> Neg for &Poly<R> {
 }
 
 impl Poly<f64> {
+    /// `true` when a coefficient is beyond the floating-point range (`inf`
+    /// or NaN from parameters near 1e308): nothing computed from it means anything.
+    pub fn overflows(&self) -> bool {
+        self.coeffs.iter().any(|c| !c.is_finite())
+    }
+
     /// All complex roots, from the eigenvalues of the balanced companion
     /// matrix (faer), each polished by Newton's method on the polynomial.
     ///

@@ -155,7 +155,7 @@ impl QuarterCar {
         input: &StepInput,
     ) -> Result<StepResponse, StepError> {
         let delta = self.characteristic();
-        if delta.coeffs().iter().any(|c| !c.is_finite()) {
+        if delta.overflows() {
             return Err(StepError::Overflow);
         }
         let roots = delta.roots().ok_or(StepError::NoPoles)?;

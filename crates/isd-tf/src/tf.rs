@@ -43,11 +43,7 @@ impl Tf<f64> {
     /// `true` when a coefficient is beyond the floating-point range (`inf`
     /// or NaN from parameters near 1e308): no result of it is meaningful.
     pub fn overflows(&self) -> bool {
-        self.num
-            .coeffs()
-            .iter()
-            .chain(self.den.coeffs())
-            .any(|c| !c.is_finite())
+        self.num.overflows() || self.den.overflows()
     }
 
     /// `H(jω)` at angular frequency `omega` (rad/s).
