@@ -127,9 +127,13 @@ struct SearchArgs {
     /// MEASURE<=LIMIT (SI units), or MEASURE<=passive for the design without inerter; repeatable.
     #[arg(long = "constraint", value_parser = parse_constraint)]
     constraints: Vec<(isd_tf::Measure, isd_opt::Limit)>,
-    /// Stop raising the relaxation order once the relative gap is at most this.
+    /// Stop once the relative gap between the value and the certified lower bound is at most this.
     #[arg(long, default_value_t = 1e-6)]
     tolerance: f64,
+    /// Most boxes the branch and bound may bound (a count, so results are the same on any machine);
+    /// a search it stops reports the bound reached and where it is weakest.
+    #[arg(long, default_value_t = isd_opt::Options::default().max_boxes)]
+    max_boxes: usize,
 }
 
 #[derive(Args)]
@@ -662,7 +666,7 @@ impl SearchArgs {
             constraints: self.constraints.clone(),
             options: isd_opt::Options {
                 tolerance: self.tolerance,
-                ..Default::default()
+                max_boxes: self.max_boxes,
             },
         })
     }

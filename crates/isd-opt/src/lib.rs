@@ -8,10 +8,10 @@
 //!   (one measure or a weighted sum), constraints; [`Study::run`] gives the
 //!   certified optimum, [`Study::pareto`] a certified front.
 //! - [`Problem`] — the optimisation itself: the measures as exact rational
-//!   functions of the free elements, a moment (SOS) relaxation solved by
-//!   Clarabel ([`sos`]), its lower bound verified a posteriori by Bernstein
-//!   enclosures, and branch and bound over sub-boxes where the first
-//!   relaxation is not tight. Every budget is a count, never a time.
+//!   functions of the free elements, bounded from below by branch and bound
+//!   over sub-boxes with Bernstein enclosures (every rounding accounted
+//!   for), the best design polished by Newton steps on the exact rational
+//!   function. Every budget is a count, never a time.
 //! - [`Sweep`] — the pitch × flywheel-mass grid: every point's inertance
 //!   `b = (2π/p)²·I_f(m, r)` through the measures compiled as rational
 //!   functions of `b` ([`isd_tf::RmsFunctions`]), in parallel with rayon,
@@ -26,12 +26,12 @@ use rayon::prelude::*;
 use std::str::FromStr;
 
 mod bernstein;
+mod branch;
 mod optimise;
-pub mod sos;
 mod study;
 
 pub use optimise::{
-    Constraint, Nearest, Objective, OptError, Optimum, Options, Problem, Variable, WeightedTerm,
+    Constraint, Objective, OptError, Optimum, Options, Problem, Variable, WeightedTerm,
 };
 pub use study::{
     BallScrew, CatalogueEntry, InerterBounds, Interval, IntervalError, Limit, ParetoPoint, Study,

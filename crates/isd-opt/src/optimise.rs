@@ -2,24 +2,31 @@
 //! design parameters, with measure constraints.
 //!
 //! The squared measures are exact rational functions `N/D` of the
-//! variables (isd-tf derives them after mapping each box to `t ∈ [-1, 1]`,
-//! so nothing is expanded in badly scaled units). Their minimum is bounded
-//! from below by the moment/SOS relaxation of [`crate::sos`], raised in
-//! order until the bound meets the best design found; that design is the
-//! relaxation's extracted minimiser (or the best of a coarse grid),
-//! polished by projected Newton steps on the exact rational function.
+//! variables (isd-tf derives them after mapping each element's interval
+//! to `u ∈ [0, 1]`, from its lower bound, so nothing is expanded in badly
+//! scaled units and every shift to a sub-box is nonnegative). Measures of different H2
+//! denominators (the Wk-weighted comfort beside the plain measures) are
+//! brought to the product of the denominators, constraints `N/D ≤ L²` to
+//! the polynomials `L²·D − N ≥ 0`. The minimum is then bounded from below
+//! by branch and bound with Bernstein enclosures ([`crate::branch`]); the
+//! best design is found by projected Newton steps on the exact rational
+//! function from a coarse grid and from every box centre that improves it.
 
-use crate::bernstein::{self, Dense};
-use crate::sos::{self, Relaxation, Status};
-
-/// Most sub-boxes a verification may make.
-const MAX_BOXES: usize = 1000;
+use crate::branch::{Incumbent, Search};
 use faer::Mat;
 use faer::prelude::Solve;
 use isd_tf::{Measure, MultiPoly, Network, QuarterCar, Rational, Ring, Road, Unbounded, Vehicle};
 
-/// Free leaves as `(leaf, centre, half-width)`: `value = centre + half-width·t`.
-type Free = Vec<(usize, f64, f64)>;
+/// A free element: `value = min + width·u` for `u ∈ [0, 1]`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Free {
+    /// Which leaf of the network.
+    leaf: usize,
+    /// Its lower bound.
+    min: f64,
+    /// Its interval's width.
+    width: f64,
+}
 
 /// A network element (leaf) free within `[min, max]`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -125,18 +132,18 @@ pub struct Problem {
 /// How hard to try.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Options {
-    /// Stop raising the relaxation order once `(value − bound)/value` is
-    /// at most this.
+    /// Stop once `(value − bound)/value` is at most this.
     pub tolerance: f64,
-    /// Orders tried above the lowest one.
-    pub extra_orders: usize,
+    /// Most boxes the branch and bound may bound: a count, so the result is
+    /// the same on any machine; a search it stops reports the bound reached.
+    pub max_boxes: usize,
 }
 
 impl Default for Options {
     fn default() -> Self {
         Options {
             tolerance: 1e-6,
-            extra_orders: 2,
+            max_boxes: 200_000,
         }
     }
 }
@@ -154,17 +161,18 @@ pub struct Optimum {
     /// The design.
     pub design: Network,
     /// `true` when the lower bound was verified: no design within the
-    /// bounds that meets the constraints is better than `lower_bound` (the
-    /// verification recomputes the SOS identity from PSD-projected Gram
-    /// matrices and bounds its residual, so it does not rest on the
-    /// solver's accuracy claim; see [`Optimum::status`] for that).
+    /// bounds that meets the constraints is better than `lower_bound`
+    /// (Bernstein enclosures of the exact rational functions, every
+    /// rounding accounted for).
     pub certified: bool,
-    /// Clarabel's status on the relaxation that gave the bound.
-    pub status: Status,
-    /// Relaxation order of the bound (0 when nothing was free).
-    pub order: usize,
-    /// Interior-point iterations over all relaxations.
-    pub iterations: u32,
+    /// `false` when the box budget ran out before the gap reached the
+    /// tolerance: the bound holds, but is looser than asked.
+    pub converged: bool,
+    /// Boxes the branch and bound bounded (0 when nothing was free).
+    pub boxes: usize,
+    /// Where the bound is weakest when the search did not converge: the
+    /// free elements there, as (path in the spec's syntax, value in SI).
+    pub weakest: Vec<(String, f64)>,
     /// Value of each constraint's measure at the design.
     pub constraint_values: Vec<f64>,
 }
@@ -194,89 +202,20 @@ pub enum OptError {
         /// Why.
         reason: Unbounded,
     },
-    /// The common denominator of the measures cannot be certified
-    /// positive on the box: somewhere inside, a measure is unbounded.
-    #[error(
-        "the measures cannot be shown bounded throughout the bounds (the H2 denominator is not certified \
-         positive: the quarter car may lose asymptotic stability, or a measure grow without limit, inside \
-         them, or the bounds span too many decades for the subdivision); {near}; keep the lower bounds of the \
-         springs and of whatever damps the body (a damper, or an inerter in series with the only damper) \
-         positive, and the intervals narrower, or exclude that design"
-    )]
-    UnboundedInBox {
-        /// Where in the box the denominator comes closest to zero.
-        near: Nearest,
-    },
-    /// A measure whose H2 denominator differs from the others' (the
-    /// Wk-weighted comfort beside a plain measure) in one problem.
-    #[error(
-        "{measure} cannot yet be combined with measures of another H2 denominator in one problem \
-         (comfort_iso2631 is weighted by the Wk filter, the others are not): optimise it alone, or \
-         combine only comfort, tyre_load and travel", measure = .measure.name()
-    )]
-    MixedDenominators {
-        /// The measure that does not share the denominator.
-        measure: Measure,
-    },
     /// The exact rational functions overflow floating point for these bounds.
     #[error("the exact rational functions overflow floating point for these bounds: narrow them")]
     Overflow,
-    /// The constraints cannot be met (certified by Clarabel).
+    /// The constraints cannot be met: certified, every box was shown to
+    /// violate one.
     #[error(
-        "no design within the bounds meets the constraints (the relaxation is certified infeasible)"
+        "no design within the bounds meets the constraints (certified: throughout the bounds some \
+         constraint is exceeded)"
     )]
     Infeasible,
-    /// The relaxation has a feasible point but none was found.
+    /// The constraints were not shown impossible, but no design meeting
+    /// them was found within the box budget.
     #[error("no design meeting the constraints was found (best lower bound {0:.6e})")]
     NoFeasibleDesign(f64),
-    /// The relaxation is too large.
-    #[error(
-        "the relaxation needs {0} moments, more than {max}: vary fewer elements at once (a network's \
-         measures are of higher degree than the parallel layout's)",
-        max = sos::MAX_MOMENTS
-    )]
-    TooLarge(usize),
-    /// Clarabel failed at every order.
-    #[error("the SDP solver failed ({})", .0.name())]
-    Solver(Status),
-}
-
-/// The design in a refused box where the shared H2 denominator comes
-/// closest to zero: the one to look at.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Nearest {
-    /// The free elements there, as (path in the spec's syntax, value in SI).
-    pub elements: Vec<(String, f64)>,
-    /// Why a needed measure is unbounded there, if one is (else the
-    /// measures are finite but grow without limit towards it).
-    pub reason: Option<(Measure, Unbounded)>,
-}
-
-impl std::fmt::Display for Nearest {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        // six significant digits
-        let value = |v: f64| match v {
-            0.0 => "0".to_string(),
-            v => format!(
-                "{v:.*}",
-                (5 - v.abs().log10().floor() as i32).max(0) as usize
-            ),
-        };
-        let at: Vec<String> = self
-            .elements
-            .iter()
-            .map(|(p, v)| format!("{p} = {}", value(*v)))
-            .collect();
-        write!(
-            f,
-            "the denominator comes closest to zero at {}",
-            at.join(", ")
-        )?;
-        match self.reason {
-            Some((m, why)) => write!(f, ", where {} is unbounded: {why}", m.name()),
-            None => write!(f, " (a mode nearly undamped there)"),
-        }
-    }
 }
 
 /// A finite alternative for an unbounded measure.
@@ -292,88 +231,12 @@ fn hint(measure: Measure, reason: Unbounded) -> &'static str {
 
 impl Problem {
     /// The design at scaled point `t`.
-    fn design_at(&self, base: &Network, free: &[(usize, f64, f64)], t: &[f64]) -> Network {
+    fn design_at(&self, base: &Network, free: &[Free], t: &[f64]) -> Network {
         let mut d = base.clone();
-        for (&(leaf, mid, half), &ti) in free.iter().zip(t) {
-            d.set_leaf(leaf, mid + half * ti);
+        for (f, &ti) in free.iter().zip(t) {
+            d.set_leaf(f.leaf, f.min + f.width * ti);
         }
         d
-    }
-
-    /// Where the (normalised) denominator `d` of the exact rational
-    /// functions is least over the box: a grid over `t ∈ [−1, 1]ⁿ` (4001
-    /// points in one variable, 201² in two, 21ⁿ beyond), refined by golden
-    /// sections in one variable, so that an isolated undamped design is
-    /// named to many digits.
-    fn nearest_zero(
-        &self,
-        base: &Network,
-        free: &Free,
-        d: &MultiPoly,
-        needed: &[Measure],
-    ) -> Nearest {
-        let n = free.len();
-        let per_axis: usize = match n {
-            1 => 4001,
-            2 => 201,
-            _ => 21,
-        };
-        let step = 2.0 / (per_axis - 1) as f64;
-        let mut t = vec![0.0; n];
-        let mut best = (f64::INFINITY, vec![0.0; n]);
-        for k in 0..per_axis.pow(n as u32) {
-            let mut rest = k;
-            for ti in t.iter_mut() {
-                *ti = -1.0 + step * (rest % per_axis) as f64;
-                rest /= per_axis;
-            }
-            let v = d.eval(&t);
-            if v < best.0 {
-                best = (v, t.clone());
-            }
-        }
-        // Refine one coordinate at a time within a grid step: golden
-        // sections, then the ends of the bracket (a least value on the
-        // box's boundary is where `d` is not stationary).
-        let mut t = best.1;
-        let g = 0.5 * (5f64.sqrt() - 1.0);
-        for _ in 0..2 {
-            for i in 0..n {
-                let at = |t: &[f64], x: f64| {
-                    let mut u = t.to_vec();
-                    u[i] = x;
-                    d.eval(&u)
-                };
-                let (end_lo, end_hi) = ((t[i] - step).max(-1.0), (t[i] + step).min(1.0));
-                let (mut lo, mut hi) = (end_lo, end_hi);
-                for _ in 0..60 {
-                    let (a, b) = (hi - g * (hi - lo), lo + g * (hi - lo));
-                    if at(&t, a) < at(&t, b) {
-                        hi = b;
-                    } else {
-                        lo = a;
-                    }
-                }
-                let candidates = [t[i], 0.5 * (lo + hi), end_lo, end_hi];
-                t[i] = candidates
-                    .into_iter()
-                    .min_by(|&a, &b| at(&t, a).total_cmp(&at(&t, b)))
-                    .unwrap_or(t[i]);
-            }
-        }
-        let design = self.design_at(base, free, &t);
-        let rms = self.rms(&design);
-        let paths = self.base.leaf_paths();
-        let values = design.elements();
-        Nearest {
-            elements: free
-                .iter()
-                .map(|&(leaf, _, _)| (paths[leaf].clone(), values[leaf].1))
-                .collect(),
-            reason: needed
-                .iter()
-                .find_map(|&m| rms(m).err().map(|why| (m, why))),
-        }
     }
 
     /// The r.m.s. measures of a design, numerically.
@@ -383,9 +246,8 @@ impl Problem {
         move |m| car.rms(m, &road)
     }
 
-    /// Splits the variables into the fixed (folded into the base) and the
-    /// free, as `(parameter, centre, half-width)`.
-    fn split(&self) -> Result<(Network, Free), OptError> {
+    /// Splits the variables into the fixed (folded into the base) and the free.
+    fn split(&self) -> Result<(Network, Vec<Free>), OptError> {
         let mut base = self.base.clone();
         let mut free = Vec::new();
         let paths = self.base.leaf_paths();
@@ -409,7 +271,11 @@ impl Problem {
             if v.min == v.max {
                 base.set_leaf(v.leaf, v.min);
             } else {
-                free.push((v.leaf, 0.5 * (v.min + v.max), 0.5 * (v.max - v.min)));
+                free.push(Free {
+                    leaf: v.leaf,
+                    min: v.min,
+                    width: v.max - v.min,
+                });
             }
         }
         Ok((base, free))
@@ -426,7 +292,7 @@ impl Problem {
             .into_iter()
             .chain(self.constraints.iter().map(|c| c.measure))
             .collect();
-        let centre = self.design_at(&base, &free, &vec![0.0; free.len()]);
+        let centre = self.design_at(&base, &free, &vec![0.5; free.len()]);
         let rms = self.rms(&centre);
         for &m in &needed {
             rms(m).map_err(|reason| OptError::Unbounded { measure: m, reason })?;
@@ -434,161 +300,37 @@ impl Problem {
         if free.is_empty() {
             return self.evaluate_fixed(&centre);
         }
-
-        // Exact rational functions in t ∈ [-1, 1]ⁿ.
-        let sym = QuarterCar::with_ring(&self.vehicle, &base.symbolic_admittance(&free));
-        let rational = |m: Measure| {
-            sym.squared_rms_rational(m, &self.road)
-                .map_err(|reason| OptError::Unbounded { measure: m, reason })
-        };
-        let mut den: Option<MultiPoly> = None;
-        let mut numerator = |m: Measure| -> Result<MultiPoly, OptError> {
-            let Rational { num, den: d } = rational(m)?;
-            match &den {
-                None => den = Some(d),
-                Some(existing) if *existing == d => {}
-                // The plain measures share the H2 denominator of Δ(s); the
-                // Wk-weighted comfort has its own (Δ times the filter's).
-                Some(_) => return Err(OptError::MixedDenominators { measure: m }),
-            }
-            Ok(num)
-        };
-        let mut objective = MultiPoly::zero();
-        match &self.objective {
-            Objective::Measure(m) => objective = numerator(*m)?,
-            Objective::Weighted(terms) => {
-                for t in terms {
-                    let w = t.weight / (t.reference * t.reference);
-                    objective = objective + numerator(t.measure)? * &MultiPoly::constant(w);
-                }
-            }
-        }
-        let constraint_nums: Vec<MultiPoly> = self
-            .constraints
-            .iter()
-            .map(|c| numerator(c.measure))
-            .collect::<Result<_, _>>()?;
-        let Some(den) = den else {
-            return Err(OptError::Variables("the objective names no measure".into()));
-        };
-
         let n = free.len();
-        let g: Vec<MultiPoly> = self
-            .constraints
-            .iter()
-            .zip(constraint_nums)
-            .map(|(c, num)| den.clone() * &MultiPoly::constant(c.limit * c.limit) - num)
-            .collect();
-        let Some((p, d, g, f_scale)) = normalise(objective, den, g, n) else {
+        let (p, d, g) = self.rational_functions(&base, &free)?;
+        let Some((p, d, g, f_scale)) = normalise(p, d, g, n) else {
             return Err(OptError::Overflow);
         };
         let finite = |q: &MultiPoly| q.terms().all(|(_, c)| c.is_finite());
         if !(finite(&p) && finite(&d) && g.iter().all(finite)) {
             return Err(OptError::Overflow);
         }
-        let dense = |q: &MultiPoly| Dense::new(q, n);
-        let (p_dense, d_dense) = (dense(&p), dense(&d));
-        let mut work = Vec::new();
-        let d_min = bernstein::lower_bound(n, f64::MIN_POSITIVE, MAX_BOXES, |lo, hi| {
-            d_dense.range(lo, hi, &mut work).0
-        });
-        if d_min.is_nan() || d_min <= 0.0 {
-            return Err(OptError::UnboundedInBox {
-                near: self.nearest_zero(&base, &free, &d, &needed),
-            });
-        }
-        let relax = Relaxation {
-            vars: n,
-            p: &p,
-            d: &d,
-            constraints: &g,
-        };
-        let local = Local::new(n, &p, &d, &g);
-        let starts = local.grid_starts(n);
 
-        let mut best: Option<(Vec<f64>, f64)> = None;
-        // Best verified bound, with the status and order of its relaxation.
-        let mut certificate: Option<(f64, Status, usize)> = None;
-        let mut iterations = 0;
-        let mut last_status = Status::Failed;
-        let r0 = relax.min_order();
-        for order in r0..=r0 + options.extra_orders {
-            let moments = relax.moments(order);
-            if moments > sos::MAX_MOMENTS {
-                if certificate.is_none() {
-                    return Err(OptError::TooLarge(moments));
-                }
-                break;
-            }
-            let bound = relax.solve(order);
-            iterations += bound.iterations;
-            last_status = bound.status;
-            match bound.status {
-                Status::Infeasible => return Err(OptError::Infeasible),
-                Status::Failed => continue,
-                Status::Solved | Status::AlmostSolved | Status::Inaccurate => {}
-            }
-            for start in std::iter::once(&bound.point).chain(&starts) {
-                if let Some((t, f)) = local.polish(start) {
-                    if best.as_ref().is_none_or(|(_, fb)| f < *fb) {
-                        best = Some((t, f));
-                    }
-                }
-            }
-            let target = bound.gamma - 0.5 * options.tolerance * bound.gamma.abs();
-            let lb = bernstein::verify_ratio(
-                n,
-                bound.gamma,
-                &p_dense,
-                &d_dense,
-                &dense(&bound.residual),
-                target,
-                MAX_BOXES,
-            );
-            if lb.is_finite() {
-                // The verification is rigorous whatever the solver's accuracy: keep the highest.
-                if certificate.is_none_or(|(l, _, _)| lb > l) {
-                    certificate = Some((lb, bound.status, bound.order));
-                }
-            }
-            if let (Some((_, f)), Some((lb, _, _))) = (&best, certificate) {
-                if (f - lb) <= options.tolerance * f.abs() {
-                    break;
-                }
-            }
+        // The incumbent from a coarse grid, polished; then the bound.
+        let local = Local::new(n, &p, &d, &g);
+        let mut best = Best {
+            local: &local,
+            point: None,
+        };
+        for start in local.grid_starts(n) {
+            best.polish(&start);
         }
-        // Not tight yet: subdivide the box. On each sub-box the polynomials
-        // are re-expanded about its centre, so the SDP sees a smaller dynamic
-        // range (a nearly vanishing denominator in one corner no longer
-        // spoils it); the bound is the least over the leaves.
-        if let (Some((_, f)), Some((lb, status, order))) = (best.clone(), certificate) {
-            if f - lb > options.tolerance * f.abs() {
-                let budget = if n == 1 { 48 } else { 16 };
-                let mut refine = Refinement {
-                    n,
-                    p: &p,
-                    d: &d,
-                    g: &g,
-                    order,
-                    tolerance: options.tolerance,
-                    local: &local,
-                    best: &mut best,
-                    iterations: 0,
-                };
-                let refined = refine.run(lb, budget);
-                iterations += refine.iterations;
-                if refined > lb {
-                    certificate = Some((refined, status, order));
-                }
-            }
-        }
-        let Some((t, _)) = best else {
-            return match certificate {
-                Some((lb, _, _)) => Err(OptError::NoFeasibleDesign(
-                    self.objective.of_squared(lb * f_scale),
-                )),
-                None => Err(OptError::Solver(last_status)),
-            };
+        let lambda = best
+            .point
+            .as_ref()
+            .map_or_else(Vec::new, |(t, _)| local.multipliers(t));
+        let search = Search::new(n, &p, &d, &g).with_multipliers(&p, &d, &g, &lambda);
+        let outcome = search.run(options.tolerance, options.max_boxes, &mut best);
+        let Some((t, _)) = best.point else {
+            return Err(if outcome.lower_bound == f64::INFINITY {
+                OptError::Infeasible
+            } else {
+                OptError::NoFeasibleDesign(self.objective.of_squared(outcome.lower_bound * f_scale))
+            });
         };
         let design = self.design_at(&base, &free, &t);
         let rms = self.rms(&design);
@@ -599,31 +341,102 @@ impl Problem {
                 measure: needed[0],
                 reason,
             })?;
-        let lower_bound =
-            certificate.map(|(lb, _, _)| self.objective.of_squared(lb * f_scale).min(value));
-        let (status, order) =
-            certificate.map_or((last_status, 0), |(_, status, order)| (status, order));
+        let lower_bound = self
+            .objective
+            .of_squared(outcome.lower_bound.max(0.0) * f_scale)
+            .min(value);
+        let weakest = if outcome.converged {
+            Vec::new()
+        } else {
+            let at = self.design_at(&base, &free, &outcome.weakest);
+            let (paths, values) = (self.base.leaf_paths(), at.elements());
+            free.iter()
+                .map(|f| (paths[f.leaf].clone(), values[f.leaf].1))
+                .collect()
+        };
         Ok(Optimum {
             value,
-            lower_bound,
-            gap: lower_bound.map(|lb| {
-                if value != 0.0 {
-                    (value - lb) / value.abs()
-                } else {
-                    0.0
-                }
+            lower_bound: Some(lower_bound),
+            gap: Some(if value != 0.0 {
+                (value - lower_bound) / value.abs()
+            } else {
+                0.0
             }),
             design,
-            certified: lower_bound.is_some(),
-            status,
-            order,
-            iterations,
+            certified: true,
+            converged: outcome.converged,
+            boxes: outcome.boxes,
+            weakest,
             constraint_values: self
                 .constraints
                 .iter()
                 .map(|c| rms(c.measure).unwrap_or(f64::INFINITY))
                 .collect(),
         })
+    }
+
+    /// The problem as polynomials in `u ∈ [0, 1]ⁿ`: the squared objective
+    /// `p/d` (over the product of the distinct H2 denominators of its
+    /// measures) and each constraint as `g = L²·D − N ≥ 0` (over its own
+    /// denominator, signed positive at the centre of the box).
+    fn rational_functions(
+        &self,
+        base: &Network,
+        free: &[Free],
+    ) -> Result<(MultiPoly, MultiPoly, Vec<MultiPoly>), OptError> {
+        let scaled: Vec<(usize, f64, f64)> =
+            free.iter().map(|f| (f.leaf, f.min, f.width)).collect();
+        let sym = QuarterCar::with_ring(&self.vehicle, &base.symbolic_admittance(&scaled));
+        let rational = |m: Measure| {
+            sym.squared_rms_rational(m, &self.road)
+                .map_err(|reason| OptError::Unbounded { measure: m, reason })
+        };
+        // Σ wᵢ Nᵢ/Dᵢ, the terms of one denominator summed first.
+        let mut groups: Vec<(MultiPoly, MultiPoly)> = Vec::new();
+        let terms: Vec<(Measure, f64)> = match &self.objective {
+            Objective::Measure(m) => vec![(*m, 1.0)],
+            Objective::Weighted(terms) => terms
+                .iter()
+                .map(|t| (t.measure, t.weight / (t.reference * t.reference)))
+                .collect(),
+        };
+        for (m, w) in terms {
+            let Rational { num, den } = rational(m)?;
+            let num = num * &MultiPoly::constant(w);
+            match groups.iter_mut().find(|(d, _)| *d == den) {
+                Some((_, sum)) => *sum = std::mem::take(sum) + &num,
+                None => groups.push((den, num)),
+            }
+        }
+        let mut p = MultiPoly::zero();
+        let mut d = MultiPoly::constant(1.0);
+        for (k, (_, num)) in groups.iter().enumerate() {
+            let others = groups
+                .iter()
+                .enumerate()
+                .filter(|(j, _)| *j != k)
+                .fold(num.clone(), |acc, (_, (den, _))| acc * den);
+            p = p + &others;
+        }
+        for (den, _) in &groups {
+            d = d * den;
+        }
+        // Cancel a common monomial factor exactly (a factor uᵢ is a zero
+        // of both at a bound, where no box could be bounded otherwise).
+        let common = p.monomial_gcd(&d);
+        let (p, d) = (p.div_monomial(&common), d.div_monomial(&common));
+        let mid = vec![0.5; free.len()];
+        let g = self
+            .constraints
+            .iter()
+            .map(|c| {
+                let Rational { num, den } = rational(c.measure)?;
+                let sign = if den.eval(&mid) < 0.0 { -1.0 } else { 1.0 };
+                Ok((den * &MultiPoly::constant(c.limit * c.limit) - num)
+                    * &MultiPoly::constant(sign))
+            })
+            .collect::<Result<_, OptError>>()?;
+        Ok((p, d, g))
     }
 
     /// Nothing free: the design is the answer, exactly.
@@ -655,15 +468,15 @@ impl Problem {
             gap: Some(0.0),
             design: design.clone(),
             certified: true,
-            status: Status::Solved,
-            order: 0,
-            iterations: 0,
+            converged: true,
+            boxes: 0,
+            weakest: Vec::new(),
             constraint_values,
         })
     }
 }
 
-/// Scales `p/d` and the constraints `g ≥ 0` for the SDP: `d` to unit
+/// Scales `p/d` and the constraints `g ≥ 0`: `d` to unit
 /// coefficients and positive at the centre of the box, `p/d` of unit size
 /// there (the factor is returned: bounds of the scaled ratio times it are
 /// bounds of `p/d`), each `g` to unit coefficients. `None` when `d` has no
@@ -674,13 +487,13 @@ fn normalise(
     g: Vec<MultiPoly>,
     n: usize,
 ) -> Option<(MultiPoly, MultiPoly, Vec<MultiPoly>, f64)> {
-    let zero = vec![0.0; n];
-    let sign = if d.eval(&zero) < 0.0 { -1.0 } else { 1.0 };
+    let mid = vec![0.5; n];
+    let sign = if d.eval(&mid) < 0.0 { -1.0 } else { 1.0 };
     let sd = sign * d.max_abs_coeff();
     if !sd.is_finite() || sd == 0.0 {
         return None;
     }
-    let ratio = p.eval(&zero) / d.eval(&zero);
+    let ratio = p.eval(&mid) / d.eval(&mid);
     let scale = if ratio > 0.0 && ratio.is_finite() {
         ratio
     } else {
@@ -714,7 +527,7 @@ struct Local<'a> {
 }
 
 /// Slack allowed on a normalised constraint (its coefficients are of unit size).
-const FEASIBILITY: f64 = 1e-10;
+const FEASIBILITY: f64 = 1e-13;
 
 impl<'a> Local<'a> {
     fn new(n: usize, p: &'a MultiPoly, d: &'a MultiPoly, g: &'a [MultiPoly]) -> Self {
@@ -731,8 +544,51 @@ impl<'a> Local<'a> {
         }
     }
 
+    /// `p/d`, or `+∞` where `d ≤ 0` (there the quarter car is not
+    /// asymptotically stable and `p/d` is not its measure).
     fn f(&self, t: &[f64]) -> f64 {
-        self.p.eval(t) / self.d.eval(t)
+        let d = self.d.eval(t);
+        if d > 0.0 {
+            self.p.eval(t) / d
+        } else {
+            f64::INFINITY
+        }
+    }
+
+    /// Karush–Kuhn–Tucker multipliers at `t`: `∇f = Σ λⱼ ∇gⱼ` over the
+    /// active constraints, in least squares over the coordinates not held
+    /// at a bound, clipped at 0 (0 for inactive constraints).
+    fn multipliers(&self, t: &[f64]) -> Vec<f64> {
+        let n = t.len();
+        let active: Vec<usize> = (0..self.g.len())
+            .filter(|&j| self.g[j].eval(t) <= 1e-7)
+            .collect();
+        let mut lambda = vec![0.0; self.g.len()];
+        let interior: Vec<usize> = (0..n).filter(|&i| t[i] > 0.0 && t[i] < 1.0).collect();
+        if active.is_empty() || interior.is_empty() {
+            return lambda;
+        }
+        let mut grad = vec![0.0; n];
+        self.gradient(t, &mut grad);
+        let a = Mat::<f64>::from_fn(interior.len(), active.len(), |r, c| {
+            self.dg[active[c]][interior[r]].eval(t)
+        });
+        let b = Mat::<f64>::from_fn(interior.len(), 1, |r, _| grad[interior[r]]);
+        let normal = a.transpose() * &a;
+        let rhs = a.transpose() * &b;
+        let scale = (0..active.len())
+            .map(|k| normal[(k, k)])
+            .fold(0.0, f64::max);
+        let damped = Mat::<f64>::from_fn(active.len(), active.len(), |r, c| {
+            normal[(r, c)] + if r == c { 1e-12 * scale } else { 0.0 }
+        });
+        if let Ok(llt) = damped.llt(faer::Side::Lower) {
+            let x = llt.solve(&rhs);
+            for (k, &j) in active.iter().enumerate() {
+                lambda[j] = x[(k, 0)].max(0.0);
+            }
+        }
+        lambda
     }
 
     fn feasible(&self, t: &[f64]) -> bool {
@@ -751,7 +607,7 @@ impl<'a> Local<'a> {
     /// From an infeasible point, projected gradient ascent on the most
     /// violated constraint until every constraint holds; `None` if stuck.
     fn restore(&self, start: &[f64]) -> Option<Vec<f64>> {
-        let mut t: Vec<f64> = start.iter().map(|x| x.clamp(-1.0, 1.0)).collect();
+        let mut t: Vec<f64> = start.iter().map(|x| x.clamp(0.0, 1.0)).collect();
         for _ in 0..200 {
             let (v, j) = self.worst(&t)?;
             if v >= -FEASIBILITY {
@@ -768,7 +624,7 @@ impl<'a> Local<'a> {
                 let trial: Vec<f64> = t
                     .iter()
                     .zip(&grad)
-                    .map(|(x, g)| (x + alpha * g).clamp(-1.0, 1.0))
+                    .map(|(x, g)| (x + alpha * g).clamp(0.0, 1.0))
                     .collect();
                 if self.worst(&trial).is_some_and(|(w, _)| w > v) {
                     t = trial;
@@ -804,7 +660,7 @@ impl<'a> Local<'a> {
                     .map(|_| {
                         let i = k % side;
                         k /= side;
-                        -1.0 + 2.0 * i as f64 / (side - 1) as f64
+                        i as f64 / (side - 1) as f64
                     })
                     .collect::<Vec<f64>>()
             })
@@ -821,7 +677,7 @@ impl<'a> Local<'a> {
     /// an infeasible start is first restored; `None` when that fails.
     fn polish(&self, start: &[f64]) -> Option<(Vec<f64>, f64)> {
         let n = start.len();
-        let mut t: Vec<f64> = start.iter().map(|x| x.clamp(-1.0, 1.0)).collect();
+        let mut t: Vec<f64> = start.iter().map(|x| x.clamp(0.0, 1.0)).collect();
         if !self.feasible(&t) {
             t = self.restore(&t)?;
         }
@@ -831,7 +687,7 @@ impl<'a> Local<'a> {
             self.gradient(&t, &mut g);
             // Variables held at a bound the gradient pushes against.
             let free: Vec<usize> = (0..n)
-                .filter(|&i| !((t[i] >= 1.0 && g[i] < 0.0) || (t[i] <= -1.0 && g[i] > 0.0)))
+                .filter(|&i| !((t[i] >= 1.0 && g[i] < 0.0) || (t[i] <= 0.0 && g[i] > 0.0)))
                 .collect();
             if free.is_empty() {
                 break;
@@ -870,7 +726,7 @@ impl<'a> Local<'a> {
             while alpha > 1e-14 {
                 let mut trial = t.clone();
                 for (a, &i) in free.iter().enumerate() {
-                    trial[i] = (t[i] + alpha * dir[a]).clamp(-1.0, 1.0);
+                    trial[i] = (t[i] + alpha * dir[a]).clamp(0.0, 1.0);
                 }
                 let ft = self.f(&trial);
                 if ft < f && self.feasible(&trial) {
@@ -894,107 +750,31 @@ impl<'a> Local<'a> {
     }
 }
 
-/// Branch and bound over sub-boxes of `[-1, 1]ⁿ`, each bounded by its own
-/// relaxation (re-expanded and re-normalised) and verified like the whole.
-struct Refinement<'a, 'l> {
-    n: usize,
-    p: &'a MultiPoly,
-    d: &'a MultiPoly,
-    g: &'a [MultiPoly],
-    order: usize,
-    tolerance: f64,
+/// The best feasible point known, improved by polishing from every box
+/// centre that beats it.
+struct Best<'a, 'l> {
     local: &'a Local<'l>,
-    best: &'a mut Option<(Vec<f64>, f64)>,
-    iterations: u32,
+    point: Option<(Vec<f64>, f64)>,
 }
 
-impl Refinement<'_, '_> {
-    /// A verified lower bound of `p/d` on the sub-box `[lo, hi]` (`+∞` when
-    /// certified infeasible); its relaxation's minimiser estimate polishes
-    /// the incumbent.
-    fn bound(&mut self, lo: &[f64], hi: &[f64]) -> f64 {
-        let centre: Vec<f64> = lo.iter().zip(hi).map(|(a, b)| 0.5 * (a + b)).collect();
-        let half: Vec<f64> = lo.iter().zip(hi).map(|(a, b)| 0.5 * (b - a)).collect();
-        let restrict = |q: &MultiPoly| sos::restrict(q, &centre, &half);
-        let g = self.g.iter().map(restrict).collect();
-        let Some((p, d, g, scale)) = normalise(restrict(self.p), restrict(self.d), g, self.n)
-        else {
-            return f64::NEG_INFINITY;
-        };
-        let relax = Relaxation {
-            vars: self.n,
-            p: &p,
-            d: &d,
-            constraints: &g,
-        };
-        let bound = relax.solve(self.order);
-        self.iterations += bound.iterations;
-        match bound.status {
-            Status::Infeasible => return f64::INFINITY,
-            Status::Failed => return f64::NEG_INFINITY,
-            _ => {}
-        }
-        let start: Vec<f64> = bound
-            .point
-            .iter()
-            .zip(&centre)
-            .zip(&half)
-            .map(|((u, c), h)| c + h * u)
-            .collect();
-        if let Some((t, fv)) = self.local.polish(&start) {
-            if self.best.as_ref().is_none_or(|(_, fb)| fv < *fb) {
-                *self.best = Some((t, fv));
+impl Best<'_, '_> {
+    fn polish(&mut self, start: &[f64]) {
+        if let Some((t, f)) = self.local.polish(start) {
+            if self.point.as_ref().is_none_or(|(_, fb)| f < *fb) {
+                self.point = Some((t, f));
             }
-        }
-        let dense = |q: &MultiPoly| Dense::new(q, self.n);
-        let target = bound.gamma - 0.5 * self.tolerance * bound.gamma.abs();
-        let lb = bernstein::verify_ratio(
-            self.n,
-            bound.gamma,
-            &dense(&p),
-            &dense(&d),
-            &dense(&bound.residual),
-            target,
-            MAX_BOXES,
-        );
-        if lb.is_finite() {
-            lb * scale
-        } else {
-            f64::NEG_INFINITY
         }
     }
+}
 
-    /// Splits the weakest box until the bound meets the incumbent within
-    /// the tolerance or `budget` relaxations were solved (a count, never a
-    /// time: the result does not depend on the machine's speed); returns the bound.
-    fn run(&mut self, root: f64, budget: usize) -> f64 {
-        let mut leaves: Vec<(Vec<f64>, Vec<f64>, f64)> =
-            vec![(vec![-1.0; self.n], vec![1.0; self.n], root)];
-        let mut solved = 0;
-        loop {
-            let (k, weakest) = leaves
-                .iter()
-                .enumerate()
-                .map(|(k, l)| (k, l.2))
-                .min_by(|a, b| a.1.total_cmp(&b.1))
-                .expect("at least one leaf");
-            let incumbent = self.best.as_ref().map_or(f64::INFINITY, |b| b.1);
-            if incumbent - weakest <= self.tolerance * incumbent.abs() || solved + 2 > budget {
-                return weakest;
-            }
-            let (lo, hi, _) = leaves.swap_remove(k);
-            let v = (0..self.n)
-                .max_by(|&a, &b| (hi[a] - lo[a]).total_cmp(&(hi[b] - lo[b])))
-                .unwrap_or(0);
-            let mid = 0.5 * (lo[v] + hi[v]);
-            let (mut hi_left, mut lo_right) = (hi.clone(), lo.clone());
-            hi_left[v] = mid;
-            lo_right[v] = mid;
-            for (l, h) in [(lo, hi_left), (lo_right, hi)] {
-                let b = self.bound(&l, &h);
-                leaves.push((l, h, b));
-                solved += 1;
-            }
+impl Incumbent for Best<'_, '_> {
+    fn value(&self) -> f64 {
+        self.point.as_ref().map_or(f64::INFINITY, |p| p.1)
+    }
+
+    fn offer(&mut self, t: &[f64]) {
+        if self.local.feasible(t) && self.local.f(t) < self.value() {
+            self.polish(t);
         }
     }
 }

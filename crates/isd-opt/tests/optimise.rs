@@ -169,7 +169,11 @@ fn a_constraint_holds_at_the_optimum_and_bounds_the_feasible_scan() {
         limit,
     }];
     let opt = p.solve(&Options::default()).unwrap();
-    assert!(opt.constraint_values[0] <= limit * (1.0 + 1e-9));
+    assert!(
+        opt.constraint_values[0] <= limit * (1.0 + 1e-9),
+        "{} vs {limit}",
+        opt.constraint_values[0]
+    );
     let feasible_best = designs
         .iter()
         .filter(|d| rms(&SMITH_WANG, d, Measure::TyreLoad) <= limit)
@@ -253,8 +257,12 @@ fn comfort_with_tyre_damping_and_an_inerter_is_refused() {
     assert!(q.solve(&Options::default()).unwrap().certified);
 }
 
+/// A box whose corner has no damper at all (the body undamped, comfort
+/// infinite there) still has a well-defined optimum, and it is certified:
+/// the Bernstein bound of a box where the denominator is not certified
+/// positive still holds wherever the numerator is.
 #[test]
-fn an_undamped_corner_is_refused() {
+fn an_undamped_corner_does_not_stop_the_search() {
     let base = ParallelIsd {
         spring: 50e3,
         damper: 0.0,
@@ -270,25 +278,26 @@ fn an_undamped_corner_is_refused() {
         }],
         Measure::Comfort,
     );
-    let Err(OptError::UnboundedInBox { near }) = p.solve(&Options::default()) else {
-        panic!("refused")
-    };
-    // the design to look at: no damper at all, where the body is undamped
-    assert_eq!(near.elements.len(), 1);
-    assert_eq!(near.elements[0].0, "parallel[1].damper");
-    assert!(near.elements[0].1.abs() < 1e-6, "{near}");
-    assert_eq!(
-        near.reason,
-        Some((Measure::Comfort, Unbounded::NotAsymptoticallyStable))
-    );
+    let opt = p.solve(&Options::default()).unwrap();
+    let (_, best) = scan_min(1e-3, 3000.0, |c| {
+        rms(
+            &SMITH_WANG,
+            &ParallelIsd { damper: c, ..base },
+            Measure::Comfort,
+        )
+    });
+    assert!(opt.certified && opt.converged, "{opt:?}");
+    assert!(opt.lower_bound.unwrap() <= best * (1.0 + 1e-9));
+    assert!(opt.value <= best * (1.0 + 1e-9) && opt.gap.unwrap() <= 1e-6);
 }
 
-/// A box containing an isolated undamped design is refused, and the
-/// refusal names it: spring ∥ damper ∥ series(spring k₁, inerter b) has an
-/// undamped mode at b = k₁(m_s + m_u)/k_t (the branch resonating where the
-/// two masses move together on the tyre), 38 kg here.
+/// spring ∥ damper ∥ series(spring k₁, inerter b) has an undamped mode at
+/// b = k₁(m_s + m_u)/k_t (the branch resonating where the two masses move
+/// together on the tyre), 38 kg here: comfort is infinite at that one
+/// design and finite around it, and the optimum over a box containing it
+/// is certified, equal to a scan's.
 #[test]
-fn a_box_with_an_undamped_design_is_refused_naming_it() {
+fn a_box_with_an_undamped_design_is_searched_around_it() {
     let base = Network::Parallel(vec![
         Network::Spring(50e3),
         Network::Damper(3000.0),
@@ -296,7 +305,7 @@ fn a_box_with_an_undamped_design_is_refused_naming_it() {
     ]);
     let p = Problem {
         vehicle: SMITH_WANG,
-        base,
+        base: base.clone(),
         road: Road::SMITH_WANG,
         variables: vec![Variable {
             leaf: 3,
@@ -306,14 +315,19 @@ fn a_box_with_an_undamped_design_is_refused_naming_it() {
         objective: Objective::Measure(Measure::Comfort),
         constraints: vec![],
     };
-    let Err(OptError::UnboundedInBox { near }) = p.solve(&Options::default()) else {
-        panic!("refused")
-    };
     let undamped =
         20e3 * (SMITH_WANG.sprung_mass + SMITH_WANG.unsprung_mass) / SMITH_WANG.tyre_stiffness;
-    assert_eq!(near.elements[0].0, "parallel[2].series[1].inerter");
-    assert!((near.elements[0].1 / undamped - 1.0).abs() < 1e-6, "{near}");
-    assert!(near.to_string().contains("inerter = 38.0000"), "{near}");
+    let at = |b: f64| {
+        let mut d = base.clone();
+        d.set_leaf(3, b);
+        rms_of(&SMITH_WANG, &d, Measure::Comfort)
+    };
+    assert!(at(undamped).is_infinite() || at(undamped) > 1e3 * at(10.0));
+    let opt = p.solve(&Options::default()).unwrap();
+    let (_, best) = scan_min(10.0, 250.0, at);
+    assert!(opt.certified && opt.converged, "{opt:?}");
+    assert!(opt.lower_bound.unwrap() <= best * (1.0 + 1e-9));
+    assert!(opt.value <= best * (1.0 + 1e-9) && opt.gap.unwrap() <= 1e-6);
 }
 
 fn seed_study(inerter: InerterBounds) -> Study {

@@ -34,12 +34,13 @@ pub struct OptimalDesign {
 /// How the bound was obtained.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SolverDoc {
-    /// Clarabel's status on the relaxation that gave the bound.
+    /// `bernstein_branch_and_bound`.
+    pub method: &'static str,
+    /// `converged` (the gap is within the tolerance) or `budget` (the box
+    /// budget ran out first: the bound holds, but is looser).
     pub status: &'static str,
-    /// Moment/SOS relaxation order (0: nothing was free).
-    pub order: usize,
-    /// Interior-point iterations over all relaxations solved.
-    pub iterations: u32,
+    /// Boxes bounded (0: nothing was free).
+    pub boxes: usize,
     /// `true` when the lower bound is verified: no design within the bounds
     /// that meets the constraints is better.
     pub certified: bool,
@@ -146,9 +147,9 @@ fn design(
 
 fn solver(o: &Optimum) -> SolverDoc {
     SolverDoc {
-        status: o.status.name(),
-        order: o.order,
-        iterations: o.iterations,
+        method: "bernstein_branch_and_bound",
+        status: if o.converged { "converged" } else { "budget" },
+        boxes: o.boxes,
         certified: o.certified,
     }
 }
@@ -157,16 +158,18 @@ fn solver(o: &Optimum) -> SolverDoc {
 pub fn optimise(r: &StudyResult) -> OptimiseDoc {
     let o = &r.optimum;
     let mut warnings = Vec::new();
-    if !o.certified {
+    if !o.converged {
+        let at: Vec<String> = o
+            .weakest
+            .iter()
+            .map(|(p, v)| format!("{p} = {v:.6e}"))
+            .collect();
         warnings.push(format!(
-            "no lower bound could be verified (solver status {}): the value is not certified optimal",
-            o.status.name()
-        ));
-    } else if o.status != isd_opt::sos::Status::Solved {
-        warnings.push(format!(
-            "Clarabel stopped at reduced accuracy ({}); the lower bound was verified a posteriori from the \
-             PSD-projected certificate and holds, but is looser than a fully solved relaxation would give",
-            o.status.name()
+            "the box budget ran out after {} boxes, before the gap reached the tolerance: the lower bound \
+             holds, but is looser than asked; it is weakest near {} (raise --max-boxes, or narrow the bounds \
+             there)",
+            o.boxes,
+            at.join(", ")
         ));
     }
     let passive = match &r.passive {

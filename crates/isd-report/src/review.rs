@@ -1335,8 +1335,8 @@ impl ReviewDoc {
         if let Some(o) = &self.optimum {
             s += &format!(
                 "\n## Certified optimum\n\nObjective {} ({}), the inertance within the spec's bounds, spring and damper as designed.\n\n\
-                 | | value | lower bound | gap | inertance kg | certified | solver |\n|---|---:|---:|---:|---:|---|---|\n\
-                 | optimum | {} | {} | {} | {} | {} | {} (order {}) |\n| passive | {} | | | 0 | | |\n",
+                 | | value | lower bound | gap | inertance kg | certified | boxes |\n|---|---:|---:|---:|---:|---|---:|\n\
+                 | optimum | {} | {} | {} | {} | {} | {} |\n| passive | {} | | | 0 | | |\n",
                 o.objective,
                 o.unit,
                 num(Some(o.value), 6),
@@ -1344,8 +1344,7 @@ impl ReviewDoc {
                 o.gap.map_or("—".into(), |g| format!("{g:.1e}")),
                 num(o.design.inertance, 3),
                 o.solver.certified,
-                o.solver.status,
-                o.solver.order,
+                o.solver.boxes,
                 num(o.passive_value, 6)
             );
             for n in o.notes.iter().chain(&o.warnings) {

@@ -561,10 +561,11 @@ pub fn determinant<R: Ring>(m: &[Vec<R>]) -> R {
             let above = (set >> (j + 1)).count_ones();
             let term = minors[set].clone() * entry;
             let target = set | (1 << j);
+            let sum = std::mem::replace(&mut minors[target], R::zero());
             minors[target] = if above % 2 == 1 {
-                minors[target].clone() - term
+                sum - term
             } else {
-                minors[target].clone() + term
+                sum + term
             };
         }
     }

@@ -106,6 +106,37 @@ impl MultiPoly {
         self.terms.values().fold(0.0, |m, c| m.max(c.abs()))
     }
 
+    /// The largest monomial dividing every term of `self` and of `other`
+    /// (per variable, the least exponent): the common factor of a ratio
+    /// that [`MultiPoly::div_monomial`] cancels exactly.
+    pub fn monomial_gcd(&self, other: &MultiPoly) -> Monomial {
+        let mut terms = self.terms.keys().chain(other.terms.keys());
+        let Some(first) = terms.next() else {
+            return Vec::new();
+        };
+        let gcd = terms.fold(first.clone(), |mut g, m| {
+            g.truncate(m.len());
+            for (e, &f) in g.iter_mut().zip(m) {
+                *e = (*e).min(f);
+            }
+            g
+        });
+        trim(gcd)
+    }
+
+    /// `self / xᵐ` for a monomial `m` dividing every term (exact: only
+    /// exponents change).
+    pub fn div_monomial(&self, m: &[u8]) -> MultiPoly {
+        Self::from_terms(self.terms.iter().map(|(k, &c)| {
+            let mut k = k.clone();
+            for (e, &f) in k.iter_mut().zip(m) {
+                debug_assert!(*e >= f, "the monomial does not divide every term");
+                *e -= f;
+            }
+            (k, c)
+        }))
+    }
+
     /// Value at `x`.
     pub fn eval(&self, x: &[f64]) -> f64 {
         self.terms
@@ -167,9 +198,10 @@ impl Neg for MultiPoly {
 
 impl Mul<&MultiPoly> for MultiPoly {
     type Output = MultiPoly;
-    // multiplying monomials adds their exponents
-    #[allow(clippy::suspicious_arithmetic_impl)]
     fn mul(self, rhs: &MultiPoly) -> MultiPoly {
+        if let (Some(a), Some(b)) = (Packed::of(&self), Packed::of(rhs)) {
+            return Packed::product(&a, &b);
+        }
         let mut out = MultiPoly::default();
         for (a, &ca) in &self.terms {
             for (b, &cb) in &rhs.terms {
@@ -181,6 +213,58 @@ impl Mul<&MultiPoly> for MultiPoly {
             }
         }
         out
+    }
+}
+
+/// Monomials packed into one integer, a byte per variable (variable `i` in
+/// byte `i`), so that multiplying monomials is adding integers: the
+/// products the H2 determinants need, without allocating a key per term.
+struct Packed(Vec<(u128, f64)>);
+
+impl Packed {
+    /// Variables a packed monomial holds.
+    const VARS: usize = 16;
+    /// Largest exponent a byte holds with room for a sum of two.
+    const MAX_EXPONENT: u8 = 127;
+
+    /// `None` when some monomial has too many variables or too high an
+    /// exponent to pack.
+    fn of(p: &MultiPoly) -> Option<Packed> {
+        p.terms
+            .iter()
+            .map(|(m, &c)| {
+                (m.len() <= Self::VARS && m.iter().all(|&e| e <= Self::MAX_EXPONENT)).then(|| {
+                    let key = m
+                        .iter()
+                        .enumerate()
+                        .fold(0u128, |k, (i, &e)| k | (e as u128) << (8 * i));
+                    (key, c)
+                })
+            })
+            .collect::<Option<Vec<_>>>()
+            .map(Packed)
+    }
+
+    fn product(a: &Packed, b: &Packed) -> MultiPoly {
+        // Terms are accumulated in the order of the operands' terms, so the
+        // rounding, and the result, are the same on every run.
+        let mut sums: std::collections::HashMap<u128, f64> =
+            std::collections::HashMap::with_capacity(a.0.len() * b.0.len());
+        for &(ka, ca) in &a.0 {
+            for &(kb, cb) in &b.0 {
+                *sums.entry(ka + kb).or_insert(0.0) += ca * cb;
+            }
+        }
+        MultiPoly {
+            terms: sums
+                .into_iter()
+                .filter(|&(_, c)| c != 0.0)
+                .map(|(k, c)| {
+                    let m: Monomial = (0..Self::VARS).map(|i| (k >> (8 * i)) as u8).collect();
+                    (trim(m), c)
+                })
+                .collect(),
+        }
     }
 }
 

@@ -631,9 +631,24 @@ fn requests_that_used_to_panic_end_with_a_message() {
         "--constraint",
         "comfort_iso2631<=2",
     ]);
-    assert_eq!(run.status.code(), Some(2), "{}", stderr(&run));
-    assert!(!stderr(&run).contains("panicked"), "{}", stderr(&run));
-    assert!(stderr(&run).contains("comfort_iso2631"), "{}", stderr(&run));
+    // measures of different H2 denominators in one problem: answered now
+    assert_eq!(run.status.code(), Some(0), "{}", stderr(&run));
+    assert!(String::from_utf8_lossy(&run.stdout).contains("certified"));
+    let impossible = isd(&[
+        "optimise",
+        &min,
+        "--design",
+        "passive",
+        "--objective",
+        "tyre_load",
+        "--inertance",
+        "0:250",
+        "--constraint",
+        "comfort_iso2631<=0.5",
+    ]);
+    assert_eq!(impossible.status.code(), Some(2), "{}", stderr(&impossible));
+    assert!(!stderr(&impossible).contains("panicked"));
+    assert!(stderr(&impossible).contains("no design within the bounds meets the constraints"));
 }
 
 #[test]

@@ -112,7 +112,7 @@ fn optimise_pitch_mass_catalogue_and_constraints() {
 fn optimise_refuses_what_it_cannot_answer() {
     let paper = spec("paper-2022.json");
     let sw = spec("smith-wang-2004.json");
-    let cases: [(&[&str], &str); 6] = [
+    let cases: [(&[&str], &str); 5] = [
         // Comfort with tyre damping and an inerter: unbounded, with the alternative named.
         (
             &[
@@ -151,10 +151,6 @@ fn optimise_refuses_what_it_cannot_answer() {
                 "1:2",
             ],
             "flywheel_radius",
-        ),
-        (
-            &["optimise", &sw, "--design", "passive", "--damper", "0:3000"],
-            "cannot be shown bounded",
         ),
     ];
     for (args, needle) in cases {
