@@ -301,17 +301,36 @@ impl Problem {
             return self.evaluate_fixed(&centre);
         }
         let n = free.len();
-        let (p, d, g) = self.rational_functions(&base, &free)?;
-        let Some((p, d, g, f_scale)) = normalise(p, d, g, n) else {
+        let (p, d, constraints) = self.rational_functions(&base, &free)?;
+        // Designs are taken only from the slightly smaller set of the limits
+        // less a relative INSIDE: the rational functions (expanded in
+        // floating point) and the numeric closed form agree to ~1e-12 for
+        // the plain measures and ~5e-8 for the degree-11 Wk-weighted
+        // comfort, so a design on a constraint's boundary in one is never
+        // beyond it in the other. The bound uses the limits themselves.
+        let within = |shrink: f64| -> Vec<MultiPoly> {
+            self.constraints
+                .iter()
+                .zip(&constraints)
+                .map(|(c, Rational { num, den })| {
+                    let limit = c.limit * shrink;
+                    den.clone() * &MultiPoly::constant(limit * limit) - num.clone()
+                })
+                .collect()
+        };
+        let (g, inner) = (within(1.0), within(1.0 - INSIDE));
+        let k = g.len();
+        let Some((p, d, mut g, f_scale)) = normalise(p, d, [g, inner].concat(), n) else {
             return Err(OptError::Overflow);
         };
         let finite = |q: &MultiPoly| q.terms().all(|(_, c)| c.is_finite());
         if !(finite(&p) && finite(&d) && g.iter().all(finite)) {
             return Err(OptError::Overflow);
         }
+        let inner = g.split_off(k);
 
         // The incumbent from a coarse grid, polished; then the bound.
-        let local = Local::new(n, &p, &d, &g);
+        let local = Local::new(n, &p, &d, &inner);
         let mut best = Best {
             local: &local,
             point: None,
@@ -377,13 +396,14 @@ impl Problem {
 
     /// The problem as polynomials in `u ∈ [0, 1]ⁿ`: the squared objective
     /// `p/d` (over the product of the distinct H2 denominators of its
-    /// measures) and each constraint as `g = L²·D − N ≥ 0` (over its own
-    /// denominator, signed positive at the centre of the box).
+    /// measures) and each constraint's squared measure `N/D` (signed so
+    /// that `D` is positive at the centre of the box; the constraint is
+    /// `L²·D − N ≥ 0`).
     fn rational_functions(
         &self,
         base: &Network,
         free: &[Free],
-    ) -> Result<(MultiPoly, MultiPoly, Vec<MultiPoly>), OptError> {
+    ) -> Result<(MultiPoly, MultiPoly, Vec<Rational>), OptError> {
         let scaled: Vec<(usize, f64, f64)> =
             free.iter().map(|f| (f.leaf, f.min, f.width)).collect();
         let sym = QuarterCar::with_ring(&self.vehicle, &base.symbolic_admittance(&scaled));
@@ -431,9 +451,11 @@ impl Problem {
             .iter()
             .map(|c| {
                 let Rational { num, den } = rational(c.measure)?;
-                let sign = if den.eval(&mid) < 0.0 { -1.0 } else { 1.0 };
-                Ok((den * &MultiPoly::constant(c.limit * c.limit) - num)
-                    * &MultiPoly::constant(sign))
+                let sign = MultiPoly::constant(if den.eval(&mid) < 0.0 { -1.0 } else { 1.0 });
+                Ok(Rational {
+                    num: num * &sign,
+                    den: den * &sign,
+                })
             })
             .collect::<Result<_, OptError>>()?;
         Ok((p, d, g))
@@ -528,6 +550,9 @@ struct Local<'a> {
 
 /// Slack allowed on a normalised constraint (its coefficients are of unit size).
 const FEASIBILITY: f64 = 1e-13;
+
+/// Relative margin inside each constraint's limit for the designs reported.
+const INSIDE: f64 = 1e-7;
 
 impl<'a> Local<'a> {
     fn new(n: usize, p: &'a MultiPoly, d: &'a MultiPoly, g: &'a [MultiPoly]) -> Self {

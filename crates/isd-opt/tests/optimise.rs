@@ -3,7 +3,7 @@
 
 use isd_opt::{
     BallScrew, Constraint, InerterBounds, Interval, Limit, Objective, OptError, Options, Problem,
-    Study, Variable,
+    Study, Variable, WeightedTerm,
 };
 use isd_tf::{FlywheelShape, Measure, Network, ParallelIsd, QuarterCar, Road, Unbounded, Vehicle};
 use proptest::prelude::*;
@@ -573,4 +573,224 @@ fn a_network_study_compares_with_its_passive_limit() {
     assert!(r.optimum.value <= passive.value);
     assert!(r.optimum.constraint_values[0] <= r.constraints[0].limit * (1.0 + 1e-9));
     assert_eq!(r.inertance, Some(r.optimum.design.elements()[3].1));
+}
+
+const SEED_VEHICLE: Vehicle = Vehicle {
+    sprung_mass: 118.0,
+    unsprung_mass: 30.0,
+    tyre_stiffness: 2e5,
+    tyre_damping: 2000.0,
+};
+
+/// `f` over a `side × side` grid of (damper, inertance) in the box, with the
+/// points where `feasible` holds: the least value (an upper bound of the
+/// true minimum, so a certified lower bound must not exceed it).
+fn grid_min(
+    side: usize,
+    (c0, c1): (f64, f64),
+    (b0, b1): (f64, f64),
+    f: impl Fn(&Network) -> f64,
+    feasible: impl Fn(&Network) -> bool,
+) -> f64 {
+    let mut best = f64::INFINITY;
+    for i in 0..side {
+        for j in 0..side {
+            let d = ParallelIsd {
+                spring: 1e5,
+                damper: c0 + (c1 - c0) * i as f64 / (side - 1) as f64,
+                inertance: b0 + (b1 - b0) * j as f64 / (side - 1) as f64,
+            }
+            .network();
+            if feasible(&d) {
+                best = best.min(f(&d));
+            }
+        }
+    }
+    best
+}
+
+/// The Wk-weighted comfort has an H2 denominator of its own: with the plain
+/// measures it is brought to their product. Every role — objective beside
+/// a plain constraint, constraint beside a plain objective, weighted sum —
+/// against a 161² grid of the numeric closed form, on the seed's vehicle.
+#[test]
+fn iso_comfort_with_plain_measures_in_every_role_against_a_grid() {
+    let rms = |d: &Network, m: Measure| {
+        QuarterCar::new(&SEED_VEHICLE, &d.admittance())
+            .rms(m, &Road::SMITH_WANG)
+            .unwrap_or(f64::INFINITY)
+    };
+    let base = ParallelIsd {
+        spring: 1e5,
+        damper: 1000.0,
+        inertance: 0.0,
+    };
+    let (cs, bs) = ((200.0, 5000.0), (0.0, 500.0));
+    let vars = vec![
+        Variable {
+            leaf: ParallelIsd::DAMPER,
+            min: cs.0,
+            max: cs.1,
+        },
+        Variable {
+            leaf: ParallelIsd::INERTER,
+            min: bs.0,
+            max: bs.1,
+        },
+    ];
+    let (iso, tyre) = (Measure::ComfortIso2631, Measure::TyreLoad);
+    let weighted = Objective::Weighted(vec![
+        WeightedTerm {
+            measure: iso,
+            weight: 1.0,
+            reference: 3.0,
+        },
+        WeightedTerm {
+            measure: tyre,
+            weight: 0.5,
+            reference: 480.0,
+        },
+    ]);
+    let cases: Vec<(Objective, Vec<Constraint>)> = vec![
+        (
+            Objective::Measure(iso),
+            vec![Constraint {
+                measure: tyre,
+                limit: 490.0,
+            }],
+        ),
+        (
+            Objective::Measure(tyre),
+            vec![Constraint {
+                measure: iso,
+                limit: 2.9,
+            }],
+        ),
+        (weighted, vec![]),
+    ];
+    for (objective, constraints) in cases {
+        let p = Problem {
+            objective: objective.clone(),
+            constraints: constraints.clone(),
+            ..problem(SEED_VEHICLE, base, vars.clone(), iso)
+        };
+        let opt = p.solve(&Options::default()).unwrap();
+        let value = |d: &Network| objective.value(&|m| Ok(rms(d, m))).unwrap();
+        let feasible = |d: &Network| constraints.iter().all(|c| rms(d, c.measure) <= c.limit);
+        let best = grid_min(161, cs, bs, value, feasible);
+        let lb = opt.lower_bound.unwrap();
+        assert!(opt.certified && opt.converged, "{objective:?}: {opt:?}");
+        assert!(
+            lb <= best,
+            "{objective:?}: bound {lb} above the grid's {best}"
+        );
+        assert!(
+            opt.value <= best * (1.0 + 1e-9),
+            "{objective:?}: {} vs {best}",
+            opt.value
+        );
+        assert!(opt.gap.unwrap() <= 1e-6);
+        assert!((value(&opt.design) / opt.value - 1.0).abs() < 1e-9);
+        for (c, v) in constraints.iter().zip(&opt.constraint_values) {
+            assert!(
+                *v <= c.limit * (1.0 + 1e-12),
+                "{objective:?}: {v} > {}",
+                c.limit
+            );
+        }
+    }
+}
+
+/// An ISO-comfort–tyre-load Pareto front: non-dominated, each point's bound
+/// at most its value.
+#[test]
+fn an_iso_comfort_pareto_front_is_non_dominated() {
+    let study = Study {
+        vehicle: SEED_VEHICLE,
+        base: ParallelIsd {
+            spring: 1e5,
+            damper: 1000.0,
+            inertance: 0.0,
+        }
+        .network(),
+        road: Road::SMITH_WANG,
+        objective: vec![(Measure::ComfortIso2631, 1.0)],
+        elements: vec![(
+            ParallelIsd::DAMPER,
+            Interval {
+                min: 200.0,
+                max: 5000.0,
+            },
+        )],
+        inerter: Some((
+            ParallelIsd::INERTER,
+            InerterBounds::Inertance(Interval {
+                min: 0.0,
+                max: 500.0,
+            }),
+        )),
+        constraints: vec![],
+        options: Options::default(),
+    };
+    let front = study
+        .pareto(Measure::ComfortIso2631, Measure::TyreLoad, 8)
+        .unwrap();
+    assert!(front.len() >= 6, "{}", front.len());
+    for w in front.windows(2) {
+        assert!(w[0].second <= w[1].second && w[0].first > w[1].first);
+    }
+    for p in &front {
+        assert!(p.optimum.certified && p.optimum.converged);
+        assert!(p.optimum.lower_bound.unwrap() <= p.first * (1.0 + 1e-12));
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(6))]
+
+    /// Three free elements of Smith & Wang's `isd` layout (inerter in
+    /// series with spring ∥ damper) on random vehicles: the certified bound
+    /// never above a 21³ scan's best, the value at most that best, the gap
+    /// closed.
+    #[test]
+    fn three_free_layout_elements_against_a_scan(
+        sprung in 200.0..450.0f64, unsprung in 25.0..60.0f64, tyre in 1e5..3e5f64,
+        m in prop::sample::select(vec![Measure::Comfort, Measure::TyreLoad, Measure::Travel]),
+    ) {
+        let v = Vehicle { sprung_mass: sprung, unsprung_mass: unsprung, tyre_stiffness: tyre, tyre_damping: 0.0 };
+        let base = Network::Parallel(vec![
+            Network::Spring(50e3),
+            Network::Series(vec![
+                Network::Inerter(100.0),
+                Network::Parallel(vec![Network::Spring(2e4), Network::Damper(3000.0)]),
+            ]),
+        ]);
+        let bounds = [(1usize, 5.0, 600.0), (2, 2e3, 2e5), (3, 300.0, 12e3)];
+        let p = Problem {
+            vehicle: v,
+            base: base.clone(),
+            road: Road::SMITH_WANG,
+            variables: bounds.iter().map(|&(leaf, min, max)| Variable { leaf, min, max }).collect(),
+            objective: Objective::Measure(m),
+            constraints: vec![],
+        };
+        let opt = p.solve(&Options::default()).unwrap();
+        let side = 21;
+        let mut best = f64::INFINITY;
+        for k in 0..side * side * side {
+            let mut d = base.clone();
+            let mut rest = k;
+            for &(leaf, min, max) in &bounds {
+                d.set_leaf(leaf, min + (max - min) * (rest % side) as f64 / (side - 1) as f64);
+                rest /= side;
+            }
+            best = best.min(rms_of(&v, &d, m));
+        }
+        let lb = opt.lower_bound.unwrap();
+        prop_assert!(opt.certified && opt.converged, "{opt:?}");
+        prop_assert!(lb <= best, "bound {lb} above the scan's {best}");
+        prop_assert!(opt.value <= best * (1.0 + 1e-9), "{} vs {best}", opt.value);
+        prop_assert!(opt.gap.unwrap() <= 1e-6);
+        prop_assert!((rms_of(&v, &opt.design, m) / opt.value - 1.0).abs() < 1e-9);
+    }
 }

@@ -198,6 +198,8 @@ impl Neg for MultiPoly {
 
 impl Mul<&MultiPoly> for MultiPoly {
     type Output = MultiPoly;
+    // multiplying monomials adds their exponents
+    #[allow(clippy::suspicious_arithmetic_impl)]
     fn mul(self, rhs: &MultiPoly) -> MultiPoly {
         if let (Some(a), Some(b)) = (Packed::of(&self), Packed::of(rhs)) {
             return Packed::product(&a, &b);

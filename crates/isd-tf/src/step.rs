@@ -187,7 +187,7 @@ impl QuarterCar {
             // A ramp shorter than 1/f64::MAX s is the ideal step, exactly
             // (the rise is below any representable time), except for the
             // outputs it drives with a jump of order 1/τ.
-            if steep && tfs.iter().any(|tf| at_infinity(tf, &delta).0 != 0.0) {
+            if steep && tfs.iter().any(|tf| at_infinity(tf, delta).0 != 0.0) {
                 return Err(StepError::Overflow);
             }
             vec![Segment {
@@ -202,7 +202,7 @@ impl QuarterCar {
             // sums of its residues, computed exactly from the coefficients.
             let mut rise = Vec::with_capacity(tfs.len());
             for tf in &tfs {
-                let (e, d0) = at_infinity(tf, &delta);
+                let (e, d0) = at_infinity(tf, delta);
                 if !e.is_finite() {
                     return Err(StepError::Improper);
                 }
