@@ -619,33 +619,25 @@ fn resources_are_bounded_before_anything_is_allocated() {
 fn requests_that_used_to_panic_end_with_a_message() {
     let dir = tempfile::tempdir().unwrap();
     let min = write(dir.path(), "min.json", MIN);
-    let run = isd(&[
-        "optimise",
-        &min,
-        "--design",
-        "passive",
-        "--objective",
-        "tyre_load",
-        "--inertance",
-        "0:250",
-        "--constraint",
-        "comfort_iso2631<=2",
-    ]);
-    // measures of different H2 denominators in one problem: answered now
+    // measures of different H2 denominators in one problem
+    let with_limit = |constraint: &str| {
+        isd(&[
+            "optimise",
+            &min,
+            "--design",
+            "passive",
+            "--objective",
+            "tyre_load",
+            "--inertance",
+            "0:250",
+            "--constraint",
+            constraint,
+        ])
+    };
+    let run = with_limit("comfort_iso2631<=2");
     assert_eq!(run.status.code(), Some(0), "{}", stderr(&run));
     assert!(String::from_utf8_lossy(&run.stdout).contains("certified"));
-    let impossible = isd(&[
-        "optimise",
-        &min,
-        "--design",
-        "passive",
-        "--objective",
-        "tyre_load",
-        "--inertance",
-        "0:250",
-        "--constraint",
-        "comfort_iso2631<=0.5",
-    ]);
+    let impossible = with_limit("comfort_iso2631<=0.5");
     assert_eq!(impossible.status.code(), Some(2), "{}", stderr(&impossible));
     assert!(!stderr(&impossible).contains("panicked"));
     assert!(stderr(&impossible).contains("no design within the bounds meets the constraints"));
