@@ -81,9 +81,10 @@ fuzz_target!(|data: &[u8]| {
     if !small {
         return;
     }
-    let result = isd_cli::run(cli);
+    let mut printed = Vec::new();
+    let result = isd_cli::run(cli, &mut printed);
     match (args.get(1), &result) {
-        (_, Ok(out)) if args.contains(&"--json") => check_document(out),
+        (_, Ok(())) if args.contains(&"--json") => check_document(std::str::from_utf8(&printed).expect("UTF-8")),
         (Some(&"sweep"), Ok(_)) => {
             // complete: a header and one row per grid point
             let rows = std::fs::read_to_string(&out_file).expect("the sweep's file exists").lines().count();

@@ -266,17 +266,13 @@ struct BodeArgs {
     points: usize,
 }
 
-/// Most points of a log frequency grid (the response is built in memory).
-const MAX_BODE_POINTS: usize = 1_000_000;
-/// Most frequency points summed over the designs (each holds three complex
-/// responses in memory: about 60 bytes, so at most about 250 MB).
-const MAX_BODE_TOTAL: usize = 4_000_000;
 /// Most levels of a Pareto front (each is a certified optimisation).
 const MAX_PARETO_POINTS: usize = 1_000;
 
 /// A failure and the exit status it gets.
 pub struct Failure {
-    /// 2 for bad input, 1 for an I/O failure.
+    /// 2 for bad input, 1 for an I/O failure, 0 when the reader closed
+    /// stdout (nothing more to say).
     pub status: u8,
     /// What went wrong, naming the file and field.
     pub message: String,
@@ -309,10 +305,9 @@ impl BodeArgs {
                 self.fmax, self.fmin
             )));
         }
-        if !(2..=MAX_BODE_POINTS).contains(&self.points) {
+        if self.points < 2 {
             return Err(usage(format!(
-                "--points must be from 2 to {MAX_BODE_POINTS} (got {}): the response is held in memory; \
-                 use sweep-like batches for more",
+                "--points must be at least 2 (got {})",
                 self.points
             )));
         }
@@ -332,9 +327,9 @@ fn json<T: serde::Serialize>(doc: &T) -> String {
     serde_json::to_string_pretty(doc).expect("documents serialise") + "\n"
 }
 
-/// Runs a parsed command line: what goes to stdout, or the failure.
-pub fn run(cli: Cli) -> Result<String, Failure> {
-    Ok(match cli.command {
+/// Runs a parsed command line, writing what it prints to `out` (stdout).
+pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
+    let text = match cli.command {
         Command::Norms(n) => {
             let band = match n.band {
                 Some(b) if !(b.min > 0.0 && b.max > b.min) => {
@@ -360,33 +355,7 @@ pub fn run(cli: Cli) -> Result<String, Failure> {
             let doc = isd_report::tf(&load(&c)?);
             if c.json { json(&doc) } else { doc.to_text() }
         }
-        Command::Bode(b) => {
-            let grid = b.grid()?;
-            let model = load(&b.common)?;
-            let points = match &grid {
-                FrequencyGrid::List(f) => f.len(),
-                FrequencyGrid::Log { points, .. } => *points,
-            };
-            if points.saturating_mul(model.designs.len()) > MAX_BODE_TOTAL {
-                return Err(usage(format!(
-                    "--points: {points} frequencies × {} designs is more than {MAX_BODE_TOTAL} responses in all \
-                     (held in memory): use fewer points or designs per run",
-                    model.designs.len()
-                )));
-            }
-            let doc = isd_report::bode(&model, &grid);
-            if b.common.json {
-                json(&doc)
-            } else if b.csv {
-                // CSV stays data; what is missing is said on stderr
-                for w in &doc.warnings {
-                    warn(&w.to_string());
-                }
-                doc.to_csv()
-            } else {
-                doc.to_text()
-            }
-        }
+        Command::Bode(b) => return bode(&b, out),
         Command::Sweep(a) => sweep(&a)?,
         Command::Report(a) => {
             let model = isd_spec::load(&a.spec).map_err(|e| usage(e.to_string()))?;
@@ -456,7 +425,40 @@ pub fn run(cli: Cli) -> Result<String, Failure> {
                  and designs, then run\n  isd norms {f}\n  isd step {f}\n  isd report {f} --out report\n"
             )
         }
-    })
+    };
+    out.write_all(text.as_bytes()).map_err(stdout_failure)
+}
+
+/// A failed write to stdout: exit status 1, or 0 with nothing said when
+/// the reader closed the pipe (`isd … | head` has what it wanted).
+pub fn stdout_failure(e: std::io::Error) -> Failure {
+    match e.kind() {
+        std::io::ErrorKind::BrokenPipe => Failure {
+            status: 0,
+            message: String::new(),
+        },
+        _ => Failure {
+            status: 1,
+            message: format!("cannot write to stdout: {e}"),
+        },
+    }
+}
+
+/// `isd bode`: the response written to `out` as it is computed.
+fn bode(b: &BodeArgs, out: &mut dyn Write) -> Result<(), Failure> {
+    let grid = b.grid()?;
+    let bode = isd_report::Bode::new(&load(&b.common)?, grid);
+    if b.common.json {
+        bode.write_json(out).map_err(stdout_failure)
+    } else if b.csv {
+        // CSV stays data; what is missing is said on stderr
+        for w in bode.write_csv(out).map_err(stdout_failure)? {
+            warn(&w.to_string());
+        }
+        Ok(())
+    } else {
+        bode.write_text(out).map_err(stdout_failure)
+    }
 }
 
 /// The leaf of `design` with a role (`--spring`, `--damper`, `--inertance`,
@@ -726,22 +728,13 @@ fn sweep(a: &SweepArgs) -> Result<String, Failure> {
         indicatif::ProgressBar::hidden()
     };
     let found = out.write(|w| {
-        if let Some(h) = format.header() {
-            w.write_all(h.as_bytes())?;
-        }
-        sweep.run(
-            |s, p| format.write_row(s, p),
-            |rows, done| {
-                if output::interrupted().is_some() {
-                    return Err(output::interruption());
-                }
-                for r in rows {
-                    w.write_all(r.as_bytes())?;
-                }
-                bar.set_position(done as u64);
-                Ok(())
-            },
-        )
+        format.write(&sweep, w, |done| {
+            if output::interrupted().is_some() {
+                return Err(output::interruption());
+            }
+            bar.set_position(done as u64);
+            Ok(())
+        })
     });
     bar.finish_and_clear();
     let found = found?;

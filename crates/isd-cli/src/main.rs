@@ -2,7 +2,7 @@
 //! `run` returns.
 
 use clap::Parser;
-use isd_cli::{Cli, run};
+use isd_cli::{Cli, run, stdout_failure};
 use std::io::Write;
 use std::process::ExitCode;
 
@@ -26,23 +26,15 @@ fn main() -> ExitCode {
         );
     }));
     let cli = Cli::parse();
-    match std::panic::catch_unwind(|| run(cli)) {
+    let mut stdout = std::io::BufWriter::with_capacity(1 << 16, std::io::stdout().lock());
+    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        run(cli, &mut stdout).and_then(|()| stdout.flush().map_err(stdout_failure))
+    }));
+    match result {
         Err(_) => ExitCode::from(3),
-        Ok(Ok(out)) => {
-            let mut stdout = std::io::stdout().lock();
-            match stdout
-                .write_all(out.as_bytes())
-                .and_then(|()| stdout.flush())
-            {
-                Ok(()) => ExitCode::SUCCESS,
-                // A closed pipe (`isd … | head`): the reader has what it wanted.
-                Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
-                Err(e) => {
-                    let _ = writeln!(std::io::stderr(), "isd: cannot write to stdout: {e}");
-                    ExitCode::from(1)
-                }
-            }
-        }
+        Ok(Ok(())) => ExitCode::SUCCESS,
+        // The reader closed the pipe: it has what it wanted.
+        Ok(Err(f)) if f.status == 0 => ExitCode::SUCCESS,
         Ok(Err(f)) => {
             let _ = writeln!(std::io::stderr(), "isd: {}", f.message);
             ExitCode::from(f.status)

@@ -14,15 +14,14 @@
 //!   function. Every budget is a count, never a time.
 //! - [`Sweep`] — the pitch × flywheel-mass grid: every point's inertance
 //!   `b = (2π/p)²·I_f(m, r)` through the measures compiled as rational
-//!   functions of `b` ([`isd_tf::RmsFunctions`]), in parallel with rayon,
-//!   streamed to the caller in order, a bounded block of points at a time.
+//!   functions of `b` ([`isd_tf::RmsFunctions`]), one point at a time
+//!   (isd-report formats and writes them in parallel blocks).
 #![deny(missing_docs)]
 
 use isd_tf::{
     CompileError, FlywheelShape, Measure, Network, RmsFunctions, RmsMeasures, Road, Unbounded,
     Vehicle, ball_screw_inertance,
 };
-use rayon::prelude::*;
 use std::str::FromStr;
 
 mod bernstein;
@@ -137,7 +136,8 @@ pub struct SweepSummary {
 }
 
 impl SweepSummary {
-    fn add(&mut self, m: &RmsMeasures) {
+    /// Counts the unbounded measures of one grid point.
+    pub fn add(&mut self, m: &RmsMeasures) {
         for (k, measure) in Measure::ALL.iter().enumerate() {
             if let Some(Err(why)) = m.get(*measure) {
                 self.unbounded[k] += 1;
@@ -146,19 +146,14 @@ impl SweepSummary {
         }
     }
 
-    fn merge(mut self, other: &SweepSummary) -> Self {
+    /// Adds what another part of the grid found (its reasons after ours).
+    pub fn merge(&mut self, other: &SweepSummary) {
         for k in 0..3 {
             self.unbounded[k] += other.unbounded[k];
             self.reason[k] = self.reason[k].or(other.reason[k]);
         }
-        self
     }
 }
-
-/// Grid points computed before they are handed on, and per parallel task:
-/// memory stays bounded by one block whatever the grid's shape.
-const BLOCK_POINTS: usize = 1 << 16;
-const TASK_POINTS: usize = 1 << 10;
 
 impl Sweep {
     /// Compiles the measures of `design` as functions of the inertance of
@@ -204,44 +199,6 @@ impl Sweep {
             measures: self.functions.eval(&[inertance]),
         }
     }
-
-    /// Runs the sweep, pitch-major: `format` turns one point into text (in
-    /// parallel), `sink` receives the text in order, a block of points at a
-    /// time, with the number of points done so far. Memory stays bounded by
-    /// one block whatever the grid's size or shape.
-    pub fn run<E>(
-        &self,
-        format: impl Fn(&mut String, &SweepPoint) + Sync,
-        mut sink: impl FnMut(&[String], usize) -> Result<(), E>,
-    ) -> Result<SweepSummary, E> {
-        let total = self.len();
-        let columns = self.mass.points;
-        let mut summary = SweepSummary::default();
-        let mut start = 0;
-        while start < total {
-            let end = start.saturating_add(BLOCK_POINTS).min(total);
-            let tasks = (end - start).div_ceil(TASK_POINTS);
-            let (text, found): (Vec<String>, Vec<SweepSummary>) = (0..tasks)
-                .into_par_iter()
-                .map(|t| {
-                    let lo = start + t * TASK_POINTS;
-                    let hi = (lo + TASK_POINTS).min(end);
-                    let mut s = String::with_capacity((hi - lo) * 96);
-                    let mut found = SweepSummary::default();
-                    for k in lo..hi {
-                        let p = self.point(k / columns, k % columns);
-                        found.add(&p.measures);
-                        format(&mut s, &p);
-                    }
-                    (s, found)
-                })
-                .unzip();
-            summary = found.iter().fold(summary, SweepSummary::merge);
-            start = end;
-            sink(&text, end)?;
-        }
-        Ok(summary)
-    }
 }
 
 #[cfg(test)]
@@ -264,60 +221,6 @@ mod tests {
             "1:2:2.5".parse::<Range>(),
             Err(RangeError::Points(_))
         ));
-    }
-
-    /// Memory is one block of points whatever the grid's shape: a single
-    /// pitch row of 200 000 masses arrives in blocks of at most
-    /// `BLOCK_POINTS` points, in order (it was one 200 000-point row).
-    #[test]
-    fn sweep_blocks_are_bounded_whatever_the_shape() {
-        let v = Vehicle::SMITH_WANG;
-        let d = ParallelIsd {
-            spring: 5e4,
-            damper: 3e3,
-            inertance: 0.0,
-        };
-        for (pitches, masses) in [(1, 200_000), (200_000, 1), (450, 450)] {
-            let s = Sweep::new(
-                &v,
-                &d.network(),
-                ParallelIsd::INERTER,
-                (0.05, FlywheelShape::Disc),
-                &Road::SMITH_WANG,
-                (
-                    Range {
-                        min: 0.01,
-                        max: 0.04,
-                        points: pitches,
-                    },
-                    Range {
-                        min: 0.5,
-                        max: 2.0,
-                        points: masses,
-                    },
-                ),
-            )
-            .unwrap();
-            let (mut seen, mut largest, mut last) = (0, 0, 0);
-            s.run(
-                |out, p| out.push_str(&format!("{}\n", p.inertance)),
-                |block, done| {
-                    let rows: usize = block.iter().map(|t| t.lines().count()).sum();
-                    largest = largest.max(rows);
-                    seen += rows;
-                    assert_eq!(done, seen);
-                    assert!(done > last);
-                    last = done;
-                    Ok::<(), ()>(())
-                },
-            )
-            .unwrap();
-            assert_eq!(seen, pitches * masses);
-            assert!(
-                largest <= BLOCK_POINTS,
-                "{pitches}×{masses}: a block of {largest} points"
-            );
-        }
     }
 
     #[test]
@@ -375,19 +278,7 @@ mod tests {
                     }
                 }
             }
-            let mut rows = 0;
-            let summary = s
-                .run(
-                    |out, p| out.push_str(&format!("{}\n", p.inertance)),
-                    |r, _| {
-                        rows += r.iter().map(|x| x.lines().count()).sum::<usize>();
-                        Ok::<(), ()>(())
-                    },
-                )
-                .unwrap();
-            assert_eq!(rows, 35);
-            assert_eq!(summary, expected);
-            assert_eq!(summary.unbounded[0], if ct > 0.0 { 35 } else { 0 });
+            assert_eq!(expected.unbounded[0], if ct > 0.0 { 35 } else { 0 });
         }
     }
 }

@@ -9,15 +9,17 @@
 
 mod bode;
 mod norms;
+pub mod number;
 mod optimise;
 mod paper;
 mod plots;
 mod review;
 mod step;
+mod stream;
 mod sweep;
 mod tf;
 
-pub use bode::{BodeDesign, BodeDoc, FrequencyGrid, Response, bode};
+pub use bode::{BODE_CSV_HEADER, Bode, FrequencyGrid};
 pub use norms::{HinfDoc, NormsDesign, NormsDoc, norms};
 pub use optimise::{
     CatalogueDoc, ConstraintDoc, OptimalDesign, OptimiseDoc, ParetoDoc, ParetoPointDoc, SolverDoc,

@@ -1,8 +1,8 @@
 //! `isd sweep` rows: CSV with a header line, or JSON lines.
 
-use isd_opt::SweepPoint;
+use crate::{number, stream};
+use isd_opt::{Sweep, SweepPoint, SweepSummary};
 use isd_tf::Measure;
-use std::fmt::Write;
 
 /// How sweep rows are written.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -34,40 +34,183 @@ impl SweepFormat {
         }
     }
 
-    /// Appends one row.
+    /// Appends one row; every number reads back as the f64 computed.
     pub fn write_row(self, out: &mut String, p: &SweepPoint) {
         let m = &p.measures;
         let vals = [m.comfort.ok(), m.tyre_load.ok(), m.travel.ok()];
-        // `write!` into a String cannot fail
         match self {
             SweepFormat::Csv => {
-                let _ = write!(out, "{},{},{}", p.pitch, p.flywheel_mass, p.inertance);
+                for (k, v) in [p.pitch, p.flywheel_mass, p.inertance]
+                    .into_iter()
+                    .enumerate()
+                {
+                    if k > 0 {
+                        out.push(',');
+                    }
+                    number::csv(out, Some(v));
+                }
                 for v in vals {
                     out.push(',');
-                    if let Some(v) = v {
-                        let _ = write!(out, "{v}");
-                    }
+                    number::csv(out, v);
                 }
                 out.push('\n');
             }
             SweepFormat::JsonLines => {
-                let _ = write!(
-                    out,
-                    "{{\"pitch\":{},\"flywheel_mass\":{},\"inertance\":{}",
-                    p.pitch, p.flywheel_mass, p.inertance
-                );
-                for (k, v) in Measure::ALL.iter().zip(vals) {
-                    match v {
-                        Some(v) => {
-                            let _ = write!(out, ",\"{k}\":{v:?}");
-                        }
-                        None => {
-                            let _ = write!(out, ",\"{k}\":null");
-                        }
-                    }
+                let fixed = [
+                    ("pitch", p.pitch),
+                    ("flywheel_mass", p.flywheel_mass),
+                    ("inertance", p.inertance),
+                ];
+                let all = fixed.into_iter().map(|(k, v)| (k, Some(v)));
+                let measures = Measure::ALL.iter().map(|m| m.name()).zip(vals);
+                for (i, (k, v)) in all.chain(measures).enumerate() {
+                    out.push_str(if i == 0 { "{\"" } else { ",\"" });
+                    out.push_str(k);
+                    out.push_str("\":");
+                    number::json(out, v);
                 }
                 out.push_str("}\n");
             }
         }
+    }
+
+    /// Writes the whole sweep to `w` (the header, then a row per grid point,
+    /// pitch-major), formatted in parallel a block at a time; `progress` is
+    /// told the points done after each block and may stop the run (a
+    /// signal). Returns what was unbounded.
+    pub fn write(
+        self,
+        sweep: &Sweep,
+        w: &mut dyn std::io::Write,
+        mut progress: impl FnMut(usize) -> std::io::Result<()>,
+    ) -> std::io::Result<SweepSummary> {
+        if let Some(h) = self.header() {
+            w.write_all(h.as_bytes())?;
+        }
+        let columns = sweep.mass.points;
+        let found = stream::rows(
+            sweep.len(),
+            |k, s, found: &mut Unbounded| {
+                let p = sweep.point(k / columns, k % columns);
+                found.0.add(&p.measures);
+                self.write_row(s, &p);
+            },
+            |text, done| {
+                progress(done)?;
+                text.iter().try_for_each(|t| w.write_all(t.as_bytes()))
+            },
+        )?;
+        Ok(found.0)
+    }
+}
+
+/// What a block of the sweep found unbounded.
+#[derive(Default)]
+struct Unbounded(SweepSummary);
+
+impl stream::Findings for Unbounded {
+    fn merge(&mut self, later: Self) {
+        self.0.merge(&later.0);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use isd_opt::Range;
+    use isd_tf::{FlywheelShape, ParallelIsd, Road, Vehicle};
+
+    /// The file holds a header and a row per grid point, pitch-major, whose
+    /// numbers read back as exactly the points' values; the summary counts
+    /// the unbounded measures of every point; JSON lines say `null`.
+    #[test]
+    fn a_written_sweep_reads_back_exactly() {
+        let v = Vehicle {
+            tyre_damping: 1500.0,
+            ..Vehicle::SMITH_WANG
+        };
+        let d = ParallelIsd {
+            spring: 1e5,
+            damper: 1e3,
+            inertance: 0.0,
+        };
+        let (pitch, mass) = (
+            Range {
+                min: 0.005,
+                max: 0.04,
+                points: 301,
+            },
+            Range {
+                min: 0.2,
+                max: 3.0,
+                points: 250,
+            },
+        );
+        let s = Sweep::new(
+            &v,
+            &d.network(),
+            ParallelIsd::INERTER,
+            (0.05, FlywheelShape::Ring),
+            &Road::SMITH_WANG,
+            (pitch, mass),
+        )
+        .unwrap();
+        let mut out = Vec::new();
+        let mut progress = Vec::new();
+        let summary = SweepFormat::Csv
+            .write(&s, &mut out, |done| {
+                progress.push(done);
+                Ok(())
+            })
+            .unwrap();
+        let text = String::from_utf8(out).unwrap();
+        let mut lines = text.lines();
+        assert_eq!(
+            lines.next(),
+            Some("pitch,flywheel_mass,inertance,comfort,tyre_load,travel")
+        );
+        let mut expected = SweepSummary::default();
+        let mut n = 0;
+        for (k, line) in lines.enumerate() {
+            let p = s.point(k / 250, k % 250);
+            expected.add(&p.measures);
+            let f: Vec<&str> = line.split(',').collect();
+            let m = &p.measures;
+            let want = [
+                Some(p.pitch),
+                Some(p.flywheel_mass),
+                Some(p.inertance),
+                m.comfort.ok(),
+                m.tyre_load.ok(),
+                m.travel.ok(),
+            ];
+            for (got, want) in f.iter().zip(want) {
+                assert_eq!(
+                    got.parse::<f64>().ok().map(f64::to_bits),
+                    want.map(f64::to_bits),
+                    "{line}"
+                );
+            }
+            n += 1;
+        }
+        assert_eq!(n, 301 * 250);
+        assert_eq!(summary, expected);
+        assert_eq!(
+            summary.unbounded[0], n,
+            "tyre damping: comfort unbounded everywhere"
+        );
+        assert_eq!(progress, [32768, 65536, 75250]);
+        let mut jsonl = Vec::new();
+        SweepFormat::JsonLines
+            .write(&s, &mut jsonl, |_| Ok(()))
+            .unwrap();
+        let first: serde_json::Value =
+            serde_json::from_str(std::str::from_utf8(&jsonl).unwrap().lines().next().unwrap())
+                .unwrap();
+        assert!(
+            first["comfort"].is_null()
+                && first["pitch"] == 0.005
+                && first["tyre_load"].as_f64().is_some()
+        );
     }
 }

@@ -528,6 +528,48 @@ fn measures_beyond_the_range_say_so_and_bands_may_reach_infinity() {
     );
 }
 
+/// `bode` streams: 1001 designs × 10⁶ frequencies (about 150 GB of CSV)
+/// start at once and hold about one block of rows in memory, however much
+/// has been written (it held every response and was refused above 4·10⁶).
+#[test]
+fn bode_memory_stays_bounded_whatever_the_grid() {
+    use std::io::Read;
+    let dir = tempfile::tempdir().unwrap();
+    let designs: Vec<String> = (0..1001)
+        .map(|i| format!(r#"{{"name":"d{i}","spring":50000,"damper":3000}}"#))
+        .collect();
+    let many = write(dir.path(), "many.json", &min_with(&designs.join(","), ""));
+    let mut child = Command::new(env!("CARGO_BIN_EXE_isd"))
+        .args(["bode", &many, "--csv", "--points", "1000000"])
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stdout = child.stdout.take().unwrap();
+    let mut buf = vec![0u8; 1 << 20];
+    let (mut read, mut rows) = (0usize, 0usize);
+    while read < 300 << 20 {
+        let n = stdout.read(&mut buf).unwrap();
+        assert!(n > 0, "bode stopped after {read} bytes");
+        rows += buf[..n].iter().filter(|&&b| b == b'\n').count();
+        read += n;
+    }
+    let status = std::fs::read_to_string(format!("/proc/{}/status", child.id())).unwrap();
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let peak_kb: u64 = status
+        .lines()
+        .find_map(|l| l.strip_prefix("VmHWM:"))
+        .and_then(|v| v.trim().trim_end_matches("kB").trim().parse().ok())
+        .unwrap();
+    // 300 MB written (two million rows, the first two designs): memory is
+    // the spec, the transfer functions and two blocks of rows
+    assert!(rows > 2_000_000, "{rows} rows");
+    assert!(
+        peak_kb < 100_000,
+        "peak memory {peak_kb} kB after {read} bytes"
+    );
+}
+
 #[test]
 fn resources_are_bounded_before_anything_is_allocated() {
     let dir = tempfile::tempdir().unwrap();
@@ -552,13 +594,6 @@ fn resources_are_bounded_before_anything_is_allocated() {
     assert_eq!(run.status.code(), Some(2));
     assert!(stderr(&run).contains("--force"), "{}", stderr(&run));
     assert!(!Path::new(&out).exists());
-    // bode: points × designs
-    let designs: Vec<String> = (0..1001)
-        .map(|i| format!(r#"{{"name":"d{i}","spring":50000,"damper":3000}}"#))
-        .collect();
-    let many = write(dir.path(), "many.json", &min_with(&designs.join(","), ""));
-    let run = isd(&["bode", &many, "--csv", "--points", "1000000"]);
-    assert_eq!(run.status.code(), Some(2), "{}", stderr(&run));
     let run = isd(&[
         "pareto",
         &seed,

@@ -1,0 +1,145 @@
+//! Many rows, written as they are computed: formatted in parallel a block at
+//! a time and handed on in order, so memory is one block whatever the number
+//! of rows, and both cores format while the output is written.
+
+use rayon::prelude::*;
+
+/// Rows formatted before they are handed on.
+const BLOCK_ROWS: usize = 1 << 15;
+/// Rows per parallel task (each formats into its own buffer).
+const TASK_ROWS: usize = 1 << 10;
+/// Bytes reserved per row: more than a bode or sweep row takes, so that a
+/// task's buffer is never moved while it grows.
+const ROW_BYTES: usize = 192;
+
+/// What formatting rows found besides their text (null values, unbounded
+/// measures), merged in row order.
+pub trait Findings: Default + Send {
+    /// Adds what later rows found.
+    fn merge(&mut self, later: Self);
+}
+
+impl Findings for () {
+    fn merge(&mut self, _: ()) {}
+}
+
+/// Formats rows `0..total` with `row` and hands the text to `sink` in row
+/// order, a block of [`BLOCK_ROWS`] at a time, with the number of rows done
+/// so far; `sink` may stop the run with an error (a failed write, a signal).
+/// The next block is formatted (in parallel) while `sink` writes this one,
+/// into buffers reused from block to block. Returns what the rows found.
+pub fn rows<F: Findings, E>(
+    total: usize,
+    row: impl Fn(usize, &mut String, &mut F) + Sync,
+    mut sink: impl FnMut(&[String], usize) -> Result<(), E>,
+) -> Result<F, E> {
+    let blocks = total.div_ceil(BLOCK_ROWS);
+    let end = |b: usize| ((b + 1) * BLOCK_ROWS).min(total);
+    // Block `b` into `bufs`, a task's rows per buffer; what it found, in order.
+    let fill = |b: usize, bufs: &mut Vec<String>| -> F {
+        let start = b * BLOCK_ROWS;
+        let tasks = (end(b) - start).div_ceil(TASK_ROWS);
+        bufs.resize_with(tasks, String::new);
+        let finds: Vec<F> = bufs
+            .par_iter_mut()
+            .enumerate()
+            .map(|(t, s)| {
+                let lo = start + t * TASK_ROWS;
+                let hi = (lo + TASK_ROWS).min(end(b));
+                s.clear();
+                s.reserve((hi - lo) * ROW_BYTES);
+                let mut f = F::default();
+                for k in lo..hi {
+                    row(k, s, &mut f);
+                }
+                f
+            })
+            .collect();
+        finds.into_iter().fold(F::default(), |mut a, f| {
+            a.merge(f);
+            a
+        })
+    };
+    let mut found = F::default();
+    let (mut ready, mut spare) = (Vec::new(), Vec::new());
+    if blocks > 0 {
+        found.merge(fill(0, &mut ready));
+    }
+    for b in 0..blocks {
+        let (written, next) = std::thread::scope(|scope| {
+            let next = (b + 1 < blocks).then(|| scope.spawn(|| fill(b + 1, &mut spare)));
+            let written = sink(&ready, end(b));
+            let next = next.map(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)));
+            (written, next)
+        });
+        written?;
+        if let Some(f) = next {
+            found.merge(f);
+        }
+        std::mem::swap(&mut ready, &mut spare);
+    }
+    Ok(found)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[derive(Default)]
+    struct Count(usize, Option<usize>);
+    impl Findings for Count {
+        fn merge(&mut self, later: Self) {
+            self.0 += later.0;
+            self.1 = self.1.or(later.1);
+        }
+    }
+
+    /// Rows arrive in order, in blocks of at most `BLOCK_ROWS`, and the
+    /// findings of all tasks are merged, the first in row order kept.
+    #[test]
+    fn rows_arrive_in_order_in_bounded_blocks() {
+        let total = 3 * BLOCK_ROWS + 17;
+        let mut next = 0usize;
+        let mut blocks = 0;
+        let found = rows(
+            total,
+            |k, s, f: &mut Count| {
+                if k % 1000 == 999 {
+                    f.0 += 1;
+                    f.1.get_or_insert(k);
+                }
+                s.push_str(&k.to_string());
+                s.push('\n');
+            },
+            |text, done| {
+                let lines: Vec<usize> = text
+                    .iter()
+                    .flat_map(|t| t.lines())
+                    .map(|l| l.parse().unwrap())
+                    .collect();
+                assert!(lines.len() <= BLOCK_ROWS);
+                for l in lines {
+                    assert_eq!(l, next);
+                    next += 1;
+                }
+                assert_eq!(done, next);
+                blocks += 1;
+                Ok::<(), ()>(())
+            },
+        )
+        .unwrap();
+        assert_eq!((next, blocks), (total, 4));
+        assert_eq!((found.0, found.1), (total / 1000, Some(999)));
+        // a sink's error stops the run at once
+        let mut calls = 0;
+        let stopped = rows(
+            total,
+            |_, _, _: &mut ()| {},
+            |_, _| {
+                calls += 1;
+                Err("stop")
+            },
+        );
+        assert_eq!((stopped, calls), (Err("stop"), 1));
+    }
+}
