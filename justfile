@@ -11,7 +11,7 @@ test:
 # criterion benchmarks of the hot paths
 bench:
     cargo bench -p isd-tf --bench core
-    cargo bench -p isd-opt --bench sweep
+    cargo bench -p isd-report --bench output
     cargo bench -p isd-opt --bench optimise
     cargo bench -p isd-report --bench report
 

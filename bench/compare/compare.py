@@ -8,15 +8,21 @@ Run from the repository root (what `just compare` does):
     bench/compare/.venv/bin/python bench/compare/compare.py
 
 It writes BENCHMARKS.md: per task, the largest relative difference between
-the two sides and the ratio of their median times per item, with the
-machine, the versions and the date.
+the two sides; the median time per item of isd's library call and of isd's
+whole command (process start, spec parsing and the output file included);
+the peer's time used the way its documentation recommends (vectorised where
+it can be) and, where users also call it so, per call; and both ratios:
+library to library, and isd's whole command against the peer's computation
+alone. With the machine, the versions and the date.
 """
 
 import datetime
 import json
+import os
 import platform
 import subprocess
 import sys
+import tempfile
 import time
 
 import control as ct
@@ -82,6 +88,54 @@ def displacement_system(k, c, b):
     return ct.ss(A, B, Cm, D)
 
 
+def wk():
+    """ISO 2631-1 Wk as isd builds it (crates/isd-tf/src/iso.rs): band limits,
+    acceleration-velocity transition and upward step, in series."""
+    w = lambda f: 2 * np.pi * f
+    w1, w2, w3, w4, w5, w6 = w(0.4), w(100.0), w(12.5), w(12.5), w(2.37), w(3.35)
+    q1, q4, q5, q6 = 1 / np.sqrt(2), 0.63, 0.91, 0.91
+    quad = lambda w, q: [1.0, w / q, w * w]  # descending
+    high = ct.tf([1.0, 0.0, 0.0], quad(w1, q1))
+    low = ct.tf([w2 * w2], quad(w2, q1))
+    transition = ct.tf([1 / w3, 1.0], [1 / (w4 * w4), 1 / (q4 * w4), 1.0])
+    step = ct.tf(quad(w5, q5), quad(w6, q6))
+    return high * low * transition * step
+
+
+def bode_systems(k, c, b):
+    """Body acceleration, suspension travel and tyre load per road
+    displacement, as transfer functions (python-control evaluates these
+    vectorised over a frequency array; a state-space model is solved per
+    frequency)."""
+    s = ct.tf("s")
+    return [ct.minreal(ct.tf(state_space(k, c, b, o)) * s, verbose=False) for o in ("comfort", "travel", "tyre_load")]
+
+
+def spec(path, designs):
+    """A spec of these designs on the comparison's vehicle and road."""
+    ms, mu, kt, ctd = VEHICLE
+    json.dump({
+        "name": "compare",
+        "vehicle": {"sprung_mass": ms, "unsprung_mass": mu, "tyre_stiffness": kt, "tyre_damping": ctd},
+        "designs": [{"name": f"d{i}", "spring": k, "damper": c, **({"inerter": {"inertance": b}} if b > 0 else {})}
+                    for i, (k, c, b) in enumerate(designs)],
+        "road": {"roughness": ROAD[0], "speed": ROAD[1]},
+        "step": {"height": 0.05, "duration": 3.0, "rise_time": 0.0},
+    }, open(path, "w"))
+    return path
+
+
+def command(args, out=None, reps=3):
+    """Median wall time of the whole `isd` command (stdout to `out`)."""
+    times = []
+    for _ in range(reps):
+        with open(out or os.devnull, "w") as sink:
+            t0 = time.perf_counter()
+            subprocess.run(["target/release/isd", *args], stdout=sink, stderr=subprocess.DEVNULL, check=True)
+            times.append(time.perf_counter() - t0)
+    return float(np.median(times))
+
+
 def timed(f, reps=3):
     best = []
     for _ in range(reps):
@@ -108,37 +162,73 @@ def main():
     pitches = list(np.linspace(0.005, 0.04, 20))
     masses = list(np.linspace(0.1, 3.0, 20))
     radius = 0.059
+    bode_grid = (0.1, 100.0, 1_000_000, 1000)
     job = {
         "vehicle": VEHICLE, "road": ROAD, "designs": designs.tolist(), "frequencies": freqs,
         "step": step, "sweep": [pitches, masses, radius], "optimise": [[500.0, 5000.0], [0.0, 250.0]],
+        "bode": bode_grid,
     }
     out = subprocess.run(["target/release/isd-compare"], input=json.dumps(job), capture_output=True, text=True, check=True)
     isd = json.loads(out.stdout)
+    scratch = tempfile.mkdtemp()
+    many = spec(os.path.join(scratch, "many.json"), designs)
+    three = spec(os.path.join(scratch, "three.json"), designs[:3])
+    one = spec(os.path.join(scratch, "one.json"), designs[:1])
+    # (task, difference, isd library, isd command, peer as documented, peer per call, peer's method)
     rows = []
 
-    # H2: three measures per design.
+    # H2: three measures per design. python-control has no vectorised norm: one call per system.
     py, t_py = timed(lambda: [measures(*d) for d in designs[:100]], reps=5)
     t_py /= 100
+    t_cmd = command(["norms", many, "--json"]) / N_DESIGNS
     ours = np.array(isd["h2"]["values"][:100], float)
     rows.append(("three r.m.s. (H2) measures, per design, from its parameters (the seed layout's closed form)", rel(ours, py),
-                 isd["h2"]["seconds_per_design"], t_py, "python-control `norm(sys, 2)` on a state-space model, ×3"))
+                 isd["h2"]["seconds_per_design"], t_cmd, t_py, None,
+                 f"`norm(sys, 2)` per system, ×3 (no vectorised form); isd's command: `isd norms --json` of {N_DESIGNS} designs"))
     ours = np.array(isd["h2_general"]["values"][:100], float)
     rows.append(("the same by the general path of every network (polynomial algebra, H2 solver)", rel(ours, py),
-                 isd["h2_general"]["seconds_per_design"], t_py, "as above"))
+                 isd["h2_general"]["seconds_per_design"], t_cmd, t_py, None, "as above (the command takes this path)"))
     ours = np.array(isd["h2_compiled"]["values"][:100], float)
     rows.append(("the same, compiled once as exact rational functions of (k, c, b)", rel(ours, py),
-                 isd["h2_compiled"]["seconds_per_design"], t_py, "as above"))
+                 isd["h2_compiled"]["seconds_per_design"], None, t_py, None, "as above"))
 
-    # Frequency response per point.
+    # Frequency response: magnitude (dB) and unwrapped phase (deg) of three outputs of three designs
+    # on 10⁶ frequencies. python-control's recommended form: `frequency_response` over a numpy array.
+    fmin, fmax, n, every = bode_grid
+    f = np.exp(np.log(fmin) + (np.log(fmax) - np.log(fmin)) * np.arange(n) / (n - 1))
+    w = 2 * np.pi * f
+    systems = [bode_systems(*d) for d in designs[:3]]
+
+    def py_bode():
+        res = []
+        for sys3 in systems:
+            per = []
+            for g in sys3:
+                h = np.squeeze(ct.frequency_response(g, w).complex)
+                per.append((20 * np.log10(np.abs(h)), np.degrees(np.unwrap(np.angle(h)))))
+            res.append(per)
+        return res
+
+    bode_py, t_vec = timed(py_bode, reps=3)
+    t_vec /= 9 * n
+    diff = 0.0
+    for j in range(3):
+        for o in range(3):
+            ours = np.array(isd["bode"]["values"][j][o])
+            db, deg = bode_py[j][o][0][::every], bode_py[j][o][1][::every]
+            wrapped = np.abs(((ours[:, 1] - deg + 180) % 360) - 180) / 180
+            diff = max(diff, rel(ours[:, 0], db), float(np.max(wrapped)))
     sys_v = state_space(*designs[0], "comfort")
-    w = 2 * np.pi * np.array(freqs)
-    h_py, t_py = timed(lambda: 1j * w * np.array([sys_v(1j * x) for x in w]).ravel(), reps=3)
-    h_ours = np.array(isd["frequency_response"]["values"])
-    h_ours = h_ours[:, 0] + 1j * h_ours[:, 1]
-    rows.append(("frequency response, per point", float(np.max(np.abs(h_ours - h_py) / np.abs(h_py))),
-                 isd["frequency_response"]["seconds_per_point"], t_py / len(w), "python-control `sys(jω)` (evaluation of the state-space model)"))
+    pts = w[:: n // 1000]
+    _, t_call = timed(lambda: [sys_v(1j * x) for x in pts], reps=3)
+    t_call /= len(pts)
+    t_cmd = command(["bode", three, "--csv", "--points", str(n)], out=os.path.join(scratch, "bode.csv")) / (9 * n)
+    rows.append(("frequency response: dB and phase, per frequency and output (3 designs × 3 outputs × 10⁶ frequencies)", diff,
+                 isd["bode"]["seconds_per_point_output"], t_cmd, t_vec, t_call,
+                 "`frequency_response(tf, omega)` on a numpy array, `20·log10|H|` and `unwrap(angle)` in numpy; per call: "
+                 "`sys(jω)` of the state-space model in a Python loop; isd's command: `isd bode --csv` into a file"))
 
-    # Step response peaks: python-control on a fine grid (30 001 points over the window).
+    # Step response peaks: python-control per system on a fine grid (30 001 points over the window).
     t = np.linspace(0.0, step[1], 30001)
 
     def py_peaks(d):
@@ -147,11 +237,13 @@ def main():
         return np.max(np.abs(y), axis=1)
 
     pk, t_py = timed(lambda: [py_peaks(d) for d in designs[:20]], reps=1)
+    twenty = spec(os.path.join(scratch, "twenty.json"), designs[:20])
+    t_cmd = command(["step", twenty, "--json"]) / 20
     ours = np.array(isd["step"]["values"], float)
-    rows.append(("step response and its four peaks, per design", rel(ours, pk), isd["step"]["seconds_per_design"], t_py / 20,
-                 "python-control `step_response` on 30 001 points, peaks of the samples"))
+    rows.append(("step response and its four peaks, per design", rel(ours, pk), isd["step"]["seconds_per_design"], t_cmd, t_py, None,
+                 "`step_response` per system on 30 001 points, peaks of the samples; isd's command: `isd step --json` of 20 designs"))
 
-    # Pitch × mass sweep: 20 × 20 designs.
+    # Pitch × mass sweep: python-control `norm` over a 20 × 20 grid; isd's command on 1000 × 1000 into a file.
     def py_sweep():
         k, c, _ = designs[0]
         res = []
@@ -162,37 +254,51 @@ def main():
         return res
 
     sw, t_py = timed(py_sweep, reps=1)
+    ms, mu, kt, ctd = VEHICLE
+    k, c, _ = designs[0]
+    screw = os.path.join(scratch, "screw.json")
+    json.dump({"name": "screw", "vehicle": {"sprung_mass": ms, "unsprung_mass": mu, "tyre_stiffness": kt, "tyre_damping": ctd},
+               "designs": [{"name": "s", "spring": k, "damper": c,
+                            "inerter": {"pitch": 0.02, "flywheel_mass": 1.0, "flywheel_radius": radius, "flywheel_shape": "disc"}}],
+               "road": {"roughness": ROAD[0], "speed": ROAD[1]}}, open(screw, "w"))
+    t_cmd = command(["sweep", screw, "--design", "s", "--pitch", "0.005:0.04:1000", "--mass", "0.1:3:1000",
+                     "--out", os.path.join(scratch, "grid.csv")]) / 1e6
     ours = np.array(isd["sweep"]["values"], float)
-    rows.append(("pitch × mass sweep (3 measures), per design", rel(ours, sw), isd["sweep"]["seconds_per_design"], t_py / len(sw),
-                 "python-control `norm`, a loop over the grid"))
+    rows.append(("pitch × mass sweep (3 measures), per design", rel(ours, sw), isd["sweep"]["seconds_per_design"], t_cmd, t_py, None,
+                 "`norm` per system over a 20 × 20 grid (no vectorised form); isd's command: `isd sweep` 1000 × 1000 into a CSV file"))
 
-    # Optimisation: scipy L-BFGS-B from 8 starts against the certified optimum.
-    k = designs[0][0]
-    evals = [0]
-
-    def comfort(x):
-        evals[0] += 1
-        return rms_factor() * ct.norm(state_space(k, x[0], x[1], "comfort"), 2)
-
+    # Optimisation: scipy L-BFGS-B from 8 starts against the certified optimum, plain and ISO 2631-1 comfort.
     starts = np.column_stack([RNG.uniform(500, 5000, 8), RNG.uniform(0, 250, 8)])
+    weighting = ct.ss(wk())
+    for key, label, objective in (("optimise", "comfort", None), ("optimise_iso", "ISO 2631-1 comfort", "comfort_iso2631")):
+        evals = [0]
 
-    def multistart():
-        best = None
-        found = []
-        for s in starts:
-            r = scipy.optimize.minimize(comfort, s, method="L-BFGS-B", bounds=[(500, 5000), (0, 250)])
-            found.append(float(r.fun))
-            if best is None or r.fun < best.fun:
-                best = r
-        return best, found
+        def cost(x):
+            evals[0] += 1
+            g = state_space(k, x[0], x[1], "comfort")
+            if objective:
+                g = ct.series(g, weighting)
+            return rms_factor() * ct.norm(g, 2)
 
-    (best, found), t_py = timed(multistart, reps=1)
-    o = isd["optimise"]
-    reached = [abs(f - o["value"]) <= 1e-6 * o["value"] for f in found]
-    rows.append(("certified optimum of comfort over (c, b), vs scipy L-BFGS-B × 8 starts", abs(best.fun - o["value"]) / o["value"],
-                 o["seconds"], t_py, f"scipy best {best.fun:.9f} at c = {best.x[0]:.2f}, b = {best.x[1]:.3f}; "
-                 f"{sum(reached)} of 8 starts reach the certified value {o['value']:.9f} to 1e-6 (isd: c = {o['damper']:.2f}, "
-                 f"b = {o['inertance']:.3f}, lower bound {o['lower_bound']:.9f}); {evals[0]} objective evaluations"))
+        def multistart():
+            best, found = None, []
+            for s0 in starts:
+                r = scipy.optimize.minimize(cost, s0, method="L-BFGS-B", bounds=[(500, 5000), (0, 250)])
+                found.append(float(r.fun))
+                if best is None or r.fun < best.fun:
+                    best = r
+            return best, found
+
+        (best, found), t_py = timed(multistart, reps=1)
+        o = isd[key]
+        args = ["optimise", one, "--design", "d0", "--damper", "500:5000", "--inertance", "0:250", "--json"]
+        t_cmd = command(args + (["--objective", objective] if objective else []))
+        reached = [abs(v - o["value"]) <= 1e-6 * o["value"] for v in found]
+        rows.append((f"certified optimum of {label} over (c, b), vs scipy L-BFGS-B × 8 starts (uncertified)",
+                     abs(best.fun - o["value"]) / o["value"], o["seconds"], t_cmd, t_py, None,
+                     f"scipy best {best.fun:.9f} at c = {best.x[0]:.2f}, b = {best.x[1]:.3f}; {sum(reached)} of 8 starts reach "
+                     f"the certified value {o['value']:.9f} to 1e-6 (isd: c = {o['damper']:.2f}, b = {o['inertance']:.3f}, lower "
+                     f"bound {o['lower_bound']:.9f}, converged: {o['converged']}); {evals[0]} objective evaluations"))
 
     write(rows, criterion_table(isd["compiled_flops"]))
 
@@ -217,9 +323,13 @@ CRITERION = [
     ("step_peaks_one_design_3s", 1, "exact step peaks of one design, 3 s window", 120000,
      "≈ 1.2e5: ~1400 samples (32 per period of the fastest mode) × 4 outputs × ~20 flops, plus Newton refinements"),
     ("step_energy_body_acceleration", 1, "step energy of the body acceleration", 300, "≈ 300: strictly proper part and one n = 4 H2 norm"),
-    ("certified optimum, 1 variable (inertance)", 1, "certified optimum, one variable", None, "dominated by the SDP (Clarabel) and its verification"),
+    ("certified optimum, 1 variable (inertance)", 1, "certified optimum, one variable", None,
+     "branch and bound over Bernstein enclosures of the exact rational function, Newton-polished incumbent"),
     ("certified optimum, 2 variables (damper, inertance)", 1, "certified optimum, two variables", None, "as above"),
-    ("sweep/1000x1000_csv_in_memory", 1_000_000, "sweep, per design, CSV formatted in memory", "b", "compiled in b; formatting the row dominates"),
+    ("sweep/1000x1000_csv_in_memory", 1_000_000, "sweep, per design, CSV formatted in memory (both cores)", "b",
+     "compiled in b; the six shortest round-trip numbers of the row (zmij) take about as long"),
+    ("bode/1e6_points_3_designs_csv_in_memory", 9_000_000, "`bode` CSV, per frequency and output, formatted in memory (both cores)",
+     None, "evaluation, log10 and atan2 (glibc), two shortest round-trip numbers (zmij)"),
     ("report/paper_2022_in_memory", 1, "the seed paper's design-review report, in memory", None, "22 figures, 20 claims × 6 readings, the optimum"),
 ]
 
@@ -296,14 +406,23 @@ def write(rows, criterion):
         f"{ct.__version__}, scipy {scipy.__version__}, numpy {np.__version__}.",
         "",
         "Same designs on both sides (Smith & Wang's quarter car, random springs, dampers and inertances). Times are "
-        "medians per item on this machine; isd's come from its libraries (`bench/compare`, built with `--release`), "
-        "python-control's from the same loop in Python. Agreement is the largest relative difference over all items.",
+        "medians per item on this machine. *isd library*: the libraries' call (`bench/compare`, built with `--release`). "
+        "*isd command*: the whole `isd` command as a user runs it (process start, spec parsing, the computation and "
+        "the output written: a file for `bode` and `sweep`), divided by the items it computed. *Peer, as documented*: "
+        "python-control or scipy called the way its documentation recommends (vectorised over a numpy array where it "
+        "can be; `norm` and `step_response` have no vectorised form and take one system per call). *Per call*: the "
+        "peer's per-point form, where users do call it so. The library ratio compares isd's library with the peer as "
+        "documented; the end-to-end ratio compares isd's whole command, output included, with the peer's computation "
+        "alone. Agreement is the largest relative difference over all items (phases: the wrapped difference over 180°).",
         "",
-        "| task | max relative difference | isd | python-control / scipy | ratio | peer's method |",
-        "|---|---:|---:|---:|---:|---|",
+        "| task | max relative difference | isd library | isd command, end to end | peer, as documented | peer, per call | "
+        "library ratio | end-to-end ratio | peer's method |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|---|",
     ]
-    for task, diff, ours, theirs, how in rows:
-        lines.append(f"| {task} | {diff:.1e} | {fmt(ours)} | {fmt(theirs)} | {theirs / ours:,.0f}× | {how} |")
+    for task, diff, ours, cmd, theirs, per_call, how in rows:
+        ratio = lambda a: f"{theirs / a:,.1f}×" if a else "—"
+        lines.append(f"| {task} | {diff:.1e} | {fmt(ours)} | {fmt(cmd) if cmd else '—'} | {fmt(theirs)} | "
+                     f"{fmt(per_call) if per_call else '—'} | {ratio(ours)} | {ratio(cmd)} | {how} |")
     lines += [
         "",
         "Notes:",

@@ -25,6 +25,10 @@ struct Job {
     sweep: (Vec<f64>, Vec<f64>, f64),
     /// Damper and inertance bounds of the optimisation on the first design.
     optimise: ([f64; 2], [f64; 2]),
+    /// The magnitude-and-phase grid of the first three designs: lowest and
+    /// highest frequency (Hz), points, and every how many points a value is
+    /// reported for the agreement check.
+    bode: (f64, f64, usize, usize),
 }
 
 /// Median seconds per item of `f` over `items` (each result kept from the
@@ -123,6 +127,52 @@ fn main() {
         .collect();
     let freq_time = per_item(&omegas, |&w| tf.eval_jw(w));
 
+    // Magnitude (dB) and phase (deg) of three outputs of three designs on a
+    // log grid, as `isd bode` computes them (one core: the peer's is too).
+    let (fmin, fmax, points, every) = job.bode;
+    let log_grid = isd_report::FrequencyGrid::Log { fmin, fmax, points };
+    let grid = log_grid.points();
+    let outputs = [
+        Output::BodyAcceleration,
+        Output::SuspensionTravel,
+        Output::TyreLoad,
+    ];
+    let tfs: Vec<_> = designs[..3]
+        .iter()
+        .map(|d| {
+            let car = QuarterCar::new(&vehicle, &d.admittance());
+            outputs.map(|o| car.tf(o))
+        })
+        .collect();
+    let bode_values: Vec<Vec<Vec<[f64; 2]>>> = tfs
+        .iter()
+        .map(|t| {
+            t.iter()
+                .map(|tf| {
+                    (0..points)
+                        .step_by(every)
+                        .map(|i| {
+                            let p = tf.bode_at_hz(grid.at(i));
+                            [p.magnitude_db, p.phase_deg]
+                        })
+                        .collect()
+                })
+                .collect()
+        })
+        .collect();
+    let bode_time = median_time(|| {
+        let mut sum = 0.0;
+        for t in &tfs {
+            for tf in t {
+                for i in 0..points {
+                    let p = tf.bode_at_hz(grid.at(i));
+                    sum += p.magnitude_db + p.phase_deg;
+                }
+            }
+        }
+        sum
+    }) / (points * 9) as f64;
+
     // Step response peaks, exact.
     let step = StepInput {
         height: job.step[0],
@@ -213,6 +263,16 @@ fn main() {
         .expect("the comparison problem solves");
     let opt_time = median_time(|| problem.solve(&Options::default()).is_ok());
     let e = optimum.design.elements();
+    // The same over ISO 2631-1 weighted comfort.
+    let iso = Problem {
+        objective: Objective::Measure(Measure::ComfortIso2631),
+        ..problem.clone()
+    };
+    let iso_optimum = iso
+        .solve(&Options::default())
+        .expect("the ISO problem solves");
+    let iso_time = median_time(|| iso.solve(&Options::default()).is_ok());
+    let iso_e = iso_optimum.design.elements();
 
     // Operation counts of the compiled evaluations, for BENCHMARKS.md: each
     // term is a coefficient times four power-table entries and an add (5
@@ -239,6 +299,7 @@ fn main() {
             "h2_general": {"values": h2_general, "seconds_per_design": h2_general_time},
             "h2_compiled": {"values": h2_compiled, "seconds_per_design": h2_compiled_time},
             "frequency_response": {"values": response, "seconds_per_point": freq_time},
+            "bode": {"values": bode_values, "seconds_per_point_output": bode_time},
             "step": {"values": peaks, "seconds_per_design": step_time},
             "sweep": {"values": grid, "seconds_per_design": sweep_time},
             "optimise": {
@@ -246,7 +307,16 @@ fn main() {
                 "lower_bound": optimum.lower_bound,
                 "damper": e[ParallelIsd::DAMPER].1,
                 "inertance": e[ParallelIsd::INERTER].1,
-                "seconds": opt_time
+                "seconds": opt_time,
+                "converged": optimum.converged
+            },
+            "optimise_iso": {
+                "value": iso_optimum.value,
+                "lower_bound": iso_optimum.lower_bound,
+                "damper": iso_e[ParallelIsd::DAMPER].1,
+                "inertance": iso_e[ParallelIsd::INERTER].1,
+                "seconds": iso_time,
+                "converged": iso_optimum.converged
             }
         })
     );

@@ -176,6 +176,9 @@ struct ParetoArgs {
     /// Number of levels of the second measure.
     #[arg(long, default_value_t = 11)]
     points: usize,
+    /// Print CSV: a row per point (both measures, the bound, the design).
+    #[arg(long, conflicts_with = "json")]
+    csv: bool,
 }
 
 fn parse_measure(s: &str) -> Result<isd_tf::Measure, String> {
@@ -405,6 +408,12 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
             let doc = isd_report::pareto(first, second, &front, a.points);
             if a.search.json {
                 json(&doc)
+            } else if a.csv {
+                // CSV stays data; what could not be done is said on stderr
+                for w in &doc.warnings {
+                    warn(w);
+                }
+                doc.to_csv()
             } else {
                 doc.to_text()
             }

@@ -278,19 +278,49 @@ impl Study {
     }
 
     /// The inertance interval the inerter bounds allow (`None` without inerter bounds).
-    fn inertance_range(&self) -> Result<Option<Interval>, OptError> {
-        Ok(match &self.inerter {
-            None => None,
-            Some((_, InerterBounds::Inertance(b))) => Some(*b),
+    /// The inertance boxes a Pareto front searches, each with the pitch
+    /// interval it stands for: none, one, or one per catalogue pitch.
+    fn inertance_boxes(&self) -> Vec<(Option<Interval>, Option<Interval>)> {
+        match &self.inerter {
+            None => vec![(None, None)],
+            Some((_, InerterBounds::Inertance(b))) => vec![(Some(*b), None)],
             Some((_, InerterBounds::BallScrew { screw, pitch, mass })) => {
-                Some(screw.inertance_range(*pitch, *mass))
+                vec![(Some(screw.inertance_range(*pitch, *mass)), Some(*pitch))]
             }
-            Some((_, InerterBounds::Catalogue { .. })) => {
-                return Err(OptError::Variables(
-                    "a pitch catalogue is not supported here".into(),
-                ));
+            Some((
+                _,
+                InerterBounds::Catalogue {
+                    screw,
+                    pitches,
+                    mass,
+                },
+            )) => pitches
+                .iter()
+                .map(|&p| {
+                    let at = Interval { min: p, max: p };
+                    (Some(screw.inertance_range(at, *mass)), Some(at))
+                })
+                .collect(),
+        }
+    }
+
+    /// The pitch and lightest flywheel mass of an optimum whose inerter
+    /// searched the pitch interval `pitch` (ball-screw bounds only).
+    fn screw_of(&self, o: &Optimum, pitch: Option<Interval>) -> (Option<f64>, Option<f64>) {
+        match (&self.inerter, pitch) {
+            (
+                Some((
+                    leaf,
+                    InerterBounds::BallScrew { screw, mass, .. }
+                    | InerterBounds::Catalogue { screw, mass, .. },
+                )),
+                Some(pitch),
+            ) => {
+                let (p, m) = screw.lightest(o.design.elements()[*leaf].1, pitch, *mass);
+                (Some(p), Some(m))
             }
-        })
+            _ => (None, None),
+        }
     }
 
     /// Solves the study.
@@ -411,12 +441,53 @@ impl Study {
         points: usize,
     ) -> Result<Vec<ParetoPoint>, OptError> {
         let constraints = self.resolved_constraints()?;
-        let inertance = self.inertance_range()?;
+        let boxes = self.inertance_boxes();
+        let boxes_searched = boxes.len();
+        // The best over the inertance boxes (a catalogue's pitches), with the
+        // pitch interval of the box it came from.
         let solve = |m: Measure, extra: Option<Constraint>| {
             let mut c = constraints.clone();
             c.extend(extra);
-            self.problem(&Objective::Measure(m), &c, inertance)
-                .solve(&self.options)
+            let found: Vec<_> = boxes
+                .par_iter()
+                .map(|&(b, pitch)| {
+                    self.problem(&Objective::Measure(m), &c, b)
+                        .solve(&self.options)
+                        .map(|o| (o, pitch))
+                })
+                .collect();
+            let mut best: Option<(Optimum, Option<Interval>)> = None;
+            let mut error = None;
+            // Over several boxes the bound is the least of theirs: what a
+            // box certified infeasible leaves out holds; any other failure
+            // leaves the whole uncertified.
+            let (mut bound, mut certified, mut converged, mut counted) =
+                (Some(f64::INFINITY), true, true, 0);
+            for f in found {
+                match f {
+                    Ok((o, pitch)) => {
+                        bound = bound.zip(o.lower_bound).map(|(a, b)| a.min(b));
+                        certified &= o.certified;
+                        converged &= o.converged;
+                        counted += o.boxes;
+                        if best.as_ref().is_none_or(|b| o.value < b.0.value) {
+                            best = Some((o, pitch));
+                        }
+                    }
+                    Err(e) => {
+                        certified &= e == OptError::Infeasible;
+                        error.get_or_insert(e);
+                    }
+                }
+            }
+            if let Some((o, _)) = best.as_mut().filter(|_| boxes_searched > 1) {
+                o.lower_bound = bound;
+                o.gap = bound.map(|b| (o.value - b) / o.value);
+                o.certified = certified;
+                o.converged = converged;
+                o.boxes = counted;
+            }
+            best.ok_or_else(|| error.unwrap_or(OptError::Infeasible))
         };
         let best_first = solve(first, None)?;
         let best_second = solve(second, None)?;
@@ -425,7 +496,7 @@ impl Study {
                 .rms(m, &self.road)
                 .unwrap_or(f64::INFINITY)
         };
-        let (lo, hi) = (best_second.value, rms(&best_first, second));
+        let (lo, hi) = (best_second.0.value, rms(&best_first.0, second));
         let points = points.max(2);
         let mut front: Vec<ParetoPoint> = (0..points)
             .into_par_iter()
@@ -433,7 +504,7 @@ impl Study {
                 let level = lo + (hi - lo) * i as f64 / (points - 1) as f64;
                 // The last level is the first measure's own optimum; the
                 // first is held just above the second's certified minimum.
-                let opt = if i == points - 1 {
+                let (opt, pitch) = if i == points - 1 {
                     best_first.clone()
                 } else {
                     let limit = if i == 0 { lo * (1.0 + 1e-6) } else { level };
@@ -446,11 +517,14 @@ impl Study {
                     )
                     .ok()?
                 };
+                let (pitch, flywheel_mass) = self.screw_of(&opt, pitch);
                 Some(ParetoPoint {
                     first: rms(&opt, first),
                     second: rms(&opt, second),
                     level,
                     optimum: opt,
+                    pitch,
+                    flywheel_mass,
                 })
             })
             .collect();
@@ -483,6 +557,12 @@ pub struct ParetoPoint {
     pub level: f64,
     /// The optimum (its value and bound are the first measure's).
     pub optimum: Optimum,
+    /// Ball-screw pitch (m), when the inerter was bounded by pitch and
+    /// flywheel mass or a pitch catalogue.
+    pub pitch: Option<f64>,
+    /// The lightest flywheel mass (kg) within the bounds that gives the
+    /// point's inertance at that pitch.
+    pub flywheel_mass: Option<f64>,
 }
 
 #[cfg(test)]

@@ -334,12 +334,26 @@ pub fn pareto(first: Measure, second: Measure, front: &[ParetoPoint], asked: usi
                 second: p.second,
                 lower_bound: p.optimum.lower_bound,
                 certified: p.optimum.certified,
-                design: design(&p.optimum, None, None, None),
+                design: design(&p.optimum, None, p.pitch, p.flywheel_mass),
                 values,
             }
         })
         .collect();
     let mut warnings = Vec::new();
+    let budget: Vec<String> = front
+        .iter()
+        .filter(|p| !p.optimum.converged)
+        .map(|p| format!("{} = {:.6}", second.name(), p.second))
+        .collect();
+    if !budget.is_empty() {
+        warnings.push(format!(
+            "the box budget ran out before the gap reached the tolerance at {} of {} points ({}): their lower bounds \
+             hold, but are looser than asked (raise --max-boxes)",
+            budget.len(),
+            points.len(),
+            budget.join(", ")
+        ));
+    }
     if points.len() < asked {
         warnings.push(format!(
             "{} of {asked} levels gave a distinct non-dominated design (the others were dominated, coincided or had no \
@@ -356,32 +370,123 @@ pub fn pareto(first: Measure, second: Measure, front: &[ParetoPoint], asked: usi
 }
 
 impl ParetoDoc {
-    /// Plain text: one line per point.
+    /// Plain text: a header with the units, then one line per point.
     pub fn to_text(&self) -> String {
         let parallel = self.points.iter().all(|p| p.design.network.is_none());
+        let screw = self.points.iter().any(|p| p.design.pitch.is_some());
+        let [a, b] = self.objectives;
+        let [ua, ub] = self.units;
         let mut s = if parallel {
             format!(
-                "{:>14} {:>14} {:>12} {:>12} {:>12}\n",
-                self.objectives[0], self.objectives[1], "spring", "damper", "inertance"
+                "{a:>14} {b:>14} {:>12} {:>12} {:>12}{}\n{ua:>14} {ub:>14} {:>12} {:>12} {:>12}{}\n",
+                "spring",
+                "damper",
+                "inertance",
+                if screw {
+                    format!(" {:>12} {:>13}", "pitch", "flywheel_mass")
+                } else {
+                    String::new()
+                },
+                "N/m",
+                "N·s/m",
+                "kg",
+                if screw {
+                    format!(" {:>12} {:>13}", "mm", "kg")
+                } else {
+                    String::new()
+                },
             )
         } else {
-            format!(
-                "{:>14} {:>14}  design\n",
-                self.objectives[0], self.objectives[1]
-            )
+            format!("{a:>14} {b:>14}  design\n{ua:>14} {ub:>14}\n")
         };
         for p in &self.points {
             let d = &p.design;
             s += &match (d.spring, d.damper, d.inertance) {
-                (Some(k), Some(c), Some(b)) if parallel => format!(
-                    "{:>14.6} {:>14.6} {k:>12.3} {c:>12.3} {b:>12.4}\n",
-                    p.first, p.second
-                ),
+                (Some(k), Some(c), Some(b)) if parallel => {
+                    let mut line = format!(
+                        "{:>14.6} {:>14.6} {k:>12.3} {c:>12.3} {b:>12.4}",
+                        p.first, p.second
+                    );
+                    if let (Some(pitch), Some(m)) = (d.pitch, d.flywheel_mass) {
+                        line += &format!(" {:>12.4} {m:>13.4}", pitch * 1e3);
+                    }
+                    line + "\n"
+                }
                 _ => format!("{:>14.6} {:>14.6}  {}\n", p.first, p.second, d.describe()),
             };
         }
         for w in &self.warnings {
             s += &format!("{w}\n");
+        }
+        s
+    }
+
+    /// CSV: one row per point, the two measures (SI units), the first's
+    /// certified lower bound and whether it is certified, then the design:
+    /// `spring,damper,inertance` for the parallel layout or one column per
+    /// element path of a network, and `pitch,flywheel_mass` when the inerter
+    /// was bounded by them. Warnings are not data: the caller says them.
+    pub fn to_csv(&self) -> String {
+        let mut columns: Vec<String> = Vec::new();
+        let mut add = |c: &str| {
+            if !columns.iter().any(|k| k == c) {
+                columns.push(c.to_string());
+            }
+        };
+        for p in &self.points {
+            let d = &p.design;
+            for (name, v) in [
+                ("spring", d.spring),
+                ("damper", d.damper),
+                ("inertance", d.inertance),
+            ] {
+                if v.is_some() {
+                    add(name);
+                }
+            }
+            d.elements.keys().for_each(|k| add(k));
+        }
+        if self.points.iter().any(|p| p.design.pitch.is_some()) {
+            add("pitch");
+            add("flywheel_mass");
+        }
+        let mut s = String::new();
+        for (i, c) in self
+            .objectives
+            .iter()
+            .copied()
+            .chain(["lower_bound", "certified"])
+            .map(String::from)
+            .chain(columns.iter().cloned())
+            .enumerate()
+        {
+            if i > 0 {
+                s.push(',');
+            }
+            crate::number::csv_text(&mut s, &c);
+        }
+        s.push('\n');
+        for p in &self.points {
+            let d = &p.design;
+            crate::number::csv(&mut s, Some(p.first));
+            s.push(',');
+            crate::number::csv(&mut s, Some(p.second));
+            s.push(',');
+            crate::number::csv(&mut s, p.lower_bound);
+            s.push_str(if p.certified { ",true" } else { ",false" });
+            for c in &columns {
+                let v = match c.as_str() {
+                    "spring" => d.spring,
+                    "damper" => d.damper,
+                    "inertance" => d.inertance,
+                    "pitch" => d.pitch,
+                    "flywheel_mass" => d.flywheel_mass,
+                    path => d.elements.get(path).copied(),
+                };
+                s.push(',');
+                crate::number::csv(&mut s, v);
+            }
+            s.push('\n');
         }
         s
     }

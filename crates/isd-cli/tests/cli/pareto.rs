@@ -27,3 +27,98 @@ fn pareto_front_of_comfort_and_tyre_load() {
         assert!(w[0]["comfort"].as_f64() > w[1]["comfort"].as_f64());
     }
 }
+
+/// A front over a pitch catalogue, in the designer's terms: every point names
+/// a catalogue pitch and the lightest flywheel in the mass bounds, which give
+/// back its inertance; the CSV has the same points as the JSON, number for
+/// number; the text gives the units.
+#[test]
+fn pareto_over_a_pitch_catalogue_in_csv_json_and_text() {
+    let seed = spec("paper-2022.json");
+    let args = |extra: &[&'static str]| {
+        let mut a = vec![
+            "pareto",
+            seed.as_str(),
+            "--design",
+            "ball-screw",
+            "--objectives",
+            "comfort_iso2631,tyre_load",
+            "--pitch-catalogue",
+            "0.005,0.01,0.02,0.04",
+            "--mass",
+            "0.2:3",
+            "--points",
+            "4",
+        ];
+        a.extend_from_slice(extra);
+        a
+    };
+    let doc = json(&args(&["--json"]));
+    let points = doc["points"].as_array().unwrap();
+    assert!(points.len() >= 2, "{doc}");
+    let model: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&seed).unwrap()).unwrap();
+    let design = model["designs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|d| d["name"] == "ball-screw")
+        .unwrap();
+    let radius = design["inerter"]["flywheel_radius"].as_f64().unwrap();
+    for p in points {
+        let d = &p["design"];
+        let (pitch, m, b) = (
+            d["pitch"].as_f64().unwrap(),
+            d["flywheel_mass"].as_f64().unwrap(),
+            d["inertance"].as_f64().unwrap(),
+        );
+        assert!([0.005, 0.01, 0.02, 0.04].contains(&pitch), "{p}");
+        assert!((0.2..=3.0).contains(&m), "{p}");
+        // a disc flywheel: I = m r²/2, b = (2π/p)² I
+        let want = (std::f64::consts::TAU / pitch).powi(2) * 0.5 * m * radius * radius;
+        assert!((want - b).abs() <= 1e-9 * b.max(1.0), "{want} vs {b}");
+        assert!(p["lower_bound"].as_f64().unwrap() <= p["comfort_iso2631"].as_f64().unwrap());
+    }
+    let out = isd(&args(&["--csv"]));
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next(),
+        Some(
+            "comfort_iso2631,tyre_load,lower_bound,certified,spring,damper,inertance,pitch,flywheel_mass"
+        )
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| {
+            l.split(',')
+                .map(|v| match v {
+                    "true" => 1.0,
+                    "false" => 0.0,
+                    v => v.parse().unwrap(),
+                })
+                .collect()
+        })
+        .collect();
+    assert_eq!(rows.len(), points.len());
+    for (row, p) in rows.iter().zip(points) {
+        let d = &p["design"];
+        let want = [
+            p["comfort_iso2631"].as_f64(),
+            p["tyre_load"].as_f64(),
+            p["lower_bound"].as_f64(),
+            Some(if p["certified"] == true { 1.0 } else { 0.0 }),
+            d["spring"].as_f64(),
+            d["damper"].as_f64(),
+            d["inertance"].as_f64(),
+            d["pitch"].as_f64(),
+            d["flywheel_mass"].as_f64(),
+        ];
+        assert_eq!(row.iter().map(|v| Some(*v)).collect::<Vec<_>>(), want);
+    }
+    let text = String::from_utf8(isd(&args(&[])).stdout).unwrap();
+    let units = text.lines().nth(1).unwrap();
+    for unit in ["m/s²", "N/m", "N·s/m", "kg", "mm"] {
+        assert!(units.contains(unit), "{text}");
+    }
+}
