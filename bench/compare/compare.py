@@ -237,6 +237,7 @@ def main():
         return np.max(np.abs(y), axis=1)
 
     pk, t_py = timed(lambda: [py_peaks(d) for d in designs[:20]], reps=1)
+    t_py /= 20
     twenty = spec(os.path.join(scratch, "twenty.json"), designs[:20])
     t_cmd = command(["step", twenty, "--json"]) / 20
     ours = np.array(isd["step"]["values"], float)
@@ -254,6 +255,7 @@ def main():
         return res
 
     sw, t_py = timed(py_sweep, reps=1)
+    t_py /= len(sw)
     ms, mu, kt, ctd = VEHICLE
     k, c, _ = designs[0]
     screw = os.path.join(scratch, "screw.json")
@@ -267,15 +269,19 @@ def main():
     rows.append(("pitch × mass sweep (3 measures), per design", rel(ours, sw), isd["sweep"]["seconds_per_design"], t_cmd, t_py, None,
                  "`norm` per system over a 20 × 20 grid (no vectorised form); isd's command: `isd sweep` 1000 × 1000 into a CSV file"))
 
-    # Optimisation: scipy L-BFGS-B from 8 starts against the certified optimum, plain and ISO 2631-1 comfort.
-    starts = np.column_stack([RNG.uniform(500, 5000, 8), RNG.uniform(0, 250, 8)])
+    # Optimisation: scipy L-BFGS-B from 8 starts against the certified optimum, plain and ISO 2631-1 comfort,
+    # on the variables scaled to [0, 1] (unscaled, damping in N·s/m beside inertance in kg, L-BFGS-B's
+    # finite-difference gradients stall far from the optimum: 5 % above it on ISO comfort from every start).
+    starts = np.column_stack([RNG.uniform(0, 1, 8), RNG.uniform(0, 1, 8)])
+    lo, hi = np.array([500.0, 0.0]), np.array([5000.0, 250.0])
     weighting = ct.ss(wk())
     for key, label, objective in (("optimise", "comfort", None), ("optimise_iso", "ISO 2631-1 comfort", "comfort_iso2631")):
         evals = [0]
 
-        def cost(x):
+        def cost(u):
             evals[0] += 1
-            g = state_space(k, x[0], x[1], "comfort")
+            c, b = lo + u * (hi - lo)
+            g = state_space(k, c, b, "comfort")
             if objective:
                 g = ct.series(g, weighting)
             return rms_factor() * ct.norm(g, 2)
@@ -283,10 +289,11 @@ def main():
         def multistart():
             best, found = None, []
             for s0 in starts:
-                r = scipy.optimize.minimize(cost, s0, method="L-BFGS-B", bounds=[(500, 5000), (0, 250)])
+                r = scipy.optimize.minimize(cost, s0, method="L-BFGS-B", bounds=[(0, 1), (0, 1)])
                 found.append(float(r.fun))
                 if best is None or r.fun < best.fun:
                     best = r
+            best.x = lo + best.x * (hi - lo)
             return best, found
 
         (best, found), t_py = timed(multistart, reps=1)
@@ -396,6 +403,9 @@ def machine():
     return cpu, os.cpu_count(), rustc
 
 
+HAND = "## Measured by hand"
+
+
 def write(rows, criterion):
     cpu, cores, rustc = machine()
     lines = [
@@ -433,7 +443,13 @@ def write(rows, criterion):
         "- The H2 measures agree to the accuracy of the Lyapunov solution python-control uses.",
         "",
     ] + criterion
-    open("BENCHMARKS.md", "w").write("\n".join(lines) + "\n")
+    # What was measured by hand (whole commands timed on their own) stays, below its heading.
+    kept = ""
+    if os.path.exists("BENCHMARKS.md"):
+        old = open("BENCHMARKS.md").read()
+        if HAND in old:
+            kept = "\n" + old[old.index(HAND):]
+    open("BENCHMARKS.md", "w").write("\n".join(lines) + "\n" + kept)
     print("\n".join(lines))
 
 
