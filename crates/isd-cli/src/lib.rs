@@ -380,8 +380,28 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
         }
         Command::Optimise(a) => {
             let study = a.search.study(a.objective.0.clone())?;
-            let doc =
-                isd_report::optimise(&study.run().map_err(|e| usage(format!("optimise: {e}")))?);
+            let result = match study.run() {
+                Err(e @ isd_opt::OptError::Infeasible) if a.search.json => {
+                    // Still a document, saying so; and still a failure.
+                    let fail = |e: isd_opt::OptError| usage(format!("optimise: {e}"));
+                    let doc = isd_report::infeasible(
+                        &study.resolved_objective().map_err(fail)?,
+                        &study.resolved_constraints().map_err(fail)?,
+                        e.to_string(),
+                    );
+                    out.write_all(json(&doc).as_bytes())
+                        .map_err(stdout_failure)?;
+                    return Err(fail(e));
+                }
+                r => r.map_err(|e| usage(format!("optimise: {e}")))?,
+            };
+            let mut doc = isd_report::optimise(&result);
+            let bounds = study.at_bounds(&result);
+            doc.warnings.extend(
+                bounds
+                    .into_iter()
+                    .map(|b| a.search.at_bound(&study, &result, b)),
+            );
             if a.search.json {
                 json(&doc)
             } else {
@@ -402,9 +422,15 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
                 )));
             }
             let study = a.search.study(vec![(first, 1.0)])?;
-            let front = study
-                .pareto(first, second, a.points)
-                .map_err(|e| usage(format!("pareto: {e}")))?;
+            let front = match study.pareto(first, second, a.points) {
+                Err(e @ isd_opt::OptError::Infeasible) if a.search.json => {
+                    let doc = isd_report::pareto_infeasible(first, second, e.to_string());
+                    out.write_all(json(&doc).as_bytes())
+                        .map_err(stdout_failure)?;
+                    return Err(usage(format!("pareto: {e}")));
+                }
+                r => r.map_err(|e| usage(format!("pareto: {e}")))?,
+            };
             let doc = isd_report::pareto(first, second, &front, a.points);
             if a.search.json {
                 json(&doc)
@@ -568,6 +594,48 @@ fn find_design<'m>(
 
 impl SearchArgs {
     /// The study these arguments ask for.
+    /// Says which bound the optimum sits on, by the flag that set it.
+    fn at_bound(
+        &self,
+        study: &isd_opt::Study,
+        result: &isd_opt::StudyResult,
+        at: isd_opt::AtBound,
+    ) -> String {
+        use isd_opt::AtBound;
+        let end = |upper: bool| if upper { "upper" } else { "lower" };
+        match at {
+            AtBound::Element { leaf, upper } => {
+                let path = &study.base.leaf_paths()[leaf];
+                let (kind, value) = result.optimum.design.elements()[leaf];
+                let flag = if self.elements.iter().any(|(p, _)| p == path) {
+                    format!("--element {path}")
+                } else {
+                    match kind {
+                        isd_tf::Element::Spring => "--spring",
+                        isd_tf::Element::Damper => "--damper",
+                        isd_tf::Element::Inerter => "--inertance",
+                    }
+                    .to_string()
+                };
+                format!(
+                    "the optimum is at the {} bound of {flag} ({path} = {value} {}): widening it may give a better design",
+                    end(upper),
+                    kind.unit()
+                )
+            }
+            AtBound::BallScrew { upper: true } => "the optimum is at the largest inertance --pitch and --mass allow \
+                 (the finest pitch with the heaviest flywheel): a finer pitch or a heavier flywheel may give a better design"
+                .into(),
+            AtBound::BallScrew { upper: false } => "the optimum is at the smallest inertance --pitch and --mass allow \
+                 (the coarsest pitch with the lightest flywheel): a coarser pitch or a lighter flywheel may give a better design"
+                .into(),
+            AtBound::Mass { upper } => format!(
+                "the optimum's flywheel is at the {} bound of --mass: widening it may give a better design",
+                end(upper)
+            ),
+        }
+    }
+
     fn study(&self, objective: Vec<(isd_tf::Measure, f64)>) -> Result<isd_opt::Study, Failure> {
         use isd_opt::InerterBounds;
         use isd_tf::Element;

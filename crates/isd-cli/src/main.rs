@@ -28,7 +28,10 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let mut stdout = std::io::BufWriter::with_capacity(1 << 16, std::io::stdout().lock());
     let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        run(cli, &mut stdout).and_then(|()| stdout.flush().map_err(stdout_failure))
+        // What was printed goes out before a failure's message.
+        let result = run(cli, &mut stdout);
+        let flushed = stdout.flush().map_err(stdout_failure);
+        result.and(flushed)
     }));
     match result {
         Err(_) => ExitCode::from(3),

@@ -33,8 +33,8 @@ pub use optimise::{
     Constraint, Objective, OptError, Optimum, Options, Problem, Variable, WeightedTerm,
 };
 pub use study::{
-    BallScrew, CatalogueEntry, InerterBounds, Interval, IntervalError, Limit, ParetoPoint, Study,
-    StudyResult,
+    AtBound, BallScrew, CatalogueEntry, InerterBounds, Interval, IntervalError, Limit, ParetoPoint,
+    Study, StudyResult,
 };
 
 /// `points` values evenly spaced from `min` to `max`, both included.

@@ -170,6 +170,32 @@ pub struct CatalogueEntry {
     pub result: Result<(Optimum, f64), OptError>,
 }
 
+/// A bound the optimum sits on: widening it may give a better design.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum AtBound {
+    /// An element's interval ([`Study::elements`], or the inerter's
+    /// inertance interval), by leaf; `upper` or lower end.
+    Element {
+        /// The leaf (depth-first index).
+        leaf: usize,
+        /// At the upper end.
+        upper: bool,
+    },
+    /// A ball screw's inertance at an end of what its pitch and mass
+    /// intervals allow: the upper end is the finest pitch with the heaviest
+    /// flywheel, the lower the coarsest with the lightest.
+    BallScrew {
+        /// At the upper end.
+        upper: bool,
+    },
+    /// The catalogue pitch chosen, with its flywheel at an end of the mass
+    /// interval.
+    Mass {
+        /// At the upper end.
+        upper: bool,
+    },
+}
+
 /// A study's answer.
 #[derive(Clone, Debug, PartialEq)]
 pub struct StudyResult {
@@ -196,6 +222,50 @@ pub struct StudyResult {
 }
 
 impl Study {
+    /// The bounds the optimum of `r` sits on (to 1e-6 of the interval's
+    /// width; a fixed interval, `min == max`, is never reported).
+    pub fn at_bounds(&self, r: &StudyResult) -> Vec<AtBound> {
+        let at = |v: f64, i: Interval| {
+            let slack = 1e-6 * (i.max - i.min);
+            match () {
+                _ if i.max <= i.min => None,
+                _ if v >= i.max - slack => Some(true),
+                _ if v <= i.min + slack => Some(false),
+                _ => None,
+            }
+        };
+        let values = r.optimum.design.elements();
+        let mut found: Vec<AtBound> = self
+            .elements
+            .iter()
+            .filter_map(|&(leaf, i)| {
+                at(values[leaf].1, i).map(|upper| AtBound::Element { leaf, upper })
+            })
+            .collect();
+        match (&self.inerter, r.inertance) {
+            (Some((leaf, InerterBounds::Inertance(i))), Some(b)) => {
+                found.extend(at(b, *i).map(|upper| AtBound::Element { leaf: *leaf, upper }));
+            }
+            (Some((_, InerterBounds::BallScrew { screw, pitch, mass })), Some(b)) => {
+                found.extend(
+                    at(b, screw.inertance_range(*pitch, *mass))
+                        .map(|upper| AtBound::BallScrew { upper }),
+                );
+            }
+            (Some((_, InerterBounds::Catalogue { screw, mass, .. })), Some(b)) => {
+                if let Some(p) = r.pitch {
+                    let at_pitch = Interval { min: p, max: p };
+                    found.extend(
+                        at(b, screw.inertance_range(at_pitch, *mass))
+                            .map(|upper| AtBound::Mass { upper }),
+                    );
+                }
+            }
+            _ => {}
+        }
+        found
+    }
+
     /// The passive reference: the design without its inerters (the limit
     /// of every inertance → 0, [`Network::without_inerters`]), and where
     /// each leaf went.

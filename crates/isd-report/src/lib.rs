@@ -22,8 +22,8 @@ mod tf;
 pub use bode::{BODE_CSV_HEADER, Bode, FrequencyGrid};
 pub use norms::{HinfDoc, NormsDesign, NormsDoc, norms};
 pub use optimise::{
-    CatalogueDoc, ConstraintDoc, OptimalDesign, OptimiseDoc, ParetoDoc, ParetoPointDoc, SolverDoc,
-    optimise, pareto,
+    CatalogueDoc, ConstraintDoc, InfeasibleDoc, LimitDoc, OptimalDesign, OptimiseDoc, ParetoDoc,
+    ParetoPointDoc, SolverDoc, infeasible, optimise, pareto, pareto_infeasible,
 };
 pub use paper::{ClaimDoc, ConsistencyDoc, CrossingDoc, NominalDoc, PitchPenaltyDoc};
 pub use review::{

@@ -84,6 +84,9 @@ pub struct OptimiseDoc {
     pub objective: String,
     /// Unit of `value` (`1` for a weighted, normalised objective).
     pub unit: &'static str,
+    /// `true`: a design within the bounds meets the constraints (see
+    /// [`InfeasibleDoc`] for the document when none does).
+    pub feasible: bool,
     /// The objective at `design`.
     pub value: f64,
     /// Verified lower bound of the objective within the bounds (≤ value).
@@ -154,6 +157,62 @@ fn solver(o: &Optimum) -> SolverDoc {
     }
 }
 
+/// A constraint as asked: its measure and limit (SI units).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LimitDoc {
+    /// The measure.
+    pub measure: &'static str,
+    /// Its limit, resolved (`passive` as the passive design's value).
+    pub limit: f64,
+}
+
+/// The `optimise --json` document when no design within the bounds meets
+/// the constraints (certified): the keys of [`OptimiseDoc`] that still mean
+/// something, `null` where there is no design.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct InfeasibleDoc {
+    /// The objective's name.
+    pub objective: String,
+    /// Its unit.
+    pub unit: &'static str,
+    /// `false`.
+    pub feasible: bool,
+    /// `null`: no design.
+    pub value: Option<f64>,
+    /// `null`.
+    pub lower_bound: Option<f64>,
+    /// `null`.
+    pub design: Option<OptimalDesign>,
+    /// The constraints that cannot all be met within the bounds.
+    pub constraints: Vec<LimitDoc>,
+    /// Why.
+    pub warnings: Vec<String>,
+}
+
+/// The document of an infeasible `optimise` request.
+pub fn infeasible(
+    objective: &Objective,
+    constraints: &[isd_opt::Constraint],
+    why: String,
+) -> InfeasibleDoc {
+    InfeasibleDoc {
+        objective: objective.name(),
+        unit: unit(objective),
+        feasible: false,
+        value: None,
+        lower_bound: None,
+        design: None,
+        constraints: constraints
+            .iter()
+            .map(|c| LimitDoc {
+                measure: c.measure.name(),
+                limit: c.limit,
+            })
+            .collect(),
+        warnings: vec![why],
+    }
+}
+
 /// The `optimise` document of a study's result.
 pub fn optimise(r: &StudyResult) -> OptimiseDoc {
     let o = &r.optimum;
@@ -185,6 +244,7 @@ pub fn optimise(r: &StudyResult) -> OptimiseDoc {
     OptimiseDoc {
         objective: r.objective.name(),
         unit: unit(&r.objective),
+        feasible: true,
         value: o.value,
         lower_bound: o.lower_bound,
         gap: o.gap,
@@ -315,10 +375,25 @@ pub struct ParetoDoc {
     pub objectives: [&'static str; 2],
     /// Their units.
     pub units: [&'static str; 2],
+    /// `false` when no design within the bounds meets the constraints
+    /// (then `points` is empty and a warning says so).
+    pub feasible: bool,
     /// Non-dominated designs, the second objective ascending.
     pub points: Vec<ParetoPointDoc>,
     /// What could not be done.
     pub warnings: Vec<String>,
+}
+
+/// The `pareto --json` document when no design within the bounds meets
+/// the constraints: no points, and why.
+pub fn pareto_infeasible(first: Measure, second: Measure, why: String) -> ParetoDoc {
+    ParetoDoc {
+        objectives: [first.name(), second.name()],
+        units: [first.unit(), second.unit()],
+        feasible: false,
+        points: Vec::new(),
+        warnings: vec![why],
+    }
 }
 
 /// The `pareto` document.
@@ -364,6 +439,7 @@ pub fn pareto(first: Measure, second: Measure, front: &[ParetoPoint], asked: usi
     ParetoDoc {
         objectives: [first.name(), second.name()],
         units: [first.unit(), second.unit()],
+        feasible: true,
         points,
         warnings,
     }

@@ -140,6 +140,15 @@ impl Element {
             Element::Inerter => "inerter",
         }
     }
+
+    /// The SI unit of its value.
+    pub fn unit(self) -> &'static str {
+        match self {
+            Element::Spring => "N/m",
+            Element::Damper => "N·s/m",
+            Element::Inerter => "kg",
+        }
+    }
 }
 
 /// A spring–damper–inerter network between the sprung and unsprung

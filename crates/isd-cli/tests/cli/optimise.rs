@@ -366,3 +366,91 @@ fn optimise_pareto_and_sweep_vary_network_elements() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("flywheel_mass_on"));
 }
+
+/// An optimum on a bound of its box says which flag to widen; one inside
+/// says nothing; a ball screw's flag names the pitch and mass together.
+#[test]
+fn an_optimum_on_a_bound_names_the_flag_to_widen() {
+    let sw = spec("smith-wang-2004.json");
+    let warnings = |extra: &[&str]| {
+        let mut a = vec!["optimise", sw.as_str(), "--design", "passive", "--json"];
+        a.extend_from_slice(extra);
+        json(&a)["warnings"].to_string()
+    };
+    let w = warnings(&["--damper", "500:1500", "--inertance", "0:250"]);
+    assert!(
+        w.contains("upper bound of --damper") && !w.contains("--inertance"),
+        "{w}"
+    );
+    let w = warnings(&["--damper", "500:5000", "--inertance", "0:10"]);
+    assert!(
+        w.contains("upper bound of --inertance") && !w.contains("--damper"),
+        "{w}"
+    );
+    let w = warnings(&["--damper", "2500:5000", "--inertance", "0:250"]);
+    assert!(w.contains("lower bound of --damper"), "{w}");
+    assert_eq!(
+        warnings(&["--damper", "500:5000", "--inertance", "0:250"]),
+        "[]"
+    );
+    let seed = spec("paper-2022.json");
+    let screw = |bounds: &[&str]| {
+        let mut a = vec![
+            "optimise",
+            seed.as_str(),
+            "--design",
+            "ball-screw",
+            "--objective",
+            "comfort_iso2631",
+            "--json",
+        ];
+        a.extend_from_slice(bounds);
+        json(&a)["warnings"].to_string()
+    };
+    let w = screw(&["--pitch", "0.03:0.04", "--mass", "0.2:0.5"]);
+    assert!(
+        w.contains("largest inertance --pitch and --mass allow"),
+        "{w}"
+    );
+    let w = screw(&["--pitch-catalogue", "0.03,0.04", "--mass", "0.2:0.5"]);
+    assert!(w.contains("upper bound of --mass"), "{w}");
+    assert_eq!(screw(&["--pitch", "0.01:0.04", "--mass", "0.2:3"]), "[]");
+}
+
+/// No design meets the constraints: exit status 2 and the reason on
+/// stderr, and with --json still a document that says so.
+#[test]
+fn an_infeasible_request_still_gives_a_json_document() {
+    let sw = spec("smith-wang-2004.json");
+    for command in ["optimise", "pareto"] {
+        let mut a = vec![
+            command,
+            sw.as_str(),
+            "--design",
+            "passive",
+            "--damper",
+            "500:5000",
+            "--inertance",
+            "0:250",
+        ];
+        a.extend_from_slice(&["--constraint", "tyre_load<=10", "--json"]);
+        if command == "pareto" {
+            a.extend_from_slice(&["--objectives", "comfort,travel"]);
+        }
+        let out = isd(&a);
+        assert_eq!(out.status.code(), Some(2), "{command}");
+        assert!(
+            String::from_utf8_lossy(&out.stderr)
+                .contains("no design within the bounds meets the constraints")
+        );
+        let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert_eq!(doc["feasible"], false, "{doc}");
+        assert!(doc["warnings"][0].as_str().unwrap().contains("certified"));
+        if command == "optimise" {
+            assert!(doc["value"].is_null() && doc["design"].is_null());
+            assert_eq!(doc["constraints"][0]["limit"], 10.0);
+        } else {
+            assert_eq!(doc["points"], serde_json::json!([]));
+        }
+    }
+}
