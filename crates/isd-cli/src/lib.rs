@@ -134,6 +134,10 @@ struct SearchArgs {
     /// a search it stops reports the bound reached and where it is weakest.
     #[arg(long, default_value_t = isd_opt::Options::default().max_boxes)]
     max_boxes: usize,
+    /// Write a copy of the spec with the optimum (or every Pareto point) added as named designs
+    /// (DESIGN-optimum, DESIGN-pareto-1, …), for bode, step and report to take as they are.
+    #[arg(long, value_name = "FILE")]
+    save_spec: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -379,6 +383,7 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
             out
         }
         Command::Optimise(a) => {
+            let save = a.search.save_target()?;
             let study = a.search.study(a.objective.0.clone())?;
             let result = match study.run() {
                 Err(e @ isd_opt::OptError::Infeasible) if a.search.json => {
@@ -402,10 +407,20 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
                     .into_iter()
                     .map(|b| a.search.at_bound(&study, &result, b)),
             );
+            let saved = match &save {
+                Some(target) => {
+                    let name = format!("{}-optimum", a.search.design);
+                    let screw = (result.pitch, result.flywheel_mass);
+                    a.search
+                        .save(target, vec![derived(name, &study, &result.optimum, screw)])?
+                }
+                None => String::new(),
+            };
             if a.search.json {
+                note(&saved);
                 json(&doc)
             } else {
-                doc.to_text()
+                doc.to_text() + &saved
             }
         }
         Command::Pareto(a) => {
@@ -421,6 +436,7 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
                     a.points
                 )));
             }
+            let save = a.search.save_target()?;
             let study = a.search.study(vec![(first, 1.0)])?;
             let front = match study.pareto(first, second, a.points) {
                 Err(e @ isd_opt::OptError::Infeasible) if a.search.json => {
@@ -432,6 +448,26 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
                 r => r.map_err(|e| usage(format!("pareto: {e}")))?,
             };
             let doc = isd_report::pareto(first, second, &front, a.points);
+            let saved = match &save {
+                Some(target) => {
+                    let designs = front
+                        .iter()
+                        .enumerate()
+                        .map(|(k, p)| {
+                            let name = format!("{}-pareto-{}", a.search.design, k + 1);
+                            derived(name, &study, &p.optimum, (p.pitch, p.flywheel_mass))
+                        })
+                        .collect();
+                    a.search.save(target, designs)?
+                }
+                None => String::new(),
+            };
+            if !a.search.json && !a.csv {
+                return out
+                    .write_all((doc.to_text() + &saved).as_bytes())
+                    .map_err(stdout_failure);
+            }
+            note(&saved);
             if a.search.json {
                 json(&doc)
             } else if a.csv {
@@ -594,6 +630,36 @@ fn find_design<'m>(
 
 impl SearchArgs {
     /// The study these arguments ask for.
+    /// The `--save-spec` file, checked before anything is computed (never the spec itself).
+    fn save_target(&self) -> Result<Option<output::OutputFile>, Failure> {
+        self.save_spec
+            .as_deref()
+            .map(|p| output::OutputFile::new(p, &[&self.spec], "--save-spec"))
+            .transpose()
+    }
+
+    /// Writes `designs` (named from `--design`) into a copy of the spec at
+    /// `target`; returns the line that says so.
+    fn save(
+        &self,
+        target: &output::OutputFile,
+        designs: Vec<isd_spec::Derived>,
+    ) -> Result<String, Failure> {
+        let file = self.spec.display().to_string();
+        let text = isd_spec::read(&self.spec).map_err(|e| usage(e.to_string()))?;
+        let (spec, names) = isd_spec::derive(&file, &text, &self.design, &designs)
+            .map_err(|e| usage(format!("--save-spec: {e}")))?;
+        output::catch_signals();
+        target.write(|w| w.write_all(spec.as_bytes()))?;
+        let quoted: Vec<String> = names.iter().map(|n| format!("{n:?}")).collect();
+        let path = self
+            .save_spec
+            .as_deref()
+            .unwrap_or(std::path::Path::new(""))
+            .display();
+        Ok(format!("wrote designs {} to {path}\n", quoted.join(", ")))
+    }
+
     /// Says which bound the optimum sits on, by the flag that set it.
     fn at_bound(
         &self,
@@ -833,6 +899,42 @@ fn bytes(n: f64) -> String {
         n if n >= 1e9 => format!("{:.1} GB", n / 1e9),
         n if n >= 1e6 => format!("{:.1} MB", n / 1e6),
         n => format!("{:.0} kB", (n / 1e3).ceil()),
+    }
+}
+
+/// `optimum` as a design derived from the study's: the leaves it changed,
+/// and the ball screw's pitch and flywheel mass when they were bounded.
+fn derived(
+    name: String,
+    study: &isd_opt::Study,
+    optimum: &isd_opt::Optimum,
+    (pitch, mass): (Option<f64>, Option<f64>),
+) -> isd_spec::Derived {
+    let base = study.base.elements();
+    let screw = match (&study.inerter, pitch, mass) {
+        (Some((leaf, _)), Some(p), Some(m)) => Some((*leaf, p, m)),
+        _ => None,
+    };
+    let values = optimum
+        .design
+        .elements()
+        .iter()
+        .enumerate()
+        .filter(|(i, (_, v))| *v != base[*i].1 && screw.is_none_or(|s| s.0 != *i))
+        .map(|(i, (_, v))| (i, *v))
+        .collect();
+    isd_spec::Derived {
+        name,
+        values,
+        screw,
+    }
+}
+
+/// What was written besides the document, on stderr when stdout holds data
+/// (nothing for an empty message).
+fn note(message: &str) {
+    if !message.is_empty() {
+        let _ = write!(std::io::stderr(), "isd: {message}");
     }
 }
 

@@ -19,9 +19,11 @@
 
 #![deny(missing_docs)]
 
+mod derive;
 mod model;
 mod raw;
 
+pub use derive::{Derived, derive};
 pub use model::{
     AddedMass, Claim, Defaults, Design, Flywheel, InerterGeometry, MAX_NETWORK_ELEMENTS, Model,
     Nominal, Paper, PitchPenalty, Report, ReportOptimise, Roles, Suspension,
@@ -59,6 +61,11 @@ pub const MAX_SPEC_BYTES: u64 = 256 << 20;
 
 /// Reads and validates a spec file.
 pub fn load(path: &Path) -> Result<Model, SpecError> {
+    parse(&path.display().to_string(), &read(path)?)
+}
+
+/// Reads a spec file's text (bounded by [`MAX_SPEC_BYTES`], UTF-8), unvalidated.
+pub fn read(path: &Path) -> Result<String, SpecError> {
     use std::io::Read;
     let file = path.display().to_string();
     let error = |message: String| SpecError {
@@ -76,13 +83,12 @@ pub fn load(path: &Path) -> Result<Model, SpecError> {
             MAX_SPEC_BYTES >> 20
         )));
     }
-    let text = String::from_utf8(bytes).map_err(|e| {
+    String::from_utf8(bytes).map_err(|e| {
         error(format!(
             "is not UTF-8 text (invalid byte at offset {})",
             e.utf8_error().valid_up_to()
         ))
-    })?;
-    parse(&file, &text)
+    })
 }
 
 /// Parses and validates spec text; `file` names it in errors.

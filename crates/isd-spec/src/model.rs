@@ -148,6 +148,12 @@ pub struct Design {
     /// The leaves of [`Design::network`] that "the spring", "the damper"
     /// and "the inerter" of the design are.
     pub roles: Roles,
+    /// Where each leaf of [`Design::network`] is written in the spec's
+    /// design object, in the syntax of validation messages: `spring`,
+    /// `inerter` (a number or an inerter object), `inerter.series_stiffness`,
+    /// `network.parallel[1].series[0].damper`. A tool that writes a design
+    /// back (`--save-spec`) changes the values there.
+    pub sources: Vec<String>,
 }
 
 /// Leaves (depth-first indices into [`Design::network`]) with a role: the
@@ -421,7 +427,13 @@ impl DesignSpec {
             }
             let mut added_mass = AddedMass::default();
             let mut screws = Vec::new();
+            let mut sources = Vec::new();
             let network = network.validate(&path, &mut added_mass, &mut screws)?;
+            network_sources(
+                self.network.as_ref().expect("given"),
+                "network",
+                &mut sources,
+            );
             if network.static_stiffness() <= 0.0 {
                 return Err((
                     path,
@@ -440,6 +452,7 @@ impl DesignSpec {
                 geometry,
                 added_mass,
                 roles,
+                sources,
             });
         }
         let (Some(spring), Some(damper)) = (self.spring, self.damper) else {
@@ -471,6 +484,7 @@ impl DesignSpec {
                     damper: Some(ParallelIsd::DAMPER),
                     inerter: Some(ParallelIsd::INERTER),
                 },
+                sources: ["spring", "damper", "inerter"].map(String::from).to_vec(),
             });
         };
         let path = format!("{at}.inerter");
@@ -509,8 +523,51 @@ impl DesignSpec {
                 damper: Some(ParallelIsd::DAMPER),
                 inerter: Some(inerter),
             },
+            sources: ["spring".to_string(), "damper".to_string()]
+                .into_iter()
+                .chain(inerter_sources(
+                    self.inerter.as_ref().expect("given"),
+                    "inerter",
+                ))
+                .collect(),
         })
     }
+}
+
+/// The sources of a network's leaves, depth first (as [`Network::elements`]).
+fn network_sources(n: &NetworkSpec, at: &str, out: &mut Vec<String>) {
+    match n {
+        NetworkSpec::Parallel(list) | NetworkSpec::Series(list) => {
+            let name = if matches!(n, NetworkSpec::Parallel(_)) {
+                "parallel"
+            } else {
+                "series"
+            };
+            for (i, branch) in list.iter().enumerate() {
+                network_sources(branch, &format!("{at}.{name}[{i}]"), out);
+            }
+        }
+        NetworkSpec::Spring(_) => out.push(format!("{at}.spring")),
+        NetworkSpec::Damper(_) => out.push(format!("{at}.damper")),
+        NetworkSpec::Inerter(InerterLeaf::Inertance(_)) => out.push(format!("{at}.inerter")),
+        NetworkSpec::Inerter(InerterLeaf::Inerter(spec)) => {
+            out.extend(inerter_sources(spec, &format!("{at}.inerter")))
+        }
+    }
+}
+
+/// The sources of an inerter's leaves in the order [`InerterSpec::non_ideal`]
+/// builds them: series stiffness, the inerter itself, parallel damping.
+fn inerter_sources(spec: &InerterSpec, at: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    if spec.series_stiffness.is_some() {
+        out.push(format!("{at}.series_stiffness"));
+    }
+    out.push(at.to_string());
+    if spec.parallel_damping.is_some() {
+        out.push(format!("{at}.parallel_damping"));
+    }
+    out
 }
 
 /// Most elements (leaves) of one network: far beyond any suspension layout,

@@ -142,3 +142,40 @@ fn networks_beyond_any_layout_are_refused_before_they_are_built() {
         "{message}"
     );
 }
+
+/// Every leaf of every design's network names where its value is written,
+/// and that place holds exactly that value: parallel layouts, non-ideal
+/// inerters (which add leaves), nested networks, inerter objects.
+#[test]
+fn every_leaf_has_its_source_in_the_spec() {
+    let text = r#"{"name": "t",
+      "vehicle": {"sprung_mass": 250, "unsprung_mass": 35, "tyre_stiffness": 150000},
+      "designs": [
+        {"name": "passive", "spring": 50000, "damper": 3000},
+        {"name": "ideal", "spring": 50000, "damper": 3000, "inerter": {"inertance": 40}},
+        {"name": "non-ideal", "spring": 50000, "damper": 3000,
+         "inerter": {"inertance": 30, "series_stiffness": 200000, "parallel_damping": 50}},
+        {"name": "net", "network": {"parallel": [{"spring": 40000},
+          {"series": [{"damper": 2000}, {"inerter": 60}, {"inerter": {"inertance": 5, "parallel_damping": 9}}]}]}}
+      ]}"#;
+    let model = parse("t.json", text).unwrap();
+    let raw: serde_json::Value = serde_json::from_str(text).unwrap();
+    for (i, d) in model.designs.iter().enumerate() {
+        let elements = d.network().elements();
+        assert_eq!(d.sources.len(), elements.len(), "{}", d.name);
+        for (source, (_, value)) in d.sources.iter().zip(elements) {
+            let mut at = &raw["designs"][i];
+            for part in source.split('.') {
+                at = match part.split_once('[') {
+                    Some((key, index)) => {
+                        &at[key][index.trim_end_matches(']').parse::<usize>().unwrap()]
+                    }
+                    None => &at[part],
+                };
+            }
+            let written = at.as_f64().or(at["inertance"].as_f64());
+            // a parallel layout's missing inerter is an inertance of 0
+            assert_eq!(written.unwrap_or(0.0), value, "{}: {source}", d.name);
+        }
+    }
+}

@@ -454,3 +454,107 @@ fn an_infeasible_request_still_gives_a_json_document() {
         }
     }
 }
+
+/// `--save-spec` writes the optimum (or every Pareto point) into a copy of
+/// the spec that every command takes: its measure there is the optimum's
+/// value; the ball screw is written as its pitch and flywheel; the input is
+/// never replaced.
+#[test]
+fn save_spec_writes_designs_that_the_other_commands_take() {
+    let dir = tempfile::tempdir().unwrap();
+    let seed = spec("paper-2022.json");
+    let saved = dir.path().join("with-optimum.json").display().to_string();
+    let doc = json(&[
+        "optimise",
+        &seed,
+        "--design",
+        "ball-screw",
+        "--pitch",
+        "0.01:0.04",
+        "--mass",
+        "0.2:3",
+        "--damper",
+        "200:5000",
+        "--objective",
+        "comfort_iso2631",
+        "--json",
+        "--save-spec",
+        &saved,
+    ]);
+    let norms = json(&["norms", &saved, "--json"]);
+    let d = norms["designs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|d| d["name"] == "ball-screw-optimum")
+        .unwrap();
+    let (got, want) = (
+        d["comfort_iso2631"].as_f64().unwrap(),
+        doc["value"].as_f64().unwrap(),
+    );
+    assert!((got - want).abs() <= 1e-9 * want, "{got} vs {want}");
+    let written: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&saved).unwrap()).unwrap();
+    let inerter = &written["designs"].as_array().unwrap().last().unwrap()["inerter"];
+    assert_eq!(inerter["pitch"], doc["design"]["pitch"]);
+    assert_eq!(inerter["flywheel_mass"], doc["design"]["flywheel_mass"]);
+    // the original designs are all still there, first
+    let original: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&seed).unwrap()).unwrap();
+    let n = original["designs"].as_array().unwrap().len();
+    assert_eq!(
+        written["designs"].as_array().unwrap()[..n],
+        original["designs"].as_array().unwrap()[..]
+    );
+    // a front: one design per point, each with the point's values
+    let sw = spec("smith-wang-2004.json");
+    let front = dir.path().join("front.json").display().to_string();
+    let doc = json(&[
+        "pareto",
+        &sw,
+        "--design",
+        "passive",
+        "--objectives",
+        "comfort,tyre_load",
+        "--damper",
+        "500:5000",
+        "--inertance",
+        "0:250",
+        "--points",
+        "4",
+        "--json",
+        "--save-spec",
+        &front,
+    ]);
+    let norms = json(&["norms", &front, "--json"]);
+    for (k, p) in doc["points"].as_array().unwrap().iter().enumerate() {
+        let name = format!("passive-pareto-{}", k + 1);
+        let d = norms["designs"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|d| d["name"] == name.as_str())
+            .unwrap();
+        for m in ["comfort", "tyre_load"] {
+            let (got, want) = (d[m].as_f64().unwrap(), p[m].as_f64().unwrap());
+            assert!(
+                (got - want).abs() <= 1e-9 * want,
+                "{name} {m}: {got} vs {want}"
+            );
+        }
+    }
+    // the spec itself is refused before anything is computed
+    let before = std::fs::read_to_string(&sw).unwrap();
+    let run = isd(&[
+        "optimise",
+        &sw,
+        "--design",
+        "passive",
+        "--inertance",
+        "0:250",
+        "--save-spec",
+        &sw,
+    ]);
+    assert_eq!(run.status.code(), Some(2));
+    assert_eq!(std::fs::read_to_string(&sw).unwrap(), before);
+}
