@@ -82,17 +82,25 @@ fn main() {
             inertance,
         })
         .collect();
-    let opt = |x: Result<f64, isd_tf::Unbounded>| x.ok();
 
     // H2: the three r.m.s. measures per design, from the parameters — by the
     // seed layout's closed form, and by the general path every network takes
     // (the quarter car's polynomial algebra and the H2 solver).
-    let values = |m: isd_tf::RmsMeasures| json!([opt(m.comfort), opt(m.tyre_load), opt(m.travel)]);
+    // Smith & Wang's three, from either kind of result.
+    let values = |get: &dyn Fn(Measure) -> Option<Result<f64, isd_tf::Unbounded>>| {
+        json!(Measure::ALL.map(|m| get(m).and_then(Result::ok)))
+    };
     let closed_form = |d: &ParallelIsd| d.rms_measures(&vehicle, &road);
-    let h2: Vec<Value> = designs.iter().map(|d| values(closed_form(d))).collect();
+    let h2: Vec<Value> = designs
+        .iter()
+        .map(|d| values(&|m| closed_form(d).get(m)))
+        .collect();
     let h2_time = per_item(&designs, closed_form);
     let general = |d: &ParallelIsd| QuarterCar::new(&vehicle, &d.admittance()).rms_measures(&road);
-    let h2_general: Vec<Value> = designs.iter().map(|d| values(general(d))).collect();
+    let h2_general: Vec<Value> = designs
+        .iter()
+        .map(|d| values(&|m| general(d).get(m)))
+        .collect();
     let h2_general_time = per_item(&designs, general);
     // The same measures for a family of designs on one vehicle: compiled once
     // as exact rational functions of (k, c, b), then evaluated per design.
@@ -106,7 +114,7 @@ fn main() {
     let h2_compiled: Vec<Value> = job
         .designs
         .iter()
-        .map(|x| values(compiled.eval(x)))
+        .map(|x| values(&|m| compiled.eval(x).get(m)))
         .collect();
     let h2_compiled_time = per_item(&job.designs, |x| compiled.eval(x));
 
@@ -218,6 +226,7 @@ fn main() {
                 points: masses.len(),
             },
         ),
+        &Measure::ALL,
     )
     .expect("one variable compiles");
     let grid: Vec<Value> = (0..pitches.len())
@@ -226,9 +235,9 @@ fn main() {
             let p = sweep.point(i, j);
             json!([
                 p.inertance,
-                opt(p.measures.comfort),
-                opt(p.measures.tyre_load),
-                opt(p.measures.travel)
+                p.measures.get(Measure::Comfort).and_then(Result::ok),
+                p.measures.get(Measure::TyreLoad).and_then(Result::ok),
+                p.measures.get(Measure::Travel).and_then(Result::ok)
             ])
         })
         .collect();

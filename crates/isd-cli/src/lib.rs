@@ -84,6 +84,14 @@ struct SweepArgs {
     /// Write even when the output looks larger than the free space on its file system.
     #[arg(long)]
     force: bool,
+    /// The measures, one column each, in this order (comma separated).
+    #[arg(
+        long,
+        value_delimiter = ',',
+        value_parser = parse_measure,
+        default_value = "comfort,tyre_load,travel,comfort_iso2631"
+    )]
+    measures: Vec<isd_tf::Measure>,
 }
 
 /// The design, its variables and constraints: what `optimise` and `pareto` share.
@@ -826,6 +834,14 @@ fn sweep(a: &SweepArgs) -> Result<String, Failure> {
     let file = a.spec.display();
     let (index, design) = find_design(&model, &a.spec, &a.design)?;
     let (leaf, screw) = ball_screw(design, index, &a.spec, "--mass")?;
+    if let Some(m) = a
+        .measures
+        .iter()
+        .enumerate()
+        .find_map(|(i, m)| a.measures[..i].contains(m).then_some(m))
+    {
+        return Err(usage(format!("--measures: {} is listed twice", m.name())));
+    }
     let Some(points) = a.pitch.points.checked_mul(a.mass.points) else {
         return Err(usage(format!(
             "--pitch, --mass: a grid of {} × {} points is more than this machine can count",
@@ -840,6 +856,7 @@ fn sweep(a: &SweepArgs) -> Result<String, Failure> {
         (screw.radius, screw.shape),
         &model.road,
         (a.pitch, a.mass),
+        &a.measures,
     )
     .map_err(|e| usage(format!("--design: {file}: designs[{index}]: {e}")))?;
     let format = isd_report::SweepFormat::for_path(&a.out);
@@ -848,7 +865,7 @@ fn sweep(a: &SweepArgs) -> Result<String, Failure> {
         let mut row = String::new();
         for (i, j) in [(0, 0), (a.pitch.points - 1, a.mass.points - 1)] {
             let mut r = String::new();
-            format.write_row(&mut r, &sweep.point(i, j));
+            format.write_row(&mut r, &sweep.point(i, j), &a.measures);
             row = row.max(r);
         }
         let estimate = (row.len() as f64 * 1.1 + 8.0) * points as f64;
@@ -881,7 +898,8 @@ fn sweep(a: &SweepArgs) -> Result<String, Failure> {
     });
     bar.finish_and_clear();
     let found = found?;
-    for (k, measure) in isd_tf::Measure::ALL.iter().enumerate() {
+    for measure in &a.measures {
+        let k = measure.index();
         if let (n @ 1.., Some(why)) = (found.unbounded[k], found.reason[k]) {
             warn(&format!(
                 "{} is unbounded at {n} of {points} designs (left empty or null): {why}",

@@ -19,7 +19,7 @@
 #![deny(missing_docs)]
 
 use isd_tf::{
-    CompileError, FlywheelShape, Measure, Network, RmsFunctions, RmsMeasures, Road, Unbounded,
+    CompileError, FlywheelShape, Measure, MeasureValues, Network, RmsFunctions, Road, Unbounded,
     Vehicle, ball_screw_inertance,
 };
 use std::str::FromStr;
@@ -108,8 +108,8 @@ pub struct SweepPoint {
     pub flywheel_mass: f64,
     /// Inertance (kg).
     pub inertance: f64,
-    /// The r.m.s. measures.
-    pub measures: RmsMeasures,
+    /// The r.m.s. measures the sweep was built for.
+    pub measures: MeasureValues,
 }
 
 /// A pitch × flywheel-mass sweep of one inerter of a design: the other
@@ -125,30 +125,30 @@ pub struct Sweep {
     pub mass: Range,
 }
 
-/// What a finished sweep found unbounded, per measure (comfort, tyre load,
-/// travel): how many grid points, and why (the first reason met).
+/// What a finished sweep found unbounded, per measure: how many grid
+/// points, and why (the first reason met).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct SweepSummary {
-    /// Number of unbounded points per measure, in [`Measure::ALL`] order.
-    pub unbounded: [usize; 3],
+    /// Number of unbounded points per measure, by [`Measure::index`].
+    pub unbounded: [usize; 4],
     /// Why, per measure.
-    pub reason: [Option<Unbounded>; 3],
+    pub reason: [Option<Unbounded>; 4],
 }
 
 impl SweepSummary {
     /// Counts the unbounded measures of one grid point.
-    pub fn add(&mut self, m: &RmsMeasures) {
-        for (k, measure) in Measure::ALL.iter().enumerate() {
-            if let Some(Err(why)) = m.get(*measure) {
-                self.unbounded[k] += 1;
-                self.reason[k].get_or_insert(why);
+    pub fn add(&mut self, m: &MeasureValues) {
+        for measure in Measure::EVERY {
+            if let Some(Err(why)) = m.get(measure) {
+                self.unbounded[measure.index()] += 1;
+                self.reason[measure.index()].get_or_insert(why);
             }
         }
     }
 
     /// Adds what another part of the grid found (its reasons after ours).
     pub fn merge(&mut self, other: &SweepSummary) {
-        for k in 0..3 {
+        for k in 0..Measure::EVERY.len() {
             self.unbounded[k] += other.unbounded[k];
             self.reason[k] = self.reason[k].or(other.reason[k]);
         }
@@ -156,9 +156,9 @@ impl SweepSummary {
 }
 
 impl Sweep {
-    /// Compiles the measures of `design` as functions of the inertance of
-    /// its leaf `inerter`; fails only for a network whose measures are of
-    /// too high a degree in it to compile.
+    /// Compiles `measures` of `design` as functions of the inertance of its
+    /// leaf `inerter`; fails only for a network whose measures are of too
+    /// high a degree in it to compile.
     pub fn new(
         vehicle: &Vehicle,
         design: &Network,
@@ -166,8 +166,9 @@ impl Sweep {
         flywheel: (f64, FlywheelShape),
         road: &Road,
         (pitch, mass): (Range, Range),
+        measures: &[Measure],
     ) -> Result<Self, CompileError> {
-        let functions = RmsFunctions::new(vehicle, design, &[inerter], road)?;
+        let functions = RmsFunctions::with_measures(vehicle, design, &[inerter], road, measures)?;
         Ok(Self {
             functions,
             radius: flywheel.0,
@@ -175,6 +176,11 @@ impl Sweep {
             pitch,
             mass,
         })
+    }
+
+    /// The measures of each point, in column order.
+    pub fn measures(&self) -> impl Iterator<Item = Measure> + '_ {
+        self.functions.measures()
     }
 
     /// Number of grid points (saturating: callers check that the product fits).
@@ -254,6 +260,7 @@ mod tests {
                 (0.05, FlywheelShape::Ring),
                 &Road::SMITH_WANG,
                 (pitch, mass),
+                &Measure::EVERY,
             )
             .unwrap();
             let mut expected = SweepSummary::default();
@@ -266,9 +273,12 @@ mod tests {
                     );
                     assert_eq!(p.inertance, b);
                     let car = QuarterCar::new(&v, &ParallelIsd { inertance: b, ..d }.admittance());
-                    let want = car.rms_measures(&Road::SMITH_WANG);
+                    let mut want = MeasureValues::default();
+                    for m in Measure::EVERY {
+                        want.set(m, car.rms(m, &Road::SMITH_WANG));
+                    }
                     expected.add(&want);
-                    for m in Measure::ALL {
+                    for m in Measure::EVERY {
                         match (p.measures.get(m).unwrap(), want.get(m).unwrap()) {
                             (Ok(a), Ok(b)) => {
                                 assert!((a - b).abs() <= 1e-10 * b, "{m:?}: {a} vs {b}")

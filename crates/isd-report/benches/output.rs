@@ -7,7 +7,7 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use isd_opt::{Range, Sweep};
 use isd_report::{Bode, FrequencyGrid, SweepFormat};
-use isd_tf::{FlywheelShape, ParallelIsd, Road, Vehicle};
+use isd_tf::{FlywheelShape, Measure, ParallelIsd, Road, Vehicle};
 use std::io::Write;
 
 /// Counts what is written, so that nothing is optimised away.
@@ -47,6 +47,7 @@ fn sweep(c: &mut Criterion) {
         (0.059, FlywheelShape::Disc),
         &Road::SMITH_WANG,
         (range(0.005, 0.04), range(0.1, 3.0)),
+        &Measure::EVERY,
     )
     .unwrap();
     let mut group = c.benchmark_group("sweep");

@@ -22,9 +22,10 @@ impl SweepFormat {
         }
     }
 
-    /// The header line (CSV only).
-    pub fn header(self) -> Option<String> {
-        let names: Vec<&str> = Measure::ALL.iter().map(|m| m.name()).collect();
+    /// The header line (CSV only): `pitch,flywheel_mass,inertance`, then
+    /// the measures in column order.
+    pub fn header(self, measures: &[Measure]) -> Option<String> {
+        let names: Vec<&str> = measures.iter().map(|m| m.name()).collect();
         match self {
             SweepFormat::Csv => Some(format!(
                 "pitch,flywheel_mass,inertance,{}\n",
@@ -34,10 +35,10 @@ impl SweepFormat {
         }
     }
 
-    /// Appends one row; every number reads back as the f64 computed.
-    pub fn write_row(self, out: &mut String, p: &SweepPoint) {
-        let m = &p.measures;
-        let vals = [m.comfort.ok(), m.tyre_load.ok(), m.travel.ok()];
+    /// Appends one row of `measures`; every number reads back as the f64
+    /// computed, an unbounded measure is an empty field (CSV) or `null`.
+    pub fn write_row(self, out: &mut String, p: &SweepPoint, measures: &[Measure]) {
+        let value = |m: &Measure| p.measures.get(*m).and_then(Result::ok);
         match self {
             SweepFormat::Csv => {
                 for (k, v) in [p.pitch, p.flywheel_mass, p.inertance]
@@ -49,9 +50,9 @@ impl SweepFormat {
                     }
                     number::csv(out, Some(v));
                 }
-                for v in vals {
+                for m in measures {
                     out.push(',');
-                    number::csv(out, v);
+                    number::csv(out, value(m));
                 }
                 out.push('\n');
             }
@@ -62,8 +63,8 @@ impl SweepFormat {
                     ("inertance", p.inertance),
                 ];
                 let all = fixed.into_iter().map(|(k, v)| (k, Some(v)));
-                let measures = Measure::ALL.iter().map(|m| m.name()).zip(vals);
-                for (i, (k, v)) in all.chain(measures).enumerate() {
+                let measured = measures.iter().map(|m| (m.name(), value(m)));
+                for (i, (k, v)) in all.chain(measured).enumerate() {
                     out.push_str(if i == 0 { "{\"" } else { ",\"" });
                     out.push_str(k);
                     out.push_str("\":");
@@ -84,7 +85,8 @@ impl SweepFormat {
         w: &mut dyn std::io::Write,
         mut progress: impl FnMut(usize) -> std::io::Result<()>,
     ) -> std::io::Result<SweepSummary> {
-        if let Some(h) = self.header() {
+        let measures: Vec<Measure> = sweep.measures().collect();
+        if let Some(h) = self.header(&measures) {
             w.write_all(h.as_bytes())?;
         }
         let columns = sweep.mass.points;
@@ -93,7 +95,7 @@ impl SweepFormat {
             |k, s, found: &mut Unbounded| {
                 let p = sweep.point(k / columns, k % columns);
                 found.0.add(&p.measures);
-                self.write_row(s, &p);
+                self.write_row(s, &p, &measures);
             },
             |text, done| {
                 progress(done)?;
@@ -153,6 +155,7 @@ mod tests {
             (0.05, FlywheelShape::Ring),
             &Road::SMITH_WANG,
             (pitch, mass),
+            &Measure::EVERY,
         )
         .unwrap();
         let mut out = Vec::new();
@@ -167,7 +170,7 @@ mod tests {
         let mut lines = text.lines();
         assert_eq!(
             lines.next(),
-            Some("pitch,flywheel_mass,inertance,comfort,tyre_load,travel")
+            Some("pitch,flywheel_mass,inertance,comfort,tyre_load,travel,comfort_iso2631")
         );
         let mut expected = SweepSummary::default();
         let mut n = 0;
@@ -175,15 +178,17 @@ mod tests {
             let p = s.point(k / 250, k % 250);
             expected.add(&p.measures);
             let f: Vec<&str> = line.split(',').collect();
-            let m = &p.measures;
+            let m = |x: Measure| p.measures.get(x).unwrap().ok();
             let want = [
                 Some(p.pitch),
                 Some(p.flywheel_mass),
                 Some(p.inertance),
-                m.comfort.ok(),
-                m.tyre_load.ok(),
-                m.travel.ok(),
+                m(Measure::Comfort),
+                m(Measure::TyreLoad),
+                m(Measure::Travel),
+                m(Measure::ComfortIso2631),
             ];
+            assert_eq!(f.len(), want.len());
             for (got, want) in f.iter().zip(want) {
                 assert_eq!(
                     got.parse::<f64>().ok().map(f64::to_bits),
@@ -211,6 +216,10 @@ mod tests {
             first["comfort"].is_null()
                 && first["pitch"] == 0.005
                 && first["tyre_load"].as_f64().is_some()
+        );
+        assert!(
+            first["comfort_iso2631"].as_f64().is_some(),
+            "finite with tyre damping"
         );
     }
 }

@@ -2,15 +2,16 @@
 //! parameters, laid out for fast repeated evaluation (sweeps, optimisers).
 
 use crate::h2::{Road, Unbounded, is_hurwitz};
-use crate::measures::{Measure, RmsMeasures};
+use crate::measures::{Measure, MeasureValues};
 use crate::multipoly::MultiPoly;
 use crate::network::Network;
 use crate::quarter_car::{QuarterCar, Vehicle};
 
 /// Most variables a compiled function takes.
 pub const MAX_VARS: usize = 4;
-/// Highest power of one variable a compiled polynomial may hold.
-const MAX_POWER: usize = 7;
+/// Highest power of one variable a compiled polynomial may hold (the
+/// Wk-weighted comfort is of degree 11–13 in an inertance).
+const MAX_POWER: usize = 15;
 
 /// Side of the power table: `x_v^e` sits at `v * POWERS + e`.
 const POWERS: usize = MAX_POWER + 1;
@@ -88,8 +89,9 @@ enum Form {
     Feedthrough(CompiledPoly),
 }
 
-/// The three squared r.m.s. measures of one vehicle on one road as exact
-/// rational functions of chosen elements (leaves) of a network.
+/// Squared r.m.s. measures of one vehicle on one road (Smith & Wang's three,
+/// or any of the four) as exact rational functions of chosen elements
+/// (leaves) of a network.
 ///
 /// Building costs a symbolic derivation (milliseconds); each evaluation is a
 /// few dozen multiply–adds plus Routh's test of `Δ(s)` at the point.
@@ -102,7 +104,8 @@ enum Form {
 /// let at = f.eval(&[100.0]);
 /// let car = QuarterCar::new(&v, &ParallelIsd { inertance: 100.0, ..base }.admittance());
 /// let exact = car.rms_measures(&Road::SMITH_WANG);
-/// assert!((at.comfort.unwrap() / exact.comfort.unwrap() - 1.0).abs() < 1e-10);
+/// let comfort = at.get(Measure::Comfort).unwrap().unwrap();
+/// assert!((comfort / exact.comfort.unwrap() - 1.0).abs() < 1e-10);
 /// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct RmsFunctions {
@@ -113,10 +116,11 @@ pub struct RmsFunctions {
     variables: Vec<usize>,
     /// Coefficients of `Δ(s)`, ascending powers.
     delta: Vec<CompiledPoly>,
-    /// Comfort, tyre load, travel.
-    forms: [Form; 3],
+    /// The measures compiled, and how each is evaluated.
+    forms: Vec<(Measure, Form)>,
     /// The distinct denominators: `det M · a_n` depends on `Δ` alone, so
-    /// the measures share one and it is evaluated once.
+    /// the plain measures share one, evaluated once (the Wk-weighted comfort
+    /// has its own).
     dens: Vec<CompiledPoly>,
     max_power: usize,
 }
@@ -144,13 +148,25 @@ impl std::fmt::Display for CompileError {
 impl std::error::Error for CompileError {}
 
 impl RmsFunctions {
-    /// Derives and compiles the measures, the leaves `variables`
-    /// (depth-first indices) free and the others fixed at `base`'s values.
+    /// Derives and compiles Smith & Wang's three measures ([`Measure::ALL`]),
+    /// the leaves `variables` (depth-first indices) free and the others
+    /// fixed at `base`'s values.
     pub fn new(
         vehicle: &Vehicle,
         base: &Network,
         variables: &[usize],
         road: &Road,
+    ) -> Result<Self, CompileError> {
+        Self::with_measures(vehicle, base, variables, road, &Measure::ALL)
+    }
+
+    /// The same for the measures listed (each once, in this order).
+    pub fn with_measures(
+        vehicle: &Vehicle,
+        base: &Network,
+        variables: &[usize],
+        road: &Road,
+        measures: &[Measure],
     ) -> Result<Self, CompileError> {
         let distinct = variables
             .iter()
@@ -175,20 +191,26 @@ impl RmsFunctions {
             .map(&mut compile)
             .collect();
         let mut dens: Vec<MultiPoly> = Vec::new();
-        let forms = Measure::ALL.map(|m| match sym.squared_rms_rational(m, road) {
-            Ok(r) => {
-                let k = dens.iter().position(|d| *d == r.den).unwrap_or_else(|| {
-                    dens.push(r.den.clone());
-                    dens.len() - 1
-                });
-                Form::Rational(compile(&r.num), k)
-            }
-            Err(_) => {
-                let num = sym.velocity_numerator(m.output());
-                let lead = num.coeffs().last().cloned().unwrap_or_default();
-                Form::Feedthrough(compile(&lead))
-            }
-        });
+        let forms = measures
+            .iter()
+            .map(|&m| {
+                let form = match sym.squared_rms_rational(m, road) {
+                    Ok(r) => {
+                        let k = dens.iter().position(|d| *d == r.den).unwrap_or_else(|| {
+                            dens.push(r.den.clone());
+                            dens.len() - 1
+                        });
+                        Form::Rational(compile(&r.num), k)
+                    }
+                    Err(_) => {
+                        let num = sym.velocity_numerator(m.output());
+                        let lead = num.coeffs().last().cloned().unwrap_or_default();
+                        Form::Feedthrough(compile(&lead))
+                    }
+                };
+                (m, form)
+            })
+            .collect();
         let dens: Vec<CompiledPoly> = dens.iter().map(&mut compile).collect();
         if max_power > MAX_POWER {
             return Err(CompileError::DegreeTooHigh);
@@ -219,9 +241,14 @@ impl RmsFunctions {
         d
     }
 
-    /// The three measures at `x` (one value per variable): the same values
-    /// as [`QuarterCar::rms_measures`], from the compiled rational functions.
-    pub fn eval(&self, x: &[f64]) -> RmsMeasures {
+    /// The measures compiled, in the order they were asked for.
+    pub fn measures(&self) -> impl Iterator<Item = Measure> + '_ {
+        self.forms.iter().map(|(m, _)| *m)
+    }
+
+    /// The compiled measures at `x` (one value per variable): the same
+    /// values as [`QuarterCar::rms`], from the compiled rational functions.
+    pub fn eval(&self, x: &[f64]) -> MeasureValues {
         let mut pw = Powers([1.0; MAX_VARS * POWERS]);
         pw.fill(x, self.max_power);
         let mut delta = [0.0; crate::MAX_ORDER + 1];
@@ -239,29 +266,26 @@ impl RmsFunctions {
         } else {
             Err(Unbounded::NotAsymptoticallyStable)
         };
-        let mut dens = [0.0; 3];
+        let mut dens = [0.0; Measure::EVERY.len()];
         if stable.is_ok() {
             for (d, c) in dens.iter_mut().zip(&self.dens) {
                 *d = c.eval(&pw);
             }
         }
-        let value = |k: usize| -> Result<f64, Unbounded> {
-            stable?;
-            match &self.forms[k] {
+        let mut values = MeasureValues::default();
+        for (m, form) in &self.forms {
+            let value = stable.and_then(|()| match form {
                 Form::Rational(num, den) => Unbounded::check((num.eval(&pw) / dens[*den]).sqrt()),
                 Form::Feedthrough(lead) if lead.eval(&pw) != 0.0 => {
                     Err(Unbounded::DirectFeedthrough)
                 }
                 Form::Feedthrough(_) => {
                     let car = QuarterCar::new(&self.vehicle, &self.design(x).admittance());
-                    car.rms(Measure::ALL[k], &self.road)
+                    car.rms(*m, &self.road)
                 }
-            }
-        };
-        RmsMeasures {
-            comfort: value(0),
-            tyre_load: value(1),
-            travel: value(2),
+            });
+            values.set(*m, value);
         }
+        values
     }
 }

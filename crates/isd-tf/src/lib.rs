@@ -43,7 +43,7 @@ pub use h2::{
     h2_squared_rational, is_hurwitz,
 };
 pub use iso::{ISO8608_N0, RoadClass, wk};
-pub use measures::{Measure, RmsMeasures, UnknownMeasure};
+pub use measures::{Measure, MeasureValues, RmsMeasures, UnknownMeasure};
 pub use modes::{Mode, Modes};
 pub use multipoly::{Monomial, MultiPoly, Rational};
 pub use network::{Admittance, Element, FlywheelShape, Network, ParallelIsd, ball_screw_inertance};

@@ -29,6 +29,16 @@ pub enum Measure {
 }
 
 impl Measure {
+    /// Its position in [`Measure::EVERY`].
+    pub fn index(self) -> usize {
+        match self {
+            Measure::Comfort => 0,
+            Measure::TyreLoad => 1,
+            Measure::Travel => 2,
+            Measure::ComfortIso2631 => 3,
+        }
+    }
+
     /// Smith & Wang's three measures, in a fixed order (the columns of a sweep).
     pub const ALL: [Measure; 3] = [Measure::Comfort, Measure::TyreLoad, Measure::Travel];
 
@@ -114,6 +124,24 @@ pub struct RmsMeasures {
     pub tyre_load: Result<f64, Unbounded>,
     /// r.m.s. suspension travel (m).
     pub travel: Result<f64, Unbounded>,
+}
+
+/// Values of some of the four measures, by measure: what compiled rational
+/// functions ([`crate::RmsFunctions`]) give for the measures they were built
+/// for.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct MeasureValues([Option<Result<f64, Unbounded>>; 4]);
+
+impl MeasureValues {
+    /// The value of `measure`; `None` when it was not asked for.
+    pub fn get(&self, measure: Measure) -> Option<Result<f64, Unbounded>> {
+        self.0[measure.index()]
+    }
+
+    /// Records the value of `measure`.
+    pub fn set(&mut self, measure: Measure, value: Result<f64, Unbounded>) {
+        self.0[measure.index()] = Some(value);
+    }
 }
 
 impl RmsMeasures {

@@ -463,14 +463,15 @@ proptest! {
         for &i in &vars {
             base.set_leaf(i, 1.0);
         }
-        let f = RmsFunctions::new(&v, &base, &vars, &Road::SMITH_WANG).unwrap();
+        let f = RmsFunctions::with_measures(&v, &base, &vars, &Road::SMITH_WANG, &Measure::EVERY).unwrap();
         let values = [d.spring, d.damper, d.inertance];
         let x: Vec<f64> = vars.iter().map(|&i| values[i]).collect();
         prop_assert_eq!(f.design(&x), d.network());
         let got = f.eval(&x);
-        let want = QuarterCar::new(&v, &d.admittance()).rms_measures(&Road::SMITH_WANG);
-        for m in Measure::ALL {
-            match (got.get(m).unwrap(), want.get(m).unwrap()) {
+        let car = QuarterCar::new(&v, &d.admittance());
+        for m in Measure::EVERY {
+            // (the Wk-weighted comfort too: degree 11–13 per variable)
+            match (got.get(m).unwrap(), car.rms(m, &Road::SMITH_WANG)) {
                 (Ok(a), Ok(b)) => prop_assert!((a - b).abs() <= 1e-9 * b, "{m:?}: {a} vs {b}"),
                 (a, b) => prop_assert_eq!(a, b),
             }

@@ -161,7 +161,7 @@ fn sweep_temporaries_are_unique_and_never_touch_a_users_files() {
     let lines: Vec<&str> = text.lines().collect();
     assert_eq!(lines.len(), 1 + 400 * 400);
     assert!(
-        lines[1..].iter().all(|l| l.split(',').count() == 6),
+        lines[1..].iter().all(|l| l.split(',').count() == 7),
         "no torn row"
     );
     assert!(

@@ -29,7 +29,7 @@ fn sweep_writes_the_grid_and_agrees_with_norms() {
     let lines: Vec<&str> = text.lines().collect();
     assert_eq!(
         lines[0],
-        "pitch,flywheel_mass,inertance,comfort,tyre_load,travel"
+        "pitch,flywheel_mass,inertance,comfort,tyre_load,travel,comfort_iso2631"
     );
     assert_eq!(lines.len(), 1 + 4 * 3);
     // row (pitch 0.02, mass 1.25): the same numbers as `isd norms` of that design
@@ -42,9 +42,15 @@ fn sweep_writes_the_grid_and_agrees_with_norms() {
     let (out, _) = with_spec("norms", &at_row);
     let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
     let d = &doc["designs"][1];
-    for (k, key) in ["inertance", "comfort", "tyre_load", "travel"]
-        .iter()
-        .enumerate()
+    for (k, key) in [
+        "inertance",
+        "comfort",
+        "tyre_load",
+        "travel",
+        "comfort_iso2631",
+    ]
+    .iter()
+    .enumerate()
     {
         let want = d[key].as_f64().unwrap();
         assert!(
@@ -76,7 +82,49 @@ fn sweep_writes_the_grid_and_agrees_with_norms() {
         .collect();
     assert_eq!(rows.len(), 2);
     assert!(rows[0]["comfort"].is_null() && rows[0]["tyre_load"].as_f64().unwrap() > 0.0);
+    assert!(rows[0]["comfort_iso2631"].as_f64().unwrap() > 0.0);
     assert!(!jsonl.with_extension("partial").exists());
+}
+
+/// `--measures` chooses the columns and their order; a measure listed twice
+/// or unknown is refused.
+#[test]
+fn sweep_measures_choose_the_columns() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("g.csv");
+    let run = |measures: &str| {
+        isd(&[
+            "sweep",
+            &spec("paper-2022.json"),
+            "--design",
+            "ball-screw",
+            "--pitch",
+            "0.01:0.02:2",
+            "--mass",
+            "1:2:2",
+            "--out",
+            csv.to_str().unwrap(),
+            "--measures",
+            measures,
+        ])
+    };
+    let out = run("comfort_iso2631,travel");
+    assert!(out.status.success());
+    // comfort is not asked for, so nothing is said about it
+    assert!(!String::from_utf8_lossy(&out.stderr).contains("comfort is unbounded"));
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert_eq!(
+        text.lines().next(),
+        Some("pitch,flywheel_mass,inertance,comfort_iso2631,travel")
+    );
+    assert!(
+        text.lines()
+            .skip(1)
+            .all(|l| l.split(',').count() == 5 && !l.contains(",,"))
+    );
+    for bad in ["travel,travel", "comfort,speed"] {
+        assert_eq!(run(bad).status.code(), Some(2), "{bad}");
+    }
 }
 
 #[test]
