@@ -37,6 +37,8 @@ enum Command {
     Optimise(OptimiseArgs),
     /// Non-dominated designs for two r.m.s. measures within bounds, each certified.
     Pareto(ParetoArgs),
+    /// Every layout of the spec optimised at the same static stiffness, against the best spring–damper with it.
+    Layouts(LayoutsArgs),
     /// Print the JSON Schema of spec files.
     Schema,
     /// Write a starting spec for your own car (the example car: edit its vehicle and designs).
@@ -92,6 +94,39 @@ struct SweepArgs {
         default_value = "comfort,tyre_load,travel,comfort_iso2631"
     )]
     measures: Vec<isd_tf::Measure>,
+}
+
+#[derive(Args)]
+struct LayoutsArgs {
+    /// The spec file (JSON): each design is a layout.
+    spec: PathBuf,
+    /// Print one JSON document on stdout.
+    #[arg(long)]
+    json: bool,
+    /// Print CSV: a row per static stiffness and layout.
+    #[arg(long, conflicts_with = "json")]
+    csv: bool,
+    /// The measure minimised: comfort, tyre_load, travel or comfort_iso2631.
+    #[arg(long, default_value = "comfort", value_parser = parse_measure)]
+    objective: isd_tf::Measure,
+    /// Static stiffnesses MIN:MAX:N (N/m); default: the first layout's.
+    #[arg(long)]
+    static_stiffness: Option<isd_opt::Range>,
+    /// Bounds MIN:MAX of every spring other than the static one (N/m).
+    #[arg(long, default_value = "2000:200000")]
+    springs: isd_opt::Interval,
+    /// Bounds MIN:MAX of every damper, the reference's too (N·s/m).
+    #[arg(long, default_value = "300:12000")]
+    dampers: isd_opt::Interval,
+    /// Bounds MIN:MAX of every inerter (kg).
+    #[arg(long, default_value = "5:600")]
+    inerters: isd_opt::Interval,
+    /// MEASURE<=LIMIT (SI units), met by every layout and the reference; repeatable.
+    #[arg(long = "constraint", value_parser = parse_constraint)]
+    constraints: Vec<(isd_tf::Measure, isd_opt::Limit)>,
+    /// Most boxes each branch and bound may bound.
+    #[arg(long, default_value_t = isd_opt::Options::default().max_boxes)]
+    max_boxes: usize,
 }
 
 /// The design, its variables and constraints: what `optimise` and `pareto` share.
@@ -480,6 +515,19 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
                 json(&doc)
             } else if a.csv {
                 // CSV stays data; what could not be done is said on stderr
+                for w in &doc.warnings {
+                    warn(w);
+                }
+                doc.to_csv()
+            } else {
+                doc.to_text()
+            }
+        }
+        Command::Layouts(a) => {
+            let doc = layouts(&a)?;
+            if a.json {
+                json(&doc)
+            } else if a.csv {
                 for w in &doc.warnings {
                     warn(w);
                 }
@@ -918,6 +966,103 @@ fn bytes(n: f64) -> String {
         n if n >= 1e6 => format!("{:.1} MB", n / 1e6),
         n => format!("{:.0} kB", (n / 1e3).ceil()),
     }
+}
+
+/// `isd layouts`: each design whose static stiffness one parallel spring
+/// sets, its other elements free (an inerter's non-idealities stay: they are
+/// the device's), at each static stiffness.
+fn layouts(a: &LayoutsArgs) -> Result<isd_report::LayoutsDoc, Failure> {
+    let model = isd_spec::load(&a.spec).map_err(|e| usage(e.to_string()))?;
+    let bounds = isd_opt::KindBounds {
+        spring: a.springs,
+        damper: a.dampers,
+        inerter: a.inerters,
+    };
+    for (flag, i) in [
+        ("--springs", a.springs),
+        ("--dampers", a.dampers),
+        ("--inerters", a.inerters),
+    ] {
+        if !(i.min.is_finite() && i.max.is_finite() && i.min >= 0.0 && i.max > i.min) {
+            return Err(usage(format!(
+                "{flag}: need 0 ≤ MIN < MAX (got {}:{})",
+                i.min, i.max
+            )));
+        }
+    }
+    let mut warnings = Vec::new();
+    let mut layouts = Vec::new();
+    for d in &model.designs {
+        let network = d.network();
+        let Some(static_spring) = isd_opt::Layout::static_spring(&network) else {
+            warnings.push(format!(
+                "{:?} is left out: no single spring in parallel sets its static stiffness",
+                d.name
+            ));
+            continue;
+        };
+        // Fixed: an inerter's non-idealities (the device's), and an element
+        // the design does not have (a parallel layout's inertance of 0).
+        let fixed = |leaf: usize, value: f64| {
+            let s = &d.sources[leaf];
+            s.ends_with(".series_stiffness") || s.ends_with(".parallel_damping") || value == 0.0
+        };
+        let free = network
+            .elements()
+            .iter()
+            .enumerate()
+            .filter(|(leaf, (_, v))| *leaf != static_spring && !fixed(*leaf, *v))
+            .map(|(leaf, (kind, _))| (leaf, bounds.of(*kind)))
+            .collect();
+        layouts.push(isd_opt::Layout {
+            name: d.name.clone(),
+            vehicle: model.vehicle_for(d),
+            network,
+            static_spring,
+            free,
+        });
+    }
+    let Some(first) = layouts.first() else {
+        return Err(usage(format!(
+            "{}: no design has a single parallel spring that sets its static stiffness",
+            a.spec.display()
+        )));
+    };
+    let levels: Vec<f64> = match a.static_stiffness {
+        Some(r) => (0..r.points).map(|i| r.value(i)).collect(),
+        None => vec![first.network.static_stiffness()],
+    };
+    let constraints = a
+        .constraints
+        .iter()
+        .map(|&(measure, limit)| match limit {
+            isd_opt::Limit::Value(limit) => Ok(isd_opt::Constraint { measure, limit }),
+            isd_opt::Limit::Passive => Err(usage(
+                "--constraint: give layouts a limit as a value (each layout's passive counterpart differs)".into(),
+            )),
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let comparison = isd_opt::Comparison {
+        vehicle: model.vehicle,
+        road: model.road,
+        measure: a.objective,
+        constraints,
+        damper: a.dampers,
+        levels,
+        options: isd_opt::Options {
+            max_boxes: a.max_boxes,
+            ..isd_opt::Options::default()
+        },
+    };
+    let levels = comparison.run(&layouts);
+    Ok(isd_report::layouts(
+        &model.name,
+        a.objective,
+        &bounds,
+        &layouts,
+        &levels,
+        warnings,
+    ))
 }
 
 /// `optimum` as a design derived from the study's: the leaves it changed,

@@ -26,9 +26,11 @@ use std::str::FromStr;
 
 mod bernstein;
 mod branch;
+mod layouts;
 mod optimise;
 mod study;
 
+pub use layouts::{Comparison, KindBounds, Layout, LayoutResult, Level};
 pub use optimise::{
     Constraint, Objective, OptError, Optimum, Options, Problem, Variable, WeightedTerm,
 };

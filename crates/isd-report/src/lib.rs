@@ -8,6 +8,7 @@
 #![deny(missing_docs)]
 
 mod bode;
+mod layouts;
 mod norms;
 pub mod number;
 mod optimise;
@@ -20,6 +21,7 @@ mod sweep;
 mod tf;
 
 pub use bode::{BODE_CSV_HEADER, Bode, FrequencyGrid};
+pub use layouts::{BoundsDoc, LayoutDoc, LayoutsDoc, LevelDoc, layouts};
 pub use norms::{HinfDoc, NormsDesign, NormsDoc, norms};
 pub use optimise::{
     CatalogueDoc, ConstraintDoc, InfeasibleDoc, LimitDoc, OptimalDesign, OptimiseDoc, ParetoDoc,

@@ -5,6 +5,7 @@ mod bode;
 mod hostile;
 mod init;
 mod large;
+mod layouts;
 mod network;
 mod norms;
 mod optimise;
