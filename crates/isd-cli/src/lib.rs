@@ -113,13 +113,13 @@ struct LayoutsArgs {
     #[arg(long)]
     static_stiffness: Option<isd_opt::Range>,
     /// Bounds MIN:MAX of every spring other than the static one (N/m).
-    #[arg(long, default_value = "2000:200000")]
+    #[arg(long, default_value_t = isd_spec::LAYOUT_BOUNDS[0].into())]
     springs: isd_opt::Interval,
     /// Bounds MIN:MAX of every damper, the reference's too (N·s/m).
-    #[arg(long, default_value = "300:12000")]
+    #[arg(long, default_value_t = isd_spec::LAYOUT_BOUNDS[1].into())]
     dampers: isd_opt::Interval,
     /// Bounds MIN:MAX of every inerter (kg).
-    #[arg(long, default_value = "5:600")]
+    #[arg(long, default_value_t = isd_spec::LAYOUT_BOUNDS[2].into())]
     inerters: isd_opt::Interval,
     /// MEASURE<=LIMIT (SI units), met by every layout and the reference; repeatable.
     #[arg(long = "constraint", value_parser = parse_constraint)]
@@ -968,9 +968,8 @@ fn bytes(n: f64) -> String {
     }
 }
 
-/// `isd layouts`: each design whose static stiffness one parallel spring
-/// sets, its other elements free (an inerter's non-idealities stay: they are
-/// the device's), at each static stiffness.
+/// `isd layouts`: the spec's layouts ([`isd_opt::Layout::of_model`]) at each
+/// static stiffness.
 fn layouts(a: &LayoutsArgs) -> Result<isd_report::LayoutsDoc, Failure> {
     let model = isd_spec::load(&a.spec).map_err(|e| usage(e.to_string()))?;
     let bounds = isd_opt::KindBounds {
@@ -990,38 +989,7 @@ fn layouts(a: &LayoutsArgs) -> Result<isd_report::LayoutsDoc, Failure> {
             )));
         }
     }
-    let mut warnings = Vec::new();
-    let mut layouts = Vec::new();
-    for d in &model.designs {
-        let network = d.network();
-        let Some(static_spring) = isd_opt::Layout::static_spring(&network) else {
-            warnings.push(format!(
-                "{:?} is left out: no single spring in parallel sets its static stiffness",
-                d.name
-            ));
-            continue;
-        };
-        // Fixed: an inerter's non-idealities (the device's), and an element
-        // the design does not have (a parallel layout's inertance of 0).
-        let fixed = |leaf: usize, value: f64| {
-            let s = &d.sources[leaf];
-            s.ends_with(".series_stiffness") || s.ends_with(".parallel_damping") || value == 0.0
-        };
-        let free = network
-            .elements()
-            .iter()
-            .enumerate()
-            .filter(|(leaf, (_, v))| *leaf != static_spring && !fixed(*leaf, *v))
-            .map(|(leaf, (kind, _))| (leaf, bounds.of(*kind)))
-            .collect();
-        layouts.push(isd_opt::Layout {
-            name: d.name.clone(),
-            vehicle: model.vehicle_for(d),
-            network,
-            static_spring,
-            free,
-        });
-    }
+    let (layouts, warnings) = isd_opt::Layout::of_model(&model, &bounds);
     let Some(first) = layouts.first() else {
         return Err(usage(format!(
             "{}: no design has a single parallel spring that sets its static stiffness",

@@ -23,6 +23,45 @@ pub struct Layout {
 }
 
 impl Layout {
+    /// The layouts of a spec: each design whose static stiffness one
+    /// parallel spring sets, its other elements free within `bounds` by kind
+    /// — but an inerter's non-idealities (the device's) and an element the
+    /// design does not have (a parallel layout's inertance of 0), which stay.
+    /// Also says which designs are left out, and why.
+    pub fn of_model(model: &isd_spec::Model, bounds: &KindBounds) -> (Vec<Layout>, Vec<String>) {
+        let mut left_out = Vec::new();
+        let mut layouts = Vec::new();
+        for d in &model.designs {
+            let network = d.network();
+            let Some(static_spring) = Layout::static_spring(&network) else {
+                left_out.push(format!(
+                    "{:?} is left out: no single spring in parallel sets its static stiffness",
+                    d.name
+                ));
+                continue;
+            };
+            let fixed = |leaf: usize, value: f64| {
+                let s = &d.sources[leaf];
+                s.ends_with(".series_stiffness") || s.ends_with(".parallel_damping") || value == 0.0
+            };
+            let free = network
+                .elements()
+                .iter()
+                .enumerate()
+                .filter(|(leaf, (_, v))| *leaf != static_spring && !fixed(*leaf, *v))
+                .map(|(leaf, (kind, _))| (leaf, bounds.of(*kind)))
+                .collect();
+            layouts.push(Layout {
+                name: d.name.clone(),
+                vehicle: model.vehicle_for(d),
+                network,
+                static_spring,
+                free,
+            });
+        }
+        (layouts, left_out)
+    }
+
     /// The spring that alone sets `network`'s static stiffness: a spring
     /// directly in the top-level parallel, every other branch blocking a
     /// constant force (a damper or inerter in it). `None` when there is none.

@@ -35,6 +35,19 @@ pub enum IntervalError {
     Order,
 }
 
+impl std::fmt::Display for Interval {
+    /// `MIN:MAX`, as it is parsed.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}:{}", self.min, self.max)
+    }
+}
+
+impl From<(f64, f64)> for Interval {
+    fn from((min, max): (f64, f64)) -> Self {
+        Interval { min, max }
+    }
+}
+
 impl FromStr for Interval {
     type Err = IntervalError;
     fn from_str(s: &str) -> Result<Self, IntervalError> {

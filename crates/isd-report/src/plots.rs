@@ -47,6 +47,23 @@ pub const OTHERS: [RGBColor; 3] = [
     RGBColor(44, 160, 44),
     RGBColor(148, 103, 189),
 ];
+/// The `k`-th colour of a figure with many curves (ten, then again).
+pub fn palette(k: usize) -> RGBColor {
+    const TEN: [RGBColor; 10] = [
+        RGBColor(31, 119, 180),
+        RGBColor(255, 127, 14),
+        RGBColor(44, 160, 44),
+        RGBColor(214, 39, 40),
+        RGBColor(148, 103, 189),
+        RGBColor(140, 86, 75),
+        RGBColor(227, 119, 194),
+        RGBColor(127, 127, 127),
+        RGBColor(188, 189, 34),
+        RGBColor(23, 190, 207),
+    ];
+    TEN[k % TEN.len()]
+}
+
 const MARKER: RGBColor = RGBColor(230, 120, 20);
 const PAPER: RGBColor = RGBColor(0, 0, 0);
 

@@ -99,6 +99,8 @@ pub struct ReviewDoc {
     pub designs: Vec<ReviewDesign>,
     /// The certified optimum the spec asks for.
     pub optimum: Option<OptimiseDoc>,
+    /// The spec's layouts compared at equal static stiffness, when it asks.
+    pub layouts: Option<crate::LayoutsDoc>,
     /// The paper checked, when the spec gives one.
     pub paper: Option<String>,
     /// When a claim counts as reproduced: same sign, and within
@@ -525,6 +527,12 @@ pub fn report(model: &Model) -> Report {
         }
     });
 
+    let layouts = model
+        .report
+        .layouts
+        .as_ref()
+        .map(|l| layout_comparison(model, l));
+
     let paper = model.report.paper.as_ref();
     let (claims, consistency, nominal, penalty) = match (paper, reference) {
         (Some(p), Some(k)) => {
@@ -618,6 +626,18 @@ pub fn report(model: &Model) -> Report {
         }
     }
 
+    if let Some(doc) = &layouts {
+        add(
+            "layouts.svg".into(),
+            format!(
+                "Layouts against the best spring–damper over static stiffness ({})",
+                doc.objective
+            ),
+            layouts_figure(doc),
+            &mut warnings,
+        );
+    }
+
     let mut summary = summary(
         &designs,
         reference.map(|k| model.designs[k].name.as_str()),
@@ -664,6 +684,7 @@ pub fn report(model: &Model) -> Report {
         summary,
         designs,
         optimum,
+        layouts,
         paper: paper.map(|p| p.title.clone()),
         reproduced_within: paper.map(|_| CriterionDoc {
             points: paper::POINTS,
@@ -1070,6 +1091,135 @@ fn sweep_panels<'a>(
     ]
 }
 
+/// The layout comparison's section: improvement over the best
+/// spring–damper per layout and static stiffness, every value certified.
+fn layouts_markdown(l: &crate::LayoutsDoc) -> String {
+    let b = &l.bounds;
+    let mut s = format!(
+        "\n## Layouts at equal static stiffness\n\nEach layout's {} ({}) minimised, certified, with its static spring \
+         held at the static stiffness and its other elements free (springs {}–{} N/m, dampers {}–{} N·s/m, inerters \
+         {}–{} kg), against the best spring–damper with the same static stiffness (its damper within the same \
+         bounds): improvement in percent (negative: worse). Every element value is in report.json.\n\n",
+        l.objective,
+        l.unit,
+        b.spring[0],
+        b.spring[1],
+        b.damper[0],
+        b.damper[1],
+        b.inerter[0],
+        b.inerter[1]
+    );
+    s += "| layout |";
+    for level in &l.levels {
+        s += &format!(" {} kN/m |", num(Some(level.static_stiffness / 1e3), 1));
+    }
+    s += "\n|---|";
+    s += &"---:|".repeat(l.levels.len());
+    s += "\n| best spring–damper |";
+    for level in &l.levels {
+        s += &format!(" {} |", num(level.passive_value, 4));
+    }
+    s += "\n";
+    let names: Vec<&str> = l
+        .levels
+        .first()
+        .map(|x| x.layouts.iter().map(|d| d.design.as_str()).collect())
+        .unwrap_or_default();
+    for (k, name) in names.iter().enumerate() {
+        s += &format!("| {name} |");
+        for level in &l.levels {
+            let d = &level.layouts[k];
+            let mark = if d.at_bounds.is_empty() { "" } else { "\\*" };
+            s += &format!(" {}{mark} |", signed(d.improvement_percent));
+        }
+        s += "\n";
+    }
+    s += "\n\\* some element at a bound of its interval (listed in report.json as `at_bounds`): widening it may do better.\n";
+    for w in &l.warnings {
+        s += &format!("\n{}\n", md(w));
+    }
+    s
+}
+
+/// The spec's layouts at each static stiffness of its `report.layouts`.
+fn layout_comparison(model: &Model, l: &isd_spec::ReportLayouts) -> crate::LayoutsDoc {
+    let bounds = isd_opt::KindBounds {
+        spring: l.springs.into(),
+        damper: l.dampers.into(),
+        inerter: l.inerters.into(),
+    };
+    let (layouts, left_out) = isd_opt::Layout::of_model(model, &bounds);
+    let comparison = isd_opt::Comparison {
+        vehicle: model.vehicle,
+        road: model.road,
+        measure: l.objective,
+        constraints: Vec::new(),
+        damper: bounds.damper,
+        levels: l.levels.clone(),
+        options: isd_opt::Options::default(),
+    };
+    let levels = comparison.run(&layouts);
+    crate::layouts(
+        &model.name,
+        l.objective,
+        &bounds,
+        &layouts,
+        &levels,
+        left_out,
+    )
+}
+
+/// Each layout's improvement over the best spring–damper against static
+/// stiffness (kN/m).
+fn layouts_figure(doc: &crate::LayoutsDoc) -> Result<String, String> {
+    let names: Vec<&str> = doc
+        .levels
+        .first()
+        .map(|l| l.layouts.iter().map(|d| d.design.as_str()).collect())
+        .unwrap_or_default();
+    let curves: Vec<Curve> = (0..names.len())
+        .map(|k| {
+            doc.levels
+                .iter()
+                .filter_map(|l| {
+                    l.layouts[k]
+                        .improvement_percent
+                        .map(|p| (l.static_stiffness / 1e3, p))
+                })
+                .collect()
+        })
+        .collect();
+    let series = names
+        .iter()
+        .zip(&curves)
+        .enumerate()
+        .map(|(k, (name, points))| plots::Series {
+            label: name,
+            color: plots::palette(k),
+            points,
+        })
+        .collect();
+    let panel = plots::Panel {
+        title: "improvement over the best spring–damper",
+        x_label: "static stiffness (kN/m)",
+        y_label: "improvement (%)",
+        log_x: false,
+        series,
+        markers: Vec::new(),
+        points: None,
+        legend: plotters::prelude::SeriesLabelPosition::UpperLeft,
+    };
+    plots::figure(
+        &format!(
+            "{}: {} of each layout at equal static stiffness",
+            doc.spec, doc.objective
+        ),
+        1,
+        1,
+        &[panel],
+    )
+}
+
 fn pitch_figure(
     model: &Model,
     paper: &Paper,
@@ -1350,6 +1500,10 @@ impl ReviewDoc {
             for n in o.notes.iter().chain(&o.warnings) {
                 s += &format!("\n{}\n", md(n));
             }
+        }
+
+        if let Some(l) = &self.layouts {
+            s += &layouts_markdown(l);
         }
 
         if let Some(p) = &self.paper {

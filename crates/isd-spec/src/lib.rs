@@ -25,13 +25,14 @@ mod raw;
 
 pub use derive::{Derived, derive};
 pub use model::{
-    AddedMass, Claim, Defaults, Design, Flywheel, InerterGeometry, MAX_NETWORK_ELEMENTS, Model,
-    Nominal, Paper, PitchPenalty, Report, ReportOptimise, Roles, Suspension,
+    AddedMass, Claim, Defaults, Design, Flywheel, InerterGeometry, LAYOUT_BOUNDS,
+    MAX_NETWORK_ELEMENTS, Model, Nominal, Paper, PitchPenalty, Report, ReportLayouts,
+    ReportOptimise, Roles, Suspension,
 };
 pub use raw::{
     ClaimSpec, DesignSpec, FlywheelShapeSpec, InerterLeaf, InerterSpec, NetworkSpec, NominalSpec,
-    PaperSpec, PitchPenaltySpec, QuantitySpec, ReportOptimiseSpec, ReportSpec, RoadClassSpec,
-    RoadSpec, Spec, StepSpec, VehicleSpec,
+    PaperSpec, PitchPenaltySpec, QuantitySpec, ReportLayoutsSpec, ReportOptimiseSpec, ReportSpec,
+    RoadClassSpec, RoadSpec, Spec, StepSpec, VehicleSpec,
 };
 
 use std::fmt;

@@ -56,7 +56,28 @@ pub struct Report {
     pub paper: Option<Paper>,
     /// A certified optimisation of one design's inertance.
     pub optimise: Option<ReportOptimise>,
+    /// The layouts compared at equal static stiffness.
+    pub layouts: Option<ReportLayouts>,
 }
+
+/// Smith & Wang's layout comparison for the report.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReportLayouts {
+    /// The measure minimised.
+    pub objective: Measure,
+    /// The static stiffnesses (N/m), ascending.
+    pub levels: Vec<f64>,
+    /// Bounds `(min, max)` of springs (N/m), dampers (N·s/m) and inerters (kg).
+    pub springs: (f64, f64),
+    /// Dampers (N·s/m).
+    pub dampers: (f64, f64),
+    /// Inerters (kg).
+    pub inerters: (f64, f64),
+}
+
+/// Default bounds of `isd layouts` and the report's comparison, by kind:
+/// springs (N/m), dampers (N·s/m), inerters (kg).
+pub const LAYOUT_BOUNDS: [(f64, f64); 3] = [(2000.0, 200000.0), (300.0, 12000.0), (5.0, 600.0)];
 
 /// A paper's claims.
 #[derive(Debug, Clone, PartialEq)]
@@ -947,10 +968,61 @@ impl ReportSpec {
                 })
             }
         };
+        let layouts = match &self.layouts {
+            None => None,
+            Some(l) => {
+                let objective: Measure = l
+                    .objective
+                    .as_deref()
+                    .unwrap_or("comfort")
+                    .parse()
+                    .map_err(|e: isd_tf::UnknownMeasure| {
+                        ("report.layouts.objective".to_string(), e.to_string())
+                    })?;
+                let range = |key: &str,
+                             v: Option<[f64; 2]>,
+                             default: (f64, f64)|
+                 -> Result<(f64, f64), Invalid> {
+                    let [lo, hi] = v.unwrap_or([default.0, default.1]);
+                    if lo.is_finite() && hi.is_finite() && lo >= 0.0 && hi > lo {
+                        Ok((lo, hi))
+                    } else {
+                        Err((
+                            format!("report.layouts.{key}"),
+                            format!("must be [min, max] with 0 ≤ min < max (got [{lo}, {hi}])"),
+                        ))
+                    }
+                };
+                let (lo, hi) = range("static_stiffness", Some(l.static_stiffness), (0.0, 0.0))?;
+                if lo <= 0.0 {
+                    return Err((
+                        "report.layouts.static_stiffness".into(),
+                        "must be positive".into(),
+                    ));
+                }
+                let n = l.points.unwrap_or(12);
+                if !(2..=100).contains(&n) {
+                    return Err((
+                        "report.layouts.points".into(),
+                        format!("must be from 2 to 100 (got {n})"),
+                    ));
+                }
+                Some(ReportLayouts {
+                    objective,
+                    levels: (0..n)
+                        .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
+                        .collect(),
+                    springs: range("springs", l.springs, LAYOUT_BOUNDS[0])?,
+                    dampers: range("dampers", l.dampers, LAYOUT_BOUNDS[1])?,
+                    inerters: range("inerters", l.inerters, LAYOUT_BOUNDS[2])?,
+                })
+            }
+        };
         Ok(Report {
             reference,
             paper,
             optimise,
+            layouts,
         })
     }
 }

@@ -41,6 +41,33 @@ pub struct ReportSpec {
     /// A certified optimisation of one design's inertance.
     #[serde(default)]
     pub optimise: Option<ReportOptimiseSpec>,
+    /// Smith & Wang's comparison of the spec's layouts over static stiffness (`isd layouts`).
+    #[serde(default)]
+    pub layouts: Option<ReportLayoutsSpec>,
+}
+
+/// The layouts compared at equal static stiffness, as `isd layouts
+/// --static-stiffness MIN:MAX:N` does.
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(remote = "Self", deny_unknown_fields)]
+pub struct ReportLayoutsSpec {
+    /// `comfort` (default), `tyre_load`, `travel` or `comfort_iso2631`.
+    #[serde(default)]
+    pub objective: Option<String>,
+    /// Static stiffness `[min, max]` (N/m), > 0.
+    pub static_stiffness: [f64; 2],
+    /// Levels from min to max, both included (≥ 2; default 12).
+    #[serde(default)]
+    pub points: Option<usize>,
+    /// Bounds `[min, max]` of every spring but the static one (N/m); default [2000, 200000].
+    #[serde(default)]
+    pub springs: Option<[f64; 2]>,
+    /// Bounds of every damper, the reference's too (N·s/m); default [300, 12000].
+    #[serde(default)]
+    pub dampers: Option<[f64; 2]>,
+    /// Bounds of every inerter (kg); default [5, 600].
+    #[serde(default)]
+    pub inerters: Option<[f64; 2]>,
 }
 
 /// A paper's stated numbers, checked claim by claim.
@@ -331,6 +358,7 @@ objects_only!(
     NominalSpec,
     ClaimSpec,
     ReportOptimiseSpec,
+    ReportLayoutsSpec,
     VehicleSpec,
     DesignSpec,
     InerterSpec,

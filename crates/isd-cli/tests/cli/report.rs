@@ -17,6 +17,13 @@ fn the_committed_example_car_report_is_current() {
     committed_report_is_current("example-car");
 }
 
+/// `reports/layouts-smith-wang/`: Smith & Wang's layouts compared at equal
+/// static stiffness (issue 18's committed example).
+#[test]
+fn the_committed_layouts_report_is_current() {
+    committed_report_is_current("layouts-smith-wang");
+}
+
 fn committed_report_is_current(name: &str) {
     let out = std::env::temp_dir().join(format!("isd-report-{name}-{}", std::process::id()));
     let run = isd(&[
@@ -103,6 +110,22 @@ fn report_rejects_bad_report_sections_by_path() {
         (
             r#"{"optimise": {"design": "b", "objective": "comfy", "inertance": [0, 1]}}"#,
             "report.optimise.objective \"comfy\" is not",
+        ),
+        (
+            r#"{"layouts": {"static_stiffness": [0, 1e5]}}"#,
+            "report.layouts.static_stiffness must be positive",
+        ),
+        (
+            r#"{"layouts": {"static_stiffness": [1e4, 1e5], "points": 1}}"#,
+            "report.layouts.points must be from 2 to 100",
+        ),
+        (
+            r#"{"layouts": {"static_stiffness": [1e4, 1e5], "inerters": [600, 5]}}"#,
+            "report.layouts.inerters must be [min, max]",
+        ),
+        (
+            r#"{"layouts": {"static_stiffness": [1e4, 1e5], "dampers": [1, 2], "springz": [1, 2]}}"#,
+            "report.layouts.springz: unknown field `springz`",
         ),
         (r#"{"colour": 1}"#, "report.colour: unknown field `colour`"),
     ] {
