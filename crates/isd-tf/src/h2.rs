@@ -543,33 +543,70 @@ struct System {
 /// Relative error bound above which a result is reported as ill-conditioned.
 pub const ILL_CONDITIONED: f64 = 1e-8;
 
-/// Determinant without division (expansion over column subsets, `O(n 2ⁿ)`),
-/// valid in any [`Ring`].
-pub fn determinant<R: Ring>(m: &[Vec<R>]) -> R {
+/// The minors of the first `rows` rows of `m` over every subset of its
+/// columns (`minors[set]` for `|set|` up to `rows`), by expansion over
+/// column subsets without division (`O(n 2ⁿ)`), valid in any [`Ring`].
+fn leading_minors<R: Ring>(m: &[Vec<R>], rows: usize) -> Vec<R> {
     let n = m.len();
     let mut minors: Vec<R> = vec![R::zero(); 1 << n];
     minors[0] = R::constant(1.0);
     for set in 0usize..(1 << n) {
         let row = set.count_ones() as usize;
-        if row >= n || minors[set].is_zero() {
+        if row >= rows || minors[set].is_zero() {
             continue;
         }
         for (j, entry) in m[row].iter().enumerate() {
-            if set & (1 << j) != 0 || entry.is_zero() {
-                continue;
+            if set & (1 << j) == 0 && !entry.is_zero() {
+                add_expansion(&mut minors, set, j, entry);
             }
-            let above = (set >> (j + 1)).count_ones();
-            let term = minors[set].clone() * entry;
-            let target = set | (1 << j);
-            let sum = std::mem::replace(&mut minors[target], R::zero());
-            minors[target] = if above % 2 == 1 {
-                sum - term
-            } else {
-                sum + term
-            };
         }
     }
-    minors[(1 << n) - 1].clone()
+    minors
+}
+
+/// `minors[set ∪ {j}] ±= minors[set]·entry`, the sign that of the columns
+/// of `set` after `j`.
+fn add_expansion<R: Ring>(minors: &mut [R], set: usize, j: usize, entry: &R) {
+    let above = (set >> (j + 1)).count_ones();
+    let term = minors[set].clone() * entry;
+    let target = set | (1 << j);
+    let sum = std::mem::replace(&mut minors[target], R::zero());
+    minors[target] = if above % 2 == 1 {
+        sum - term
+    } else {
+        sum + term
+    };
+}
+
+/// The determinant of `m` with its last row replaced by `last`, from the
+/// [`leading_minors`] of its other rows: so matrices that differ only in
+/// their last row share the expensive part.
+fn with_last_row<R: Ring>(minors: &[R], last: &[R]) -> R {
+    let full = (1usize << last.len()) - 1;
+    let mut det = R::zero();
+    // in the order the expansion over ascending column sets adds them
+    for (j, entry) in last.iter().enumerate().rev() {
+        let set = full & !(1 << j);
+        if minors[set].is_zero() || entry.is_zero() {
+            continue;
+        }
+        let term = minors[set].clone() * entry;
+        det = if (set >> (j + 1)).count_ones() % 2 == 1 {
+            det - term
+        } else {
+            det + term
+        };
+    }
+    det
+}
+
+/// Determinant without division (expansion over column subsets, `O(n 2ⁿ)`),
+/// valid in any [`Ring`].
+pub fn determinant<R: Ring>(m: &[Vec<R>]) -> R {
+    match m.len() {
+        0 => R::constant(1.0),
+        n => with_last_row(&leading_minors(m, n - 1), &m[n - 1]),
+    }
 }
 
 /// `‖T‖₂²` as an exact rational function of the parameters, for a transfer
@@ -629,16 +666,17 @@ pub fn h2_squared_rational(tf: &Tf<MultiPoly>) -> Result<Rational, Unbounded> {
     };
     let (den_s, c_d) = scaled(den);
     let (num_s, c_n) = scaled(tf.num.coeffs());
-    let mut m = vec![vec![MultiPoly::zero(); n]; n];
-    h2_matrix(&den_s, |i, j, v| m[i][j] = v);
-    let det_m = determinant(&m);
-    for (i, row) in m.iter_mut().enumerate() {
-        row[n - 1] = h2_rhs(&num_s, i);
-    }
+    // Transposed, so that the numerator's matrix (the last column replaced
+    // by the right-hand side) differs in the last row: both determinants
+    // share every minor of the other rows, computed once.
+    let mut mt = vec![vec![MultiPoly::zero(); n]; n];
+    h2_matrix(&den_s, |i, j, v| mt[j][i] = v);
+    let minors = leading_minors(&mt, n - 1);
+    let rhs: Vec<MultiPoly> = (0..n).map(|i| h2_rhs(&num_s, i)).collect();
     let factor = w0 * (c_n / c_d) * (c_n / c_d);
     Ok(Rational {
-        num: determinant(&m) * &MultiPoly::constant(factor),
-        den: det_m * &den_s[n],
+        num: with_last_row(&minors, &rhs) * &MultiPoly::constant(factor),
+        den: with_last_row(&minors, &mt[n - 1]) * &den_s[n],
     })
 }
 
