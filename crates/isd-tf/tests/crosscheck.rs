@@ -1559,3 +1559,18 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    /// The division-free determinant (expansion over column subsets, the
+    /// last row added to shared minors) equals faer's LU determinant.
+    #[test]
+    fn determinant_matches_lu(n in 1usize..9, seed in prop::collection::vec(-3.0..3.0f64, 64)) {
+        let m: Vec<Vec<f64>> = (0..n).map(|i| (0..n).map(|j| seed[i * 8 + j]).collect()).collect();
+        let lu = Mat::from_fn(n, n, |i, j| m[i][j]).determinant();
+        let ours = isd_tf::determinant(&m);
+        let scale: f64 = m.iter().map(|r| r.iter().map(|x| x * x).sum::<f64>().sqrt()).product();
+        prop_assert!((ours - lu).abs() <= 1e-12 * scale.max(1.0), "{ours} vs {lu}");
+    }
+}
