@@ -111,6 +111,23 @@ def bode_systems(k, c, b):
     return [ct.minreal(ct.tf(state_space(k, c, b, o)) * s, verbose=False) for o in ("comfort", "travel", "tyre_load")]
 
 
+def layout_comfort_tf(k, b, k2, c):
+    """Body acceleration per road velocity with the isd layout, spring k ∥
+    (inerter b in series with spring k2 ∥ damper c), from its dynamic
+    stiffness K(s) = P/Q: T = s·k_t·P·Q / ((m_s s² Q + P)(m_u s² Q + P + k_t Q) − P²)."""
+    ms, mu, kt, _ = VEHICLE
+    P_ = np.polynomial.polynomial
+    # series of inerter (b s²) and spring ∥ damper (k2 + c s): K = b s² (k2 + c s) / (b s² + k2 + c s), plus k
+    num = P_.polyadd(P_.polymul([0, 0, b], [k2, c]), P_.polymul([k], [k2, c, b]))
+    den = np.array([k2, c, b])
+    s2 = [0, 0, 1]
+    body = P_.polyadd(P_.polymul(P_.polymul([ms], s2), den), num)
+    wheel = P_.polyadd(P_.polyadd(P_.polymul(P_.polymul([mu], s2), den), num), P_.polymul([kt], den))
+    delta = P_.polysub(P_.polymul(body, wheel), P_.polymul(num, num))
+    top = P_.polymul([0, kt], P_.polymul(num, den))
+    return ct.minreal(ct.tf(top[::-1], delta[::-1]), verbose=False)
+
+
 def spec(path, designs):
     """A spec of these designs on the comparison's vehicle and road."""
     ms, mu, kt, ctd = VEHICLE
@@ -167,6 +184,7 @@ def main():
         "vehicle": VEHICLE, "road": ROAD, "designs": designs.tolist(), "frequencies": freqs,
         "step": step, "sweep": [pitches, masses, radius], "optimise": [[500.0, 5000.0], [0.0, 250.0]],
         "bode": bode_grid,
+        "layout": [[5.0, 600.0], [2000.0, 200000.0], [300.0, 12000.0]],
     }
     out = subprocess.run(["target/release/isd-compare"], input=json.dumps(job), capture_output=True, text=True, check=True)
     isd = json.loads(out.stdout)
@@ -306,6 +324,46 @@ def main():
                      f"scipy best {best.fun:.9f} at c = {best.x[0]:.2f}, b = {best.x[1]:.3f}; {sum(reached)} of 8 starts reach "
                      f"the certified value {o['value']:.9f} to 1e-6 (isd: c = {o['damper']:.2f}, b = {o['inertance']:.3f}, lower "
                      f"bound {o['lower_bound']:.9f}, converged: {o['converged']}); {evals[0]} objective evaluations"))
+
+    # A whole layout: the isd layout's inerter, second spring and damper free (Smith & Wang's comparison).
+    lo3, hi3 = np.array([5.0, 2000.0, 300.0]), np.array([600.0, 200000.0, 12000.0])
+    starts3 = RNG.uniform(0, 1, (8, 3))
+    evals = [0]
+
+    def cost3(u):
+        evals[0] += 1
+        b, k2, c = lo3 + u * (hi3 - lo3)
+        return rms_factor() * ct.norm(layout_comfort_tf(k, b, k2, c), 2)
+
+    def multistart3():
+        best, found = None, []
+        for s0 in starts3:
+            r = scipy.optimize.minimize(cost3, s0, method="L-BFGS-B", bounds=[(0, 1)] * 3)
+            found.append(float(r.fun))
+            if best is None or r.fun < best.fun:
+                best = r
+        best.x = lo3 + best.x * (hi3 - lo3)
+        return best, found
+
+    (best, found), t_py = timed(multistart3, reps=1)
+    o = isd["optimise_layout"]
+    layouts_spec = os.path.join(scratch, "layout.json")
+    ms, mu, kt, ctd = VEHICLE
+    json.dump({"name": "layout", "vehicle": {"sprung_mass": ms, "unsprung_mass": mu, "tyre_stiffness": kt, "tyre_damping": ctd},
+               "designs": [{"name": "isd", "network": {"parallel": [{"spring": k}, {"series": [{"inerter": 100.0},
+                                                                                       {"parallel": [{"spring": 20000.0}, {"damper": 3000.0}]}]}]}}],
+               "road": {"roughness": ROAD[0], "speed": ROAD[1]}}, open(layouts_spec, "w"))
+    t_cmd = command(["optimise", layouts_spec, "--design", "isd", "--json",
+                     "--element", "parallel[1].series[0].inerter=5:600",
+                     "--element", "parallel[1].series[1].parallel[0].spring=2000:200000",
+                     "--element", "parallel[1].series[1].parallel[1].damper=300:12000"])
+    reached = [abs(v - o["value"]) <= 1e-6 * o["value"] for v in found]
+    rows.append(("certified optimum of comfort over the isd layout's inerter, second spring and damper (3 free), vs scipy "
+                 "L-BFGS-B × 8 starts", abs(best.fun - o["value"]) / o["value"], o["seconds"], t_cmd, t_py, None,
+                 f"scipy best {best.fun:.9f} at b = {best.x[0]:.3f}, k₂ = {best.x[1]:.1f}, c = {best.x[2]:.2f}; {sum(reached)} of 8 "
+                 f"starts reach the certified value {o['value']:.9f} to 1e-6 (isd: b = {o['inertance']:.3f}, k₂ = {o['spring']:.1f}, "
+                 f"c = {o['damper']:.2f}, lower bound {o['lower_bound']:.9f}, converged: {o['converged']}); {evals[0]} objective "
+                 "evaluations on a transfer function derived in numpy"))
 
     write(rows, criterion_table(isd["compiled_flops"]))
 

@@ -4,7 +4,9 @@
 //! and scipy and puts the two side by side.
 
 use isd_opt::{Objective, Options, Problem, Variable};
-use isd_tf::{FlywheelShape, Measure, Output, ParallelIsd, QuarterCar, Road, StepInput, Vehicle};
+use isd_tf::{
+    FlywheelShape, Measure, Network, Output, ParallelIsd, QuarterCar, Road, StepInput, Vehicle,
+};
 use serde::Deserialize;
 use serde_json::{Value, json};
 use std::hint::black_box;
@@ -25,6 +27,8 @@ struct Job {
     sweep: (Vec<f64>, Vec<f64>, f64),
     /// Damper and inertance bounds of the optimisation on the first design.
     optimise: ([f64; 2], [f64; 2]),
+    /// Bounds of the isd layout's inerter, second spring and damper.
+    layout: ([f64; 2], [f64; 2], [f64; 2]),
     /// The magnitude-and-phase grid of the first three designs: lowest and
     /// highest frequency (Hz), points, and every how many points a value is
     /// reported for the agreement check.
@@ -283,6 +287,31 @@ fn main() {
     let iso_time = median_time(|| iso.solve(&Options::default()).is_ok());
     let iso_e = iso_optimum.design.elements();
 
+    // The isd layout (spring ∥ inerter in series with spring ∥ damper), its
+    // three elements besides the static spring free: Smith & Wang's layout
+    // comparison, one problem.
+    let layout = Network::Parallel(vec![
+        Network::Spring(designs[0].spring),
+        Network::Series(vec![
+            Network::Inerter(100.0),
+            Network::Parallel(vec![Network::Spring(20e3), Network::Damper(3e3)]),
+        ]),
+    ]);
+    let (b3, k3, c3) = job.layout;
+    let layout_problem = Problem {
+        vehicle,
+        base: layout,
+        road,
+        variables: [(1, b3), (2, k3), (3, c3)]
+            .map(|(leaf, [min, max])| Variable { leaf, min, max })
+            .to_vec(),
+        objective: Objective::Measure(Measure::Comfort),
+        constraints: vec![],
+    };
+    let layout_optimum = layout_problem.solve(&Options::default()).expect("the layout problem solves");
+    let layout_time = median_time(|| layout_problem.solve(&Options::default()).is_ok());
+    let le = layout_optimum.design.elements();
+
     // Operation counts of the compiled evaluations, for BENCHMARKS.md: each
     // term is a coefficient times four power-table entries and an add (5
     // flops), plus the power table, Routh's test, three divisions and roots.
@@ -318,6 +347,15 @@ fn main() {
                 "inertance": e[ParallelIsd::INERTER].1,
                 "seconds": opt_time,
                 "converged": optimum.converged
+            },
+            "optimise_layout": {
+                "value": layout_optimum.value,
+                "lower_bound": layout_optimum.lower_bound,
+                "inertance": le[1].1,
+                "spring": le[2].1,
+                "damper": le[3].1,
+                "seconds": layout_time,
+                "converged": layout_optimum.converged
             },
             "optimise_iso": {
                 "value": iso_optimum.value,
