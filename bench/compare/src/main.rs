@@ -308,7 +308,9 @@ fn main() {
         objective: Objective::Measure(Measure::Comfort),
         constraints: vec![],
     };
-    let layout_optimum = layout_problem.solve(&Options::default()).expect("the layout problem solves");
+    let layout_optimum = layout_problem
+        .solve(&Options::default())
+        .expect("the layout problem solves");
     let layout_time = median_time(|| layout_problem.solve(&Options::default()).is_ok());
     let le = layout_optimum.design.elements();
 

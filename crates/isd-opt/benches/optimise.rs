@@ -1,9 +1,11 @@
-//! Certified optima: one variable (inertance) and two (damper, inertance)
-//! on the Smith & Wang quarter car, comfort objective.
+//! Certified optima on the Smith & Wang quarter car: one variable
+//! (inertance) and two (damper, inertance) on comfort and on ISO 2631-1
+//! comfort, and a whole layout (the `isd` layout's inerter, second spring
+//! and damper free) on comfort and ISO comfort.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use isd_opt::{Objective, Options, Problem, Variable};
-use isd_tf::{Measure, ParallelIsd, Road, Vehicle};
+use isd_tf::{Measure, Network, ParallelIsd, Road, Vehicle};
 use std::hint::black_box;
 
 fn problem(variables: Vec<Variable>) -> Problem {
@@ -49,11 +51,44 @@ fn certified(c: &mut Criterion) {
         "certified optimum, 2 variables (damper, inertance)",
         |bench| bench.iter(|| black_box(two.solve(&opts).unwrap())),
     );
+    let iso = Problem {
+        objective: Objective::Measure(Measure::ComfortIso2631),
+        ..two.clone()
+    };
+    c.bench_function(
+        "certified optimum, 2 variables, ISO 2631-1 comfort",
+        |bench| bench.iter(|| black_box(iso.solve(&opts).unwrap())),
+    );
+    let layout = Problem {
+        base: Network::Parallel(vec![
+            Network::Spring(50e3),
+            Network::Series(vec![
+                Network::Inerter(100.0),
+                Network::Parallel(vec![Network::Spring(20e3), Network::Damper(3e3)]),
+            ]),
+        ]),
+        variables: [(1, 5.0, 600.0), (2, 2e3, 2e5), (3, 300.0, 12e3)]
+            .map(|(leaf, min, max)| Variable { leaf, min, max })
+            .to_vec(),
+        ..two.clone()
+    };
+    assert!(layout.solve(&opts).unwrap().certified);
+    c.bench_function("certified optimum, isd layout, 3 free elements", |bench| {
+        bench.iter(|| black_box(layout.solve(&opts).unwrap()))
+    });
+    let layout_iso = Problem {
+        objective: Objective::Measure(Measure::ComfortIso2631),
+        ..layout
+    };
+    c.bench_function(
+        "certified optimum, isd layout, 3 free elements, ISO 2631-1 comfort",
+        |bench| bench.iter(|| black_box(layout_iso.solve(&opts).unwrap())),
+    );
 }
 
 criterion_group! {
     name = benches;
-    config = Criterion::default().sample_size(20);
+    config = Criterion::default().sample_size(10);
     targets = certified
 }
 criterion_main!(benches);
