@@ -29,6 +29,8 @@ enum Command {
     Step(Common),
     /// Frequency response (magnitude dB, phase deg) per unit road displacement.
     Bode(BodeArgs),
+    /// One-sided power spectral densities per Hz of the six outputs and ISO 2631-1 weighted comfort on the spec's random road.
+    Psd(PsdArgs),
     /// Transfer functions, poles and modes of each design.
     Tf(Common),
     /// Pitch × flywheel-mass grid of one design's r.m.s. measures, written to a file.
@@ -302,6 +304,13 @@ struct BodeArgs {
     /// Print CSV (one row per design and frequency).
     #[arg(long, conflicts_with = "json")]
     csv: bool,
+    #[command(flatten)]
+    grid: GridArgs,
+}
+
+/// The frequencies of `bode` and `psd`.
+#[derive(Args)]
+struct GridArgs {
     /// Frequencies in Hz, comma separated.
     #[arg(long, value_delimiter = ',', conflicts_with_all = ["fmin", "fmax", "points"])]
     frequencies: Option<Vec<f64>>,
@@ -314,6 +323,17 @@ struct BodeArgs {
     /// Number of points of the log grid.
     #[arg(long, default_value_t = 301)]
     points: usize,
+}
+
+#[derive(Args)]
+struct PsdArgs {
+    #[command(flatten)]
+    common: Common,
+    /// Print CSV (one row per design and frequency).
+    #[arg(long, conflicts_with = "json")]
+    csv: bool,
+    #[command(flatten)]
+    grid: GridArgs,
 }
 
 /// Most levels of a Pareto front (each is a certified optimisation).
@@ -332,7 +352,7 @@ fn usage(message: String) -> Failure {
     Failure { status: 2, message }
 }
 
-impl BodeArgs {
+impl GridArgs {
     fn grid(&self) -> Result<FrequencyGrid, Failure> {
         let ok = |f: f64| f.is_finite() && f > 0.0;
         if let Some(list) = &self.frequencies {
@@ -406,6 +426,7 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
             if c.json { json(&doc) } else { doc.to_text() }
         }
         Command::Bode(b) => return bode(&b, out),
+        Command::Psd(p) => return psd(&p, out),
         Command::Sweep(a) => sweep(&a)?,
         Command::Report(a) => {
             let model = isd_spec::load(&a.spec).map_err(|e| usage(e.to_string()))?;
@@ -571,9 +592,25 @@ pub fn stdout_failure(e: std::io::Error) -> Failure {
     }
 }
 
+/// `isd psd`: the spectra written to `out` as they are computed.
+fn psd(p: &PsdArgs, out: &mut dyn Write) -> Result<(), Failure> {
+    let grid = p.grid.grid()?;
+    let psd = isd_report::Psd::new(&load(&p.common)?, grid);
+    if p.common.json {
+        psd.write_json(out).map_err(stdout_failure)
+    } else if p.csv {
+        for w in psd.write_csv(out).map_err(stdout_failure)? {
+            warn(&w.to_string());
+        }
+        Ok(())
+    } else {
+        psd.write_text(out).map_err(stdout_failure)
+    }
+}
+
 /// `isd bode`: the response written to `out` as it is computed.
 fn bode(b: &BodeArgs, out: &mut dyn Write) -> Result<(), Failure> {
-    let grid = b.grid()?;
+    let grid = b.grid.grid()?;
     let bode = isd_report::Bode::new(&load(&b.common)?, grid);
     if b.common.json {
         bode.write_json(out).map_err(stdout_failure)

@@ -147,11 +147,6 @@ impl Zeros {
     }
 }
 
-/// Writes one block's text.
-fn sink(w: &mut dyn Write) -> impl FnMut(&[String], usize) -> io::Result<()> + '_ {
-    |text, _| text.iter().try_for_each(|t| w.write_all(t.as_bytes()))
-}
-
 impl Bode {
     /// The transfer functions of every design, on `grid`.
     pub fn new(model: &Model, grid: FrequencyGrid) -> Self {
@@ -208,7 +203,7 @@ impl Bode {
                     }
                     s.push('\n');
                 },
-                sink(w),
+                stream::to(w),
             )?;
             zeros.warnings(&d.name, &mut warnings);
         }
@@ -242,7 +237,7 @@ impl Bode {
                     sep(i, s);
                     number::json(s, Some(at.at(i)));
                 },
-                sink(w),
+                stream::to(w),
             )?;
             let mut zeros = Zeros::default();
             w.write_all(b"]")?;
@@ -258,7 +253,7 @@ impl Bode {
                         sep(i, s);
                         number::json(s, Self::point(d, k, at.at(i), z).map(|p| p.magnitude_db));
                     },
-                    sink(w),
+                    stream::to(w),
                 )?);
                 w.write_all(b"],\n        \"phase_deg\": [")?;
                 stream::rows(
@@ -268,7 +263,7 @@ impl Bode {
                         let p = Self::point(d, k, at.at(i), &mut Zeros::default());
                         number::json(s, p.map(|p| p.phase_deg));
                     },
-                    sink(w),
+                    stream::to(w),
                 )?;
                 w.write_all(b"]\n      }")?;
             }
@@ -317,7 +312,7 @@ impl Bode {
                     }
                     s.push('\n');
                 },
-                sink(w),
+                stream::to(w),
             )?;
             zeros.warnings(&d.name, &mut warnings);
         }

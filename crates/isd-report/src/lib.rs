@@ -14,6 +14,7 @@ pub mod number;
 mod optimise;
 mod paper;
 mod plots;
+mod psd;
 mod review;
 mod step;
 mod stream;
@@ -28,6 +29,7 @@ pub use optimise::{
     ParetoPointDoc, SolverDoc, infeasible, optimise, pareto, pareto_infeasible,
 };
 pub use paper::{ClaimDoc, ConsistencyDoc, CrossingDoc, NominalDoc, PitchPenaltyDoc};
+pub use psd::{Psd, psd_csv_header};
 pub use review::{
     PeakValued, PlotDoc, Report, ReviewDesign, ReviewDoc, ReviewedDoc, RoadValues, StepValues,
     SummaryDoc, SuspensionDoc, Valued, report,

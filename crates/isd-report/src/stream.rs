@@ -23,6 +23,11 @@ impl Findings for () {
     fn merge(&mut self, _: ()) {}
 }
 
+/// A sink for [`rows`] that writes each block's text to `w`.
+pub fn to(w: &mut dyn std::io::Write) -> impl FnMut(&[String], usize) -> std::io::Result<()> + '_ {
+    |text, _| text.iter().try_for_each(|t| w.write_all(t.as_bytes()))
+}
+
 /// Formats rows `0..total` with `row` and hands the text to `sink` in row
 /// order, a block of [`BLOCK_ROWS`] at a time, with the number of rows done
 /// so far; `sink` may stop the run with an error (a failed write, a signal).

@@ -10,6 +10,7 @@ mod network;
 mod norms;
 mod optimise;
 mod pareto;
+mod psd;
 mod readme;
 mod report;
 mod spec;
