@@ -26,7 +26,7 @@ enum Command {
     /// r.m.s. comfort (body acceleration), tyre load, travel and ISO 2631-1 comfort on the spec's random road, and H∞ peaks.
     Norms(NormsArgs),
     /// Exact peaks of body and wheel displacement and acceleration after the spec's road step.
-    Step(Common),
+    Step(StepArgs),
     /// Frequency response (magnitude dB, phase deg) per unit road displacement.
     Bode(BodeArgs),
     /// One-sided power spectral densities per Hz of the six outputs and ISO 2631-1 weighted comfort on the spec's random road.
@@ -298,6 +298,18 @@ struct NormsArgs {
 }
 
 #[derive(Args)]
+struct StepArgs {
+    #[command(flatten)]
+    common: Common,
+    /// The response itself at N evenly spaced times over the window (t = 0 meaning 0⁺), with --csv or --json.
+    #[arg(long)]
+    samples: Option<usize>,
+    /// Print the samples as CSV (one row per design and time).
+    #[arg(long, requires = "samples", conflicts_with = "json")]
+    csv: bool,
+}
+
+#[derive(Args)]
 struct BodeArgs {
     #[command(flatten)]
     common: Common,
@@ -417,10 +429,17 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
                 doc.to_text()
             }
         }
-        Command::Step(c) => {
-            let doc = isd_report::step(&load(&c)?);
-            if c.json { json(&doc) } else { doc.to_text() }
-        }
+        Command::Step(a) => match a.samples {
+            Some(n) => return step_samples(&a, n, out),
+            None => {
+                let doc = isd_report::step(&load(&a.common)?);
+                if a.common.json {
+                    json(&doc)
+                } else {
+                    doc.to_text()
+                }
+            }
+        },
         Command::Tf(c) => {
             let doc = isd_report::tf(&load(&c)?);
             if c.json { json(&doc) } else { doc.to_text() }
@@ -589,6 +608,26 @@ pub fn stdout_failure(e: std::io::Error) -> Failure {
             status: 1,
             message: format!("cannot write to stdout: {e}"),
         },
+    }
+}
+
+/// `isd step --samples N`: the sampled responses written as they are computed.
+fn step_samples(a: &StepArgs, n: usize, out: &mut dyn Write) -> Result<(), Failure> {
+    if n < 2 {
+        return Err(usage(format!("--samples must be at least 2 (got {n})")));
+    }
+    if !a.csv && !a.common.json {
+        return Err(usage("--samples: choose --csv or --json".into()));
+    }
+    let model = load(&a.common)?;
+    let samples = isd_report::StepSamples::new(&model, n);
+    if a.csv {
+        for w in samples.write_csv(out).map_err(stdout_failure)? {
+            warn(&w.to_string());
+        }
+        Ok(())
+    } else {
+        samples.write_json(&model.name, out).map_err(stdout_failure)
     }
 }
 

@@ -34,7 +34,7 @@ pub use review::{
     PeakValued, PlotDoc, Report, ReviewDesign, ReviewDoc, ReviewedDoc, RoadValues, StepValues,
     SummaryDoc, SuspensionDoc, Valued, report,
 };
-pub use step::{StepDesign, StepDoc, step};
+pub use step::{SIGNALS, StepDesign, StepDoc, StepSamples, step, step_samples_header};
 pub use sweep::SweepFormat;
 pub use tf::{ModeDoc, ModesDoc, TfDesign, TfDoc, TfPair, tf};
 

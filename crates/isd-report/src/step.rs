@@ -1,9 +1,26 @@
-//! `isd step`: exact peaks of the response to the spec's road step.
+//! `isd step`: exact peaks of the response to the spec's road step, and
+//! the response itself sampled (`--samples`).
 
-use crate::DesignInfo;
+use crate::{DesignInfo, number, stream};
 use isd_spec::Model;
-use isd_tf::Peak;
+use isd_tf::{Output, StepResponse};
 use serde::Serialize;
+use std::io::{self, Write};
+
+/// The six outputs of the time-domain commands, with issue 14's names and
+/// their units, in column order.
+pub const SIGNALS: [(Output, &str, &str); 6] = [
+    (Output::SprungDisplacement, "sprung_displacement", "m"),
+    (Output::BodyAcceleration, "sprung_acceleration", "m/s²"),
+    (Output::UnsprungDisplacement, "unsprung_displacement", "m"),
+    (
+        Output::UnsprungAcceleration,
+        "unsprung_acceleration",
+        "m/s²",
+    ),
+    (Output::SuspensionTravel, "suspension_travel", "m"),
+    (Output::TyreLoad, "tyre_load", "N"),
+];
 
 /// The `isd step --json` document.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -44,15 +61,35 @@ pub struct StepDesign {
     pub time_unsprung_displacement: Option<f64>,
     /// Time of the peak |z̈_u| (s); 0 for the limit t → 0⁺.
     pub time_unsprung_acceleration: Option<f64>,
+    /// Peak |z_s − z_u| (m).
+    pub peak_suspension_travel: Option<f64>,
+    /// Time of the peak travel (s).
+    pub time_suspension_travel: Option<f64>,
+    /// Peak |k_t (z_u − z_r)| (N): the tyre spring's dynamic load.
+    pub peak_tyre_load: Option<f64>,
+    /// Time of the peak tyre load (s); 0 for the limit t → 0⁺.
+    pub time_tyre_load: Option<f64>,
+}
+
+/// Every design's exact response to the spec's road input, in spec order
+/// (`Err` with the reason where it cannot be computed).
+fn responses(model: &Model) -> Vec<(String, Result<StepResponse, isd_tf::StepError>)> {
+    let outputs = SIGNALS.map(|s| s.0);
+    model
+        .quarter_cars()
+        .map(|(d, car)| (d.name.clone(), car.step_response(&outputs, &model.step)))
+        .collect()
 }
 
 /// Computes the `step` document.
 pub fn step(model: &Model) -> StepDoc {
     let mut warnings = Vec::new();
     let designs = model
-        .quarter_cars()
-        .map(|(d, car)| {
-            let peaks = match car.step_peaks(&model.step) {
+        .designs
+        .iter()
+        .zip(responses(model))
+        .map(|(d, (_, response))| {
+            let peaks = match response.and_then(|r| r.peaks()) {
                 Ok(p) => Some(p),
                 Err(e) => {
                     warnings.push(crate::Warning::about(
@@ -62,18 +99,22 @@ pub fn step(model: &Model) -> StepDoc {
                     None
                 }
             };
-            let v = |f: fn(&isd_tf::StepPeaks) -> Peak| peaks.as_ref().map(|p| f(p).value);
-            let t = |f: fn(&isd_tf::StepPeaks) -> Peak| peaks.as_ref().map(|p| f(p).time);
+            let v = |k: usize| peaks.as_ref().map(|p| p[k].value);
+            let t = |k: usize| peaks.as_ref().map(|p| p[k].time);
             StepDesign {
                 design: DesignInfo::of(d),
-                peak_sprung_displacement: v(|p| p.sprung_displacement),
-                peak_sprung_acceleration: v(|p| p.sprung_acceleration),
-                peak_unsprung_displacement: v(|p| p.unsprung_displacement),
-                peak_unsprung_acceleration: v(|p| p.unsprung_acceleration),
-                time_sprung_displacement: t(|p| p.sprung_displacement),
-                time_sprung_acceleration: t(|p| p.sprung_acceleration),
-                time_unsprung_displacement: t(|p| p.unsprung_displacement),
-                time_unsprung_acceleration: t(|p| p.unsprung_acceleration),
+                peak_sprung_displacement: v(0),
+                peak_sprung_acceleration: v(1),
+                peak_unsprung_displacement: v(2),
+                peak_unsprung_acceleration: v(3),
+                time_sprung_displacement: t(0),
+                time_sprung_acceleration: t(1),
+                time_unsprung_displacement: t(2),
+                time_unsprung_acceleration: t(3),
+                peak_suspension_travel: v(4),
+                time_suspension_travel: t(4),
+                peak_tyre_load: v(5),
+                time_tyre_load: t(5),
             }
         })
         .collect();
@@ -120,5 +161,144 @@ impl StepDoc {
             s += &format!("\nwarning: {w}");
         }
         s.trim_end().to_string() + "\n"
+    }
+}
+
+/// The exact response of every design at `n` times `t_i = i·T/(n−1)` over
+/// the spec's window `T` (`t = 0` meaning 0⁺), from the modal closed form,
+/// written as it is computed.
+pub struct StepSamples {
+    designs: Vec<(String, Result<StepResponse, isd_tf::StepError>)>,
+    duration: f64,
+    n: usize,
+}
+
+/// The CSV header of [`StepSamples::write_csv`].
+pub fn step_samples_header() -> String {
+    let names: Vec<&str> = SIGNALS.iter().map(|s| s.1).collect();
+    format!("design,time,{}\n", names.join(","))
+}
+
+impl StepSamples {
+    /// The responses of `model`'s designs, to be sampled at `n ≥ 2` times.
+    pub fn new(model: &Model, n: usize) -> Self {
+        Self {
+            designs: responses(model),
+            duration: model.step.duration,
+            n,
+        }
+    }
+
+    fn time(&self, i: usize) -> f64 {
+        self.duration * i as f64 / (self.n - 1) as f64
+    }
+
+    fn warnings(&self) -> Vec<crate::Warning> {
+        self.designs
+            .iter()
+            .filter_map(|(name, r)| {
+                r.as_ref().err().map(|e| {
+                    crate::Warning::about(
+                        name,
+                        format!("step response not computed ({e}): no samples"),
+                    )
+                })
+            })
+            .collect()
+    }
+
+    /// One row per design and time under [`step_samples_header`]; a design
+    /// whose response cannot be computed has no rows. Returns why.
+    pub fn write_csv(&self, w: &mut dyn Write) -> io::Result<Vec<crate::Warning>> {
+        w.write_all(step_samples_header().as_bytes())?;
+        for (name, response) in &self.designs {
+            let Ok(r) = response else { continue };
+            let mut quoted = String::new();
+            number::csv_text(&mut quoted, name);
+            stream::rows(
+                self.n,
+                |i, s, _: &mut ()| {
+                    let t = self.time(i);
+                    s.push_str(&quoted);
+                    s.push(',');
+                    number::csv(s, Some(t));
+                    let mut y = [0.0; SIGNALS.len()];
+                    r.eval_into(t, &mut y);
+                    for v in y {
+                        s.push(',');
+                        number::csv(s, Some(v));
+                    }
+                    s.push('\n');
+                },
+                stream::to(w),
+            )?;
+        }
+        Ok(self.warnings())
+    }
+
+    /// `{"spec", "duration", "units", "designs": [{"name", "samples":
+    /// {"time": [...], "<output>": [...]}}], "warnings"}`, written array by
+    /// array (`samples` is `null` where the response cannot be computed).
+    pub fn write_json(&self, spec: &str, w: &mut dyn Write) -> io::Result<()> {
+        let mut s = String::from("{\n  \"spec\": ");
+        number::json_text(&mut s, spec);
+        s.push_str(",\n  \"duration\": ");
+        number::json(&mut s, Some(self.duration));
+        s.push_str(",\n  \"units\": {\"time\": \"s\"");
+        for (_, name, unit) in SIGNALS {
+            s.push_str(", \"");
+            s.push_str(name);
+            s.push_str("\": ");
+            number::json_text(&mut s, unit);
+        }
+        s.push_str("},\n  \"designs\": [");
+        w.write_all(s.as_bytes())?;
+        let sep = |i: usize, s: &mut String| s.push_str(if i == 0 { "" } else { ", " });
+        for (j, (name, response)) in self.designs.iter().enumerate() {
+            let mut head = String::from(if j == 0 {
+                "\n    {\"name\": "
+            } else {
+                ",\n    {\"name\": "
+            });
+            number::json_text(&mut head, name);
+            head.push_str(", \"samples\": ");
+            w.write_all(head.as_bytes())?;
+            let Ok(r) = response else {
+                w.write_all(b"null}")?;
+                continue;
+            };
+            w.write_all(b"{\n     \"time\": [")?;
+            stream::rows(
+                self.n,
+                |i, s, _: &mut ()| {
+                    sep(i, s);
+                    number::json(s, Some(self.time(i)));
+                },
+                stream::to(w),
+            )?;
+            for (k, (_, name, _)) in SIGNALS.iter().enumerate() {
+                write!(w, "],\n     \"{name}\": [")?;
+                stream::rows(
+                    self.n,
+                    |i, s, _: &mut ()| {
+                        sep(i, s);
+                        let mut y = [0.0; SIGNALS.len()];
+                        r.eval_into(self.time(i), &mut y);
+                        number::json(s, Some(y[k]));
+                    },
+                    stream::to(w),
+                )?;
+            }
+            w.write_all(b"]}}")?;
+        }
+        let mut tail = String::from(if self.designs.is_empty() {
+            "],\n"
+        } else {
+            "\n  ],\n"
+        });
+        tail.push_str("  \"warnings\": ");
+        tail.push_str(&serde_json::to_string(&self.warnings()).expect("warnings serialise"));
+        tail.push_str("\n}\n");
+        w.write_all(tail.as_bytes())
     }
 }

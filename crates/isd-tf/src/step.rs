@@ -393,6 +393,15 @@ impl StepResponse {
     /// Value of each output at time `t` in `(0, T]` (the right limit at
     /// `t = 0` and at the end of a ramp).
     pub fn eval(&self, t: f64) -> Vec<f64> {
+        let mut out = vec![0.0; self.outputs.len()];
+        self.eval_into(t, &mut out);
+        out
+    }
+
+    /// [`StepResponse::eval`] into `out` (one value per output), without
+    /// allocating for models of up to 32 poles: for sampling in a loop.
+    pub fn eval_into(&self, t: f64, out: &mut [f64]) {
+        const STACK: usize = 32;
         let seg = self
             .segments
             .iter()
@@ -400,12 +409,20 @@ impl StepResponse {
             .find(|s| t > s.start)
             .unwrap_or(&self.segments[0]);
         let u = t - seg.start;
-        let mut f = vec![[Complex64::new(0.0, 0.0); 3]; self.poles.len()];
-        basis(&mut f, &self.poles, u, seg.shifted);
-        seg.pieces
-            .iter()
-            .map(|p| self.height * p.eval(u, &self.poles, &f)[0])
-            .collect()
+        let zero = [Complex64::new(0.0, 0.0); 3];
+        let mut stack = [zero; STACK];
+        let mut heap = Vec::new();
+        let f: &mut [[Complex64; 3]] = match self.poles.len() {
+            n if n <= STACK => &mut stack[..n],
+            n => {
+                heap.resize(n, zero);
+                &mut heap
+            }
+        };
+        basis(f, &self.poles, u, seg.shifted);
+        for (o, p) in out.iter_mut().zip(&seg.pieces) {
+            *o = self.height * p.eval(u, &self.poles, f)[0];
+        }
     }
 
     /// `sup |y|` of every output over `(0, T]`, each extremum refined to full

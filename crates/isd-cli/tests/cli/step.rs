@@ -19,3 +19,82 @@ fn step_peaks_of_the_seed_vehicle() {
         assert!(d["peak_sprung_displacement"].as_f64().unwrap() > 0.11);
     }
 }
+
+/// `--samples`: the response at evenly spaced times; its largest value never
+/// exceeds the exact peak (and comes within a sample's change of it), the
+/// travel is z_s − z_u and the tyre load k_t(z_u − z_r) at every sample, and
+/// CSV and JSON hold the same numbers.
+#[test]
+fn step_samples_agree_with_the_peaks_and_each_other() {
+    let sw = spec("smith-wang-2004.json");
+    let peaks = json(&["step", &sw, "--json"]);
+    let doc = json(&["step", &sw, "--json", "--samples", "3001"]);
+    let (kt, height, ramp) = (150000.0, 0.05, 0.02);
+    for (p, d) in peaks["designs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(doc["designs"].as_array().unwrap())
+    {
+        let s = &d["samples"];
+        let col = |k: &str| -> Vec<f64> {
+            s[k].as_array()
+                .unwrap()
+                .iter()
+                .map(|v| v.as_f64().unwrap())
+                .collect()
+        };
+        let t = col("time");
+        assert_eq!((t.len(), t[0], t[3000]), (3001, 0.0, 3.0));
+        for name in [
+            "sprung_displacement",
+            "sprung_acceleration",
+            "unsprung_displacement",
+            "unsprung_acceleration",
+            "suspension_travel",
+            "tyre_load",
+        ] {
+            let peak = p[format!("peak_{name}")].as_f64().unwrap();
+            let max = col(name).iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            assert!(max <= peak * (1.0 + 1e-12), "{name}: {max} > {peak}");
+            assert!(max >= peak * 0.98, "{name}: {max} far below {peak}");
+        }
+        let (zs, zu, travel, tyre) = (
+            col("sprung_displacement"),
+            col("unsprung_displacement"),
+            col("suspension_travel"),
+            col("tyre_load"),
+        );
+        for i in 0..t.len() {
+            assert!(
+                (travel[i] - (zs[i] - zu[i])).abs() <= 1e-12 * height,
+                "travel at {}",
+                t[i]
+            );
+            let road = height * (t[i] / ramp).min(1.0);
+            assert!(
+                (tyre[i] - kt * (zu[i] - road)).abs() <= 1e-9 * kt * height,
+                "tyre load at {}",
+                t[i]
+            );
+        }
+    }
+    let out = isd(&["step", &sw, "--samples", "3001", "--csv"]);
+    let text = String::from_utf8(out.stdout).unwrap();
+    let row: Vec<f64> = text
+        .lines()
+        .nth(1 + 1000)
+        .unwrap()
+        .split(',')
+        .skip(1)
+        .map(|v| v.parse().unwrap())
+        .collect();
+    let d = &doc["designs"][0]["samples"];
+    assert_eq!(row[0], d["time"][1000].as_f64().unwrap());
+    assert_eq!(row[6], d["tyre_load"][1000].as_f64().unwrap());
+    for bad in [vec!["--samples", "1", "--csv"], vec!["--samples", "10"]] {
+        let mut a = vec!["step", sw.as_str()];
+        a.extend(bad.iter());
+        assert_eq!(isd(&a).status.code(), Some(2), "{bad:?}");
+    }
+}
