@@ -301,7 +301,7 @@ struct NormsArgs {
 struct StepArgs {
     #[command(flatten)]
     common: Common,
-    /// The response itself at N evenly spaced times over the window (t = 0 meaning 0⁺), with --csv or --json.
+    /// The response itself at N evenly spaced times over the window (t = 0 meaning 0⁺): a table, --csv or --json.
     #[arg(long)]
     samples: Option<usize>,
     /// Print the samples as CSV (one row per design and time).
@@ -430,7 +430,13 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
             }
         }
         Command::Step(a) => match a.samples {
-            Some(n) => return step_samples(&a, n, out),
+            Some(n) if n < 2 => {
+                return Err(usage(format!("--samples must be at least 2 (got {n})")));
+            }
+            Some(n) => {
+                let doc = isd_report::StepSamples::new(&load(&a.common)?, n);
+                return print(&doc, a.common.json, a.csv, out);
+            }
             None => {
                 let doc = isd_report::step(&load(&a.common)?);
                 if a.common.json {
@@ -444,8 +450,14 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
             let doc = isd_report::tf(&load(&c)?);
             if c.json { json(&doc) } else { doc.to_text() }
         }
-        Command::Bode(b) => return bode(&b, out),
-        Command::Psd(p) => return psd(&p, out),
+        Command::Bode(b) => {
+            let doc = isd_report::Bode::new(&load(&b.common)?, b.grid.grid()?);
+            return print(&doc, b.common.json, b.csv, out);
+        }
+        Command::Psd(p) => {
+            let doc = isd_report::Psd::new(&load(&p.common)?, p.grid.grid()?);
+            return print(&doc, p.common.json, p.csv, out);
+        }
         Command::Sweep(a) => sweep(&a)?,
         Command::Report(a) => {
             let model = isd_spec::load(&a.spec).map_err(|e| usage(e.to_string()))?;
@@ -551,30 +563,25 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
                     .map_err(stdout_failure);
             }
             note(&saved);
-            if a.search.json {
-                json(&doc)
-            } else if a.csv {
-                // CSV stays data; what could not be done is said on stderr
-                for w in &doc.warnings {
-                    warn(w);
-                }
-                doc.to_csv()
-            } else {
-                doc.to_text()
-            }
+            tabular(
+                &doc,
+                a.search.json,
+                a.csv,
+                &doc.warnings,
+                |d| d.to_csv(),
+                |d| d.to_text(),
+            )
         }
         Command::Layouts(a) => {
             let doc = layouts(&a)?;
-            if a.json {
-                json(&doc)
-            } else if a.csv {
-                for w in &doc.warnings {
-                    warn(w);
-                }
-                doc.to_csv()
-            } else {
-                doc.to_text()
-            }
+            tabular(
+                &doc,
+                a.json,
+                a.csv,
+                &doc.warnings,
+                |d| d.to_csv(),
+                |d| d.to_text(),
+            )
         }
         Command::Schema => json(&isd_spec::schema()),
         Command::Init(a) => {
@@ -611,56 +618,42 @@ pub fn stdout_failure(e: std::io::Error) -> Failure {
     }
 }
 
-/// `isd step --samples N`: the sampled responses written as they are computed.
-fn step_samples(a: &StepArgs, n: usize, out: &mut dyn Write) -> Result<(), Failure> {
-    if n < 2 {
-        return Err(usage(format!("--samples must be at least 2 (got {n})")));
-    }
-    if !a.csv && !a.common.json {
-        return Err(usage("--samples: choose --csv or --json".into()));
-    }
-    let model = load(&a.common)?;
-    let samples = isd_report::StepSamples::new(&model, n);
-    if a.csv {
-        for w in samples.write_csv(out).map_err(stdout_failure)? {
-            warn(&w.to_string());
-        }
-        Ok(())
+/// A document as JSON, CSV (its warnings on stderr: CSV stays data) or text.
+fn tabular<T: serde::Serialize>(
+    doc: &T,
+    as_json: bool,
+    as_csv: bool,
+    warnings: &[String],
+    csv: impl FnOnce(&T) -> String,
+    text: impl FnOnce(&T) -> String,
+) -> String {
+    if as_json {
+        json(doc)
+    } else if as_csv {
+        warnings.iter().for_each(|w| warn(w));
+        csv(doc)
     } else {
-        samples.write_json(&model.name, out).map_err(stdout_failure)
+        text(doc)
     }
 }
 
-/// `isd psd`: the spectra written to `out` as they are computed.
-fn psd(p: &PsdArgs, out: &mut dyn Write) -> Result<(), Failure> {
-    let grid = p.grid.grid()?;
-    let psd = isd_report::Psd::new(&load(&p.common)?, grid);
-    if p.common.json {
-        psd.write_json(out).map_err(stdout_failure)
-    } else if p.csv {
-        for w in psd.write_csv(out).map_err(stdout_failure)? {
+/// Writes a streamed document to `out` as JSON, CSV (its warnings on
+/// stderr: CSV stays data) or text.
+fn print(
+    doc: &dyn isd_report::stream::Streamed,
+    json: bool,
+    csv: bool,
+    out: &mut dyn Write,
+) -> Result<(), Failure> {
+    if json {
+        doc.write_json(out).map_err(stdout_failure)
+    } else if csv {
+        for w in doc.write_csv(out).map_err(stdout_failure)? {
             warn(&w.to_string());
         }
         Ok(())
     } else {
-        psd.write_text(out).map_err(stdout_failure)
-    }
-}
-
-/// `isd bode`: the response written to `out` as it is computed.
-fn bode(b: &BodeArgs, out: &mut dyn Write) -> Result<(), Failure> {
-    let grid = b.grid.grid()?;
-    let bode = isd_report::Bode::new(&load(&b.common)?, grid);
-    if b.common.json {
-        bode.write_json(out).map_err(stdout_failure)
-    } else if b.csv {
-        // CSV stays data; what is missing is said on stderr
-        for w in bode.write_csv(out).map_err(stdout_failure)? {
-            warn(&w.to_string());
-        }
-        Ok(())
-    } else {
-        bode.write_text(out).map_err(stdout_failure)
+        doc.write_text(out).map_err(stdout_failure)
     }
 }
 

@@ -6,6 +6,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use isd_opt::{Range, Sweep};
+use isd_report::stream::Streamed;
 use isd_report::{Bode, FrequencyGrid, SweepFormat};
 use isd_tf::{FlywheelShape, Measure, ParallelIsd, Road, Vehicle};
 use std::io::Write;

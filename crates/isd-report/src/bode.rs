@@ -177,10 +177,12 @@ impl Bode {
             None
         }
     }
+}
 
+impl stream::Streamed for Bode {
     /// One CSV row per design and frequency under [`BODE_CSV_HEADER`]; a
     /// missing value is an empty field. Returns the warnings on them.
-    pub fn write_csv(&self, w: &mut dyn Write) -> io::Result<Vec<crate::Warning>> {
+    fn write_csv(&self, w: &mut dyn Write) -> io::Result<Vec<crate::Warning>> {
         w.write_all(BODE_CSV_HEADER.as_bytes())?;
         let at = self.grid.points();
         let mut warnings = Vec::new();
@@ -214,7 +216,7 @@ impl Bode {
     /// "frequency_hz", "body_acceleration": {"magnitude_db", "phase_deg"},
     /// "suspension_travel", "tyre_load"}], "warnings"}`, written array by
     /// array; a missing value is `null`, with a warning.
-    pub fn write_json(&self, w: &mut dyn Write) -> io::Result<()> {
+    fn write_json(&self, w: &mut dyn Write) -> io::Result<()> {
         let at = self.grid.points();
         let mut warnings = Vec::new();
         let mut head = String::from("{\n  \"spec\": ");
@@ -222,7 +224,6 @@ impl Bode {
         head.push_str(",\n  \"designs\": [");
         w.write_all(head.as_bytes())?;
         let n = self.grid.len();
-        let sep = |i: usize, s: &mut String| s.push_str(if i == 0 { "" } else { ", " });
         for (j, d) in self.designs.iter().enumerate() {
             let mut s = String::from(if j == 0 { "\n    {\n" } else { ",\n    {\n" });
             s.push_str("      \"name\": ");
@@ -231,14 +232,7 @@ impl Bode {
             number::json(&mut s, Some(d.inertance));
             s.push_str(",\n      \"frequency_hz\": [");
             w.write_all(s.as_bytes())?;
-            stream::rows(
-                n,
-                |i, s, _: &mut ()| {
-                    sep(i, s);
-                    number::json(s, Some(at.at(i)));
-                },
-                stream::to(w),
-            )?;
+            stream::json_numbers(w, n, |i, _: &mut ()| Some(at.at(i)))?;
             let mut zeros = Zeros::default();
             w.write_all(b"]")?;
             for (k, o) in OUTPUTS.iter().enumerate() {
@@ -247,43 +241,24 @@ impl Bode {
                     ",\n      \"{}\": {{\n        \"magnitude_db\": [",
                     o.name()
                 )?;
-                zeros.merge(stream::rows(
-                    n,
-                    |i, s, z| {
-                        sep(i, s);
-                        number::json(s, Self::point(d, k, at.at(i), z).map(|p| p.magnitude_db));
-                    },
-                    stream::to(w),
-                )?);
+                zeros.merge(stream::json_numbers(w, n, |i, z| {
+                    Self::point(d, k, at.at(i), z).map(|p| p.magnitude_db)
+                })?);
                 w.write_all(b"],\n        \"phase_deg\": [")?;
-                stream::rows(
-                    n,
-                    |i, s, _: &mut ()| {
-                        sep(i, s);
-                        let p = Self::point(d, k, at.at(i), &mut Zeros::default());
-                        number::json(s, p.map(|p| p.phase_deg));
-                    },
-                    stream::to(w),
-                )?;
+                stream::json_numbers(w, n, |i, _: &mut ()| {
+                    Self::point(d, k, at.at(i), &mut Zeros::default()).map(|p| p.phase_deg)
+                })?;
                 w.write_all(b"]\n      }")?;
             }
             zeros.warnings(&d.name, &mut warnings);
             w.write_all(b"\n    }")?;
         }
-        let mut tail = String::from(if self.designs.is_empty() {
-            "],\n"
-        } else {
-            "\n  ],\n"
-        });
-        tail.push_str("  \"warnings\": ");
-        tail.push_str(&serde_json::to_string(&warnings).expect("warnings serialise"));
-        tail.push_str("\n}\n");
-        w.write_all(tail.as_bytes())
+        stream::json_tail(w, self.designs.is_empty(), &warnings)
     }
 
     /// A table per design for people (magnitudes to 0.001 dB, phases to
     /// 0.01°), then the warnings.
-    pub fn write_text(&self, w: &mut dyn Write) -> io::Result<()> {
+    fn write_text(&self, w: &mut dyn Write) -> io::Result<()> {
         writeln!(w, "{}: gain per unit road displacement", self.spec)?;
         let at = self.grid.points();
         let mut warnings = Vec::new();

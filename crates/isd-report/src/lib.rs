@@ -17,7 +17,7 @@ mod plots;
 mod psd;
 mod review;
 mod step;
-mod stream;
+pub mod stream;
 mod sweep;
 mod tf;
 

@@ -111,10 +111,12 @@ impl Psd {
             ));
         }
     }
+}
 
+impl stream::Streamed for Psd {
     /// One CSV row per design and frequency under [`psd_csv_header`].
     /// Returns the warnings on missing values.
-    pub fn write_csv(&self, w: &mut dyn Write) -> io::Result<Vec<crate::Warning>> {
+    fn write_csv(&self, w: &mut dyn Write) -> io::Result<Vec<crate::Warning>> {
         w.write_all(psd_csv_header().as_bytes())?;
         let at = self.grid.points();
         let mut warnings = Vec::new();
@@ -144,7 +146,7 @@ impl Psd {
     /// The JSON document `{"spec", "road": {"roughness", "speed"}, "units":
     /// {column: unit}, "designs": [{"name", "frequency_hz", column: [...]}],
     /// "warnings"}`, written array by array.
-    pub fn write_json(&self, w: &mut dyn Write) -> io::Result<()> {
+    fn write_json(&self, w: &mut dyn Write) -> io::Result<()> {
         let at = self.grid.points();
         let mut s = String::from("{\n  \"spec\": ");
         number::json_text(&mut s, &self.spec);
@@ -161,7 +163,6 @@ impl Psd {
         }
         s.push_str("},\n  \"designs\": [");
         w.write_all(s.as_bytes())?;
-        let sep = |i: usize, s: &mut String| s.push_str(if i == 0 { "" } else { ", " });
         let mut warnings = Vec::new();
         for (j, d) in self.designs.iter().enumerate() {
             let mut head = String::from(if j == 0 {
@@ -172,43 +173,23 @@ impl Psd {
             number::json_text(&mut head, &d.name);
             head.push_str(",\n     \"frequency_hz\": [");
             w.write_all(head.as_bytes())?;
-            stream::rows(
-                self.grid.len(),
-                |i, s, _: &mut ()| {
-                    sep(i, s);
-                    number::json(s, Some(at.at(i)));
-                },
-                stream::to(w),
-            )?;
+            stream::json_numbers(w, self.grid.len(), |i, _: &mut ()| Some(at.at(i)))?;
             let mut over = Overflow::default();
             for (k, (name, _)) in COLUMNS.iter().enumerate() {
                 write!(w, "],\n     \"{name}\": [")?;
-                over.merge(stream::rows(
-                    self.grid.len(),
-                    |i, s, over| {
-                        sep(i, s);
-                        number::json(s, self.density(d, k, at.at(i), over));
-                    },
-                    stream::to(w),
-                )?);
+                over.merge(stream::json_numbers(w, self.grid.len(), |i, over| {
+                    self.density(d, k, at.at(i), over)
+                })?);
             }
             w.write_all(b"]}")?;
             self.warn(d, over, &mut warnings);
         }
-        let mut tail = String::from(if self.designs.is_empty() {
-            "],\n"
-        } else {
-            "\n  ],\n"
-        });
-        tail.push_str("  \"warnings\": ");
-        tail.push_str(&serde_json::to_string(&warnings).expect("warnings serialise"));
-        tail.push_str("\n}\n");
-        w.write_all(tail.as_bytes())
+        stream::json_tail(w, self.designs.is_empty(), &warnings)
     }
 
     /// A table per design for people (densities to four significant
     /// digits), then the warnings.
-    pub fn write_text(&self, w: &mut dyn Write) -> io::Result<()> {
+    fn write_text(&self, w: &mut dyn Write) -> io::Result<()> {
         use std::fmt::Write as _;
         writeln!(
             w,

@@ -168,6 +168,7 @@ impl StepDoc {
 /// the spec's window `T` (`t = 0` meaning 0⁺), from the modal closed form,
 /// written as it is computed.
 pub struct StepSamples {
+    spec: String,
     designs: Vec<(String, Result<StepResponse, isd_tf::StepError>)>,
     duration: f64,
     n: usize,
@@ -183,6 +184,7 @@ impl StepSamples {
     /// The responses of `model`'s designs, to be sampled at `n ≥ 2` times.
     pub fn new(model: &Model, n: usize) -> Self {
         Self {
+            spec: model.name.clone(),
             designs: responses(model),
             duration: model.step.duration,
             n,
@@ -206,10 +208,12 @@ impl StepSamples {
             })
             .collect()
     }
+}
 
+impl stream::Streamed for StepSamples {
     /// One row per design and time under [`step_samples_header`]; a design
     /// whose response cannot be computed has no rows. Returns why.
-    pub fn write_csv(&self, w: &mut dyn Write) -> io::Result<Vec<crate::Warning>> {
+    fn write_csv(&self, w: &mut dyn Write) -> io::Result<Vec<crate::Warning>> {
         w.write_all(step_samples_header().as_bytes())?;
         for (name, response) in &self.designs {
             let Ok(r) = response else { continue };
@@ -239,9 +243,9 @@ impl StepSamples {
     /// `{"spec", "duration", "units", "designs": [{"name", "samples":
     /// {"time": [...], "<output>": [...]}}], "warnings"}`, written array by
     /// array (`samples` is `null` where the response cannot be computed).
-    pub fn write_json(&self, spec: &str, w: &mut dyn Write) -> io::Result<()> {
+    fn write_json(&self, w: &mut dyn Write) -> io::Result<()> {
         let mut s = String::from("{\n  \"spec\": ");
-        number::json_text(&mut s, spec);
+        number::json_text(&mut s, &self.spec);
         s.push_str(",\n  \"duration\": ");
         number::json(&mut s, Some(self.duration));
         s.push_str(",\n  \"units\": {\"time\": \"s\"");
@@ -253,7 +257,6 @@ impl StepSamples {
         }
         s.push_str("},\n  \"designs\": [");
         w.write_all(s.as_bytes())?;
-        let sep = |i: usize, s: &mut String| s.push_str(if i == 0 { "" } else { ", " });
         for (j, (name, response)) in self.designs.iter().enumerate() {
             let mut head = String::from(if j == 0 {
                 "\n    {\"name\": "
@@ -268,37 +271,58 @@ impl StepSamples {
                 continue;
             };
             w.write_all(b"{\n     \"time\": [")?;
-            stream::rows(
-                self.n,
-                |i, s, _: &mut ()| {
-                    sep(i, s);
-                    number::json(s, Some(self.time(i)));
-                },
-                stream::to(w),
-            )?;
+            stream::json_numbers(w, self.n, |i, _: &mut ()| Some(self.time(i)))?;
             for (k, (_, name, _)) in SIGNALS.iter().enumerate() {
                 write!(w, "],\n     \"{name}\": [")?;
-                stream::rows(
-                    self.n,
-                    |i, s, _: &mut ()| {
-                        sep(i, s);
-                        let mut y = [0.0; SIGNALS.len()];
-                        r.eval_into(self.time(i), &mut y);
-                        number::json(s, Some(y[k]));
-                    },
-                    stream::to(w),
-                )?;
+                stream::json_numbers(w, self.n, |i, _: &mut ()| {
+                    let mut y = [0.0; SIGNALS.len()];
+                    r.eval_into(self.time(i), &mut y);
+                    Some(y[k])
+                })?;
             }
             w.write_all(b"]}}")?;
         }
-        let mut tail = String::from(if self.designs.is_empty() {
-            "],\n"
-        } else {
-            "\n  ],\n"
-        });
-        tail.push_str("  \"warnings\": ");
-        tail.push_str(&serde_json::to_string(&self.warnings()).expect("warnings serialise"));
-        tail.push_str("\n}\n");
-        w.write_all(tail.as_bytes())
+        stream::json_tail(w, self.designs.is_empty(), &self.warnings())
+    }
+
+    /// A table per design for people (SI units, five significant digits).
+    fn write_text(&self, w: &mut dyn Write) -> io::Result<()> {
+        use std::fmt::Write as _;
+        writeln!(
+            w,
+            "{}: the response over (0, {}] s at {} times",
+            self.spec,
+            crate::num(self.duration),
+            self.n
+        )?;
+        for (name, response) in &self.designs {
+            write!(w, "\n{name}\n{:>10}", "t s")?;
+            for (_, signal, unit) in SIGNALS {
+                write!(w, " {:>22}", format!("{signal} {unit}"))?;
+            }
+            writeln!(w)?;
+            let Ok(r) = response else {
+                writeln!(w, "(not computed)")?;
+                continue;
+            };
+            stream::rows(
+                self.n,
+                |i, s, _: &mut ()| {
+                    let t = self.time(i);
+                    let mut y = [0.0; SIGNALS.len()];
+                    r.eval_into(t, &mut y);
+                    let _ = write!(s, "{t:>10.5}");
+                    for v in y {
+                        let _ = write!(s, " {v:>22.5e}");
+                    }
+                    s.push('\n');
+                },
+                stream::to(w),
+            )?;
+        }
+        for warning in self.warnings() {
+            write!(w, "\nwarning: {warning}\n")?;
+        }
+        Ok(())
     }
 }

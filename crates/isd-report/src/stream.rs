@@ -28,6 +28,52 @@ pub fn to(w: &mut dyn std::io::Write) -> impl FnMut(&[String], usize) -> std::io
     |text, _| text.iter().try_for_each(|t| w.write_all(t.as_bytes()))
 }
 
+/// Writes `n` JSON numbers separated by `, ` (the inside of an array), the
+/// `i`-th `value(i, found)` (`None`: `null`), computed and formatted a
+/// block at a time; returns what `value` found.
+pub fn json_numbers<F: Findings>(
+    w: &mut dyn std::io::Write,
+    n: usize,
+    value: impl Fn(usize, &mut F) -> Option<f64> + Sync,
+) -> std::io::Result<F> {
+    rows(
+        n,
+        |i, s, f| {
+            if i > 0 {
+                s.push_str(", ");
+            }
+            crate::number::json(s, value(i, f));
+        },
+        to(w),
+    )
+}
+
+/// Closes a streamed JSON document: its `designs` array (empty or not) and
+/// its `warnings`.
+pub fn json_tail(
+    w: &mut dyn std::io::Write,
+    no_designs: bool,
+    warnings: &[crate::Warning],
+) -> std::io::Result<()> {
+    let mut tail = String::from(if no_designs { "],\n" } else { "\n  ],\n" });
+    tail.push_str("  \"warnings\": ");
+    tail.push_str(&serde_json::to_string(warnings).expect("warnings serialise"));
+    tail.push_str("\n}\n");
+    w.write_all(tail.as_bytes())
+}
+
+/// A document written as it is computed, in the three forms the commands
+/// print: JSON, CSV (warnings returned, for stderr: CSV stays data) and
+/// text for people.
+pub trait Streamed {
+    /// The JSON document, warnings included.
+    fn write_json(&self, w: &mut dyn std::io::Write) -> std::io::Result<()>;
+    /// CSV rows under a header; returns the warnings.
+    fn write_csv(&self, w: &mut dyn std::io::Write) -> std::io::Result<Vec<crate::Warning>>;
+    /// Tables for people, warnings at the end.
+    fn write_text(&self, w: &mut dyn std::io::Write) -> std::io::Result<()>;
+}
+
 /// Formats rows `0..total` with `row` and hands the text to `sink` in row
 /// order, a block of [`BLOCK_ROWS`] at a time, with the number of rows done
 /// so far; `sink` may stop the run with an error (a failed write, a signal).

@@ -92,9 +92,19 @@ fn step_samples_agree_with_the_peaks_and_each_other() {
     let d = &doc["designs"][0]["samples"];
     assert_eq!(row[0], d["time"][1000].as_f64().unwrap());
     assert_eq!(row[6], d["tyre_load"][1000].as_f64().unwrap());
-    for bad in [vec!["--samples", "1", "--csv"], vec!["--samples", "10"]] {
+    for bad in [
+        vec!["--samples", "1", "--csv"],
+        vec!["--csv"],
+        vec!["--samples", "x"],
+    ] {
         let mut a = vec!["step", sw.as_str()];
         a.extend(bad.iter());
         assert_eq!(isd(&a).status.code(), Some(2), "{bad:?}");
     }
+    // a table for people without --csv or --json
+    let text = String::from_utf8(isd(&["step", &sw, "--samples", "5"]).stdout).unwrap();
+    assert!(
+        text.contains("tyre_load N") && text.lines().count() > 3 * 5,
+        "{text}"
+    );
 }
