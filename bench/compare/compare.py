@@ -399,8 +399,8 @@ CRITERION = [
      "deriving the rational function (the symbolic H2 determinants) takes most of it"),
     ("sweep/1000x1000_csv_in_memory", 1_000_000, "sweep, per design, four measures (ISO 2631-1 comfort included), CSV formatted in memory (both cores)",
      None, "compiled in b; the Wk-weighted comfort's rational (degree 11–13 in b) about as long as the three others; seven shortest round-trip numbers (zmij)"),
-    ("bode/1e6_points_3_designs_csv_in_memory", 9_000_000, "`bode` CSV, per frequency and output, formatted in memory (both cores)",
-     None, "evaluation, log10 and atan2 (glibc), two shortest round-trip numbers (zmij)"),
+    ("bode/1e6_points_3_designs_6_outputs_csv_in_memory", 18_000_000, "`bode` CSV, per frequency and output (six outputs, continuous phase), formatted in memory (both cores)",
+     None, "evaluation, log10 and atan2 (glibc), the phase's turn from its roots, two shortest round-trip numbers (zmij)"),
     ("report/paper_2022_in_memory", 1, "the seed paper's design-review report, in memory", None, "22 figures, 20 claims × 6 readings, the optimum"),
 ]
 

@@ -318,6 +318,27 @@ struct BodeArgs {
     csv: bool,
     #[command(flatten)]
     grid: GridArgs,
+    /// Phase in (−180°, 180°] at every frequency instead of continuous along frequency.
+    #[arg(long)]
+    wrap_phase: bool,
+    /// The complex gain's real and imaginary parts too.
+    #[arg(long)]
+    complex: bool,
+    /// The outputs, in column order (comma separated; default all six).
+    #[arg(
+        long,
+        value_delimiter = ',',
+        value_parser = parse_signal,
+        default_value = "sprung_displacement,sprung_acceleration,unsprung_displacement,unsprung_acceleration,suspension_travel,tyre_load"
+    )]
+    outputs: Vec<isd_tf::Output>,
+}
+
+fn parse_signal(s: &str) -> Result<isd_tf::Output, String> {
+    isd_report::signal(s.trim()).ok_or_else(|| {
+        let names: Vec<&str> = isd_report::SIGNALS.iter().map(|s| s.1).collect();
+        format!("{s:?} is not an output (one of {})", names.join(", "))
+    })
 }
 
 /// The frequencies of `bode` and `psd`.
@@ -451,7 +472,23 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
             if c.json { json(&doc) } else { doc.to_text() }
         }
         Command::Bode(b) => {
-            let doc = isd_report::Bode::new(&load(&b.common)?, b.grid.grid()?);
+            if let Some(o) = b
+                .outputs
+                .iter()
+                .enumerate()
+                .find_map(|(i, o)| b.outputs[..i].contains(o).then_some(o))
+            {
+                return Err(usage(format!(
+                    "--outputs: {} is listed twice",
+                    isd_report::signal_name(*o)
+                )));
+            }
+            let options = isd_report::BodeOptions {
+                outputs: b.outputs.clone(),
+                wrap_phase: b.wrap_phase,
+                complex: b.complex,
+            };
+            let doc = isd_report::Bode::new(&load(&b.common)?, b.grid.grid()?, options);
             return print(&doc, b.common.json, b.csv, out);
         }
         Command::Psd(p) => {

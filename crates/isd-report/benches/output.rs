@@ -2,7 +2,7 @@
 //! is measured end to end by the commands themselves): a 1000 × 1000 pitch ×
 //! flywheel-mass sweep of the seed's ball-screw design on Smith & Wang's
 //! road, and the frequency response of Smith & Wang's three designs at 10⁶
-//! frequencies (three outputs each), both as CSV.
+//! frequencies (six outputs each, phase continuous), both as CSV.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use isd_opt::{Range, Sweep};
@@ -72,10 +72,10 @@ fn bode(c: &mut Criterion) {
         fmax: 100.0,
         points: 1_000_000,
     };
-    let bode = Bode::new(&model, grid);
+    let bode = Bode::new(&model, grid, Default::default());
     let mut group = c.benchmark_group("bode");
     group.sample_size(10);
-    group.bench_function("1e6_points_3_designs_csv_in_memory", |b| {
+    group.bench_function("1e6_points_3_designs_6_outputs_csv_in_memory", |b| {
         b.iter(|| {
             let mut out = Count(0);
             bode.write_csv(&mut out).unwrap();

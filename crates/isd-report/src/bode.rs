@@ -4,7 +4,8 @@
 use crate::number;
 use crate::stream::{self, Findings};
 use isd_spec::Model;
-use isd_tf::{BodePoint, Output, Tf};
+use isd_tf::{BodePoint, ContinuousPhase, Output, Tf};
+use num_complex::Complex64;
 use std::f64::consts::TAU;
 use std::fmt::Write as _;
 use std::io::{self, Write};
@@ -86,22 +87,48 @@ impl Points<'_> {
     }
 }
 
-/// The outputs `bode` reports, in column order.
-const OUTPUTS: [Output; 3] = [
-    Output::BodyAcceleration,
-    Output::SuspensionTravel,
-    Output::TyreLoad,
-];
+/// What `bode` reports: which outputs, and how the phase and the gain.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct BodeOptions {
+    /// The outputs, in column order (by default all six of [`SIGNALS`]).
+    pub outputs: Vec<Output>,
+    /// Phase in (−180°, 180°] at every frequency, as `atan2` gives it,
+    /// instead of continuous along frequency.
+    pub wrap_phase: bool,
+    /// The complex gain's real and imaginary parts too.
+    pub complex: bool,
+}
 
-/// The CSV header.
-pub const BODE_CSV_HEADER: &str = "design,frequency_hz,body_acceleration_magnitude_db,body_acceleration_phase_deg,\
-suspension_travel_magnitude_db,suspension_travel_phase_deg,tyre_load_magnitude_db,tyre_load_phase_deg\n";
+impl Default for BodeOptions {
+    fn default() -> Self {
+        Self {
+            outputs: SIGNALS.map(|s| s.0).to_vec(),
+            wrap_phase: false,
+            complex: false,
+        }
+    }
+}
 
-/// One design's transfer functions, in [`OUTPUTS`] order.
+/// The name of an output in the columns and keys of `bode`, `psd` and
+/// `step --samples`.
+pub fn signal_name(o: Output) -> &'static str {
+    SIGNALS.iter().find(|s| s.0 == o).map_or("", |s| s.1)
+}
+
+/// The output named `name` ([`signal_name`]).
+pub fn signal(name: &str) -> Option<Output> {
+    SIGNALS.iter().find(|s| s.1 == name).map(|s| s.0)
+}
+
+use crate::step::SIGNALS;
+
+/// One design's transfer functions and continuous phases, in column order.
 struct Design {
     name: String,
     inertance: f64,
-    tfs: [Tf<f64>; 3],
+    tfs: Vec<Tf<f64>>,
+    /// `None` where the phase stays wrapped (asked, or roots not found).
+    phases: Vec<Option<ContinuousPhase>>,
 }
 
 /// The frequency response of every design of a spec on a grid, evaluated as
@@ -110,19 +137,24 @@ pub struct Bode {
     spec: String,
     designs: Vec<Design>,
     grid: FrequencyGrid,
+    options: BodeOptions,
+    /// The names of the columns' outputs.
+    names: Vec<&'static str>,
+    /// Outputs whose phase could not be made continuous (roots not found).
+    wrapped: Vec<crate::Warning>,
 }
 
 /// Where each output has no magnitude or phase in one design (a
 /// transmission zero exactly on a grid frequency: −∞ dB, no phase).
 #[derive(Default, Clone, Copy)]
 struct Zeros {
-    count: [usize; 3],
-    first: [Option<f64>; 3],
+    count: [usize; SIGNALS.len()],
+    first: [Option<f64>; SIGNALS.len()],
 }
 
 impl Findings for Zeros {
     fn merge(&mut self, later: Self) {
-        for k in 0..3 {
+        for k in 0..self.count.len() {
             self.count[k] += later.count[k];
             self.first[k] = self.first[k].or(later.first[k]);
         }
@@ -130,8 +162,8 @@ impl Findings for Zeros {
 }
 
 impl Zeros {
-    fn warnings(&self, design: &str, out: &mut Vec<crate::Warning>) {
-        for (k, o) in OUTPUTS.iter().enumerate() {
+    fn warnings(&self, design: &str, names: &[&str], out: &mut Vec<crate::Warning>) {
+        for (k, name) in names.iter().enumerate() {
             let (n, Some(f)) = (self.count[k], self.first[k]) else {
                 continue;
             };
@@ -141,51 +173,117 @@ impl Zeros {
             };
             out.push(crate::Warning::about(
                 design,
-                format!("{} has {at}: magnitude and phase are null there", o.name()),
+                format!("{name} has {at}: magnitude and phase are null there"),
             ));
         }
     }
 }
 
+/// One number of a [`Point`], by its JSON key.
+type Part = fn(&Point) -> f64;
+
+/// One output at one frequency.
+#[derive(Clone, Copy)]
+struct Point {
+    magnitude_db: f64,
+    phase_deg: f64,
+    gain: Complex64,
+}
+
+/// The CSV header for these options.
+pub fn bode_csv_header(options: &BodeOptions) -> String {
+    let mut s = String::from("design,frequency_hz");
+    for name in options.outputs.iter().map(|&o| signal_name(o)) {
+        s += &format!(",{name}_magnitude_db,{name}_phase_deg");
+        if options.complex {
+            s += &format!(",{name}_real,{name}_imag");
+        }
+    }
+    s + "\n"
+}
+
 impl Bode {
     /// The transfer functions of every design, on `grid`.
-    pub fn new(model: &Model, grid: FrequencyGrid) -> Self {
+    pub fn new(model: &Model, grid: FrequencyGrid, options: BodeOptions) -> Self {
+        let first = (!grid.is_empty()).then(|| TAU * grid.points().at(0));
+        let mut wrapped = Vec::new();
         let designs = model
             .quarter_cars()
-            .map(|(d, car)| Design {
-                name: d.name.clone(),
-                inertance: d.suspension.inertance(),
-                tfs: OUTPUTS.map(|o| car.tf(o)),
+            .map(|(d, car)| {
+                let tfs: Vec<Tf<f64>> = options.outputs.iter().map(|&o| car.tf(o)).collect();
+                let phases = tfs
+                    .iter()
+                    .zip(&options.outputs)
+                    .map(|(tf, &o)| {
+                        let name = signal_name(o);
+                        let w = first.filter(|_| !options.wrap_phase)?;
+                        let at = BodePoint::from_gain(tf.eval_jw(w)).phase_deg;
+                        let phase = ContinuousPhase::new(tf).map(|p| p.anchored(w, if at.is_finite() { at } else { 0.0 }));
+                        if phase.is_none() {
+                            wrapped.push(crate::Warning::about(
+                                &d.name,
+                                format!("the phase of {name} is left wrapped to (−180°, 180°]: its zeros and poles were not found"),
+                            ));
+                        }
+                        phase
+                    })
+                    .collect();
+                Design {
+                    name: d.name.clone(),
+                    inertance: d.suspension.inertance(),
+                    tfs,
+                    phases,
+                }
             })
             .collect();
         Self {
             spec: model.name.clone(),
             designs,
             grid,
+            names: options.outputs.iter().map(|&o| signal_name(o)).collect(),
+            options,
+            wrapped,
         }
     }
 
     /// Output `k` of `d` at `f` Hz: `None` at a transmission zero.
     #[inline]
-    fn point(d: &Design, k: usize, f: f64, zeros: &mut Zeros) -> Option<BodePoint> {
-        let p = BodePoint::from_gain(d.tfs[k].eval_jw(TAU * f));
+    fn point(d: &Design, k: usize, f: f64, zeros: &mut Zeros) -> Option<Point> {
+        let w = TAU * f;
+        let gain = d.tfs[k].eval_jw(w);
+        let p = BodePoint::from_gain(gain);
         if p.magnitude_db.is_finite() {
-            Some(p)
+            let phase_deg = d.phases[k]
+                .as_ref()
+                .map_or(p.phase_deg, |c| c.deg(w, p.phase_deg));
+            Some(Point {
+                magnitude_db: p.magnitude_db,
+                phase_deg,
+                gain,
+            })
         } else {
             zeros.count[k] += 1;
             zeros.first[k].get_or_insert(f);
             None
         }
     }
+
+    fn phase_name(&self) -> &'static str {
+        if self.options.wrap_phase {
+            "wrapped"
+        } else {
+            "unwrapped"
+        }
+    }
 }
 
 impl stream::Streamed for Bode {
-    /// One CSV row per design and frequency under [`BODE_CSV_HEADER`]; a
+    /// One CSV row per design and frequency under [`bode_csv_header`]; a
     /// missing value is an empty field. Returns the warnings on them.
     fn write_csv(&self, w: &mut dyn Write) -> io::Result<Vec<crate::Warning>> {
-        w.write_all(BODE_CSV_HEADER.as_bytes())?;
+        w.write_all(bode_csv_header(&self.options).as_bytes())?;
         let at = self.grid.points();
-        let mut warnings = Vec::new();
+        let mut warnings = self.wrapped.clone();
         for d in &self.designs {
             let mut name = String::new();
             number::csv_text(&mut name, &d.name);
@@ -196,31 +294,39 @@ impl stream::Streamed for Bode {
                     s.push_str(&name);
                     s.push(',');
                     number::csv(s, Some(f));
-                    for k in 0..3 {
+                    for k in 0..self.names.len() {
                         let p = Self::point(d, k, f, z);
-                        s.push(',');
-                        number::csv(s, p.map(|p| p.magnitude_db));
-                        s.push(',');
-                        number::csv(s, p.map(|p| p.phase_deg));
+                        let mut field = |v: Option<f64>| {
+                            s.push(',');
+                            number::csv(s, v);
+                        };
+                        field(p.map(|p| p.magnitude_db));
+                        field(p.map(|p| p.phase_deg));
+                        if self.options.complex {
+                            field(p.map(|p| p.gain.re));
+                            field(p.map(|p| p.gain.im));
+                        }
                     }
                     s.push('\n');
                 },
                 stream::to(w),
             )?;
-            zeros.warnings(&d.name, &mut warnings);
+            zeros.warnings(&d.name, &self.names, &mut warnings);
         }
         Ok(warnings)
     }
 
-    /// The JSON document `{"spec", "designs": [{"name", "inertance",
-    /// "frequency_hz", "body_acceleration": {"magnitude_db", "phase_deg"},
-    /// "suspension_travel", "tyre_load"}], "warnings"}`, written array by
-    /// array; a missing value is `null`, with a warning.
+    /// The JSON document `{"spec", "phase", "designs": [{"name", "inertance",
+    /// "frequency_hz", "<output>": {"magnitude_db", "phase_deg"[, "real",
+    /// "imag"]}}], "warnings"}`, written array by array; a missing value is
+    /// `null`, with a warning.
     fn write_json(&self, w: &mut dyn Write) -> io::Result<()> {
         let at = self.grid.points();
-        let mut warnings = Vec::new();
+        let mut warnings = self.wrapped.clone();
         let mut head = String::from("{\n  \"spec\": ");
         number::json_text(&mut head, &self.spec);
+        head.push_str(",\n  \"phase\": ");
+        number::json_text(&mut head, self.phase_name());
         head.push_str(",\n  \"designs\": [");
         w.write_all(head.as_bytes())?;
         let n = self.grid.len();
@@ -235,22 +341,25 @@ impl stream::Streamed for Bode {
             stream::json_numbers(w, n, |i, _: &mut ()| Some(at.at(i)))?;
             let mut zeros = Zeros::default();
             w.write_all(b"]")?;
-            for (k, o) in OUTPUTS.iter().enumerate() {
-                write!(
-                    w,
-                    ",\n      \"{}\": {{\n        \"magnitude_db\": [",
-                    o.name()
-                )?;
+            for (k, name) in self.names.iter().enumerate() {
+                write!(w, ",\n      \"{name}\": {{\n        \"magnitude_db\": [")?;
                 zeros.merge(stream::json_numbers(w, n, |i, z| {
                     Self::point(d, k, at.at(i), z).map(|p| p.magnitude_db)
                 })?);
-                w.write_all(b"],\n        \"phase_deg\": [")?;
-                stream::json_numbers(w, n, |i, _: &mut ()| {
-                    Self::point(d, k, at.at(i), &mut Zeros::default()).map(|p| p.phase_deg)
-                })?;
+                let parts: [(&str, Part); 3] = [
+                    ("phase_deg", |p| p.phase_deg),
+                    ("real", |p| p.gain.re),
+                    ("imag", |p| p.gain.im),
+                ];
+                for (key, part) in parts.iter().take(if self.options.complex { 3 } else { 1 }) {
+                    write!(w, "],\n        \"{key}\": [")?;
+                    stream::json_numbers(w, n, |i, _: &mut ()| {
+                        Self::point(d, k, at.at(i), &mut Zeros::default()).map(|p| part(&p))
+                    })?;
+                }
                 w.write_all(b"]\n      }")?;
             }
-            zeros.warnings(&d.name, &mut warnings);
+            zeros.warnings(&d.name, &self.names, &mut warnings);
             w.write_all(b"\n    }")?;
         }
         stream::json_tail(w, self.designs.is_empty(), &warnings)
@@ -259,37 +368,41 @@ impl stream::Streamed for Bode {
     /// A table per design for people (magnitudes to 0.001 dB, phases to
     /// 0.01°), then the warnings.
     fn write_text(&self, w: &mut dyn Write) -> io::Result<()> {
-        writeln!(w, "{}: gain per unit road displacement", self.spec)?;
+        writeln!(
+            w,
+            "{}: gain per unit road displacement, dB / degrees ({} phase)",
+            self.spec,
+            self.phase_name()
+        )?;
         let at = self.grid.points();
-        let mut warnings = Vec::new();
+        let mut warnings = self.wrapped.clone();
         for d in &self.designs {
             write!(
                 w,
-                "\n{} (inertance {:.3} kg)\n{:>12} {:>22} {:>22} {:>22}\n",
-                d.name,
-                d.inertance,
-                "f Hz",
-                "body accel dB / deg",
-                "travel dB / deg",
-                "tyre load dB / deg"
+                "\n{} (inertance {:.3} kg)\n{:>12}",
+                d.name, d.inertance, "f Hz"
             )?;
+            for name in &self.names {
+                write!(w, " {name:>23}")?;
+            }
+            writeln!(w)?;
             let zeros = stream::rows(
                 self.grid.len(),
                 |i, s, z| {
-                    // `write!` into a String cannot fail
                     let f = at.at(i);
+                    // `write!` into a String cannot fail
                     let _ = write!(s, "{f:>12.4}");
-                    for k in 0..3 {
+                    for k in 0..self.names.len() {
                         let _ = match Self::point(d, k, f, z) {
-                            Some(p) => write!(s, " {:>12.3} {:>9.2}", p.magnitude_db, p.phase_deg),
-                            None => write!(s, " {:>12} {:>9}", "-inf", "-"),
+                            Some(p) => write!(s, " {:>12.3} {:>10.2}", p.magnitude_db, p.phase_deg),
+                            None => write!(s, " {:>12} {:>10}", "-inf", "-"),
                         };
                     }
                     s.push('\n');
                 },
                 stream::to(w),
             )?;
-            zeros.warnings(&d.name, &mut warnings);
+            zeros.warnings(&d.name, &self.names, &mut warnings);
         }
         for warning in &warnings {
             write!(w, "\nwarning: {warning}\n")?;

@@ -21,7 +21,7 @@ pub mod stream;
 mod sweep;
 mod tf;
 
-pub use bode::{BODE_CSV_HEADER, Bode, FrequencyGrid};
+pub use bode::{Bode, BodeOptions, FrequencyGrid, bode_csv_header, signal, signal_name};
 pub use layouts::{BoundsDoc, LayoutDoc, LayoutsDoc, LevelDoc, layouts};
 pub use norms::{HinfDoc, NormsDesign, NormsDoc, norms};
 pub use optimise::{

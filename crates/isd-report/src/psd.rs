@@ -4,32 +4,23 @@
 
 use crate::bode::FrequencyGrid;
 use crate::number;
+use crate::step::SIGNALS;
 use crate::stream::{self, Findings};
 use isd_spec::Model;
-use isd_tf::{Measure, Output, Tf};
+use isd_tf::{Measure, Tf};
 use std::f64::consts::{PI, TAU};
 use std::io::{self, Write};
 
-/// The spectra, in column order: the six outputs (issue 14's names) and the
+/// The spectra, in column order: the six outputs ([`SIGNALS`]) and the
 /// Wk-weighted body acceleration, with the unit of each density.
 const COLUMNS: [(&str, &str); 7] = [
-    ("sprung_displacement", "m²/Hz"),
-    ("sprung_acceleration", "(m/s²)²/Hz"),
-    ("unsprung_displacement", "m²/Hz"),
-    ("unsprung_acceleration", "(m/s²)²/Hz"),
-    ("suspension_travel", "m²/Hz"),
-    ("tyre_load", "N²/Hz"),
+    (SIGNALS[0].1, "m²/Hz"),
+    (SIGNALS[1].1, "(m/s²)²/Hz"),
+    (SIGNALS[2].1, "m²/Hz"),
+    (SIGNALS[3].1, "(m/s²)²/Hz"),
+    (SIGNALS[4].1, "m²/Hz"),
+    (SIGNALS[5].1, "N²/Hz"),
     ("comfort_iso2631", "(m/s²)²/Hz"),
-];
-
-/// The outputs behind the first six columns.
-const OUTPUTS: [Output; 6] = [
-    Output::SprungDisplacement,
-    Output::BodyAcceleration,
-    Output::UnsprungDisplacement,
-    Output::UnsprungAcceleration,
-    Output::SuspensionTravel,
-    Output::TyreLoad,
 ];
 
 /// One design's transfer functions from road velocity, in column order.
@@ -72,7 +63,10 @@ impl Psd {
         let designs = model
             .quarter_cars()
             .map(|(d, car)| {
-                let mut tfs: Vec<Tf> = OUTPUTS.iter().map(|&o| car.velocity_tf(o)).collect();
+                let mut tfs: Vec<Tf> = SIGNALS
+                    .iter()
+                    .map(|&(o, _, _)| car.velocity_tf(o))
+                    .collect();
                 tfs.push(car.measure_tf(Measure::ComfortIso2631));
                 Design {
                     name: d.name.clone(),

@@ -7,8 +7,9 @@ use isd_tf::{Output, StepResponse};
 use serde::Serialize;
 use std::io::{self, Write};
 
-/// The six outputs of the time-domain commands, with issue 14's names and
-/// their units, in column order.
+/// The six outputs of every command that reports them all (`step
+/// --samples`, `psd`, `bode`), with their names and units (time domain),
+/// in column order.
 pub const SIGNALS: [(Output, &str, &str); 6] = [
     (Output::SprungDisplacement, "sprung_displacement", "m"),
     (Output::BodyAcceleration, "sprung_acceleration", "m/s²"),

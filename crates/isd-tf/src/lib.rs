@@ -51,4 +51,4 @@ pub use poly::Poly;
 pub use quarter_car::{Output, QuarterCar, Vehicle};
 pub use ring::Ring;
 pub use step::{PEAK_OUTPUTS, Peak, StepError, StepInput, StepPeaks, StepResponse};
-pub use tf::{BodePoint, Tf};
+pub use tf::{BodePoint, ContinuousPhase, Tf};

@@ -39,6 +39,82 @@ impl BodePoint {
     }
 }
 
+/// The phase of a transfer function as a continuous function of frequency
+/// (python-control's and MATLAB's unwrapped phase). The value is the exact
+/// `arg H(jω)` plus the whole turns that `arg(a/b) + Σ arg(jω − zₖ) −
+/// Σ arg(jω − pₖ)` says: each term is continuous in ω (in (−180°, 180°] for
+/// a root with `Re ≤ 0`, in [0°, 360°) for one with `Re > 0`), so no jump
+/// is guessed from neighbouring samples, however coarse the grid. The sum
+/// only has to pick the turn, so a fast arctangent does (0.3° per term at
+/// most: a turn is misjudged only past 600 roots).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ContinuousPhase {
+    zeros: Vec<Complex64>,
+    poles: Vec<Complex64>,
+    /// `arg(a/b)` in degrees, plus the whole turns [`ContinuousPhase::anchored`] adds.
+    offset: f64,
+}
+
+/// `atan2(y, x)` in degrees to within 0.3° (a cubic on the octant).
+#[inline]
+fn rough_atan2_deg(y: f64, x: f64) -> f64 {
+    let (ax, ay) = (x.abs(), y.abs());
+    if ax == 0.0 && ay == 0.0 {
+        return 0.0;
+    }
+    let (t, swap) = if ay > ax {
+        (ax / ay, true)
+    } else {
+        (ay / ax, false)
+    };
+    // atan t on [0, 1], error below 0.29°
+    let mut a = (0.97239411 - 0.19194795 * t * t) * t * (180.0 / std::f64::consts::PI);
+    if swap {
+        a = 90.0 - a;
+    }
+    if x < 0.0 {
+        a = 180.0 - a;
+    }
+    if y < 0.0 { -a } else { a }
+}
+
+impl ContinuousPhase {
+    /// The phase of `tf`; `None` when its roots cannot be found.
+    pub fn new(tf: &Tf) -> Option<Self> {
+        let lead = |p: &Poly| p.coeffs().last().copied().unwrap_or(0.0);
+        let ratio = lead(&tf.num) / lead(&tf.den);
+        if !ratio.is_finite() || ratio == 0.0 {
+            return None;
+        }
+        Some(Self {
+            zeros: tf.num.roots()?,
+            poles: tf.den.roots()?,
+            offset: if ratio < 0.0 { 180.0 } else { 0.0 },
+        })
+    }
+
+    /// The same, shifted by whole turns so that its value at `omega`, where
+    /// `arg H` is `wrapped`, lies in (−180°, 180°] (a grid's first frequency).
+    pub fn anchored(mut self, omega: f64, wrapped: f64) -> Self {
+        let turns = (self.deg(omega, wrapped) - wrapped) / 360.0;
+        self.offset -= 360.0 * turns.round();
+        self
+    }
+
+    /// The continuous phase at `omega` (rad/s), in degrees, where the exact
+    /// `arg H(jω)` is `wrapped` (degrees, in (−180°, 180°]).
+    #[inline]
+    pub fn deg(&self, omega: f64, wrapped: f64) -> f64 {
+        let term = |z: &Complex64| {
+            let a = rough_atan2_deg(omega - z.im, -z.re);
+            if z.re > 0.0 && a < 0.0 { a + 360.0 } else { a }
+        };
+        let rough = self.offset + self.zeros.iter().map(term).sum::<f64>()
+            - self.poles.iter().map(term).sum::<f64>();
+        wrapped + 360.0 * ((rough - wrapped) / 360.0).round()
+    }
+}
+
 impl Tf<f64> {
     /// `true` when a coefficient is beyond the floating-point range (`inf`
     /// or NaN from parameters near 1e308): no result of it is meaningful.

@@ -28,7 +28,9 @@ fn bode_at_given_frequencies() {
     let d = &doc["designs"][1];
     assert_eq!(d["frequency_hz"], serde_json::json!([0.5, 1.0, 2.0]));
     for (i, f) in [0.5, 1.0, 2.0].iter().enumerate() {
-        let got = d["body_acceleration"]["magnitude_db"][i].as_f64().unwrap();
+        let got = d["sprung_acceleration"]["magnitude_db"][i]
+            .as_f64()
+            .unwrap();
         let want = body_db([118.0, 30.0, 2e5, 2000.0, 1e5, 1e3, 250.0], *f);
         assert!((got - want).abs() < 1e-9, "{got} vs {want}");
     }
@@ -70,9 +72,9 @@ fn bode_log_grid_and_csv() {
     assert!(out.status.success());
     let text = String::from_utf8(out.stdout).unwrap();
     let lines: Vec<&str> = text.lines().collect();
-    assert!(lines[0].starts_with("design,frequency_hz,body_acceleration_magnitude_db"));
+    assert!(lines[0].starts_with("design,frequency_hz,sprung_displacement_magnitude_db"));
     assert_eq!(lines.len(), 1 + 2 * 11);
-    assert_eq!(lines[1].split(',').count(), 8);
+    assert_eq!(lines[1].split(',').count(), 2 + 6 * 2);
 }
 
 #[test]
@@ -90,5 +92,135 @@ fn bode_rejects_bad_frequencies() {
         let out = isd(&a);
         assert_eq!(out.status.code(), Some(2), "{args:?}");
         assert!(!out.stderr.is_empty());
+    }
+}
+
+/// The phase is continuous along frequency by default: equal to the
+/// wrapped phase modulo 360° at every point, never jumping by 180° or more
+/// between neighbours of a fine grid, the first value in (−180°, 180°];
+/// `--complex` gives the gain whose magnitude and angle the other columns are.
+#[test]
+fn bode_phase_is_continuous_and_complex_agrees() {
+    let args = |extra: &[&'static str]| {
+        let mut a = vec![
+            "bode", "", "--json", "--fmin", "0.1", "--fmax", "100", "--points", "20000",
+        ];
+        a.extend_from_slice(extra);
+        a
+    };
+    let sw = spec("smith-wang-2004.json");
+    let run = |extra: &[&'static str]| {
+        let mut a = args(extra);
+        a[1] = &sw;
+        json(&a)
+    };
+    let (cont, wrapped, complex) = (run(&[]), run(&["--wrap-phase"]), run(&["--complex"]));
+    assert_eq!(
+        (cont["phase"].as_str(), wrapped["phase"].as_str()),
+        (Some("unwrapped"), Some("wrapped"))
+    );
+    let col = |doc: &Value, d: usize, o: &str, k: &str| -> Vec<f64> {
+        doc["designs"][d][o][k]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect()
+    };
+    for d in 0..3 {
+        for o in [
+            "sprung_displacement",
+            "sprung_acceleration",
+            "unsprung_displacement",
+            "unsprung_acceleration",
+            "suspension_travel",
+            "tyre_load",
+        ] {
+            let (c, w) = (
+                col(&cont, d, o, "phase_deg"),
+                col(&wrapped, d, o, "phase_deg"),
+            );
+            assert!(c[0] > -180.0 && c[0] <= 180.0, "{o}: {}", c[0]);
+            for i in 0..c.len() {
+                let turns = (c[i] - w[i]) / 360.0;
+                assert!(
+                    (turns - turns.round()).abs() < 1e-9,
+                    "{o} at {i}: {} vs {}",
+                    c[i],
+                    w[i]
+                );
+                if i > 0 {
+                    assert!(
+                        (c[i] - c[i - 1]).abs() < 30.0,
+                        "{o} jumps at {i}: {} -> {}",
+                        c[i - 1],
+                        c[i]
+                    );
+                }
+            }
+            let (re, im, db, ph) = (
+                col(&complex, d, o, "real"),
+                col(&complex, d, o, "imag"),
+                col(&complex, d, o, "magnitude_db"),
+                col(&complex, d, o, "phase_deg"),
+            );
+            for i in (0..re.len()).step_by(97) {
+                let g = num_complex::Complex64::new(re[i], im[i]);
+                assert!((20.0 * g.norm().log10() - db[i]).abs() < 1e-9, "{o}");
+                let turns = (g.arg().to_degrees() - ph[i]) / 360.0;
+                assert!((turns - turns.round()).abs() < 1e-9, "{o}");
+            }
+        }
+    }
+}
+
+/// `--outputs` chooses the columns and their order; names are checked.
+#[test]
+fn bode_outputs_choose_the_columns() {
+    let sw = spec("smith-wang-2004.json");
+    let out = isd(&[
+        "bode",
+        &sw,
+        "--csv",
+        "--frequencies",
+        "2",
+        "--outputs",
+        "tyre_load,sprung_displacement",
+        "--complex",
+    ]);
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert_eq!(
+        text.lines().next(),
+        Some(
+            "design,frequency_hz,tyre_load_magnitude_db,tyre_load_phase_deg,tyre_load_real,tyre_load_imag,sprung_displacement_magnitude_db,sprung_displacement_phase_deg,sprung_displacement_real,sprung_displacement_imag"
+        )
+    );
+    let all = json(&["bode", &sw, "--json", "--frequencies", "2"]);
+    let row: Vec<f64> = text
+        .lines()
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .skip(2)
+        .map(|v| v.parse().unwrap())
+        .collect();
+    assert_eq!(
+        row[0],
+        all["designs"][0]["tyre_load"]["magnitude_db"][0]
+            .as_f64()
+            .unwrap()
+    );
+    assert_eq!(
+        row[4],
+        all["designs"][0]["sprung_displacement"]["magnitude_db"][0]
+            .as_f64()
+            .unwrap()
+    );
+    for bad in ["travel", "tyre_load,tyre_load"] {
+        assert_eq!(
+            isd(&["bode", &sw, "--outputs", bad]).status.code(),
+            Some(2),
+            "{bad}"
+        );
     }
 }

@@ -561,9 +561,9 @@ fn bode_memory_stays_bounded_whatever_the_grid() {
         .find_map(|l| l.strip_prefix("VmHWM:"))
         .and_then(|v| v.trim().trim_end_matches("kB").trim().parse().ok())
         .unwrap();
-    // 300 MB written (two million rows, the first two designs): memory is
-    // the spec, the transfer functions and two blocks of rows
-    assert!(rows > 2_000_000, "{rows} rows");
+    // 300 MB written (over a million rows of six outputs): memory is the
+    // spec, the transfer functions and two blocks of rows
+    assert!(rows > 1_000_000, "{rows} rows");
     assert!(
         peak_kb < 100_000,
         "peak memory {peak_kb} kB after {read} bytes"

@@ -57,7 +57,7 @@ fn transmission_zero_and_undamped_design_are_reported_not_printed_as_numbers() {
     let (_, path) = with_spec("tf", text);
     let f0 = (10000.0f64 / 100.0).sqrt() / std::f64::consts::TAU;
     let doc = json(&["bode", &path, "--json", "--frequencies", &format!("{f0},1")]);
-    let body = &doc["designs"][0]["body_acceleration"];
+    let body = &doc["designs"][0]["sprung_acceleration"];
     assert!(body["magnitude_db"][0].is_null() && body["phase_deg"][0].is_null());
     assert!(body["magnitude_db"][1].as_f64().is_some());
     assert!(

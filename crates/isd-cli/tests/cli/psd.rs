@@ -89,7 +89,7 @@ fn psd_is_the_bode_gain_squared_times_the_road() {
     let bode = json(&["bode", &sw, "--json", "--frequencies", "0.7,3,12"]);
     let (kappa, speed) = (5e-7, 25.0);
     for (i, f) in [0.7f64, 3.0, 12.0].iter().enumerate() {
-        let db = bode["designs"][1]["body_acceleration"]["magnitude_db"][i]
+        let db = bode["designs"][1]["sprung_acceleration"]["magnitude_db"][i]
             .as_f64()
             .unwrap();
         // per road displacement → per road velocity: divide by ω
