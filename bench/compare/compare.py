@@ -240,11 +240,13 @@ def main():
     pts = w[:: n // 1000]
     _, t_call = timed(lambda: [sys_v(1j * x) for x in pts], reps=3)
     t_call /= len(pts)
-    t_cmd = command(["bode", three, "--csv", "--points", str(n)], out=os.path.join(scratch, "bode.csv")) / (9 * n)
+    t_cmd = command(["bode", three, "--csv", "--points", str(n), "--outputs", "sprung_acceleration,suspension_travel,tyre_load"],
+                    out=os.path.join(scratch, "bode.csv")) / (9 * n)
     rows.append(("frequency response: dB and phase, per frequency and output (3 designs × 3 outputs × 10⁶ frequencies)", diff,
                  isd["bode"]["seconds_per_point_output"], t_cmd, t_vec, t_call,
                  "`frequency_response(tf, omega)` on a numpy array, `20·log10|H|` and `unwrap(angle)` in numpy; per call: "
-                 "`sys(jω)` of the state-space model in a Python loop; isd's command: `isd bode --csv` into a file"))
+                 "`sys(jω)` of the state-space model in a Python loop; isd's command: `isd bode --csv` of those three outputs into a file, "
+                 "the phase continuous (isd's library: wrapped)"))
 
     # Step response peaks: python-control per system on a fine grid (30 001 points over the window).
     t = np.linspace(0.0, step[1], 30001)
