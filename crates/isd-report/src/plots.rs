@@ -186,8 +186,53 @@ fn draw_panel(area: &DrawingArea<SVGBackend, Shift>, panel: &Panel) -> Result<()
     Ok(())
 }
 
-/// A figure of `rows × cols` panels (row-major) under a title, as SVG text.
-pub fn figure(title: &str, rows: usize, cols: usize, panels: &[Panel]) -> Result<String, Failure> {
+/// A drawn figure and the data it plots.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Figure {
+    /// The SVG text.
+    pub svg: String,
+    /// Every plotted number, long form: `panel,x_label,y_label,series,x,y`
+    /// (a vertical marker has its x and an empty y).
+    pub csv: String,
+}
+
+/// The data of `panels` as CSV, one row per point.
+fn data(panels: &[Panel]) -> String {
+    let mut s = String::from("panel,x_label,y_label,series,x,y\n");
+    for p in panels {
+        let mut row = |series: &str, x: f64, y: Option<f64>| {
+            for (k, text) in [p.title, p.x_label, p.y_label, series].iter().enumerate() {
+                if k > 0 {
+                    s.push(',');
+                }
+                crate::number::csv_text(&mut s, text);
+            }
+            s.push(',');
+            crate::number::csv(&mut s, Some(x));
+            s.push(',');
+            crate::number::csv(&mut s, y);
+            s.push('\n');
+        };
+        for series in &p.series {
+            for &(x, y) in series.points {
+                row(series.label, x, Some(y));
+            }
+        }
+        if let Some((label, points)) = &p.points {
+            for &(x, y) in points {
+                row(label, x, Some(y));
+            }
+        }
+        for (x, label) in &p.markers {
+            row(&format!("marker: {label}"), *x, None);
+        }
+    }
+    s
+}
+
+/// A figure of `rows × cols` panels (row-major) under a title: its SVG and
+/// the CSV of what it plots.
+pub fn figure(title: &str, rows: usize, cols: usize, panels: &[Panel]) -> Result<Figure, Failure> {
     let mut svg = String::new();
     {
         let size = (520 * cols as u32, 330 * rows as u32 + 40);
@@ -200,5 +245,8 @@ pub fn figure(title: &str, rows: usize, cols: usize, panels: &[Panel]) -> Result
         }
         root.present().map_err(e)?;
     }
-    Ok(svg)
+    Ok(Figure {
+        svg,
+        csv: data(panels),
+    })
 }

@@ -67,6 +67,9 @@ pub struct SummaryDoc {
 pub struct PlotDoc {
     /// File name in the report folder.
     pub file: String,
+    /// The CSV beside it with every number it plots
+    /// (`panel,x_label,y_label,series,x,y`).
+    pub data: String,
     /// What it shows.
     pub title: String,
 }
@@ -571,11 +574,13 @@ pub fn report(model: &Model) -> Report {
     let mut plots_made: Vec<PlotDoc> = Vec::new();
     let mut add = |file: String,
                    title: String,
-                   svg: Result<String, String>,
+                   svg: Result<plots::Figure, String>,
                    warnings: &mut Vec<Warning>| match svg {
-        Ok(svg) => {
-            files.push((file.clone(), svg));
-            plots_made.push(PlotDoc { file, title });
+        Ok(figure) => {
+            let data = format!("{}.csv", file.trim_end_matches(".svg"));
+            files.push((file.clone(), figure.svg));
+            files.push((data.clone(), figure.csv));
+            plots_made.push(PlotDoc { file, data, title });
         }
         Err(e) => warnings.push(Warning::general(format!("figure {file} not drawn: {e}"))),
     };
@@ -885,7 +890,7 @@ fn bode_figure(
     (ref_name, reference): (&str, &QuarterCar),
     (name, car): (&str, &QuarterCar),
     modes: Option<&ModesDoc>,
-) -> Result<String, String> {
+) -> Result<plots::Figure, String> {
     let f: Vec<f64> = (0..241)
         .map(|i| 0.1 * 1000f64.powf(i as f64 / 240.0))
         .collect();
@@ -971,7 +976,7 @@ fn step_figure(
     (ref_name, reference): (&str, &QuarterCar),
     (name, car): (&str, &QuarterCar),
     step: &StepInput,
-) -> Result<String, String> {
+) -> Result<plots::Figure, String> {
     let outputs = [
         Output::SprungDisplacement,
         Output::BodyAcceleration,
@@ -1171,7 +1176,7 @@ fn layout_comparison(model: &Model, l: &isd_spec::ReportLayouts) -> crate::Layou
 
 /// Each layout's improvement over the best spring–damper against static
 /// stiffness (kN/m).
-fn layouts_figure(doc: &crate::LayoutsDoc) -> Result<String, String> {
+fn layouts_figure(doc: &crate::LayoutsDoc) -> Result<plots::Figure, String> {
     let names: Vec<&str> = doc
         .levels
         .first()
@@ -1226,7 +1231,7 @@ fn pitch_figure(
     reference: &Design,
     claims: &[ClaimDoc],
     penalty: Option<&PitchPenaltyDoc>,
-) -> Option<Result<String, String>> {
+) -> Option<Result<plots::Figure, String>> {
     let sweep = PitchSweep::new(model, paper)?;
     let mm = |c: Curve| -> Curve { c.into_iter().map(|(p, y)| (p * 1e3, y)).collect() };
     // From half the sweep's smallest pitch to 1.25 times its largest.
@@ -1284,7 +1289,7 @@ fn mass_figure(
     paper: &Paper,
     reference: &Design,
     claims: &[ClaimDoc],
-) -> Option<Result<String, String>> {
+) -> Option<Result<plots::Figure, String>> {
     let design = &model.designs[*paper.mass_sweep.first()?];
     let base = design.suspension.parallel()?;
     let g = design.geometry?;
@@ -1613,7 +1618,10 @@ impl ReviewDoc {
             s += "\n## Figures\n\n";
             for p in &self.plots {
                 let title = md(&p.title);
-                s += &format!("### {title}\n\n![{title}]({})\n\n", p.file);
+                s += &format!(
+                    "### {title}\n\n![{title}]({})\n\nThe data: [{}]({}).\n\n",
+                    p.file, p.data, p.data
+                );
             }
         }
         if !self.warnings.is_empty() {

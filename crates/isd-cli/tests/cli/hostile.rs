@@ -270,15 +270,18 @@ fn a_report_never_writes_through_a_planted_link_and_names_each_figure_once() {
         written.starts_with(&format!("wrote {} files", files.len())),
         "{written} vs {files:?}"
     );
-    // 2 figures for each of the 6 designs against the reference, report.md and .json
-    assert_eq!(files.len(), 2 * 6 + 2, "{files:?}");
+    // 2 figures for each of the 6 designs against the reference, each with
+    // the CSV of its data, report.md and .json
+    assert_eq!(files.len(), 2 * 2 * 6 + 2, "{files:?}");
     let md = std::fs::read_to_string(out.join("report.md")).unwrap();
     let doc: Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
     for plot in doc["plots"].as_array().unwrap() {
-        let file = plot["file"].as_str().unwrap();
-        assert!(out.join(file).is_file(), "{file} exists");
-        assert!(md.contains(&format!("]({file})")), "report.md links {file}");
+        for key in ["file", "data"] {
+            let file = plot[key].as_str().unwrap();
+            assert!(out.join(file).is_file(), "{file} exists");
+            assert!(md.contains(&format!("]({file})")), "report.md links {file}");
+        }
     }
     // markdown: no raw tag, no broken table
     assert!(!md.contains("<script>"));

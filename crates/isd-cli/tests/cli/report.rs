@@ -140,3 +140,32 @@ fn report_rejects_bad_report_sections_by_path() {
         );
     }
 }
+
+/// Every figure of the seed report has the CSV of its data beside it (a
+/// header, then its points), and the pitch sweep's curves run along
+/// increasing pitch.
+#[test]
+fn every_figure_has_its_data_beside_it() {
+    let dir = root().join("reports/paper-2022");
+    let doc: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();
+    let plots = doc["plots"].as_array().unwrap();
+    assert!(plots.len() >= 20);
+    for p in plots {
+        let text = std::fs::read_to_string(dir.join(p["data"].as_str().unwrap())).unwrap();
+        let mut lines = text.lines();
+        assert_eq!(lines.next(), Some("panel,x_label,y_label,series,x,y"));
+        assert!(lines.count() > 10, "{}", p["data"]);
+    }
+    let sweep = std::fs::read_to_string(dir.join("pitch-sweep.csv")).unwrap();
+    // x and y are the last two fields (labels may be quoted and hold commas)
+    let xs: Vec<f64> = sweep
+        .lines()
+        .skip(1)
+        .map(|l| l.rsplit(',').nth(1).unwrap().parse().unwrap())
+        .collect();
+    assert!(
+        xs.windows(2).any(|w| w[1] > w[0]),
+        "x increases along a curve"
+    );
+}
