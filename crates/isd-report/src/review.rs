@@ -600,6 +600,19 @@ pub fn report(model: &Model) -> Report {
                 &mut warnings,
             );
             let title = format!(
+                "Response spectra on the road (κ = {} m³/cycle, V = {} m/s): {} against {}",
+                crate::num(model.road.roughness),
+                crate::num(model.road.speed),
+                d.name,
+                reference.0
+            );
+            add(
+                names.figure("psd", &d.name),
+                title.clone(),
+                psd_figure(&title, &model.road, reference, (&d.name, car)),
+                &mut warnings,
+            );
+            let title = format!(
                 "Step response ({} m road step): {} against {}",
                 model.step.height, d.name, reference.0
             );
@@ -969,6 +982,85 @@ fn bode_figure(
         })
         .collect();
     plots::figure(title, 3, 2, &built)
+}
+
+/// The response spectra on the spec's road, in dB re one unit²/Hz: body
+/// acceleration, its ISO 2631-1 weighting, suspension travel and tyre load,
+/// the design against the reference.
+fn psd_figure(
+    title: &str,
+    road: &isd_tf::Road,
+    (ref_name, reference): (&str, &QuarterCar),
+    (name, car): (&str, &QuarterCar),
+) -> Result<plots::Figure, String> {
+    let f: Vec<f64> = (0..241)
+        .map(|i| 0.1 * 1000f64.powf(i as f64 / 240.0))
+        .collect();
+    let factor = 8.0 * std::f64::consts::PI.powi(2) * road.roughness * road.speed;
+    let spectrum = |car: &QuarterCar, m: Option<isd_tf::Measure>, o: Output| -> Curve {
+        let tf = match m {
+            Some(m) => car.measure_tf(m),
+            None => car.velocity_tf(o),
+        };
+        f.iter()
+            .map(|&x| {
+                let s = factor * tf.eval_jw(std::f64::consts::TAU * x).norm_sqr();
+                (x, 10.0 * s.log10())
+            })
+            .filter(|p| p.1.is_finite())
+            .collect()
+    };
+    let panels = [
+        (
+            "body acceleration",
+            "dB re 1 (m/s²)²/Hz",
+            None,
+            Output::BodyAcceleration,
+        ),
+        (
+            "ISO 2631-1 Wk-weighted body acceleration",
+            "dB re 1 (m/s²)²/Hz",
+            Some(isd_tf::Measure::ComfortIso2631),
+            Output::BodyAcceleration,
+        ),
+        (
+            "suspension travel",
+            "dB re 1 m²/Hz",
+            None,
+            Output::SuspensionTravel,
+        ),
+        ("tyre load", "dB re 1 N²/Hz", None, Output::TyreLoad),
+    ];
+    let curves: Vec<[Curve; 2]> = panels
+        .iter()
+        .map(|&(_, _, m, o)| [spectrum(reference, m, o), spectrum(car, m, o)])
+        .collect();
+    let built: Vec<Panel> = panels
+        .iter()
+        .zip(&curves)
+        .map(|((t, y, _, _), c)| Panel {
+            title: t,
+            x_label: "frequency (Hz)",
+            y_label: y,
+            log_x: true,
+            series: vec![
+                Series {
+                    label: ref_name,
+                    color: plots::REFERENCE,
+                    points: &c[0],
+                },
+                Series {
+                    label: name,
+                    color: plots::DESIGN,
+                    points: &c[1],
+                },
+            ],
+            markers: Vec::new(),
+            points: None,
+            legend: plotters::chart::SeriesLabelPosition::LowerLeft,
+        })
+        .collect();
+    plots::figure(title, 2, 2, &built)
 }
 
 fn step_figure(

@@ -142,6 +142,6 @@ fn every_figure_in_the_markdown_is_a_file_of_the_report() {
         let svg = &r.files.iter().find(|f| f.0 == p.file).unwrap().1;
         assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
     }
-    // A bode and a step figure per non-reference design, and the two sweeps.
-    assert_eq!(r.doc.plots.len(), 2 * (r.doc.designs.len() - 1) + 2);
+    // A bode, a spectra and a step figure per non-reference design, and the two sweeps.
+    assert_eq!(r.doc.plots.len(), 3 * (r.doc.designs.len() - 1) + 2);
 }

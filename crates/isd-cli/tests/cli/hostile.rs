@@ -270,9 +270,9 @@ fn a_report_never_writes_through_a_planted_link_and_names_each_figure_once() {
         written.starts_with(&format!("wrote {} files", files.len())),
         "{written} vs {files:?}"
     );
-    // 2 figures for each of the 6 designs against the reference, each with
-    // the CSV of its data, report.md and .json
-    assert_eq!(files.len(), 2 * 2 * 6 + 2, "{files:?}");
+    // 3 figures (bode, spectra, step) for each of the 6 designs against the
+    // reference, each with the CSV of its data, report.md and .json
+    assert_eq!(files.len(), 2 * 3 * 6 + 2, "{files:?}");
     let md = std::fs::read_to_string(out.join("report.md")).unwrap();
     let doc: Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
