@@ -369,7 +369,8 @@ struct PsdArgs {
     grid: GridArgs,
 }
 
-/// Most levels of a Pareto front (each is a certified optimisation).
+/// Most levels of a Pareto front or a layout comparison (each is a
+/// certified optimisation).
 const MAX_PARETO_POINTS: usize = 1_000;
 
 /// A failure and the exit status it gets.
@@ -1103,6 +1104,12 @@ fn layouts(a: &LayoutsArgs) -> Result<isd_report::LayoutsDoc, Failure> {
         )));
     };
     let levels: Vec<f64> = match a.static_stiffness {
+        Some(r) if r.points > MAX_PARETO_POINTS => {
+            return Err(usage(format!(
+                "--static-stiffness: at most {MAX_PARETO_POINTS} levels (got {}): each is a certified optimisation per layout",
+                r.points
+            )));
+        }
         Some(r) => (0..r.points).map(|i| r.value(i)).collect(),
         None => vec![first.network.static_stiffness()],
     };

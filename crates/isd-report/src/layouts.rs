@@ -128,7 +128,7 @@ pub fn layouts(
                                 warnings.push(format!(
                                     "{design} at {} N/m: the box budget ran out before the gap reached the \
                                      tolerance (its lower bound holds, but is looser; raise --max-boxes)",
-                                    l.static_stiffness
+                                    crate::num(l.static_stiffness)
                                 ));
                             }
                             LayoutDoc {
@@ -172,7 +172,7 @@ pub fn layouts(
             if let Err(e) = &l.passive {
                 warnings.push(format!(
                     "no spring–damper reference at {} N/m: {e}",
-                    l.static_stiffness
+                    crate::num(l.static_stiffness)
                 ));
             }
             LevelDoc {
@@ -207,15 +207,15 @@ impl LayoutsDoc {
             self.spec,
             self.objective,
             self.unit,
-            b.spring[0],
-            b.spring[1],
-            b.damper[0],
-            b.damper[1],
-            b.inerter[0],
-            b.inerter[1]
+            crate::num(b.spring[0]),
+            crate::num(b.spring[1]),
+            crate::num(b.damper[0]),
+            crate::num(b.damper[1]),
+            crate::num(b.inerter[0]),
+            crate::num(b.inerter[1])
         );
         for l in &self.levels {
-            s += &format!("\nstatic stiffness {} N/m", l.static_stiffness);
+            s += &format!("\nstatic stiffness {} N/m", crate::num(l.static_stiffness));
             match (l.passive_value, l.passive_damper) {
                 (Some(v), Some(c)) => {
                     s += &format!(": best spring–damper {v:.6} (damper {c:.3} N·s/m)\n")
