@@ -880,22 +880,24 @@ fn signed(v: Option<f64>) -> String {
 }
 
 /// `(frequency, dB)` and `(frequency, degrees)` with the phase unwrapped.
+/// Magnitude and phase of `o` on `f`, the phase continuous along frequency
+/// as `isd bode` gives it (from the zeros and poles; wrapped only where they
+/// cannot be found).
 fn bode_curves(car: &QuarterCar, o: Output, f: &[f64]) -> (Curve, Curve) {
     let tf = car.tf(o);
-    let mut mag = Vec::with_capacity(f.len());
-    let mut phase = Vec::with_capacity(f.len());
-    let mut last: Option<f64> = None;
-    for &x in f {
-        let p = tf.bode_at_hz(x);
-        let mut ph = p.phase_deg;
-        if let Some(l) = last {
-            ph += 360.0 * ((l - ph) / 360.0).round();
-        }
-        last = Some(ph);
-        mag.push((x, p.magnitude_db));
-        phase.push((x, ph));
-    }
-    (mag, phase)
+    let w = |x: f64| std::f64::consts::TAU * x;
+    let phase = f.first().and_then(|&x0| {
+        isd_tf::ContinuousPhase::new(&tf).map(|c| c.anchored(w(x0), tf.bode_at_hz(x0).phase_deg))
+    });
+    f.iter()
+        .map(|&x| {
+            let p = tf.bode_at_hz(x);
+            let ph = phase
+                .as_ref()
+                .map_or(p.phase_deg, |c| c.deg(w(x), p.phase_deg));
+            ((x, p.magnitude_db), (x, ph))
+        })
+        .unzip()
 }
 
 fn bode_figure(
