@@ -179,6 +179,10 @@ struct SearchArgs {
     /// a search it stops reports the bound reached and where it is weakest.
     #[arg(long, default_value_t = isd_opt::Options::default().max_boxes)]
     max_boxes: usize,
+    /// The design whose measures normalise weights and give `passive` limits (default: this design
+    /// without its inerters), e.g. the passive design when removing the inerter leaves the body undamped.
+    #[arg(long, value_name = "NAME")]
+    reference: Option<String>,
     /// Write a copy of the spec with the optimum (or every Pareto point) added as named designs
     /// (DESIGN-optimum, DESIGN-pareto-1, …), for bode, step and report to take as they are.
     #[arg(long, value_name = "FILE")]
@@ -964,7 +968,15 @@ impl SearchArgs {
         if let Some((leaf, InerterBounds::Inertance(_))) = &inerter {
             elements.retain(|e| e.0 != *leaf);
         }
+        let reference = match &self.reference {
+            Some(name) => {
+                let (_, r) = find_design(&model, &self.spec, name)?;
+                Some((model.vehicle_for(r), r.network()))
+            }
+            None => None,
+        };
         Ok(isd_opt::Study {
+            reference,
             vehicle: model.vehicle_for(design),
             base: network,
             road: model.road,

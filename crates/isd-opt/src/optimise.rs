@@ -193,8 +193,9 @@ pub enum OptError {
     },
     /// The passive reference of weights or `passive` limits is unbounded.
     #[error(
-        "{measure} of the passive reference (the design without its inerters) is unbounded: {reason}; give the \
-         limit as a value, or weights over bounded measures", measure = .measure.name()
+        "{measure} of the reference (the design without its inerters, or --reference) is unbounded: {reason}; give \
+         the limit as a value, weights over bounded measures, or another reference design (--reference NAME)",
+        measure = .measure.name()
     )]
     PassiveUnbounded {
         /// The measure.

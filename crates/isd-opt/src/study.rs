@@ -170,6 +170,10 @@ pub struct Study {
     pub inerter: Option<(usize, InerterBounds)>,
     /// `measure ≤ limit` constraints.
     pub constraints: Vec<(Measure, Limit)>,
+    /// The design whose measures normalise a weighted objective and give
+    /// `passive` limits, on its vehicle; `None`: this design without its
+    /// inerters.
+    pub reference: Option<(Vehicle, Network)>,
     /// Solver options.
     pub options: Options,
 }
@@ -288,9 +292,13 @@ impl Study {
         ))
     }
 
+    /// `m` of the reference: [`Study::reference`], or the passive design.
     fn passive_rms(&self, m: Measure) -> Result<f64, OptError> {
-        let (passive, _) = self.passive_design()?;
-        QuarterCar::new(&self.vehicle, &passive.admittance())
+        let (vehicle, network) = match &self.reference {
+            Some((v, n)) => (*v, n.clone()),
+            None => (self.vehicle, self.passive_design()?.0),
+        };
+        QuarterCar::new(&vehicle, &network.admittance())
             .rms(m, &self.road)
             .map_err(|reason| OptError::PassiveUnbounded { measure: m, reason })
     }

@@ -350,6 +350,7 @@ fn seed_study(inerter: InerterBounds) -> Study {
         )],
         inerter: Some((ParallelIsd::INERTER, inerter)),
         constraints: vec![],
+        reference: None,
         options: Options::default(),
     }
 }
@@ -546,6 +547,7 @@ fn a_network_study_compares_with_its_passive_limit() {
             }),
         )),
         constraints: vec![(Measure::TyreLoad, Limit::Passive)],
+        reference: None,
         options: Options::default(),
     };
     let r = study.run().unwrap();
@@ -730,6 +732,7 @@ fn an_iso_comfort_pareto_front_is_non_dominated() {
             }),
         )),
         constraints: vec![],
+        reference: None,
         options: Options::default(),
     };
     let front = study

@@ -519,6 +519,7 @@ pub fn report(model: &Model) -> Report {
                 }),
             )),
             constraints: Vec::new(),
+            reference: None,
             options: isd_opt::Options::default(),
         };
         match study.run() {

@@ -558,3 +558,49 @@ fn save_spec_writes_designs_that_the_other_commands_take() {
     assert_eq!(run.status.code(), Some(2));
     assert_eq!(std::fs::read_to_string(&sw).unwrap(), before);
 }
+
+/// A weighted objective on a layout whose inerter removal leaves the body
+/// undamped is refused without a reference, and with `--reference passive`
+/// is Σ w·(J/J_passive)² with the passive design's measures, certified.
+#[test]
+fn weighted_objectives_take_a_reference_design() {
+    let dir = tempfile::tempdir().unwrap();
+    let layouts = spec("layouts-smith-wang.json");
+    let saved = dir.path().join("s.json").display().to_string();
+    let mut a = vec![
+        "optimise",
+        layouts.as_str(),
+        "--design",
+        "isd",
+        "--objective",
+        "comfort:1,tyre_load:2",
+        "--json",
+        "--element",
+        "parallel[1].series[0].inerter=5:600",
+        "--element",
+        "parallel[1].series[1].parallel[1].damper=300:12000",
+        "--element",
+        "parallel[1].series[1].parallel[0].spring=2000:200000",
+    ];
+    let refused = isd(&a);
+    assert_eq!(refused.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("--reference"));
+    a.extend_from_slice(&["--reference", "passive", "--save-spec", &saved]);
+    let doc = json(&a);
+    assert_eq!(doc["solver"]["certified"], true);
+    let norms = json(&["norms", &saved, "--json"]);
+    let by = |n: &str| {
+        norms["designs"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|d| d["name"] == n)
+            .unwrap()
+            .clone()
+    };
+    let (opt, passive) = (by("isd-optimum"), by("passive"));
+    let ratio = |m: &str| opt[m].as_f64().unwrap() / passive[m].as_f64().unwrap();
+    let want = ratio("comfort").powi(2) + 2.0 * ratio("tyre_load").powi(2);
+    let got = doc["value"].as_f64().unwrap();
+    assert!((got - want).abs() <= 1e-9 * want, "{got} vs {want}");
+}
