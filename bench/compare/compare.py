@@ -185,6 +185,7 @@ def main():
         "step": step, "sweep": [pitches, masses, radius], "optimise": [[500.0, 5000.0], [0.0, 250.0]],
         "bode": bode_grid,
         "layout": [[5.0, 600.0], [2000.0, 200000.0], [300.0, 12000.0]],
+        "layout_static": [10000.0, 120000.0],
     }
     out = subprocess.run(["target/release/isd-compare"], input=json.dumps(job), capture_output=True, text=True, check=True)
     isd = json.loads(out.stdout)
@@ -366,6 +367,41 @@ def main():
                  f"starts reach the certified value {o['value']:.9f} to 1e-6 (isd: b = {o['inertance']:.3f}, k₂ = {o['spring']:.1f}, "
                  f"c = {o['damper']:.2f}, lower bound {o['lower_bound']:.9f}, converged: {o['converged']}); {evals[0]} objective "
                  "evaluations on a transfer function derived in numpy"))
+
+    # All four: the static spring free too.
+    lo4, hi4 = np.array([10000.0, 5.0, 2000.0, 300.0]), np.array([120000.0, 600.0, 200000.0, 12000.0])
+    starts4 = RNG.uniform(0, 1, (8, 4))
+    evals = [0]
+
+    def cost4(u):
+        evals[0] += 1
+        k1, b, k2, c = lo4 + u * (hi4 - lo4)
+        return rms_factor() * ct.norm(layout_comfort_tf(k1, b, k2, c), 2)
+
+    def multistart4():
+        best, found = None, []
+        for s0 in starts4:
+            r = scipy.optimize.minimize(cost4, s0, method="L-BFGS-B", bounds=[(0, 1)] * 4)
+            found.append(float(r.fun))
+            if best is None or r.fun < best.fun:
+                best = r
+        best.x = lo4 + best.x * (hi4 - lo4)
+        return best, found
+
+    (best, found), t_py = timed(multistart4, reps=1)
+    o = isd["optimise_layout4"]
+    t_cmd = command(["optimise", layouts_spec, "--design", "isd", "--json",
+                     "--element", "parallel[0].spring=10000:120000",
+                     "--element", "parallel[1].series[0].inerter=5:600",
+                     "--element", "parallel[1].series[1].parallel[0].spring=2000:200000",
+                     "--element", "parallel[1].series[1].parallel[1].damper=300:12000"])
+    reached = [abs(v - o["value"]) <= 1e-6 * o["value"] for v in found]
+    rows.append(("the same with the static spring free too (4 free), vs scipy L-BFGS-B × 8 starts",
+                 abs(best.fun - o["value"]) / o["value"], o["seconds"], t_cmd, t_py, None,
+                 f"scipy best {best.fun:.9f} at k = {best.x[0]:.1f}, b = {best.x[1]:.3f}, k₂ = {best.x[2]:.1f}, c = {best.x[3]:.2f}; "
+                 f"{sum(reached)} of 8 starts reach the certified value {o['value']:.9f} to 1e-6 (isd: k = {o['static']:.1f}, "
+                 f"b = {o['inertance']:.3f}, k₂ = {o['spring']:.1f}, c = {o['damper']:.2f}, lower bound {o['lower_bound']:.9f}, "
+                 f"converged: {o['converged']}); {evals[0]} objective evaluations"))
 
     write(rows, criterion_table(isd["compiled_flops"]))
 

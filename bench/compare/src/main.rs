@@ -29,6 +29,8 @@ struct Job {
     optimise: ([f64; 2], [f64; 2]),
     /// Bounds of the isd layout's inerter, second spring and damper.
     layout: ([f64; 2], [f64; 2], [f64; 2]),
+    /// Bounds of its static spring when that is free too.
+    layout_static: [f64; 2],
     /// The magnitude-and-phase grid of the first three designs: lowest and
     /// highest frequency (Hz), points, and every how many points a value is
     /// reported for the agreement check.
@@ -311,6 +313,21 @@ fn main() {
     let layout_optimum = layout_problem
         .solve(&Options::default())
         .expect("the layout problem solves");
+    // ... and with its static spring free too: four elements.
+    let mut four = layout_problem.clone();
+    four.variables.insert(
+        0,
+        Variable {
+            leaf: 0,
+            min: job.layout_static[0],
+            max: job.layout_static[1],
+        },
+    );
+    let four_optimum = four
+        .solve(&Options::default())
+        .expect("the four-element problem solves");
+    let four_time = median_time(|| four.solve(&Options::default()).is_ok());
+    let fe = four_optimum.design.elements();
     let layout_time = median_time(|| layout_problem.solve(&Options::default()).is_ok());
     let le = layout_optimum.design.elements();
 
@@ -358,6 +375,16 @@ fn main() {
                 "damper": le[3].1,
                 "seconds": layout_time,
                 "converged": layout_optimum.converged
+            },
+            "optimise_layout4": {
+                "value": four_optimum.value,
+                "lower_bound": four_optimum.lower_bound,
+                "static": fe[0].1,
+                "inertance": fe[1].1,
+                "spring": fe[2].1,
+                "damper": fe[3].1,
+                "seconds": four_time,
+                "converged": four_optimum.converged
             },
             "optimise_iso": {
                 "value": iso_optimum.value,
