@@ -153,6 +153,26 @@ def command(args, out=None, reps=3):
     return float(np.median(times))
 
 
+def multistart(f, lo, hi, starts):
+    """scipy's L-BFGS-B from each start on f(*x) over the box [lo, hi], the
+    variables scaled to [0, 1]: the best result (x in physical units), every
+    start's value, and the number of evaluations."""
+    evals = [0]
+
+    def scaled(u):
+        evals[0] += 1
+        return f(*(lo + u * (hi - lo)))
+
+    best, found = None, []
+    for s0 in starts:
+        r = scipy.optimize.minimize(scaled, s0, method="L-BFGS-B", bounds=[(0, 1)] * len(lo))
+        found.append(float(r.fun))
+        if best is None or r.fun < best.fun:
+            best = r
+    best.x = lo + best.x * (hi - lo)
+    return best, found, evals[0]
+
+
 def timed(f, reps=3):
     best = []
     for _ in range(reps):
@@ -297,27 +317,13 @@ def main():
     lo, hi = np.array([500.0, 0.0]), np.array([5000.0, 250.0])
     weighting = ct.ss(wk())
     for key, label, objective in (("optimise", "comfort", None), ("optimise_iso", "ISO 2631-1 comfort", "comfort_iso2631")):
-        evals = [0]
-
-        def cost(u):
-            evals[0] += 1
-            c, b = lo + u * (hi - lo)
+        def cost(c, b):
             g = state_space(k, c, b, "comfort")
             if objective:
                 g = ct.series(g, weighting)
             return rms_factor() * ct.norm(g, 2)
 
-        def multistart():
-            best, found = None, []
-            for s0 in starts:
-                r = scipy.optimize.minimize(cost, s0, method="L-BFGS-B", bounds=[(0, 1), (0, 1)])
-                found.append(float(r.fun))
-                if best is None or r.fun < best.fun:
-                    best = r
-            best.x = lo + best.x * (hi - lo)
-            return best, found
-
-        (best, found), t_py = timed(multistart, reps=1)
+        (best, found, evals), t_py = timed(lambda: multistart(cost, lo, hi, starts), reps=1)
         o = isd[key]
         args = ["optimise", one, "--design", "d0", "--damper", "500:5000", "--inertance", "0:250", "--json"]
         t_cmd = command(args + (["--objective", objective] if objective else []))
@@ -326,29 +332,13 @@ def main():
                      abs(best.fun - o["value"]) / o["value"], o["seconds"], t_cmd, t_py, None,
                      f"scipy best {best.fun:.9f} at c = {best.x[0]:.2f}, b = {best.x[1]:.3f}; {sum(reached)} of 8 starts reach "
                      f"the certified value {o['value']:.9f} to 1e-6 (isd: c = {o['damper']:.2f}, b = {o['inertance']:.3f}, lower "
-                     f"bound {o['lower_bound']:.9f}, converged: {o['converged']}); {evals[0]} objective evaluations"))
+                     f"bound {o['lower_bound']:.9f}, converged: {o['converged']}); {evals} objective evaluations"))
 
     # A whole layout: the isd layout's inerter, second spring and damper free (Smith & Wang's comparison).
     lo3, hi3 = np.array([5.0, 2000.0, 300.0]), np.array([600.0, 200000.0, 12000.0])
     starts3 = RNG.uniform(0, 1, (8, 3))
-    evals = [0]
-
-    def cost3(u):
-        evals[0] += 1
-        b, k2, c = lo3 + u * (hi3 - lo3)
-        return rms_factor() * ct.norm(layout_comfort_tf(k, b, k2, c), 2)
-
-    def multistart3():
-        best, found = None, []
-        for s0 in starts3:
-            r = scipy.optimize.minimize(cost3, s0, method="L-BFGS-B", bounds=[(0, 1)] * 3)
-            found.append(float(r.fun))
-            if best is None or r.fun < best.fun:
-                best = r
-        best.x = lo3 + best.x * (hi3 - lo3)
-        return best, found
-
-    (best, found), t_py = timed(multistart3, reps=1)
+    cost3 = lambda b, k2, c: rms_factor() * ct.norm(layout_comfort_tf(k, b, k2, c), 2)
+    (best, found, evals), t_py = timed(lambda: multistart(cost3, lo3, hi3, starts3), reps=1)
     o = isd["optimise_layout"]
     layouts_spec = os.path.join(scratch, "layout.json")
     ms, mu, kt, ctd = VEHICLE
@@ -365,30 +355,14 @@ def main():
                  "L-BFGS-B × 8 starts", abs(best.fun - o["value"]) / o["value"], o["seconds"], t_cmd, t_py, None,
                  f"scipy best {best.fun:.9f} at b = {best.x[0]:.3f}, k₂ = {best.x[1]:.1f}, c = {best.x[2]:.2f}; {sum(reached)} of 8 "
                  f"starts reach the certified value {o['value']:.9f} to 1e-6 (isd: b = {o['inertance']:.3f}, k₂ = {o['spring']:.1f}, "
-                 f"c = {o['damper']:.2f}, lower bound {o['lower_bound']:.9f}, converged: {o['converged']}); {evals[0]} objective "
+                 f"c = {o['damper']:.2f}, lower bound {o['lower_bound']:.9f}, converged: {o['converged']}); {evals} objective "
                  "evaluations on a transfer function derived in numpy"))
 
     # All four: the static spring free too.
     lo4, hi4 = np.array([10000.0, 5.0, 2000.0, 300.0]), np.array([120000.0, 600.0, 200000.0, 12000.0])
     starts4 = RNG.uniform(0, 1, (8, 4))
-    evals = [0]
-
-    def cost4(u):
-        evals[0] += 1
-        k1, b, k2, c = lo4 + u * (hi4 - lo4)
-        return rms_factor() * ct.norm(layout_comfort_tf(k1, b, k2, c), 2)
-
-    def multistart4():
-        best, found = None, []
-        for s0 in starts4:
-            r = scipy.optimize.minimize(cost4, s0, method="L-BFGS-B", bounds=[(0, 1)] * 4)
-            found.append(float(r.fun))
-            if best is None or r.fun < best.fun:
-                best = r
-        best.x = lo4 + best.x * (hi4 - lo4)
-        return best, found
-
-    (best, found), t_py = timed(multistart4, reps=1)
+    cost4 = lambda k1, b, k2, c: rms_factor() * ct.norm(layout_comfort_tf(k1, b, k2, c), 2)
+    (best, found, evals), t_py = timed(lambda: multistart(cost4, lo4, hi4, starts4), reps=1)
     o = isd["optimise_layout4"]
     t_cmd = command(["optimise", layouts_spec, "--design", "isd", "--json",
                      "--element", "parallel[0].spring=10000:120000",
@@ -401,7 +375,7 @@ def main():
                  f"scipy best {best.fun:.9f} at k = {best.x[0]:.1f}, b = {best.x[1]:.3f}, k₂ = {best.x[2]:.1f}, c = {best.x[3]:.2f}; "
                  f"{sum(reached)} of 8 starts reach the certified value {o['value']:.9f} to 1e-6 (isd: k = {o['static']:.1f}, "
                  f"b = {o['inertance']:.3f}, k₂ = {o['spring']:.1f}, c = {o['damper']:.2f}, lower bound {o['lower_bound']:.9f}, "
-                 f"converged: {o['converged']}); {evals[0]} objective evaluations"))
+                 f"converged: {o['converged']}); {evals} objective evaluations"))
 
     write(rows, criterion_table(isd["compiled_flops"]))
 

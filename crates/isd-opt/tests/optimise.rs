@@ -761,83 +761,67 @@ proptest! {
         m in prop::sample::select(vec![Measure::Comfort, Measure::TyreLoad, Measure::Travel]),
     ) {
         let v = Vehicle { sprung_mass: sprung, unsprung_mass: unsprung, tyre_stiffness: tyre, tyre_damping: 0.0 };
-        let base = Network::Parallel(vec![
-            Network::Spring(50e3),
-            Network::Series(vec![
-                Network::Inerter(100.0),
-                Network::Parallel(vec![Network::Spring(2e4), Network::Damper(3000.0)]),
-            ]),
-        ]);
-        let bounds = [(1usize, 5.0, 600.0), (2, 2e3, 2e5), (3, 300.0, 12e3)];
-        let p = Problem {
-            vehicle: v,
-            base: base.clone(),
-            road: Road::SMITH_WANG,
-            variables: bounds.iter().map(|&(leaf, min, max)| Variable { leaf, min, max }).collect(),
-            objective: Objective::Measure(m),
-            constraints: vec![],
-        };
-        let opt = p.solve(&Options::default()).unwrap();
-        let side = 21;
-        let mut best = f64::INFINITY;
-        for k in 0..side * side * side {
-            let mut d = base.clone();
-            let mut rest = k;
-            for &(leaf, min, max) in &bounds {
-                d.set_leaf(leaf, min + (max - min) * (rest % side) as f64 / (side - 1) as f64);
-                rest /= side;
-            }
-            best = best.min(rms_of(&v, &d, m));
-        }
-        let lb = opt.lower_bound.unwrap();
-        prop_assert!(opt.certified && opt.converged, "{opt:?}");
-        prop_assert!(lb <= best, "bound {lb} above the scan's {best}");
-        prop_assert!(opt.value <= best * (1.0 + 1e-9), "{} vs {best}", opt.value);
-        prop_assert!(opt.gap.unwrap() <= 1e-6);
-        prop_assert!((rms_of(&v, &opt.design, m) / opt.value - 1.0).abs() < 1e-9);
+        let opt = isd_layout_against_a_scan(&v, m, &[(1, 5.0, 600.0), (2, 2e3, 2e5), (3, 300.0, 12e3)], 21)?;
+        prop_assert!(opt.converged && opt.gap.unwrap() <= 1e-6, "{opt:?}");
     }
 
     /// All four elements of the `isd` layout free (the static spring too)
-    /// on random vehicles: the bound never above an 11⁴ scan's best, the
-    /// value at most that best and equal to the exact measure of the design.
+    /// on random vehicles, against an 11⁴ scan.
     #[test]
     fn four_free_layout_elements_against_a_scan(
         sprung in 200.0..450.0f64, unsprung in 25.0..60.0f64, tyre in 1e5..3e5f64,
         m in prop::sample::select(vec![Measure::Comfort, Measure::TyreLoad]),
     ) {
         let v = Vehicle { sprung_mass: sprung, unsprung_mass: unsprung, tyre_stiffness: tyre, tyre_damping: 0.0 };
-        let base = Network::Parallel(vec![
-            Network::Spring(50e3),
-            Network::Series(vec![
-                Network::Inerter(100.0),
-                Network::Parallel(vec![Network::Spring(2e4), Network::Damper(3000.0)]),
-            ]),
-        ]);
-        let bounds = [(0usize, 2e4, 1.2e5), (1, 5.0, 600.0), (2, 2e3, 2e5), (3, 300.0, 12e3)];
-        let p = Problem {
-            vehicle: v,
-            base: base.clone(),
-            road: Road::SMITH_WANG,
-            variables: bounds.iter().map(|&(leaf, min, max)| Variable { leaf, min, max }).collect(),
-            objective: Objective::Measure(m),
-            constraints: vec![],
-        };
-        let opt = p.solve(&Options::default()).unwrap();
-        let side = 11;
-        let mut best = f64::INFINITY;
-        for k in 0..side * side * side * side {
-            let mut d = base.clone();
-            let mut rest = k;
-            for &(leaf, min, max) in &bounds {
-                d.set_leaf(leaf, min + (max - min) * (rest % side) as f64 / (side - 1) as f64);
-                rest /= side;
-            }
-            best = best.min(rms_of(&v, &d, m));
-        }
-        let lb = opt.lower_bound.unwrap();
-        prop_assert!(opt.certified, "{opt:?}");
-        prop_assert!(lb <= best, "bound {lb} above the scan's {best}");
-        prop_assert!(opt.value <= best * (1.0 + 1e-9), "{} vs {best}", opt.value);
-        prop_assert!((rms_of(&v, &opt.design, m) / opt.value - 1.0).abs() < 1e-9);
+        isd_layout_against_a_scan(&v, m, &[(0, 2e4, 1.2e5), (1, 5.0, 600.0), (2, 2e3, 2e5), (3, 300.0, 12e3)], 11)?;
     }
+}
+
+/// The certified optimum of `m` over the `isd` layout's leaves `bounds`
+/// (leaf, min, max): certified, its bound never above a `side`ⁿ scan's
+/// best, its value at most that best and the exact measure of its design.
+fn isd_layout_against_a_scan(
+    v: &Vehicle,
+    m: Measure,
+    bounds: &[(usize, f64, f64)],
+    side: usize,
+) -> Result<isd_opt::Optimum, TestCaseError> {
+    let base = Network::Parallel(vec![
+        Network::Spring(50e3),
+        Network::Series(vec![
+            Network::Inerter(100.0),
+            Network::Parallel(vec![Network::Spring(2e4), Network::Damper(3000.0)]),
+        ]),
+    ]);
+    let p = Problem {
+        vehicle: *v,
+        base: base.clone(),
+        road: Road::SMITH_WANG,
+        variables: bounds
+            .iter()
+            .map(|&(leaf, min, max)| Variable { leaf, min, max })
+            .collect(),
+        objective: Objective::Measure(m),
+        constraints: vec![],
+    };
+    let opt = p.solve(&Options::default()).unwrap();
+    let mut best = f64::INFINITY;
+    for k in 0..side.pow(bounds.len() as u32) {
+        let mut d = base.clone();
+        let mut rest = k;
+        for &(leaf, min, max) in bounds {
+            d.set_leaf(
+                leaf,
+                min + (max - min) * (rest % side) as f64 / (side - 1) as f64,
+            );
+            rest /= side;
+        }
+        best = best.min(rms_of(v, &d, m));
+    }
+    let lb = opt.lower_bound.unwrap();
+    prop_assert!(opt.certified, "{opt:?}");
+    prop_assert!(lb <= best, "bound {lb} above the scan's {best}");
+    prop_assert!(opt.value <= best * (1.0 + 1e-9), "{} vs {best}", opt.value);
+    prop_assert!((rms_of(v, &opt.design, m) / opt.value - 1.0).abs() < 1e-9);
+    Ok(opt)
 }
