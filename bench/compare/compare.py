@@ -407,6 +407,8 @@ CRITERION = [
      "as above, on the Wk-weighted rational (degree 11–13 per variable)"),
     ("certified optimum, isd layout, 3 free elements", 1, "certified optimum of a whole layout (isd: inerter, second spring, damper)",
      None, "as above, three variables"),
+    ("certified optimum, isd layout, 4 free elements", 1, "the same with the static spring free too (four elements)", None,
+     "as above, four variables"),
     ("certified optimum, isd layout, 3 free elements, ISO 2631-1 comfort", 1, "the same on ISO 2631-1 comfort", None,
      "deriving the rational function (the symbolic H2 determinants) takes most of it"),
     ("sweep/1000x1000_csv_in_memory", 1_000_000, "sweep, per design, four measures (ISO 2631-1 comfort included), CSV formatted in memory (both cores)",

@@ -1,7 +1,7 @@
 //! Certified optima on the Smith & Wang quarter car: one variable
 //! (inertance) and two (damper, inertance) on comfort and on ISO 2631-1
 //! comfort, and a whole layout (the `isd` layout's inerter, second spring
-//! and damper free) on comfort and ISO comfort.
+//! and damper free, then the static spring too) on comfort and ISO comfort.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use isd_opt::{Objective, Options, Problem, Variable};
@@ -75,6 +75,18 @@ fn certified(c: &mut Criterion) {
     assert!(layout.solve(&opts).unwrap().certified);
     c.bench_function("certified optimum, isd layout, 3 free elements", |bench| {
         bench.iter(|| black_box(layout.solve(&opts).unwrap()))
+    });
+    let mut four = layout.clone();
+    four.variables.insert(
+        0,
+        Variable {
+            leaf: 0,
+            min: 1e4,
+            max: 1.2e5,
+        },
+    );
+    c.bench_function("certified optimum, isd layout, 4 free elements", |bench| {
+        bench.iter(|| black_box(four.solve(&opts).unwrap()))
     });
     let layout_iso = Problem {
         objective: Objective::Measure(Measure::ComfortIso2631),
