@@ -881,6 +881,22 @@ fn signed(v: Option<f64>) -> String {
 }
 
 /// `(frequency, dB)` and `(frequency, degrees)` with the phase unwrapped.
+/// The reference's curve and the design's, in their colours.
+fn versus<'a>(reference: (&'a str, &'a Curve), design: (&'a str, &'a Curve)) -> Vec<Series<'a>> {
+    vec![
+        Series {
+            label: reference.0,
+            color: plots::REFERENCE,
+            points: reference.1,
+        },
+        Series {
+            label: design.0,
+            color: plots::DESIGN,
+            points: design.1,
+        },
+    ]
+}
+
 /// Magnitude and phase of `o` on `f`, the phase continuous along frequency
 /// as `isd bode` gives it (from the zeros and poles; wrapped only where they
 /// cannot be found).
@@ -963,18 +979,7 @@ fn bode_figure(
             x_label: "frequency (Hz)",
             y_label: y,
             log_x: true,
-            series: vec![
-                Series {
-                    label: ref_name,
-                    color: plots::REFERENCE,
-                    points: &c[0],
-                },
-                Series {
-                    label: name,
-                    color: plots::DESIGN,
-                    points: &c[1],
-                },
-            ],
+            series: versus((ref_name, &c[0]), (name, &c[1])),
             markers: markers.clone(),
             points: None,
             legend: if y.starts_with("dB") {
@@ -1046,18 +1051,7 @@ fn psd_figure(
             x_label: "frequency (Hz)",
             y_label: y,
             log_x: true,
-            series: vec![
-                Series {
-                    label: ref_name,
-                    color: plots::REFERENCE,
-                    points: &c[0],
-                },
-                Series {
-                    label: name,
-                    color: plots::DESIGN,
-                    points: &c[1],
-                },
-            ],
+            series: versus((ref_name, &c[0]), (name, &c[1])),
             markers: Vec::new(),
             points: None,
             legend: plotters::chart::SeriesLabelPosition::LowerLeft,
@@ -1107,18 +1101,7 @@ fn step_figure(
             x_label: "time (s)",
             y_label: y,
             log_x: false,
-            series: vec![
-                Series {
-                    label: ref_name,
-                    color: plots::REFERENCE,
-                    points: &a[k],
-                },
-                Series {
-                    label: name,
-                    color: plots::DESIGN,
-                    points: &b[k],
-                },
-            ],
+            series: versus((ref_name, &a[k]), (name, &b[k])),
             markers: Vec::new(),
             points: None,
             legend: plotters::chart::SeriesLabelPosition::LowerRight,
