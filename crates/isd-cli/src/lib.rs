@@ -477,12 +477,7 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
             if c.json { json(&doc) } else { doc.to_text() }
         }
         Command::Bode(b) => {
-            if let Some(o) = b
-                .outputs
-                .iter()
-                .enumerate()
-                .find_map(|(i, o)| b.outputs[..i].contains(o).then_some(o))
-            {
+            if let Some(o) = repeated(&b.outputs) {
                 return Err(usage(format!(
                     "--outputs: {} is listed twice",
                     isd_report::signal_name(*o)
@@ -553,12 +548,12 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
                 }
                 None => String::new(),
             };
-            if a.search.json {
-                note(&saved);
+            let printed = if a.search.json {
                 json(&doc)
             } else {
-                doc.to_text() + &saved
-            }
+                doc.to_text()
+            };
+            with_saved(printed, &saved, !a.search.json)
         }
         Command::Pareto(a) => {
             let [first, second] = a.objectives[..] else {
@@ -599,20 +594,15 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
                 }
                 None => String::new(),
             };
-            if !a.search.json && !a.csv {
-                return out
-                    .write_all((doc.to_text() + &saved).as_bytes())
-                    .map_err(stdout_failure);
-            }
-            note(&saved);
-            tabular(
+            let printed = tabular(
                 &doc,
                 a.search.json,
                 a.csv,
                 &doc.warnings,
                 |d| d.to_csv(),
                 |d| d.to_text(),
-            )
+            );
+            with_saved(printed, &saved, !a.search.json && !a.csv)
         }
         Command::Layouts(a) => {
             let doc = layouts(&a)?;
@@ -1001,12 +991,7 @@ fn sweep(a: &SweepArgs) -> Result<String, Failure> {
     let file = a.spec.display();
     let (index, design) = find_design(&model, &a.spec, &a.design)?;
     let (leaf, screw) = ball_screw(design, index, &a.spec, "--mass")?;
-    if let Some(m) = a
-        .measures
-        .iter()
-        .enumerate()
-        .find_map(|(i, m)| a.measures[..i].contains(m).then_some(m))
-    {
+    if let Some(m) = repeated(&a.measures) {
         return Err(usage(format!("--measures: {} is listed twice", m.name())));
     }
     let Some(points) = a.pitch.points.checked_mul(a.mass.points) else {
@@ -1186,12 +1171,24 @@ fn derived(
     }
 }
 
-/// What was written besides the document, on stderr when stdout holds data
-/// (nothing for an empty message).
-fn note(message: &str) {
-    if !message.is_empty() {
-        let _ = write!(std::io::stderr(), "isd: {message}");
+/// What a command prints, and `saved` (what it wrote besides): after it in
+/// a text for people, on stderr when stdout holds data (JSON, CSV).
+fn with_saved(printed: String, saved: &str, text: bool) -> String {
+    if text {
+        printed + saved
+    } else {
+        if !saved.is_empty() {
+            let _ = write!(std::io::stderr(), "isd: {saved}");
+        }
+        printed
     }
+}
+
+/// The first entry of `list` that an earlier one repeats.
+fn repeated<T: PartialEq>(list: &[T]) -> Option<&T> {
+    list.iter()
+        .enumerate()
+        .find_map(|(i, x)| list[..i].contains(x).then_some(x))
 }
 
 /// A warning on stderr; a stderr that cannot be written (`2> /dev/full`)

@@ -35,6 +35,20 @@ pub enum IntervalError {
     Order,
 }
 
+impl Interval {
+    /// Which end `v` sits on, to 1e-6 of the width: `Some(true)` the upper,
+    /// `Some(false)` the lower, `None` inside (or a fixed interval, `min == max`).
+    pub fn end_at(self, v: f64) -> Option<bool> {
+        let slack = 1e-6 * (self.max - self.min);
+        match () {
+            _ if self.max <= self.min => None,
+            _ if v >= self.max - slack => Some(true),
+            _ if v <= self.min + slack => Some(false),
+            _ => None,
+        }
+    }
+}
+
 impl std::fmt::Display for Interval {
     /// `MIN:MAX`, as it is parsed.
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -242,15 +256,7 @@ impl Study {
     /// The bounds the optimum of `r` sits on (to 1e-6 of the interval's
     /// width; a fixed interval, `min == max`, is never reported).
     pub fn at_bounds(&self, r: &StudyResult) -> Vec<AtBound> {
-        let at = |v: f64, i: Interval| {
-            let slack = 1e-6 * (i.max - i.min);
-            match () {
-                _ if i.max <= i.min => None,
-                _ if v >= i.max - slack => Some(true),
-                _ if v <= i.min + slack => Some(false),
-                _ => None,
-            }
-        };
+        let at = |v: f64, i: Interval| i.end_at(v);
         let values = r.optimum.design.elements();
         let mut found: Vec<AtBound> = self
             .elements

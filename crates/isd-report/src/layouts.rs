@@ -82,7 +82,7 @@ fn pair(i: isd_opt::Interval) -> [f64; 2] {
     [i.min, i.max]
 }
 
-/// The free elements of `o` at a bound of theirs (to 1e-6 of the width).
+/// The free elements of `o` at a bound of theirs ([`isd_opt::Interval::end_at`]).
 fn at_bounds(layout: &Layout, o: &Optimum) -> Vec<String> {
     let paths = o.design.leaf_paths();
     let values = o.design.elements();
@@ -90,12 +90,10 @@ fn at_bounds(layout: &Layout, o: &Optimum) -> Vec<String> {
         .free
         .iter()
         .filter_map(|&(leaf, i)| {
-            let v = values[leaf].1;
-            let slack = 1e-6 * (i.max - i.min);
-            let end = match () {
-                _ if v >= i.max - slack => "upper",
-                _ if v <= i.min + slack => "lower",
-                _ => return None,
+            let end = if i.end_at(values[leaf].1)? {
+                "upper"
+            } else {
+                "lower"
             };
             Some(format!("{} ({end})", paths[leaf]))
         })
