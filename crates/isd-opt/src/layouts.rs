@@ -179,7 +179,7 @@ impl Comparison {
                 std::iter::once((l, None)).chain((0..layouts.len()).map(move |k| (l, Some(k))))
             })
             .collect();
-        let mut answers: Vec<Result<Optimum, OptError>> = jobs
+        let answers: Vec<Result<Optimum, OptError>> = jobs
             .par_iter()
             .map(|&(l, k)| {
                 let level = levels[l];
@@ -217,27 +217,22 @@ impl Comparison {
                 }
             })
             .collect();
-        let mut out = Vec::with_capacity(levels.len());
-        for (l, &level) in levels.iter().enumerate().rev() {
-            let mut row: Vec<Result<Optimum, OptError>> =
-                answers.split_off(l * (layouts.len() + 1));
-            let passive = row.remove(0);
-            out.push(Level {
+        // In job order: per level, the reference, then every layout.
+        let mut answers = answers.into_iter();
+        levels
+            .iter()
+            .map(|&level| Level {
                 static_stiffness: level,
-                passive,
-                layouts: row
-                    .into_iter()
-                    .enumerate()
-                    .map(|(layout, optimum)| LayoutResult {
+                passive: answers.next().expect("one reference per level"),
+                layouts: (0..layouts.len())
+                    .map(|layout| LayoutResult {
                         layout,
                         static_stiffness: level,
-                        optimum,
+                        optimum: answers.next().expect("one answer per layout"),
                     })
                     .collect(),
-            });
-        }
-        out.reverse();
-        out
+            })
+            .collect()
     }
 }
 
