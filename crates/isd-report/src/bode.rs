@@ -144,38 +144,39 @@ pub struct Bode {
     wrapped: Vec<crate::Warning>,
 }
 
-/// Where each output has no magnitude or phase in one design (a
-/// transmission zero exactly on a grid frequency: −∞ dB, no phase).
+/// Where each output has no magnitude or phase in one design: `|H| = 0`
+/// (a transmission zero exactly on a grid frequency, or a gain below the
+/// floating-point range: −∞ dB, no phase), or a gain beyond it.
 #[derive(Default, Clone, Copy)]
 struct Zeros {
-    count: [usize; SIGNALS.len()],
-    first: [Option<f64>; SIGNALS.len()],
+    zero: stream::Gaps,
+    beyond: stream::Gaps,
 }
 
 impl Findings for Zeros {
     fn merge(&mut self, later: Self) {
-        for k in 0..self.count.len() {
-            self.count[k] += later.count[k];
-            self.first[k] = self.first[k].or(later.first[k]);
-        }
+        self.zero.merge(later.zero);
+        self.beyond.merge(later.beyond);
     }
 }
 
 impl Zeros {
     fn warnings(&self, design: &str, names: &[&str], out: &mut Vec<crate::Warning>) {
-        for (k, name) in names.iter().enumerate() {
-            let (n, Some(f)) = (self.count[k], self.first[k]) else {
-                continue;
-            };
-            let at = match n {
-                1 => format!("a transmission zero at {f} Hz"),
-                n => format!("transmission zeros at {n} grid frequencies, the first at {f} Hz"),
-            };
-            out.push(crate::Warning::about(
-                design,
-                format!("{name} has {at}: magnitude and phase are null there"),
-            ));
-        }
+        let then = "magnitude and phase are null there";
+        self.zero.warnings(
+            design,
+            names,
+            "has |H| = 0 (a transmission zero, or a gain below the floating-point range)",
+            then,
+            out,
+        );
+        self.beyond.warnings(
+            design,
+            names,
+            "has a gain beyond the floating-point range",
+            then,
+            out,
+        );
     }
 }
 
@@ -246,7 +247,7 @@ impl Bode {
         }
     }
 
-    /// Output `k` of `d` at `f` Hz: `None` at a transmission zero.
+    /// Output `k` of `d` at `f` Hz: `None` where `|H|` is 0 or not finite.
     #[inline]
     fn point(d: &Design, k: usize, f: f64, zeros: &mut Zeros) -> Option<Point> {
         let w = TAU * f;
@@ -262,8 +263,11 @@ impl Bode {
                 gain,
             })
         } else {
-            zeros.count[k] += 1;
-            zeros.first[k].get_or_insert(f);
+            if gain.norm_sqr() == 0.0 {
+                zeros.zero.add(k, f);
+            } else {
+                zeros.beyond.add(k, f);
+            }
             None
         }
     }

@@ -41,16 +41,6 @@ pub struct Psd {
     speed: f64,
 }
 
-/// Where a density overflows (a pole on the grid): none so far.
-#[derive(Default)]
-struct Overflow(Option<f64>);
-
-impl Findings for Overflow {
-    fn merge(&mut self, later: Self) {
-        self.0 = self.0.or(later.0);
-    }
-}
-
 /// The CSV header.
 pub fn psd_csv_header() -> String {
     let names: Vec<&str> = COLUMNS.iter().map(|c| c.0).collect();
@@ -87,23 +77,20 @@ impl Psd {
 
     /// Column `k` of `d` at `f` Hz: `None` where it is not a finite number.
     #[inline]
-    fn density(&self, d: &Design, k: usize, f: f64, over: &mut Overflow) -> Option<f64> {
+    fn density(&self, d: &Design, k: usize, f: f64, over: &mut stream::Gaps) -> Option<f64> {
         let v = self.factor * d.tfs[k].eval_jw(TAU * f).norm_sqr();
         if v.is_finite() {
             Some(v)
         } else {
-            over.0.get_or_insert(f);
+            over.add(k, f);
             None
         }
     }
 
-    fn warn(&self, d: &Design, over: Overflow, out: &mut Vec<crate::Warning>) {
-        if let Some(f) = over.0 {
-            out.push(crate::Warning::about(
-                &d.name,
-                format!("a density is not finite at {f} Hz (a pole on the grid, or beyond the floating-point range): it is empty or null there"),
-            ));
-        }
+    fn warn(&self, d: &Design, over: stream::Gaps, out: &mut Vec<crate::Warning>) {
+        let names = COLUMNS.map(|c| c.0);
+        let what = "is not finite (a pole on the grid, or beyond the floating-point range)";
+        over.warnings(&d.name, &names, what, "it is empty or null there", out);
     }
 }
 
@@ -168,7 +155,7 @@ impl stream::Streamed for Psd {
             head.push_str(",\n     \"frequency_hz\": [");
             w.write_all(head.as_bytes())?;
             stream::json_numbers(w, self.grid.len(), |i, _: &mut ()| Some(at.at(i)))?;
-            let mut over = Overflow::default();
+            let mut over = stream::Gaps::default();
             for (k, (name, _)) in COLUMNS.iter().enumerate() {
                 write!(w, "],\n     \"{name}\": [")?;
                 over.merge(stream::json_numbers(w, self.grid.len(), |i, over| {

@@ -23,6 +23,57 @@ impl Findings for () {
     fn merge(&mut self, _: ()) {}
 }
 
+/// Per column, the grid frequencies where a value is missing: how many and
+/// the first, so that one warning per column says where, whatever the grid.
+#[derive(Clone, Copy, Default)]
+pub struct Gaps {
+    count: [usize; 8],
+    first: [Option<f64>; 8],
+}
+
+impl Gaps {
+    /// Column `k` has no value at `f` Hz.
+    pub fn add(&mut self, k: usize, f: f64) {
+        self.count[k] += 1;
+        self.first[k].get_or_insert(f);
+    }
+
+    /// One warning per column with gaps, `what` saying what happened there
+    /// (`"has |H| = 0"`): "`name` what at f Hz" or "at n grid frequencies,
+    /// the first at f Hz", and `then`.
+    pub fn warnings(
+        &self,
+        design: &str,
+        names: &[&str],
+        what: &str,
+        then: &str,
+        out: &mut Vec<crate::Warning>,
+    ) {
+        for (k, name) in names.iter().enumerate() {
+            let (n, Some(f)) = (self.count[k], self.first[k]) else {
+                continue;
+            };
+            let at = match n {
+                1 => format!("at {f} Hz"),
+                n => format!("at {n} grid frequencies, the first at {f} Hz"),
+            };
+            out.push(crate::Warning::about(
+                design,
+                format!("{name} {what} {at}: {then}"),
+            ));
+        }
+    }
+}
+
+impl Findings for Gaps {
+    fn merge(&mut self, later: Self) {
+        for k in 0..self.count.len() {
+            self.count[k] += later.count[k];
+            self.first[k] = self.first[k].or(later.first[k]);
+        }
+    }
+}
+
 /// A sink for [`rows`] that writes each block's text to `w`.
 pub fn to(w: &mut dyn std::io::Write) -> impl FnMut(&[String], usize) -> std::io::Result<()> + '_ {
     |text, _| text.iter().try_for_each(|t| w.write_all(t.as_bytes()))
