@@ -339,10 +339,9 @@ struct BodeArgs {
 }
 
 fn parse_signal(s: &str) -> Result<isd_tf::Output, String> {
-    isd_report::signal(s.trim()).ok_or_else(|| {
-        let names: Vec<&str> = isd_report::SIGNALS.iter().map(|s| s.1).collect();
-        format!("{s:?} is not an output (one of {})", names.join(", "))
-    })
+    s.trim()
+        .parse()
+        .map_err(|e: isd_tf::UnknownOutput| e.to_string())
 }
 
 /// The frequencies of `bode` and `psd`.
@@ -478,10 +477,7 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
         }
         Command::Bode(b) => {
             if let Some(o) = repeated(&b.outputs) {
-                return Err(usage(format!(
-                    "--outputs: {} is listed twice",
-                    isd_report::signal_name(*o)
-                )));
+                return Err(usage(format!("--outputs: {} is listed twice", o.name())));
             }
             let options = isd_report::BodeOptions {
                 outputs: b.outputs.clone(),

@@ -16,6 +16,13 @@
 //!   `b = (2π/p)²·I_f(m, r)` through the measures compiled as rational
 //!   functions of `b` ([`isd_tf::RmsFunctions`]), one point at a time
 //!   (isd-report formats and writes them in parallel blocks).
+//! - [`Layout`] and [`Comparison`] — every layout of a spec, certified at
+//!   each static stiffness against the best spring–damper.
+//! - [`paper`] — a paper's claims checked in the model: the readings of a
+//!   step response, the nominal inertance, the claims about one design
+//!   against each other, and where along the pitch sweep a measure returns
+//!   to the reference (roots of exact rationals, bisection of the peak).
+//!   Numbers only; isd-report words them.
 #![deny(missing_docs)]
 
 use isd_tf::{
@@ -28,6 +35,7 @@ mod bernstein;
 mod branch;
 mod layouts;
 mod optimise;
+pub mod paper;
 mod study;
 
 pub use layouts::{Comparison, KindBounds, Layout, LayoutResult, Level};

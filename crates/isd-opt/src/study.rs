@@ -253,6 +253,47 @@ pub struct StudyResult {
 }
 
 impl Study {
+    /// The study a spec's `report.optimise` asks for: its design's inerter
+    /// free (as an inertance, or as a pitch and flywheel mass on the
+    /// design's flywheel), the other elements as designed, one objective.
+    pub fn of_report(model: &isd_spec::Model, o: &isd_spec::ReportOptimise) -> Self {
+        let design = &model.designs[o.design];
+        let bounds = match o.bounds {
+            isd_spec::OptimiseBounds::Inertance(min, max) => {
+                InerterBounds::Inertance(Interval { min, max })
+            }
+            isd_spec::OptimiseBounds::BallScrew {
+                pitch,
+                flywheel_mass,
+                flywheel: f,
+            } => InerterBounds::BallScrew {
+                screw: BallScrew {
+                    radius: f.radius,
+                    shape: f.shape,
+                },
+                pitch: Interval {
+                    min: pitch.0,
+                    max: pitch.1,
+                },
+                mass: Interval {
+                    min: flywheel_mass.0,
+                    max: flywheel_mass.1,
+                },
+            },
+        };
+        Self {
+            vehicle: model.vehicle_for(design),
+            base: design.network(),
+            road: model.road,
+            objective: vec![(o.objective, 1.0)],
+            elements: Vec::new(),
+            inerter: Some((isd_tf::ParallelIsd::INERTER, bounds)),
+            constraints: Vec::new(),
+            reference: None,
+            options: Options::default(),
+        }
+    }
+
     /// The bounds the optimum of `r` sits on (to 1e-6 of the interval's
     /// width; a fixed interval, `min == max`, is never reported).
     pub fn at_bounds(&self, r: &StudyResult) -> Vec<AtBound> {

@@ -90,7 +90,7 @@ impl Points<'_> {
 /// What `bode` reports: which outputs, and how the phase and the gain.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct BodeOptions {
-    /// The outputs, in column order (by default all six of [`SIGNALS`]).
+    /// The outputs, in column order (by default all six, [`Output::ALL`]).
     pub outputs: Vec<Output>,
     /// Phase in (−180°, 180°] at every frequency, as `atan2` gives it,
     /// instead of continuous along frequency.
@@ -102,25 +102,12 @@ pub struct BodeOptions {
 impl Default for BodeOptions {
     fn default() -> Self {
         Self {
-            outputs: SIGNALS.map(|s| s.0).to_vec(),
+            outputs: Output::ALL.to_vec(),
             wrap_phase: false,
             complex: false,
         }
     }
 }
-
-/// The name of an output in the columns and keys of `bode`, `psd` and
-/// `step --samples`.
-pub fn signal_name(o: Output) -> &'static str {
-    SIGNALS.iter().find(|s| s.0 == o).map_or("", |s| s.1)
-}
-
-/// The output named `name` ([`signal_name`]).
-pub fn signal(name: &str) -> Option<Output> {
-    SIGNALS.iter().find(|s| s.1 == name).map(|s| s.0)
-}
-
-use crate::step::SIGNALS;
 
 /// One design's transfer functions and continuous phases, in column order.
 struct Design {
@@ -194,7 +181,7 @@ struct Point {
 /// The CSV header for these options.
 pub fn bode_csv_header(options: &BodeOptions) -> String {
     let mut s = String::from("design,frequency_hz");
-    for name in options.outputs.iter().map(|&o| signal_name(o)) {
+    for name in options.outputs.iter().map(|&o| o.name()) {
         s += &format!(",{name}_magnitude_db,{name}_phase_deg");
         if options.complex {
             s += &format!(",{name}_real,{name}_imag");
@@ -206,7 +193,7 @@ pub fn bode_csv_header(options: &BodeOptions) -> String {
 impl Bode {
     /// The transfer functions of every design, on `grid`.
     pub fn new(model: &Model, grid: FrequencyGrid, options: BodeOptions) -> Self {
-        let first = (!grid.is_empty()).then(|| TAU * grid.points().at(0));
+        let first = (!grid.is_empty()).then(|| grid.points().at(0));
         let mut wrapped = Vec::new();
         let designs = model
             .quarter_cars()
@@ -216,10 +203,9 @@ impl Bode {
                     .iter()
                     .zip(&options.outputs)
                     .map(|(tf, &o)| {
-                        let name = signal_name(o);
-                        let w = first.filter(|_| !options.wrap_phase)?;
-                        let at = BodePoint::from_gain(tf.eval_jw(w)).phase_deg;
-                        let phase = ContinuousPhase::new(tf).map(|p| p.anchored(w, if at.is_finite() { at } else { 0.0 }));
+                        let name = o.name();
+                        let f0 = first.filter(|_| !options.wrap_phase)?;
+                        let phase = tf.phase_from(f0);
                         if phase.is_none() {
                             wrapped.push(crate::Warning::about(
                                 &d.name,
@@ -241,7 +227,7 @@ impl Bode {
             spec: model.name.clone(),
             designs,
             grid,
-            names: options.outputs.iter().map(|&o| signal_name(o)).collect(),
+            names: options.outputs.iter().map(|&o| o.name()).collect(),
             options,
             wrapped,
         }

@@ -21,20 +21,20 @@ pub mod stream;
 mod sweep;
 mod tf;
 
-pub use bode::{Bode, BodeOptions, FrequencyGrid, bode_csv_header, signal, signal_name};
+pub use bode::{Bode, BodeOptions, FrequencyGrid, bode_csv_header};
 pub use layouts::{BoundsDoc, LayoutDoc, LayoutsDoc, LevelDoc, layouts};
 pub use norms::{HinfDoc, NormsDesign, NormsDoc, norms};
 pub use optimise::{
     CatalogueDoc, ConstraintDoc, InfeasibleDoc, LimitDoc, OptimalDesign, OptimiseDoc, ParetoDoc,
     ParetoPointDoc, SolverDoc, infeasible, optimise, pareto, pareto_infeasible,
 };
-pub use paper::{ClaimDoc, ConsistencyDoc, CrossingDoc, NominalDoc, PitchPenaltyDoc};
+pub use paper::{ClaimDoc, CrossingDoc, NominalDoc, PitchPenaltyDoc};
 pub use psd::{Psd, psd_csv_header};
 pub use review::{
     PeakValued, PlotDoc, Report, ReviewDesign, ReviewDoc, ReviewedDoc, RoadValues, StepValues,
     SummaryDoc, SuspensionDoc, Valued, report,
 };
-pub use step::{SIGNALS, StepDesign, StepDoc, StepSamples, step, step_samples_header};
+pub use step::{StepDesign, StepDoc, StepSamples, step, step_samples_header};
 pub use sweep::SweepFormat;
 pub use tf::{ModeDoc, ModesDoc, TfDesign, TfDoc, TfPair, tf};
 

@@ -2,6 +2,13 @@
 //! magnitude and phase, step responses, and measures against pitch and
 //! flywheel mass. Every figure is a pure function of its data, so the
 //! files are reproducible byte for byte.
+//!
+//! plotters' SVG backend places everything on integer pixels, which makes
+//! curves visibly stepped; figures are therefore drawn [`SUPERSAMPLE`] times
+//! larger and shown at their nominal size through the SVG `viewBox`. The
+//! legend sits in a strip beside each panel, never over the data; decade
+//! axes are labelled at the decades (0.1, 1, 10, 100), every tick label in
+//! its shortest form.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -29,12 +36,21 @@ pub struct Panel<'a> {
     pub log_x: bool,
     /// The curves.
     pub series: Vec<Series<'a>>,
-    /// Vertical lines `(x, label)`.
-    pub markers: Vec<(f64, String)>,
+    /// Vertical lines, labelled in the legend.
+    pub markers: Vec<Marker>,
     /// Marked points `(x, y)` with a legend label.
     pub points: Option<(&'a str, Vec<(f64, f64)>)>,
-    /// Where the legend goes (where the curves are not).
-    pub legend: SeriesLabelPosition,
+}
+
+/// A vertical line at `x`, named in the legend.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Marker {
+    /// Where.
+    pub x: f64,
+    /// What it marks: `passive: body 1.51 Hz`.
+    pub label: String,
+    /// Its colour.
+    pub color: RGBColor,
 }
 
 /// Colour of the reference (passive) design.
@@ -47,7 +63,8 @@ pub const OTHERS: [RGBColor; 3] = [
     RGBColor(44, 160, 44),
     RGBColor(148, 103, 189),
 ];
-/// The `k`-th colour of a figure with many curves (ten, then again).
+/// The `k`-th colour of a figure with many curves (ten, then again; no
+/// grey, which is the reference's).
 pub fn palette(k: usize) -> RGBColor {
     const TEN: [RGBColor; 10] = [
         RGBColor(31, 119, 180),
@@ -57,14 +74,16 @@ pub fn palette(k: usize) -> RGBColor {
         RGBColor(148, 103, 189),
         RGBColor(140, 86, 75),
         RGBColor(227, 119, 194),
-        RGBColor(127, 127, 127),
+        RGBColor(0, 0, 0),
         RGBColor(188, 189, 34),
         RGBColor(23, 190, 207),
     ];
     TEN[k % TEN.len()]
 }
 
-const MARKER: RGBColor = RGBColor(230, 120, 20);
+/// Colour of the markers of the design under review (the reference's are
+/// drawn in [`REFERENCE`]).
+pub const MARKER: RGBColor = RGBColor(230, 120, 20);
 const PAPER: RGBColor = RGBColor(0, 0, 0);
 
 type Failure = String;
@@ -95,17 +114,121 @@ fn bounds(panel: &Panel) -> Option<((f64, f64), (f64, f64))> {
     Some(((x0, x1), (y0 - pad, y1 + pad)))
 }
 
+/// Drawing units per displayed pixel.
+const SUPERSAMPLE: u32 = 4;
+
+/// `n` displayed pixels in drawing units.
+const fn px(n: u32) -> u32 {
+    n * SUPERSAMPLE
+}
+
+/// Width of the legend strip right of each panel (displayed pixels).
+const LEGEND_WIDTH: u32 = 190;
+
+/// A tick label in its shortest form at ten significant digits: `0.1`,
+/// `10`, `-50`, `2.5e-5` (never `10.0` or `0.30000000000000004`).
+fn tick(v: f64) -> String {
+    let v: f64 = format!("{v:.9e}").parse().unwrap_or(v);
+    crate::num(if v == 0.0 { 0.0 } else { v })
+}
+
+/// The powers of ten within `[lo, hi]`, as key points of a decade axis; a
+/// range within one decade gets its ends.
+fn decades(lo: f64, hi: f64) -> Vec<f64> {
+    let (a, b) = (lo.log10().ceil() as i32, hi.log10().floor() as i32);
+    if a > b {
+        return vec![lo, hi];
+    }
+    (a..=b)
+        .map(|k| format!("1e{k}").parse().unwrap_or(0.0))
+        .collect()
+}
+
+/// The legend of `panel` in the strip `area`: one entry per curve, then
+/// the marked points; entries past the strip's height are counted, not drawn.
+fn draw_legend(area: &DrawingArea<SVGBackend, Shift>, panel: &Panel) -> Result<(), Failure> {
+    let e = |e: DrawingAreaErrorKind<_>| e.to_string();
+    let font = ("sans-serif", px(12)).into_font();
+    let top = px(44) as i32;
+    let step = px(18) as i32;
+    let room = ((area.dim_in_pixel().1 as i32 - top) / step).max(1) as usize;
+    /// How an entry is shown beside its label.
+    enum Key {
+        Line(RGBColor),
+        Point,
+        Marker(RGBColor),
+        None,
+    }
+    let mut entries: Vec<(String, Key)> = panel
+        .series
+        .iter()
+        .map(|s| (s.label.to_string(), Key::Line(s.color)))
+        .chain(panel.points.iter().map(|p| (p.0.to_string(), Key::Point)))
+        .chain(
+            panel
+                .markers
+                .iter()
+                .map(|m| (m.label.clone(), Key::Marker(m.color))),
+        )
+        .collect();
+    if entries.len() > room {
+        let more = entries.len() - (room - 1);
+        entries.truncate(room - 1);
+        entries.push((format!("… and {more} more"), Key::None));
+    }
+    for (k, (label, key)) in entries.iter().enumerate() {
+        let y = top + step * k as i32;
+        let x = px(4) as i32;
+        match key {
+            Key::Line(c) => area
+                .draw(&PathElement::new(
+                    vec![(x, y), (x + px(18) as i32, y)],
+                    c.stroke_width(px(2)),
+                ))
+                .map_err(e)?,
+            Key::Point => area
+                .draw(&Circle::new((x + px(9) as i32, y), px(4), PAPER.filled()))
+                .map_err(e)?,
+            Key::Marker(c) => area
+                .draw(&PathElement::new(
+                    vec![
+                        (x + px(9) as i32, y - px(7) as i32),
+                        (x + px(9) as i32, y + px(7) as i32),
+                    ],
+                    c.stroke_width(SUPERSAMPLE),
+                ))
+                .map_err(e)?,
+            Key::None => {}
+        }
+        let shown: String = if label.chars().count() > 29 {
+            label.chars().take(28).chain(['…']).collect()
+        } else {
+            label.clone()
+        };
+        area.draw(&Text::new(
+            shown,
+            (x + px(24) as i32, y - px(6) as i32),
+            font.clone(),
+        ))
+        .map_err(e)?;
+    }
+    Ok(())
+}
+
 fn draw_panel(area: &DrawingArea<SVGBackend, Shift>, panel: &Panel) -> Result<(), Failure> {
     let e = |e: DrawingAreaErrorKind<_>| e.to_string();
     let Some(((x0, x1), (y0, y1))) = bounds(panel) else {
         return Ok(());
     };
-    let mut builder = ChartBuilder::on(area);
+    let width = area.dim_in_pixel().0;
+    let (plot, legend) = area.split_horizontally(width.saturating_sub(px(LEGEND_WIDTH)));
+    draw_legend(&legend, panel)?;
+    let mut builder = ChartBuilder::on(&plot);
     builder
-        .margin(12)
-        .caption(panel.title, ("sans-serif", 16))
-        .x_label_area_size(38)
-        .y_label_area_size(62);
+        .margin(px(12))
+        .caption(panel.title, ("sans-serif", px(16)))
+        .x_label_area_size(px(38))
+        .y_label_area_size(px(62));
     macro_rules! body {
         ($chart:expr) => {{
             let mut chart = $chart;
@@ -114,62 +237,37 @@ fn draw_panel(area: &DrawingArea<SVGBackend, Shift>, panel: &Panel) -> Result<()
                 .x_desc(panel.x_label)
                 .y_desc(panel.y_label)
                 .light_line_style(RGBColor(240, 240, 240))
+                .bold_line_style(RGBColor(215, 215, 215).stroke_width(SUPERSAMPLE))
+                .axis_style(BLACK.stroke_width(SUPERSAMPLE))
+                .set_all_tick_mark_size(px(5))
                 .max_light_lines(1)
-                .label_style(("sans-serif", 12))
+                .x_label_formatter(&|x| tick(*x))
+                .y_label_formatter(&|y| tick(*y))
+                .label_style(("sans-serif", px(12)))
                 .draw()
                 .map_err(e)?;
-            for (k, (x, label)) in panel.markers.iter().enumerate() {
-                // Labels stacked down from the top, so that close markers stay legible.
-                let at = y1 - (y1 - y0) * 0.055 * k as f64;
+            for m in &panel.markers {
                 chart
                     .draw_series(std::iter::once(PathElement::new(
-                        vec![(*x, y0), (*x, y1)],
-                        MARKER.stroke_width(1),
-                    )))
-                    .map_err(e)?;
-                chart
-                    .draw_series(std::iter::once(Text::new(
-                        format!(" {label}"),
-                        (*x, at),
-                        ("sans-serif", 11).into_font().color(&MARKER),
+                        vec![(m.x, y0), (m.x, y1)],
+                        m.color.stroke_width(SUPERSAMPLE),
                     )))
                     .map_err(e)?;
             }
             for s in &panel.series {
-                let color = s.color;
                 chart
                     .draw_series(LineSeries::new(
                         s.points
                             .iter()
                             .copied()
                             .filter(|(x, y)| x.is_finite() && y.is_finite()),
-                        color.stroke_width(2),
+                        s.color.stroke_width(px(2)),
                     ))
-                    .map_err(e)?
-                    .label(s.label)
-                    .legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
-                    });
+                    .map_err(e)?;
             }
-            if let Some((label, pts)) = &panel.points {
-                chart
-                    .draw_series(pts.iter().map(|&p| Circle::new(p, 4, PAPER.filled())))
-                    .map_err(e)?
-                    .label(*label)
-                    .legend(|(x, y)| Circle::new((x + 9, y), 4, PAPER.filled()));
-            }
-            chart
-                .configure_series_labels()
-                .position(panel.legend.clone())
-                .background_style(WHITE.mix(0.6))
-                .border_style(RGBColor(200, 200, 200))
-                .label_font(("sans-serif", 12))
-                .draw()
-                .map_err(e)?;
-            // The marked points again, over the legend box, so none is hidden.
             if let Some((_, pts)) = &panel.points {
                 chart
-                    .draw_series(pts.iter().map(|&p| Circle::new(p, 4, PAPER.filled())))
+                    .draw_series(pts.iter().map(|&p| Circle::new(p, px(4), PAPER.filled())))
                     .map_err(e)?;
             }
         }};
@@ -177,7 +275,10 @@ fn draw_panel(area: &DrawingArea<SVGBackend, Shift>, panel: &Panel) -> Result<()
     if panel.log_x {
         body!(
             builder
-                .build_cartesian_2d((x0..x1).log_scale(), y0..y1)
+                .build_cartesian_2d(
+                    (x0..x1).log_scale().with_key_points(decades(x0, x1)),
+                    y0..y1
+                )
                 .map_err(e)?
         );
     } else {
@@ -223,8 +324,8 @@ fn data(panels: &[Panel]) -> String {
                 row(label, x, Some(y));
             }
         }
-        for (x, label) in &p.markers {
-            row(&format!("marker: {label}"), *x, None);
+        for m in &p.markers {
+            row(&format!("marker: {}", m.label), m.x, None);
         }
     }
     s
@@ -234,19 +335,51 @@ fn data(panels: &[Panel]) -> String {
 /// the CSV of what it plots.
 pub fn figure(title: &str, rows: usize, cols: usize, panels: &[Panel]) -> Result<Figure, Failure> {
     let mut svg = String::new();
+    let size = ((520 + LEGEND_WIDTH) * cols as u32, 330 * rows as u32 + 40);
     {
-        let size = (520 * cols as u32, 330 * rows as u32 + 40);
-        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+        let root = SVGBackend::with_string(&mut svg, (px(size.0), px(size.1))).into_drawing_area();
         let e = |e: DrawingAreaErrorKind<_>| e.to_string();
         root.fill(&WHITE).map_err(e)?;
-        let body = root.titled(title, ("sans-serif", 20)).map_err(e)?;
+        let body = root.titled(title, ("sans-serif", px(20))).map_err(e)?;
         for (area, panel) in body.split_evenly((rows, cols)).iter().zip(panels) {
             draw_panel(area, panel)?;
         }
         root.present().map_err(e)?;
     }
+    // Shown at the nominal size: the drawing's viewBox stays as drawn.
+    let drawn = format!("width=\"{}\" height=\"{}\"", px(size.0), px(size.1));
+    let shown = format!("width=\"{}\" height=\"{}\"", size.0, size.1);
+    let svg = svg.replacen(&drawn, &shown, 1);
     Ok(Figure {
         svg,
         csv: data(panels),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tick_labels_are_short() {
+        for (v, shown) in [
+            (0.1, "0.1"),
+            (1.0, "1"),
+            (10.0, "10"),
+            (100.0, "100"),
+            (-50.0, "-50"),
+            (0.1 + 0.2, "0.3"),
+            (-0.0, "0"),
+            (2.5e-5, "2.5e-5"),
+        ] {
+            assert_eq!(tick(v), shown);
+        }
+    }
+
+    #[test]
+    fn decade_axes_are_labelled_at_every_decade() {
+        assert_eq!(decades(0.1, 100.0), vec![0.1, 1.0, 10.0, 100.0]);
+        assert_eq!(decades(0.1 * (1.0 + 1e-15), 99.0), vec![1.0, 10.0]);
+        assert_eq!(decades(2.0, 5.0), vec![2.0, 5.0]);
+    }
 }

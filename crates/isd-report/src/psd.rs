@@ -4,23 +4,22 @@
 
 use crate::bode::FrequencyGrid;
 use crate::number;
-use crate::step::SIGNALS;
 use crate::stream::{self, Findings};
 use isd_spec::Model;
-use isd_tf::{Measure, Tf};
-use std::f64::consts::{PI, TAU};
+use isd_tf::{Measure, Output, Tf};
+use std::f64::consts::TAU;
 use std::io::{self, Write};
 
-/// The spectra, in column order: the six outputs ([`SIGNALS`]) and the
+/// The spectra, in column order: the six outputs ([`Output::ALL`]) and the
 /// Wk-weighted body acceleration, with the unit of each density.
 const COLUMNS: [(&str, &str); 7] = [
-    (SIGNALS[0].1, "m²/Hz"),
-    (SIGNALS[1].1, "(m/s²)²/Hz"),
-    (SIGNALS[2].1, "m²/Hz"),
-    (SIGNALS[3].1, "(m/s²)²/Hz"),
-    (SIGNALS[4].1, "m²/Hz"),
-    (SIGNALS[5].1, "N²/Hz"),
-    ("comfort_iso2631", "(m/s²)²/Hz"),
+    (Output::ALL[0].name(), Output::ALL[0].density_unit()),
+    (Output::ALL[1].name(), Output::ALL[1].density_unit()),
+    (Output::ALL[2].name(), Output::ALL[2].density_unit()),
+    (Output::ALL[3].name(), Output::ALL[3].density_unit()),
+    (Output::ALL[4].name(), Output::ALL[4].density_unit()),
+    (Output::ALL[5].name(), Output::ALL[5].density_unit()),
+    (Measure::ComfortIso2631.name(), "(m/s²)²/Hz"),
 ];
 
 /// One design's transfer functions from road velocity, in column order.
@@ -53,10 +52,7 @@ impl Psd {
         let designs = model
             .quarter_cars()
             .map(|(d, car)| {
-                let mut tfs: Vec<Tf> = SIGNALS
-                    .iter()
-                    .map(|&(o, _, _)| car.velocity_tf(o))
-                    .collect();
+                let mut tfs: Vec<Tf> = Output::ALL.iter().map(|&o| car.velocity_tf(o)).collect();
                 tfs.push(car.measure_tf(Measure::ComfortIso2631));
                 Design {
                     name: d.name.clone(),
@@ -69,7 +65,7 @@ impl Psd {
             spec: model.name.clone(),
             designs,
             grid,
-            factor: 8.0 * PI * PI * road.roughness * road.speed,
+            factor: road.velocity_density(),
             roughness: road.roughness,
             speed: road.speed,
         }

@@ -3,13 +3,14 @@
 //! it, so nothing in the markdown is typed by hand.
 
 use crate::norms::HinfDoc;
-use crate::paper::{
-    self, ClaimDoc, ConsistencyDoc, Curve, NominalDoc, PitchPenaltyDoc, PitchSweep, Readings,
-};
-use crate::plots::{self, Panel, Series};
+use crate::paper::{ClaimDoc, NominalDoc, PitchPenaltyDoc};
+use crate::plots::{self, Marker, Panel, Series};
 use crate::{DesignInfo, ModesDoc, OptimiseDoc, Warning};
+use isd_opt::paper::{
+    self as check, Consistency, Curve, MassSweep, NominalCheck, PitchSweep, Readings, SweepCurves,
+};
 use isd_spec::{Design, Model, Paper};
-use isd_tf::{Measure, Output, QuarterCar, StepInput, ball_screw_inertance};
+use isd_tf::{Measure, Output, QuarterCar, StepInput};
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -48,7 +49,7 @@ pub struct ReviewDesign {
     /// r.m.s. measures on the spec's road: comfort, tyre_load, travel, comfort_iso2631.
     pub rms: BTreeMap<Measure, Valued>,
     /// Step-response peaks (the model as written).
-    pub step: BTreeMap<&'static str, PeakValued>,
+    pub step: BTreeMap<Output, PeakValued>,
     /// H∞ peak of each output per unit road displacement.
     pub hinf: BTreeMap<&'static str, HinfDoc>,
 }
@@ -112,7 +113,7 @@ pub struct ReviewDoc {
     /// Its claims, each checked.
     pub claims: Vec<ClaimDoc>,
     /// Claims about designs with the same dynamics, which must agree.
-    pub paper_consistency: Vec<ConsistencyDoc>,
+    pub paper_consistency: Vec<Consistency>,
     /// The paper's nominal inertance against its stated ball screw.
     pub nominal: Option<NominalDoc>,
     /// Where the body acceleration returns to the passive value along the pitch sweep.
@@ -340,8 +341,6 @@ pub struct Report {
     pub files: Vec<(String, String)>,
 }
 
-const STEP_NAMES: [&str; 4] = paper::QUANTITIES;
-
 /// Text from the spec (names, and messages that quote them) made safe for
 /// markdown: no table cell, line, link or HTML tag can be opened by it.
 fn md(text: &str) -> String {
@@ -458,7 +457,7 @@ pub fn report(model: &Model) -> Report {
         ]
     };
     let pct = |x: Option<f64>, x0: Option<f64>| match (x, x0) {
-        (Some(x), Some(x0)) if x0 > 0.0 => Some(paper::change(x, x0)),
+        (Some(x), Some(x0)) if x0 > 0.0 => Some(check::change(x, x0)),
         _ => None,
     };
     let designs: Vec<ReviewDesign> = (0..model.designs.len())
@@ -484,12 +483,12 @@ pub fn report(model: &Model) -> Report {
                         )
                     })
                     .collect(),
-                step: STEP_NAMES
+                step: isd_tf::PEAK_OUTPUTS
                     .into_iter()
                     .enumerate()
-                    .map(|(k, name)| {
+                    .map(|(k, o)| {
                         (
-                            name,
+                            o,
                             PeakValued {
                                 value: step[k].0,
                                 time: step[k].1,
@@ -505,23 +504,7 @@ pub fn report(model: &Model) -> Report {
 
     let optimum = model.report.optimise.as_ref().and_then(|o| {
         let design = &model.designs[o.design];
-        let study = isd_opt::Study {
-            vehicle: model.vehicle_for(design),
-            base: design.network(),
-            road: model.road,
-            objective: vec![(o.objective, 1.0)],
-            elements: Vec::new(),
-            inerter: Some((
-                isd_tf::ParallelIsd::INERTER,
-                isd_opt::InerterBounds::Inertance(isd_opt::Interval {
-                    min: o.inertance.0,
-                    max: o.inertance.1,
-                }),
-            )),
-            constraints: Vec::new(),
-            reference: None,
-            options: isd_opt::Options::default(),
-        };
+        let study = isd_opt::Study::of_report(model, o);
         match study.run() {
             Ok(result) => Some(crate::optimise(&result)),
             Err(e) => {
@@ -544,20 +527,22 @@ pub fn report(model: &Model) -> Report {
                 .quarter_cars()
                 .map(|(_, car)| Readings::of(&car, &model.step))
                 .collect();
-            let claims = paper::claims(model, p, k, &readings);
-            let consistency = paper::consistency(model, p, &claims);
+            let checked = check::claims(model, p, k, &readings);
+            let consistency = check::consistency(model, p, &checked);
             // Only where the paper claims a crossing, at its pitches.
             let penalty = p.pitch_penalty.and_then(|claim| {
                 PitchSweep::new(model, p)
-                    .and_then(|s| paper::pitch_penalty(&s, &model.designs[k], claim))
+                    .and_then(|s| check::pitch_penalty(&s, &model.designs[k], claim))
+                    .map(PitchPenaltyDoc::of)
             });
-            (claims, consistency, p.nominal.map(paper::nominal), penalty)
+            let claims = checked.into_iter().map(ClaimDoc::of).collect();
+            (claims, consistency, nominal(p), penalty)
         }
         (Some(p), None) => {
             warnings.push(Warning::general(
                 "the paper's claims need a reference design (report.reference)".into(),
             ));
-            (Vec::new(), Vec::new(), p.nominal.map(paper::nominal), None)
+            (Vec::new(), Vec::new(), nominal(p), None)
         }
         _ => (Vec::new(), Vec::new(), None, None),
     };
@@ -569,6 +554,8 @@ pub fn report(model: &Model) -> Report {
         "report.json",
         "pitch-sweep.svg",
         "mass-sweep.svg",
+        "bode-all.svg",
+        "step-all.svg",
     ] {
         names.reserve(fixed);
     }
@@ -585,19 +572,45 @@ pub fn report(model: &Model) -> Report {
         }
         Err(e) => warnings.push(Warning::general(format!("figure {file} not drawn: {e}"))),
     };
+    let cars: Vec<(&Design, QuarterCar)> = model.quarter_cars().collect();
+    if cars.len() > 1 {
+        let all: Vec<(&str, &QuarterCar)> =
+            cars.iter().map(|(d, car)| (d.name.as_str(), car)).collect();
+        let title = format!("Frequency response of every design ({})", model.name);
+        add(
+            "bode-all.svg".into(),
+            title.clone(),
+            bode_figure(&title, &all, reference, &[], false),
+            &mut warnings,
+        );
+        let title = format!(
+            "Step response of every design ({} m road step)",
+            crate::num(model.step.height)
+        );
+        add(
+            "step-all.svg".into(),
+            title.clone(),
+            step_figure(&title, &all, reference, &model.step),
+            &mut warnings,
+        );
+    }
     if let Some(k) = reference {
-        let cars: Vec<(&Design, QuarterCar)> = model.quarter_cars().collect();
         for (i, (d, car)) in cars.iter().enumerate() {
             if i == k {
                 continue;
             }
             let reference = (model.designs[k].name.as_str(), &cars[k].1);
-            let modes = designs[i].modes.as_ref();
+            let pair = [reference, (d.name.as_str(), car)];
+            let markers = [
+                mode_markers(reference.0, designs[k].modes.as_ref(), plots::REFERENCE),
+                mode_markers(&d.name, designs[i].modes.as_ref(), plots::MARKER),
+            ]
+            .concat();
             let title = format!("Frequency response: {} against {}", d.name, reference.0);
             add(
                 names.figure("bode", &d.name),
                 title.clone(),
-                bode_figure(&title, reference, (&d.name, car), modes),
+                bode_figure(&title, &pair, Some(0), &markers, true),
                 &mut warnings,
             );
             let title = format!(
@@ -610,17 +623,19 @@ pub fn report(model: &Model) -> Report {
             add(
                 names.figure("psd", &d.name),
                 title.clone(),
-                psd_figure(&title, &model.road, reference, (&d.name, car)),
+                psd_figure(&title, &model.road, &pair, Some(0)),
                 &mut warnings,
             );
             let title = format!(
                 "Step response ({} m road step): {} against {}",
-                model.step.height, d.name, reference.0
+                crate::num(model.step.height),
+                d.name,
+                reference.0
             );
             add(
                 names.figure("step", &d.name),
                 title.clone(),
-                step_figure(&title, reference, (&d.name, car), &model.step),
+                step_figure(&title, &pair, Some(0), &model.step),
                 &mut warnings,
             );
         }
@@ -629,7 +644,10 @@ pub fn report(model: &Model) -> Report {
             {
                 add(
                     "pitch-sweep.svg".into(),
-                    "Changes against passive along the pitch sweep (b·p² fixed)".into(),
+                    format!(
+                        "Changes against {} along the pitch sweep (b·p² fixed)",
+                        model.designs[k].name
+                    ),
                     svg,
                     &mut warnings,
                 );
@@ -637,7 +655,10 @@ pub fn report(model: &Model) -> Report {
             if let Some(svg) = mass_figure(model, p, &model.designs[k], &claims) {
                 add(
                     "mass-sweep.svg".into(),
-                    "Changes against passive along the flywheel-mass sweep".into(),
+                    format!(
+                        "Changes against {} along the flywheel-mass sweep",
+                        model.designs[k].name
+                    ),
                     svg,
                     &mut warnings,
                 );
@@ -665,7 +686,7 @@ pub fn report(model: &Model) -> Report {
         penalty.as_ref(),
         optimum.as_ref(),
     );
-    let clashes: Vec<&ConsistencyDoc> = consistency.iter().filter(|c| !c.consistent).collect();
+    let clashes: Vec<&Consistency> = consistency.iter().filter(|c| !c.consistent).collect();
     if !clashes.is_empty() {
         summary.verdicts.insert(
             summary.verdicts.len().min(3),
@@ -677,7 +698,7 @@ pub fn report(model: &Model) -> Report {
                         "for one and the same design (b = {:.1} kg) it states {} for the {} ({}), where the model has one value ({})",
                         c.inertance,
                         c.paper_percents.iter().map(|p| signed(Some(*p))).collect::<Vec<_>>().join(", "),
-                        c.quantity.replace('_', " "),
+                        c.quantity.label(),
                         c.claims.join(", "),
                         signed(c.model_percent)
                     ))
@@ -706,8 +727,8 @@ pub fn report(model: &Model) -> Report {
         layouts,
         paper: paper.map(|p| p.title.clone()),
         reproduced_within: paper.map(|_| CriterionDoc {
-            points: paper::POINTS,
-            relative: paper::RELATIVE,
+            points: check::POINTS,
+            relative: check::RELATIVE,
         }),
         claims,
         paper_consistency: consistency,
@@ -725,6 +746,11 @@ pub fn report(model: &Model) -> Report {
     );
     files.insert(0, ("report.md".into(), doc.to_markdown()));
     Report { doc, files }
+}
+
+/// The paper's nominal inertance checked, when it states one.
+fn nominal(paper: &Paper) -> Option<NominalDoc> {
+    paper.nominal.map(|n| NominalDoc::of(NominalCheck::of(n)))
 }
 
 fn summary(
@@ -765,11 +791,19 @@ fn summary(
     }
     if let Some(o) = optimum {
         verdicts.push(format!(
-            "Certified optimum of {}: {} {} at inertance {} kg, lower bound {} (gap {}), {} the passive design.",
+            "Certified optimum of {}: {} {} at {}, lower bound {} (gap {}), {} the design without its inerter.",
             o.objective,
             num(Some(o.value), 4),
             o.unit,
-            num(o.design.inertance, 2),
+            match o.design.pitch.zip(o.design.flywheel_mass) {
+                Some((p, m)) => format!(
+                    "pitch {} mm and flywheel mass {} kg (inertance {} kg)",
+                    num(Some(p * 1e3), 2),
+                    num(Some(m), 3),
+                    num(o.design.inertance, 2)
+                ),
+                None => format!("inertance {} kg", num(o.design.inertance, 2)),
+            },
             num(o.lower_bound, 4),
             o.gap.map_or("-".into(), |g| format!("{g:.1e}")),
             o.improvement_percent.map_or("no comparison".into(), |p| if p >= 0.0 {
@@ -780,19 +814,22 @@ fn summary(
         ));
     }
     if !claims.is_empty() {
-        let written = claims.iter().filter(|c| c.reproduced).count();
+        let written = claims.iter().filter(|c| c.check.reproduced).count();
         let other: Vec<&str> = claims
             .iter()
-            .filter(|c| !c.reproduced && !c.reproduced_by.is_empty())
-            .map(|c| c.id.as_str())
+            .filter(|c| !c.check.reproduced && !c.check.reproduced_by.is_empty())
+            .map(|c| c.check.id.as_str())
             .collect();
-        let none = claims.iter().filter(|c| c.reproduced_by.is_empty()).count();
+        let none = claims
+            .iter()
+            .filter(|c| c.check.reproduced_by.is_empty())
+            .count();
         verdicts.push(format!(
             "The paper's claims: {written} of {} reproduced by the model as written (same sign, within max({} point, {} %)); \
              {} more only under another reading{}; {none} under no reading.",
             claims.len(),
-            paper::POINTS,
-            paper::RELATIVE * 100.0,
+            check::POINTS,
+            check::RELATIVE * 100.0,
             other.len(),
             if other.is_empty() { String::new() } else { format!(" ({})", other.join(", ")) },
         ));
@@ -880,231 +917,238 @@ fn signed(v: Option<f64>) -> String {
     })
 }
 
-/// `(frequency, dB)` and `(frequency, degrees)` with the phase unwrapped.
-/// The reference's curve and the design's, in their colours.
-fn versus<'a>(reference: (&'a str, &'a Curve), design: (&'a str, &'a Curve)) -> Vec<Series<'a>> {
-    vec![
-        Series {
-            label: reference.0,
-            color: plots::REFERENCE,
-            points: reference.1,
-        },
-        Series {
-            label: design.0,
-            color: plots::DESIGN,
-            points: design.1,
-        },
-    ]
-}
-
-/// Magnitude and phase of `o` on `f`, the phase continuous along frequency
-/// as `isd bode` gives it (from the zeros and poles; wrapped only where they
-/// cannot be found).
-fn bode_curves(car: &QuarterCar, o: Output, f: &[f64]) -> (Curve, Curve) {
-    let tf = car.tf(o);
-    let w = |x: f64| std::f64::consts::TAU * x;
-    let phase = f.first().and_then(|&x0| {
-        isd_tf::ContinuousPhase::new(&tf).map(|c| c.anchored(w(x0), tf.bode_at_hz(x0).phase_deg))
-    });
-    f.iter()
-        .map(|&x| {
-            let p = tf.bode_at_hz(x);
-            let ph = phase
-                .as_ref()
-                .map_or(p.phase_deg, |c| c.deg(w(x), p.phase_deg));
-            ((x, p.magnitude_db), (x, ph))
+/// One curve per design, in the figure's colours: the reference (when
+/// drawn) in grey and the design under review in blue where there are two,
+/// the palette where there are more.
+fn series<'a>(curves: &'a [(&'a str, Curve)], reference: Option<usize>) -> Vec<Series<'a>> {
+    let two = curves.len() == 2 && reference == Some(0);
+    curves
+        .iter()
+        .enumerate()
+        .map(|(k, (label, points))| Series {
+            label,
+            color: match (Some(k) == reference, two) {
+                (true, _) => plots::REFERENCE,
+                (false, true) => plots::DESIGN,
+                (false, false) => plots::palette(k - usize::from(reference.is_some_and(|r| r < k))),
+            },
+            points,
         })
-        .unzip()
+        .collect()
 }
 
+/// The report's frequencies: 0.1 to 100 Hz, 241 points log-spaced.
+fn frequencies() -> Vec<f64> {
+    (0..241)
+        .map(|i| 0.1 * 1000f64.powf(i as f64 / 240.0))
+        .collect()
+}
+
+/// The outputs of the Bode figures.
+const BODE_OUTPUTS: [Output; 3] = [
+    Output::BodyAcceleration,
+    Output::SuspensionTravel,
+    Output::TyreLoad,
+];
+
+/// The outputs of the step figures.
+const STEP_OUTPUTS: [Output; 4] = isd_tf::PEAK_OUTPUTS;
+
+/// A design's body and wheel-hop modes as vertical markers in `color`,
+/// labelled with the design's name `who`.
+fn mode_markers(
+    who: &str,
+    modes: Option<&ModesDoc>,
+    color: plotters::style::RGBColor,
+) -> Vec<Marker> {
+    modes
+        .map(|m| {
+            [("body", &m.body), ("wheel hop", &m.wheel_hop)]
+                .map(|(name, mode)| Marker {
+                    x: mode.frequency_hz,
+                    label: format!("{who}: {name} {:.2} Hz", mode.frequency_hz),
+                    color,
+                })
+                .to_vec()
+        })
+        .unwrap_or_default()
+}
+
+/// Bode figure of `cars` (name, quarter car): per output of
+/// [`BODE_OUTPUTS`] its magnitude and, with `phase`, its continuous phase.
 fn bode_figure(
     title: &str,
-    (ref_name, reference): (&str, &QuarterCar),
-    (name, car): (&str, &QuarterCar),
-    modes: Option<&ModesDoc>,
+    cars: &[(&str, &QuarterCar)],
+    reference: Option<usize>,
+    markers: &[Marker],
+    phase: bool,
 ) -> Result<plots::Figure, String> {
-    let f: Vec<f64> = (0..241)
-        .map(|i| 0.1 * 1000f64.powf(i as f64 / 240.0))
-        .collect();
-    let outputs = [
-        (
-            Output::BodyAcceleration,
-            "body acceleration",
-            "dB (m/s² per m)",
-        ),
-        (
-            Output::SuspensionTravel,
-            "suspension travel",
-            "dB (m per m)",
-        ),
-        (Output::TyreLoad, "tyre load", "dB (N per m)"),
-    ];
-    let curves: Vec<[(Curve, Curve); 2]> = outputs
+    let f = frequencies();
+    // curves[output][0 magnitude, 1 phase][design]
+    let curves: Vec<[Vec<(&str, Curve)>; 2]> = BODE_OUTPUTS
         .iter()
-        .map(|(o, _, _)| [bode_curves(reference, *o, &f), bode_curves(car, *o, &f)])
+        .map(|&o| {
+            let (mut m, mut p) = (Vec::new(), Vec::new());
+            for (name, car) in cars {
+                let points = car.tf(o).bode(&f);
+                m.push((
+                    *name,
+                    f.iter()
+                        .zip(&points)
+                        .map(|(&x, b)| (x, b.magnitude_db))
+                        .collect(),
+                ));
+                p.push((
+                    *name,
+                    f.iter()
+                        .zip(&points)
+                        .map(|(&x, b)| (x, b.phase_deg))
+                        .collect(),
+                ));
+            }
+            [m, p]
+        })
         .collect();
-    let markers: Vec<(f64, String)> = modes
-        .map(|m| {
-            vec![
-                (
-                    m.body.frequency_hz,
-                    format!("body {:.2} Hz", m.body.frequency_hz),
-                ),
-                (
-                    m.wheel_hop.frequency_hz,
-                    format!("wheel hop {:.2} Hz", m.wheel_hop.frequency_hz),
-                ),
+    let units: Vec<String> = BODE_OUTPUTS
+        .iter()
+        .map(|o| format!("dB ({} per m)", o.unit()))
+        .collect();
+    let titles: Vec<[String; 2]> = BODE_OUTPUTS
+        .iter()
+        .map(|o| {
+            [
+                format!("{}: magnitude", o.label()),
+                format!("{}: phase", o.label()),
             ]
         })
-        .unwrap_or_default();
-    let titles: Vec<[String; 2]> = outputs
-        .iter()
-        .map(|(_, t, _)| [format!("{t}: magnitude"), format!("{t}: phase")])
         .collect();
+    let kinds = if phase { 2 } else { 1 };
     let mut panels = Vec::new();
-    for (k, (_, _, unit)) in outputs.iter().enumerate() {
-        for (j, y) in [*unit, "degrees"].into_iter().enumerate() {
-            let pick = |c: &(Curve, Curve)| if j == 0 { c.0.clone() } else { c.1.clone() };
-            panels.push((
-                titles[k][j].clone(),
-                y,
-                [pick(&curves[k][0]), pick(&curves[k][1])],
-            ));
+    for k in 0..BODE_OUTPUTS.len() {
+        for j in 0..kinds {
+            panels.push(Panel {
+                title: &titles[k][j],
+                x_label: "frequency (Hz)",
+                y_label: if j == 0 { &units[k] } else { "degrees" },
+                log_x: true,
+                series: series(&curves[k][j], reference),
+                markers: markers.to_vec(),
+                points: None,
+            });
         }
     }
-    let built: Vec<Panel> = panels
-        .iter()
-        .map(|(t, y, c)| Panel {
-            title: t,
-            x_label: "frequency (Hz)",
-            y_label: y,
-            log_x: true,
-            series: versus((ref_name, &c[0]), (name, &c[1])),
-            markers: markers.clone(),
-            points: None,
-            legend: if y.starts_with("dB") {
-                plotters::chart::SeriesLabelPosition::UpperLeft
-            } else {
-                plotters::chart::SeriesLabelPosition::LowerLeft
-            },
-        })
-        .collect();
-    plots::figure(title, 3, 2, &built)
+    plots::figure(title, BODE_OUTPUTS.len(), kinds, &panels)
 }
 
 /// The response spectra on the spec's road, in dB re one unit²/Hz: body
-/// acceleration, its ISO 2631-1 weighting, suspension travel and tyre load,
-/// the design against the reference.
+/// acceleration, its ISO 2631-1 weighting, suspension travel and tyre load.
 fn psd_figure(
     title: &str,
     road: &isd_tf::Road,
-    (ref_name, reference): (&str, &QuarterCar),
-    (name, car): (&str, &QuarterCar),
+    cars: &[(&str, &QuarterCar)],
+    reference: Option<usize>,
 ) -> Result<plots::Figure, String> {
-    let f: Vec<f64> = (0..241)
-        .map(|i| 0.1 * 1000f64.powf(i as f64 / 240.0))
-        .collect();
-    let factor = 8.0 * std::f64::consts::PI.powi(2) * road.roughness * road.speed;
-    let spectrum = |car: &QuarterCar, m: Option<isd_tf::Measure>, o: Output| -> Curve {
+    let f = frequencies();
+    let spectrum = |car: &QuarterCar, m: Option<Measure>, o: Output| -> Curve {
         let tf = match m {
             Some(m) => car.measure_tf(m),
             None => car.velocity_tf(o),
         };
         f.iter()
             .map(|&x| {
-                let s = factor * tf.eval_jw(std::f64::consts::TAU * x).norm_sqr();
+                let s = road.velocity_density() * tf.eval_jw(std::f64::consts::TAU * x).norm_sqr();
                 (x, 10.0 * s.log10())
             })
             .filter(|p| p.1.is_finite())
             .collect()
     };
-    let panels = [
+    let spectra = [
         (
-            "body acceleration",
-            "dB re 1 (m/s²)²/Hz",
+            Output::BodyAcceleration.label(),
             None,
             Output::BodyAcceleration,
         ),
         (
             "ISO 2631-1 Wk-weighted body acceleration",
-            "dB re 1 (m/s²)²/Hz",
-            Some(isd_tf::Measure::ComfortIso2631),
+            Some(Measure::ComfortIso2631),
             Output::BodyAcceleration,
         ),
         (
-            "suspension travel",
-            "dB re 1 m²/Hz",
+            Output::SuspensionTravel.label(),
             None,
             Output::SuspensionTravel,
         ),
-        ("tyre load", "dB re 1 N²/Hz", None, Output::TyreLoad),
+        (Output::TyreLoad.label(), None, Output::TyreLoad),
     ];
-    let curves: Vec<[Curve; 2]> = panels
+    let units: Vec<String> = spectra
         .iter()
-        .map(|&(_, _, m, o)| [spectrum(reference, m, o), spectrum(car, m, o)])
+        .map(|(_, _, o)| format!("dB re 1 {}", o.density_unit()))
         .collect();
-    let built: Vec<Panel> = panels
+    let curves: Vec<Vec<(&str, Curve)>> = spectra
+        .iter()
+        .map(|&(_, m, o)| {
+            cars.iter()
+                .map(|(n, car)| (*n, spectrum(car, m, o)))
+                .collect()
+        })
+        .collect();
+    let panels: Vec<Panel> = spectra
         .iter()
         .zip(&curves)
-        .map(|((t, y, _, _), c)| Panel {
+        .zip(&units)
+        .map(|(((t, _, _), c), y)| Panel {
             title: t,
             x_label: "frequency (Hz)",
             y_label: y,
             log_x: true,
-            series: versus((ref_name, &c[0]), (name, &c[1])),
+            series: series(c, reference),
             markers: Vec::new(),
             points: None,
-            legend: plotters::chart::SeriesLabelPosition::LowerLeft,
         })
         .collect();
-    plots::figure(title, 2, 2, &built)
+    plots::figure(title, 2, 2, &panels)
 }
 
+/// The step response of `cars` (name, quarter car), each of
+/// [`STEP_OUTPUTS`] at 401 times over the window.
 fn step_figure(
     title: &str,
-    (ref_name, reference): (&str, &QuarterCar),
-    (name, car): (&str, &QuarterCar),
+    cars: &[(&str, &QuarterCar)],
+    reference: Option<usize>,
     step: &StepInput,
 ) -> Result<plots::Figure, String> {
-    let outputs = [
-        Output::SprungDisplacement,
-        Output::BodyAcceleration,
-        Output::UnsprungDisplacement,
-        Output::UnsprungAcceleration,
-    ];
-    let sample = |car: &QuarterCar| -> Result<Vec<Curve>, String> {
+    let n = 400;
+    // curves[output][design]
+    let mut curves: Vec<Vec<(&str, Curve)>> = vec![Vec::new(); STEP_OUTPUTS.len()];
+    for (name, car) in cars {
         let r = car
-            .step_response(&outputs, step)
+            .step_response(&STEP_OUTPUTS, step)
             .map_err(|e| e.to_string())?;
-        let n = 400;
-        let mut out = vec![Vec::with_capacity(n + 1); outputs.len()];
+        let mut y = [0.0; STEP_OUTPUTS.len()];
+        for c in curves.iter_mut() {
+            c.push((*name, Vec::with_capacity(n + 1)));
+        }
         for i in 0..=n {
             let t = step.duration * i as f64 / n as f64;
-            for (k, y) in r.eval(t).into_iter().enumerate() {
-                out[k].push((t, y));
+            r.eval_into(t, &mut y);
+            for (c, &v) in curves.iter_mut().zip(&y) {
+                if let Some(last) = c.last_mut() {
+                    last.1.push((t, v));
+                }
             }
         }
-        Ok(out)
-    };
-    let (a, b) = (sample(reference)?, sample(car)?);
-    let labels = [
-        ("sprung displacement", "m"),
-        ("sprung acceleration", "m/s²"),
-        ("unsprung displacement", "m"),
-        ("unsprung acceleration", "m/s²"),
-    ];
-    let panels: Vec<Panel> = labels
+    }
+    let panels: Vec<Panel> = STEP_OUTPUTS
         .iter()
-        .enumerate()
-        .map(|(k, (t, y))| Panel {
-            title: t,
+        .zip(&curves)
+        .map(|(o, c)| Panel {
+            title: o.label(),
             x_label: "time (s)",
-            y_label: y,
+            y_label: o.unit(),
             log_x: false,
-            series: versus((ref_name, &a[k]), (name, &b[k])),
+            series: series(c, reference),
             markers: Vec::new(),
             points: None,
-            legend: plotters::chart::SeriesLabelPosition::LowerRight,
         })
         .collect();
     plots::figure(title, 2, 2, &panels)
@@ -1113,63 +1157,70 @@ fn step_figure(
 /// The paper's points of one quantity along a sweep: `(x, paper %)`.
 fn paper_points(
     claims: &[ClaimDoc],
-    quantity: &str,
+    quantity: Output,
     x_of: &dyn Fn(&str) -> Option<f64>,
 ) -> Vec<(f64, f64)> {
     claims
         .iter()
-        .filter(|c| c.quantity == quantity)
-        .filter_map(|c| x_of(&c.design).map(|x| (x, c.paper_percent)))
+        .filter(|c| c.check.quantity == quantity)
+        .filter_map(|c| x_of(&c.check.design).map(|x| (x, c.check.paper_percent)))
         .collect()
 }
 
+/// The two panels of a sweep figure (body displacement; body acceleration
+/// by three measures), with the paper's points of the designs `x_of` places.
 fn sweep_panels<'a>(
     x_label: &'a str,
-    curves: &'a [Curve; 4],
-    displacement_points: Vec<(f64, f64)>,
-    acceleration_points: Vec<(f64, f64)>,
-    markers: Vec<(f64, String)>,
+    y_label: &'a str,
+    curves: &'a SweepCurves,
+    claims: &[ClaimDoc],
+    x_of: &dyn Fn(&str) -> Option<f64>,
+    markers: Vec<Marker>,
 ) -> Vec<Panel<'a>> {
     vec![
         Panel {
             title: "sprung displacement (step peak)",
             x_label,
-            y_label: "change against passive (%)",
+            y_label,
             log_x: false,
             series: vec![Series {
                 label: "model: peak",
                 color: plots::DESIGN,
-                points: &curves[0],
+                points: &curves.displacement_peak,
             }],
             markers: Vec::new(),
-            points: Some(("paper", displacement_points)),
-            legend: plotters::chart::SeriesLabelPosition::LowerRight,
+            points: Some((
+                "paper",
+                paper_points(claims, Output::SprungDisplacement, x_of),
+            )),
         },
         Panel {
             title: "sprung (body) acceleration",
             x_label,
-            y_label: "change against passive (%)",
+            y_label,
             log_x: false,
             series: vec![
                 Series {
                     label: "model: step peak",
                     color: plots::DESIGN,
-                    points: &curves[1],
+                    points: &curves.acceleration_peak,
                 },
                 Series {
                     label: "model: step energy after 0+",
                     color: plots::OTHERS[0],
-                    points: &curves[2],
+                    points: &curves.acceleration_energy,
                 },
                 Series {
                     label: "model: ISO 2631 Wk r.m.s.",
                     color: plots::OTHERS[1],
-                    points: &curves[3],
+                    points: &curves.comfort_iso2631,
                 },
             ],
             markers,
-            points: Some(("paper", acceleration_points)),
-            legend: plotters::chart::SeriesLabelPosition::LowerLeft,
+            points: Some((
+                "paper",
+                paper_points(claims, Output::BodyAcceleration, x_of),
+            )),
         },
     ]
 }
@@ -1290,7 +1341,6 @@ fn layouts_figure(doc: &crate::LayoutsDoc) -> Result<plots::Figure, String> {
         series,
         markers: Vec::new(),
         points: None,
-        legend: plotters::prelude::SeriesLabelPosition::UpperLeft,
     };
     plots::figure(
         &format!(
@@ -1311,16 +1361,7 @@ fn pitch_figure(
     penalty: Option<&PitchPenaltyDoc>,
 ) -> Option<Result<plots::Figure, String>> {
     let sweep = PitchSweep::new(model, paper)?;
-    let mm = |c: Curve| -> Curve { c.into_iter().map(|(p, y)| (p * 1e3, y)).collect() };
-    // From half the sweep's smallest pitch to 1.25 times its largest.
-    let pitches: Vec<f64> = paper
-        .pitch_sweep
-        .iter()
-        .filter_map(|&i| model.designs[i].geometry.map(|g| g.pitch))
-        .collect();
-    let lo = 0.5 * pitches.iter().copied().fold(f64::INFINITY, f64::min);
-    let hi = 1.25 * pitches.iter().copied().fold(0.0, f64::max);
-    let curves = paper::pitch_curves(&sweep, reference, lo, hi, 181).map(mm);
+    let curves = check::pitch_curves(&sweep, paper, reference).scale_x(1e3);
     let pitch_of = |name: &str| -> Option<f64> {
         let d = model.design(name)?;
         paper
@@ -1329,26 +1370,31 @@ fn pitch_figure(
             .any(|&i| model.designs[i].name == name)
             .then(|| d.geometry.map(|g| g.pitch * 1e3))?
     };
-    let markers: Vec<(f64, String)> = penalty
+    let markers: Vec<Marker> = penalty
         .map(|p| {
             [
-                ("energy", &p.step_energy),
-                ("peak", &p.step_peak),
-                ("Wk", &p.comfort_iso2631),
+                ("energy", &p.check.step_energy),
+                ("peak", &p.check.step_peak),
+                ("Wk", &p.check.comfort_iso2631),
             ]
             .into_iter()
             .filter_map(|(n, c)| {
-                c.crossing_pitch
-                    .map(|x| (x * 1e3, format!("{n} = passive, {:.1} mm", x * 1e3)))
+                c.crossing.crossing_pitch.map(|x| Marker {
+                    x: x * 1e3,
+                    label: format!("{n} = {}, {:.1} mm", reference.name, x * 1e3),
+                    color: plots::MARKER,
+                })
             })
             .collect()
         })
         .unwrap_or_default();
+    let y_label = format!("change against {} (%)", reference.name);
     let panels = sweep_panels(
         "screw pitch (mm)",
+        &y_label,
         &curves,
-        paper_points(claims, "sprung_displacement", &pitch_of),
-        paper_points(claims, "sprung_acceleration", &pitch_of),
+        claims,
+        &pitch_of,
         markers,
     );
     Some(plots::figure(
@@ -1368,27 +1414,7 @@ fn mass_figure(
     reference: &Design,
     claims: &[ClaimDoc],
 ) -> Option<Result<plots::Figure, String>> {
-    let design = &model.designs[*paper.mass_sweep.first()?];
-    let base = design.suspension.parallel()?;
-    let g = design.geometry?;
-    let isd_spec::Flywheel { radius, shape, .. } = g.flywheel?;
-    let vehicle = model.vehicle_for(design);
-    let reference_car = QuarterCar::new(
-        &model.vehicle_for(reference),
-        &reference.suspension.admittance(),
-    );
-    let masses: Vec<f64> = (0..=120).map(|i| 0.25 + 2.25 * i as f64 / 120.0).collect();
-    let curves = paper::curves(&reference_car, model, &masses, |m| {
-        let b = ball_screw_inertance(g.pitch, shape.inertia(m, radius));
-        QuarterCar::new(
-            &vehicle,
-            &isd_tf::ParallelIsd {
-                inertance: b,
-                ..base
-            }
-            .admittance(),
-        )
-    });
+    let sweep = MassSweep::new(model, paper, reference)?;
     let mass_of = |name: &str| -> Option<f64> {
         paper
             .mass_sweep
@@ -1396,18 +1422,20 @@ fn mass_figure(
             .find(|&&i| model.designs[i].name == name)
             .and_then(|&i| model.designs[i].geometry?.flywheel.map(|f| f.mass))
     };
+    let y_label = format!("change against {} (%)", reference.name);
     let panels = sweep_panels(
         "flywheel mass (kg)",
-        &curves,
-        paper_points(claims, "sprung_displacement", &mass_of),
-        paper_points(claims, "sprung_acceleration", &mass_of),
+        &y_label,
+        &sweep.curves,
+        claims,
+        &mass_of,
         Vec::new(),
     );
     Some(plots::figure(
         &format!(
             "Flywheel-mass sweep at pitch {} mm, radius {:.4} m, against {}",
-            g.pitch * 1e3,
-            radius,
+            sweep.pitch * 1e3,
+            sweep.radius,
             reference.name
         ),
         1,
@@ -1537,12 +1565,12 @@ impl ReviewDoc {
         s += "\n## Step-response peaks\n\nsup |y| over the window (the model as written), and change against the reference.\n\n| design | sprung displacement mm | sprung acceleration m/s² | unsprung displacement mm | unsprung acceleration m/s² |\n|---|---:|---:|---:|---:|\n";
         s += &change_rows(
             &self.designs,
-            |d, m| &d.step[m],
+            |d, o| &d.step[&o],
             &[
-                ("sprung_displacement", 1e3, 2),
-                ("sprung_acceleration", 1.0, 2),
-                ("unsprung_displacement", 1e3, 2),
-                ("unsprung_acceleration", 1.0, 2),
+                (Output::SprungDisplacement, 1e3, 2),
+                (Output::BodyAcceleration, 1.0, 2),
+                (Output::UnsprungDisplacement, 1e3, 2),
+                (Output::UnsprungAcceleration, 1.0, 2),
             ],
         );
 
@@ -1566,19 +1594,39 @@ impl ReviewDoc {
         }
 
         if let Some(o) = &self.optimum {
+            let screw = o.design.pitch.zip(o.design.flywheel_mass);
+            let (free, head, cells) = match screw {
+                Some((p, m)) => (
+                    "the pitch and flywheel mass within the spec's bounds (on the design's flywheel)",
+                    " pitch mm | flywheel kg | inertance kg |",
+                    format!(
+                        " {} | {} | {} |",
+                        num(Some(p * 1e3), 3),
+                        num(Some(m), 3),
+                        num(o.design.inertance, 3)
+                    ),
+                ),
+                None => (
+                    "the inertance within the spec's bounds",
+                    " inertance kg |",
+                    format!(" {} |", num(o.design.inertance, 3)),
+                ),
+            };
+            let columns = head.matches('|').count();
             s += &format!(
-                "\n## Certified optimum\n\nObjective {} ({}), the inertance within the spec's bounds, spring and damper as designed.\n\n\
-                 | | value | lower bound | gap | inertance kg | certified | boxes |\n|---|---:|---:|---:|---:|---|---:|\n\
-                 | optimum | {} | {} | {} | {} | {} | {} |\n| passive | {} | | | 0 | | |\n",
+                "\n## Certified optimum\n\nObjective {} ({}), {free}, spring and damper as designed.\n\n\
+                 | | value | lower bound | gap |{head} certified | boxes |\n|---|---:|---:|---:|{}---|---:|\n\
+                 | optimum | {} | {} | {} |{cells} {} | {} |\n| without inerter | {} | | |{} | |\n",
                 o.objective,
                 o.unit,
+                "---:|".repeat(columns),
                 num(Some(o.value), 6),
                 num(o.lower_bound, 6),
                 o.gap.map_or("—".into(), |g| format!("{g:.1e}")),
-                num(o.design.inertance, 3),
                 o.solver.certified,
                 o.solver.boxes,
-                num(o.passive_value, 6)
+                num(o.passive_value, 6),
+                " |".repeat(columns - 1) + " 0 |",
             );
             for n in o.notes.iter().chain(&o.warnings) {
                 s += &format!("\n{}\n", md(n));
@@ -1598,14 +1646,14 @@ impl ReviewDoc {
                  t = 0⁺ (accelerations), and the r.m.s. over the window. Reproduced: same sign and within max({} point, {} %).\n\n",
                 self.reproduced_within
                     .as_ref()
-                    .map_or(paper::POINTS, |c| c.points),
+                    .map_or(check::POINTS, |c| c.points),
                 self.reproduced_within
                     .as_ref()
-                    .map_or(paper::RELATIVE, |c| c.relative)
+                    .map_or(check::RELATIVE, |c| c.relative)
                     * 100.0
             );
             s += "| claim | paper | model | reproduced | peak, spring in | energy | energy, spring in | window r.m.s. | window r.m.s., spring in |\n|---|---:|---:|---|---:|---:|---:|---:|---:|\n";
-            for c in &self.claims {
+            for ClaimDoc { check: c, .. } in &self.claims {
                 let r = |k: &str| signed(c.readings.get(k).copied().flatten());
                 s += &format!(
                     "| {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
@@ -1628,7 +1676,7 @@ impl ReviewDoc {
             }
             s += "\n";
             for c in &self.claims {
-                s += &format!("- `{}`: {}.\n", c.id, c.note);
+                s += &format!("- `{}`: {}.\n", c.check.id, c.note);
             }
             if !self.paper_consistency.is_empty() {
                 s += "\nClaims about designs with the same dynamics (same vehicle, spring, damper and inertance) must agree:\n\n\
@@ -1650,7 +1698,7 @@ impl ReviewDoc {
                 }
             }
         }
-        if let Some(n) = &self.nominal {
+        if let Some(NominalDoc { check: n, note }) = &self.nominal {
             s += &format!(
                 "\n## Nominal inertance\n\n| reading of the stated flywheel | inertance kg |\n|---|---:|\n| stated by the paper | {:.1} |\n\
                  | solid disc, size as radius | {:.1} |\n| thin ring, size as radius | {:.1} |\n| solid disc, size as diameter | {:.1} |\n\n{}.\n",
@@ -1658,10 +1706,10 @@ impl ReviewDoc {
                 n.inertance_size_as_radius,
                 n.inertance_ring_size_as_radius,
                 n.inertance_size_as_diameter,
-                capitalised(&n.note)
+                capitalised(note)
             );
         }
-        if let Some(p) = &self.pitch_penalty {
+        if let Some(PitchPenaltyDoc { check: p, verdict }) = &self.pitch_penalty {
             let lo = crate::num(p.claimed_above_at_pitch * 1e3);
             s += &format!(
                 "\n## The {lo} mm acceleration penalty\n\nAlong the pitch sweep b = {:.4} kg·m² / p², where does the body acceleration return to the passive value?\n\n\
@@ -1673,6 +1721,7 @@ impl ReviewDoc {
                 ("step peak", &p.step_peak),
                 ("ISO 2631 Wk r.m.s.", &p.comfort_iso2631),
             ] {
+                let c = &c.crossing;
                 s += &format!(
                     "| {name} | {} | {} | {} |\n",
                     c.crossing_inertance
@@ -1688,9 +1737,9 @@ impl ReviewDoc {
                 ("Step peak", &p.step_peak),
                 ("ISO 2631", &p.comfort_iso2631),
             ] {
-                s += &format!("- {name}: {}; {}.\n", c.note, c.method);
+                s += &format!("- {name}: {}; {}.\n", c.note, c.crossing.method);
             }
-            s += &format!("\n**Verdict.** {}\n", p.verdict);
+            s += &format!("\n**Verdict.** {verdict}\n");
         }
         if !self.plots.is_empty() {
             s += "\n## Figures\n\n";

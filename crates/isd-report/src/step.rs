@@ -7,22 +7,6 @@ use isd_tf::{Output, StepResponse};
 use serde::Serialize;
 use std::io::{self, Write};
 
-/// The six outputs of every command that reports them all (`step
-/// --samples`, `psd`, `bode`), with their names and units (time domain),
-/// in column order.
-pub const SIGNALS: [(Output, &str, &str); 6] = [
-    (Output::SprungDisplacement, "sprung_displacement", "m"),
-    (Output::BodyAcceleration, "sprung_acceleration", "m/s²"),
-    (Output::UnsprungDisplacement, "unsprung_displacement", "m"),
-    (
-        Output::UnsprungAcceleration,
-        "unsprung_acceleration",
-        "m/s²",
-    ),
-    (Output::SuspensionTravel, "suspension_travel", "m"),
-    (Output::TyreLoad, "tyre_load", "N"),
-];
-
 /// The `isd step --json` document.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct StepDoc {
@@ -75,7 +59,7 @@ pub struct StepDesign {
 /// Every design's exact response to the spec's road input, in spec order
 /// (`Err` with the reason where it cannot be computed).
 fn responses(model: &Model) -> Vec<(String, Result<StepResponse, isd_tf::StepError>)> {
-    let outputs = SIGNALS.map(|s| s.0);
+    let outputs = Output::ALL;
     model
         .quarter_cars()
         .map(|(d, car)| (d.name.clone(), car.step_response(&outputs, &model.step)))
@@ -177,7 +161,7 @@ pub struct StepSamples {
 
 /// The CSV header of [`StepSamples::write_csv`].
 pub fn step_samples_header() -> String {
-    let names: Vec<&str> = SIGNALS.iter().map(|s| s.1).collect();
+    let names: Vec<&str> = Output::ALL.iter().map(|o| o.name()).collect();
     format!("design,time,{}\n", names.join(","))
 }
 
@@ -227,7 +211,7 @@ impl stream::Streamed for StepSamples {
                     s.push_str(&quoted);
                     s.push(',');
                     number::csv(s, Some(t));
-                    let mut y = [0.0; SIGNALS.len()];
+                    let mut y = [0.0; Output::ALL.len()];
                     r.eval_into(t, &mut y);
                     for v in y {
                         s.push(',');
@@ -250,11 +234,11 @@ impl stream::Streamed for StepSamples {
         s.push_str(",\n  \"duration\": ");
         number::json(&mut s, Some(self.duration));
         s.push_str(",\n  \"units\": {\"time\": \"s\"");
-        for (_, name, unit) in SIGNALS {
+        for o in Output::ALL {
             s.push_str(", \"");
-            s.push_str(name);
+            s.push_str(o.name());
             s.push_str("\": ");
-            number::json_text(&mut s, unit);
+            number::json_text(&mut s, o.unit());
         }
         s.push_str("},\n  \"designs\": [");
         w.write_all(s.as_bytes())?;
@@ -273,10 +257,10 @@ impl stream::Streamed for StepSamples {
             };
             w.write_all(b"{\n     \"time\": [")?;
             stream::json_numbers(w, self.n, |i, _: &mut ()| Some(self.time(i)))?;
-            for (k, (_, name, _)) in SIGNALS.iter().enumerate() {
-                write!(w, "],\n     \"{name}\": [")?;
+            for (k, o) in Output::ALL.iter().enumerate() {
+                write!(w, "],\n     \"{o}\": [")?;
                 stream::json_numbers(w, self.n, |i, _: &mut ()| {
-                    let mut y = [0.0; SIGNALS.len()];
+                    let mut y = [0.0; Output::ALL.len()];
                     r.eval_into(self.time(i), &mut y);
                     Some(y[k])
                 })?;
@@ -298,8 +282,8 @@ impl stream::Streamed for StepSamples {
         )?;
         for (name, response) in &self.designs {
             write!(w, "\n{name}\n{:>10}", "t s")?;
-            for (_, signal, unit) in SIGNALS {
-                write!(w, " {:>22}", format!("{signal} {unit}"))?;
+            for o in Output::ALL {
+                write!(w, " {:>22}", format!("{o} {}", o.unit()))?;
             }
             writeln!(w)?;
             let Ok(r) = response else {
@@ -310,7 +294,7 @@ impl stream::Streamed for StepSamples {
                 self.n,
                 |i, s, _: &mut ()| {
                     let t = self.time(i);
-                    let mut y = [0.0; SIGNALS.len()];
+                    let mut y = [0.0; Output::ALL.len()];
                     r.eval_into(t, &mut y);
                     let _ = write!(s, "{t:>10.5}");
                     for v in y {

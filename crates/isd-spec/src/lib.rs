@@ -25,9 +25,9 @@ mod raw;
 
 pub use derive::{Derived, derive};
 pub use model::{
-    AddedMass, Claim, Defaults, Design, Flywheel, InerterGeometry, LAYOUT_BOUNDS,
-    MAX_NETWORK_ELEMENTS, Model, Nominal, Paper, PitchPenalty, Report, ReportLayouts,
-    ReportOptimise, Roles, Suspension,
+    AddedMass, Claim, Defaults, Design, Flywheel, InerterGeometry, Invalid, LAYOUT_BOUNDS,
+    MAX_NETWORK_ELEMENTS, Model, Nominal, OptimiseBounds, Paper, PitchPenalty, Report,
+    ReportLayouts, ReportOptimise, Roles, Suspension,
 };
 pub use raw::{
     ClaimSpec, DesignSpec, FlywheelShapeSpec, InerterLeaf, InerterSpec, NetworkSpec, NominalSpec,
@@ -125,11 +125,12 @@ pub fn parse(file: &str, text: &str) -> Result<Model, SpecError> {
         message: "unexpected characters after the spec's closing brace (a spec is one JSON object)"
             .into(),
     })?;
-    spec.validate().map_err(|(location, message)| SpecError {
-        file: file.to_string(),
-        location,
-        message,
-    })
+    spec.validate()
+        .map_err(|Invalid { path, message }| SpecError {
+            file: file.to_string(),
+            location: path,
+            message,
+        })
 }
 
 /// The JSON Schema of the spec, for editors.

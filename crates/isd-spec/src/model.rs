@@ -150,8 +150,25 @@ pub struct ReportOptimise {
     pub design: usize,
     /// The objective.
     pub objective: Measure,
-    /// Inertance bounds (kg).
-    pub inertance: (f64, f64),
+    /// What is free, within which bounds.
+    pub bounds: OptimiseBounds,
+}
+
+/// The free inerter of a report's optimisation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum OptimiseBounds {
+    /// Inertance within `(min, max)` (kg).
+    Inertance(f64, f64),
+    /// Pitch (m) and flywheel mass (kg) within their `(min, max)`, on the
+    /// design's flywheel.
+    BallScrew {
+        /// Pitch bounds (m).
+        pitch: (f64, f64),
+        /// Flywheel mass bounds (kg).
+        flywheel_mass: (f64, f64),
+        /// The design's flywheel: its radius and shape hold, its mass varies.
+        flywheel: Flywheel,
+    },
 }
 
 /// A validated design.
@@ -301,13 +318,29 @@ impl Model {
     }
 }
 
-type Invalid = (String, String);
+/// A field that fails validation: where it is and what is wrong with it.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Invalid {
+    /// The field's path in the spec: `designs[1].inerter.pitch`.
+    pub path: String,
+    /// What is wrong: `must be positive (got -1)`.
+    pub message: String,
+}
+
+impl Invalid {
+    fn new(path: String, message: String) -> Self {
+        Self { path, message }
+    }
+}
 
 fn positive(path: &str, v: f64) -> Result<f64, Invalid> {
     if v.is_finite() && v > 0.0 {
         Ok(v)
     } else {
-        Err((path.to_string(), format!("must be positive (got {v})")))
+        Err(Invalid::new(
+            path.to_string(),
+            format!("must be positive (got {v})"),
+        ))
     }
 }
 
@@ -315,7 +348,10 @@ fn non_negative(path: &str, v: f64) -> Result<f64, Invalid> {
     if v.is_finite() && v >= 0.0 {
         Ok(v)
     } else {
-        Err((path.to_string(), format!("must not be negative (got {v})")))
+        Err(Invalid::new(
+            path.to_string(),
+            format!("must not be negative (got {v})"),
+        ))
     }
 }
 
@@ -330,7 +366,10 @@ impl Spec {
             tyre_damping: non_negative("vehicle.tyre_damping", v.tyre_damping)?,
         };
         if self.designs.is_empty() {
-            return Err(("designs".into(), "must list at least one design".into()));
+            return Err(Invalid::new(
+                "designs".into(),
+                "must list at least one design".into(),
+            ));
         }
         let mut designs = Vec::with_capacity(self.designs.len());
         // Names seen so far and where: the check is O(n) expected, not O(n²).
@@ -339,7 +378,7 @@ impl Spec {
         for (i, d) in self.designs.iter().enumerate() {
             let design = d.validate(&format!("designs[{i}]"))?;
             if let Some(j) = seen.insert(d.name.as_str(), i) {
-                return Err((
+                return Err(Invalid::new(
                     format!("designs[{i}].name"),
                     format!("repeats the name {:?} of designs[{j}]", d.name),
                 ));
@@ -359,7 +398,7 @@ impl Spec {
         let mut road_class = None;
         let road = match (r.roughness, r.class) {
             (Some(_), Some(_)) => {
-                return Err((
+                return Err(Invalid::new(
                     "road.class".into(),
                     "give either roughness or an ISO 8608 class, not both".into(),
                 ));
@@ -387,7 +426,7 @@ impl Spec {
         };
         let height = s.height.unwrap_or(0.11);
         if !(height.is_finite() && height != 0.0) {
-            return Err((
+            return Err(Invalid::new(
                 "step.height".into(),
                 format!("must be a non-zero number (got {height})"),
             ));
@@ -420,7 +459,10 @@ impl Spec {
 impl DesignSpec {
     fn validate(&self, at: &str) -> Result<Design, Invalid> {
         if self.name.trim().is_empty() {
-            return Err((format!("{at}.name"), "must not be empty".into()));
+            return Err(Invalid::new(
+                format!("{at}.name"),
+                "must not be empty".into(),
+            ));
         }
         if let Some(network) = &self.network {
             for (key, given) in [
@@ -429,7 +471,7 @@ impl DesignSpec {
                 ("inerter", self.inerter.is_some()),
             ] {
                 if given {
-                    return Err((
+                    return Err(Invalid::new(
                         format!("{at}.{key}"),
                         "cannot be given together with network: put it in the network".into(),
                     ));
@@ -438,7 +480,7 @@ impl DesignSpec {
             let path = format!("{at}.network");
             let elements = network.elements();
             if elements > MAX_NETWORK_ELEMENTS {
-                return Err((
+                return Err(Invalid::new(
                     path,
                     format!(
                         "has {elements} elements; at most {MAX_NETWORK_ELEMENTS} are supported (the model's order, \
@@ -456,7 +498,7 @@ impl DesignSpec {
                 &mut sources,
             );
             if network.static_stiffness() <= 0.0 {
-                return Err((
+                return Err(Invalid::new(
                     path,
                     "cannot carry the static load: no path of springs joins the two masses".into(),
                 ));
@@ -482,7 +524,7 @@ impl DesignSpec {
             } else {
                 "damper"
             };
-            return Err((
+            return Err(Invalid::new(
                 format!("{at}.{missing}"),
                 "is required (or give a network)".into(),
             ));
@@ -616,7 +658,7 @@ impl NetworkSpec {
     ) -> Result<Network, Invalid> {
         let mut branches = |name: &str, list: &[NetworkSpec]| -> Result<Vec<Network>, Invalid> {
             if list.len() < 2 {
-                return Err((
+                return Err(Invalid::new(
                     format!("{at}.{name}"),
                     format!(
                         "is degenerate: a {name} node needs at least two branches (got {})",
@@ -657,7 +699,7 @@ impl InerterSpec {
             return Ok(());
         };
         let Some(m) = self.flywheel_mass else {
-            return Err((
+            return Err(Invalid::new(
                 format!("{at}.flywheel_mass_on"),
                 "needs flywheel_mass (a ball screw with flywheel_mass and flywheel_radius)".into(),
             ));
@@ -682,7 +724,7 @@ impl InerterSpec {
             .map(|c| positive(&format!("{at}.parallel_damping"), c))
             .transpose()?;
         if (ks.is_some() || cp.is_some()) && inertance <= 0.0 {
-            return Err((
+            return Err(Invalid::new(
                 at.to_string(),
                 "non-idealities need a positive inertance".into(),
             ));
@@ -708,13 +750,13 @@ impl InerterSpec {
         ];
         if let Some(b) = self.inertance {
             if let Some((name, _)) = geometric.iter().find(|(_, v)| v.is_some()) {
-                return Err((
+                return Err(Invalid::new(
                     field(name),
                     "cannot be given together with inertance: give the inertance or the ball screw, not both".into(),
                 ));
             }
             if self.flywheel_shape.is_some() {
-                return Err((
+                return Err(Invalid::new(
                     field("flywheel_shape"),
                     "applies only to a ball screw, not to a given inertance".into(),
                 ));
@@ -722,7 +764,7 @@ impl InerterSpec {
             return Ok((non_negative(&field("inertance"), b)?, None));
         }
         let Some(pitch) = self.pitch else {
-            return Err((
+            return Err(Invalid::new(
                 at.to_string(),
                 "needs inertance, or pitch with flywheel_mass and flywheel_radius, or pitch with flywheel_inertia".into(),
             ));
@@ -735,7 +777,7 @@ impl InerterSpec {
         ) {
             (Some(i), None, None) => {
                 if self.flywheel_shape.is_some() {
-                    return Err((
+                    return Err(Invalid::new(
                         field("flywheel_shape"),
                         "applies only with flywheel_mass and flywheel_radius".into(),
                     ));
@@ -743,7 +785,7 @@ impl InerterSpec {
                 (positive(&field("flywheel_inertia"), i)?, None)
             }
             (Some(_), _, _) => {
-                return Err((
+                return Err(Invalid::new(
                     field("flywheel_inertia"),
                     "cannot be given together with flywheel_mass or flywheel_radius".into(),
                 ));
@@ -765,13 +807,13 @@ impl InerterSpec {
                 )
             }
             (None, None, _) => {
-                return Err((
+                return Err(Invalid::new(
                     field("flywheel_mass"),
                     "is required with pitch (or give flywheel_inertia)".into(),
                 ));
             }
             (None, Some(_), None) => {
-                return Err((
+                return Err(Invalid::new(
                     field("flywheel_radius"),
                     "is required with flywheel_mass".into(),
                 ));
@@ -800,7 +842,7 @@ impl ReportSpec {
                     0 => String::new(),
                     n => format!(" and {n} more"),
                 };
-                (
+                Invalid::new(
                     path.to_string(),
                     format!("names no design {name:?} (the designs are {names:?}{more})"),
                 )
@@ -834,10 +876,16 @@ impl ReportSpec {
                 for (i, c) in p.claims.iter().enumerate() {
                     let at = format!("report.paper.claims[{i}]");
                     if !ids.insert(c.id.as_str()) {
-                        return Err((format!("{at}.id"), format!("repeats the id {:?}", c.id)));
+                        return Err(Invalid::new(
+                            format!("{at}.id"),
+                            format!("repeats the id {:?}", c.id),
+                        ));
                     }
                     if !c.percent.is_finite() {
-                        return Err((format!("{at}.percent"), "must be a number".into()));
+                        return Err(Invalid::new(
+                            format!("{at}.percent"),
+                            "must be a number".into(),
+                        ));
                     }
                     claims.push(Claim {
                         id: c.id.clone(),
@@ -860,7 +908,7 @@ impl ReportSpec {
                         let k = find(&at, n)?;
                         let d = &designs[k];
                         if d.suspension.parallel().is_none() || d.geometry.is_none() {
-                            return Err((
+                            return Err(Invalid::new(
                                 at,
                                 format!(
                                     "{n:?} must be a parallel design with a ball-screw inerter"
@@ -869,7 +917,7 @@ impl ReportSpec {
                         }
                         if let Some(&first) = out.first() {
                             if !same(&designs[first], d) {
-                                return Err((
+                                return Err(Invalid::new(
                                     at,
                                     format!(
                                         "{n:?} must differ from {:?} only in what the sweep varies",
@@ -899,7 +947,7 @@ impl ReportSpec {
                 })?;
                 if let Some(&k) = mass_sweep.first() {
                     if designs[k].geometry.and_then(|g| g.flywheel).is_none() {
-                        return Err((
+                        return Err(Invalid::new(
                             "report.paper.mass_sweep[0]".into(),
                             "needs flywheel_mass and flywheel_radius".into(),
                         ));
@@ -913,7 +961,7 @@ impl ReportSpec {
                         positive(&format!("{at}[0]"), below_at)?;
                         positive(&format!("{at}[1]"), above_at)?;
                         if below_at <= above_at {
-                            return Err((
+                            return Err(Invalid::new(
                                 at.into(),
                                 format!(
                                     "the first pitch must be the larger (got {below_at} ≤ {above_at})"
@@ -921,7 +969,7 @@ impl ReportSpec {
                             ));
                         }
                         if pitch_sweep.is_empty() {
-                            return Err((
+                            return Err(Invalid::new(
                                 at.into(),
                                 "needs the pitch sweep (report.paper.pitch_sweep) it is about"
                                     .into(),
@@ -945,26 +993,79 @@ impl ReportSpec {
             Some(o) => {
                 let design = find("report.optimise.design", &o.design)?;
                 if designs[design].suspension.parallel().is_none() {
-                    return Err((
+                    return Err(Invalid::new(
                         "report.optimise.design".into(),
                         "must be a parallel spring–damper–inerter design".into(),
                     ));
                 }
                 let objective: Measure =
                     o.objective.parse().map_err(|e: isd_tf::UnknownMeasure| {
-                        ("report.optimise.objective".to_string(), e.to_string())
+                        Invalid::new("report.optimise.objective".to_string(), e.to_string())
                     })?;
-                let [lo, hi] = o.inertance;
-                if !(lo.is_finite() && hi.is_finite() && lo >= 0.0 && hi > lo) {
-                    return Err((
-                        "report.optimise.inertance".into(),
-                        format!("must be [min, max] with 0 ≤ min < max (got [{lo}, {hi}])"),
-                    ));
-                }
+                let interval = |field: &str, [lo, hi]: [f64; 2], least: f64| {
+                    if lo.is_finite() && hi.is_finite() && lo >= least && hi > lo {
+                        Ok((lo, hi))
+                    } else {
+                        let bound = if least > 0.0 { "0 < min" } else { "0 ≤ min" };
+                        Err(Invalid::new(
+                            format!("report.optimise.{field}"),
+                            format!("must be [min, max] with {bound} < max (got [{lo}, {hi}])"),
+                        ))
+                    }
+                };
+                let bounds = match (o.inertance, o.pitch, o.flywheel_mass) {
+                    (Some(b), None, None) => {
+                        let (lo, hi) = interval("inertance", b, 0.0)?;
+                        OptimiseBounds::Inertance(lo, hi)
+                    }
+                    (None, Some(p), Some(m)) => {
+                        let Some(flywheel) = designs[design].geometry.and_then(|g| g.flywheel)
+                        else {
+                            return Err(Invalid::new(
+                                "report.optimise.pitch".into(),
+                                format!(
+                                    "needs a design with a ball screw and flywheel_mass and flywheel_radius \
+                                     ({:?} has none); or give inertance",
+                                    designs[design].name
+                                ),
+                            ));
+                        };
+                        OptimiseBounds::BallScrew {
+                            pitch: interval("pitch", p, f64::MIN_POSITIVE)?,
+                            flywheel_mass: interval("flywheel_mass", m, f64::MIN_POSITIVE)?,
+                            flywheel,
+                        }
+                    }
+                    (None, Some(_), None) => {
+                        return Err(Invalid::new(
+                            "report.optimise".into(),
+                            "gives pitch without flywheel_mass (give both, or inertance)".into(),
+                        ));
+                    }
+                    (None, None, Some(_)) => {
+                        return Err(Invalid::new(
+                            "report.optimise".into(),
+                            "gives flywheel_mass without pitch (give both, or inertance)".into(),
+                        ));
+                    }
+                    (None, None, None) => {
+                        return Err(Invalid::new(
+                            "report.optimise".into(),
+                            "must give inertance, or pitch and flywheel_mass".into(),
+                        ));
+                    }
+                    (Some(_), ..) => {
+                        return Err(Invalid::new(
+                            "report.optimise.inertance".into(),
+                            "cannot be given with pitch or flywheel_mass (give one or the other)"
+                                .into(),
+                        ));
+                    }
+                };
                 Some(ReportOptimise {
                     design,
                     objective,
-                    inertance: (lo, hi),
+                    bounds,
                 })
             }
         };
@@ -977,7 +1078,7 @@ impl ReportSpec {
                     .unwrap_or("comfort")
                     .parse()
                     .map_err(|e: isd_tf::UnknownMeasure| {
-                        ("report.layouts.objective".to_string(), e.to_string())
+                        Invalid::new("report.layouts.objective".to_string(), e.to_string())
                     })?;
                 let range = |key: &str,
                              v: Option<[f64; 2]>,
@@ -987,7 +1088,7 @@ impl ReportSpec {
                     if lo.is_finite() && hi.is_finite() && lo >= 0.0 && hi > lo {
                         Ok((lo, hi))
                     } else {
-                        Err((
+                        Err(Invalid::new(
                             format!("report.layouts.{key}"),
                             format!("must be [min, max] with 0 ≤ min < max (got [{lo}, {hi}])"),
                         ))
@@ -995,14 +1096,14 @@ impl ReportSpec {
                 };
                 let (lo, hi) = range("static_stiffness", Some(l.static_stiffness), (0.0, 0.0))?;
                 if lo <= 0.0 {
-                    return Err((
+                    return Err(Invalid::new(
                         "report.layouts.static_stiffness".into(),
                         "must be positive".into(),
                     ));
                 }
                 let n = l.points.unwrap_or(12);
                 if !(2..=100).contains(&n) {
-                    return Err((
+                    return Err(Invalid::new(
                         "report.layouts.points".into(),
                         format!("must be from 2 to 100 (got {n})"),
                     ));

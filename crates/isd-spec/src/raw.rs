@@ -153,8 +153,17 @@ pub struct ReportOptimiseSpec {
     pub design: String,
     /// `comfort`, `tyre_load`, `travel` or `comfort_iso2631`.
     pub objective: String,
-    /// Inertance bounds `[min, max]` (kg).
-    pub inertance: [f64; 2],
+    /// Inertance bounds `[min, max]` (kg); or give `pitch` and `flywheel_mass`.
+    #[serde(default)]
+    pub inertance: Option<[f64; 2]>,
+    /// Screw pitch bounds `[min, max]` (m), with `flywheel_mass`: the optimum
+    /// is then a pitch and a flywheel mass on the design's flywheel (its
+    /// radius and shape), the answer in the designer's terms.
+    #[serde(default)]
+    pub pitch: Option<[f64; 2]>,
+    /// Flywheel mass bounds `[min, max]` (kg), with `pitch`.
+    #[serde(default)]
+    pub flywheel_mass: Option<[f64; 2]>,
 }
 
 /// Masses and tyre (SI units).

@@ -71,6 +71,40 @@ fn each_bad_field_is_named_by_its_path() {
             "report.optimise.objective",
             "not a measure",
         ),
+        (
+            spec(
+                r#", "report": {"optimise": {"design": "passive", "objective": "comfort", "pitch": [0.01, 0.02]}}"#,
+            ),
+            "report.optimise",
+            "without flywheel_mass",
+        ),
+        (
+            spec(
+                r#", "report": {"optimise": {"design": "passive", "objective": "comfort", "inertance": [0, 1], "pitch": [0.01, 0.02], "flywheel_mass": [1, 2]}}"#,
+            ),
+            "report.optimise.inertance",
+            "cannot be given with pitch",
+        ),
+        (
+            spec(
+                r#", "report": {"optimise": {"design": "passive", "objective": "comfort", "pitch": [0.01, 0.02], "flywheel_mass": [1, 2]}}"#,
+            ),
+            "report.optimise.pitch",
+            "flywheel_radius",
+        ),
+        (
+            spec(r#", "report": {"optimise": {"design": "passive", "objective": "comfort"}}"#),
+            "report.optimise",
+            "must give inertance, or pitch and flywheel_mass",
+        ),
+        (
+            BASE.replace(
+                r#"{"name": "passive", "spring": 50000, "damper": 3000}"#,
+                r#"{"name": "passive", "spring": 50000, "damper": 3000, "inerter": {"pitch": 0.02, "flywheel_mass": 1, "flywheel_radius": 0.05}}"#,
+            ) + r#", "report": {"optimise": {"design": "passive", "objective": "comfort", "pitch": [0, 0.02], "flywheel_mass": [1, 2]}}}"#,
+            "report.optimise.pitch",
+            "0 < min",
+        ),
     ] {
         let (at, message) = error(&text);
         assert!(

@@ -704,6 +704,14 @@ impl Road {
         2.0 * std::f64::consts::PI * self.roughness.sqrt() * self.speed.sqrt()
     }
 
+    /// One-sided power spectral density per hertz of the road velocity,
+    /// `8π²κV` ((m/s)²/Hz): times `|T(j2πf)|²` it gives the density of the
+    /// output whose velocity transfer function is `T`.
+    pub fn velocity_density(&self) -> f64 {
+        use std::f64::consts::PI;
+        8.0 * PI * PI * self.roughness * self.speed
+    }
+
     /// r.m.s. of an output whose velocity transfer function is `tf`.
     pub fn rms(&self, tf: &Tf) -> Result<f64, Unbounded> {
         Unbounded::check(self.rms_factor() * h2_squared(tf)?.sqrt())

@@ -68,7 +68,7 @@ impl Measure {
     }
 
     /// Snake-case name used in specs, flags and JSON.
-    pub fn name(self) -> &'static str {
+    pub const fn name(self) -> &'static str {
         match self {
             Measure::Comfort => "comfort",
             Measure::TyreLoad => "tyre_load",

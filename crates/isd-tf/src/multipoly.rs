@@ -84,6 +84,20 @@ impl MultiPoly {
             .unwrap_or(0)
     }
 
+    /// The polynomial in variable `index` alone, every other variable set
+    /// to one (`None` when another variable occurs with a coefficient that
+    /// would then be summed in: the caller asked about a different polynomial).
+    pub fn univariate(&self, index: usize) -> Option<crate::Poly> {
+        let mut c = vec![0.0; self.degree_in(index) as usize + 1];
+        for (m, &v) in &self.terms {
+            if m.iter().enumerate().any(|(i, &e)| i != index && e != 0) {
+                return None;
+            }
+            c[m.get(index).copied().unwrap_or(0) as usize] += v;
+        }
+        Some(crate::Poly::new(c))
+    }
+
     /// Partial derivative in variable `index`.
     pub fn partial(&self, index: usize) -> Self {
         Self::from_terms(self.terms.iter().filter_map(|(m, &c)| {

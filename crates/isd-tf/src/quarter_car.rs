@@ -30,14 +30,14 @@ impl Vehicle {
 }
 
 /// A response of the quarter car to the road displacement `z_r`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Output {
     /// Body (sprung-mass) displacement `z_s`.
     SprungDisplacement,
-    /// Wheel (unsprung-mass) displacement `z_u`.
-    UnsprungDisplacement,
     /// Body acceleration `s² z_s`.
     BodyAcceleration,
+    /// Wheel (unsprung-mass) displacement `z_u`.
+    UnsprungDisplacement,
     /// Wheel acceleration `s² z_u`.
     UnsprungAcceleration,
     /// Suspension travel `z_s − z_u`.
@@ -47,26 +47,90 @@ pub enum Output {
 }
 
 impl Output {
-    /// Every output, in a fixed order.
+    /// Every output, in the order of the columns of `bode`, `psd` and `step --samples`.
     pub const ALL: [Output; 6] = [
         Output::SprungDisplacement,
-        Output::UnsprungDisplacement,
         Output::BodyAcceleration,
+        Output::UnsprungDisplacement,
         Output::UnsprungAcceleration,
         Output::SuspensionTravel,
         Output::TyreLoad,
     ];
 
-    /// Snake-case name used in JSON and CSV.
-    pub fn name(self) -> &'static str {
+    /// Snake-case name used in JSON keys, CSV columns and command-line flags.
+    pub const fn name(self) -> &'static str {
         match self {
             Output::SprungDisplacement => "sprung_displacement",
             Output::UnsprungDisplacement => "unsprung_displacement",
-            Output::BodyAcceleration => "body_acceleration",
+            Output::BodyAcceleration => "sprung_acceleration",
             Output::UnsprungAcceleration => "unsprung_acceleration",
             Output::SuspensionTravel => "suspension_travel",
             Output::TyreLoad => "tyre_load",
         }
+    }
+
+    /// The output for people: `sprung acceleration`.
+    pub const fn label(self) -> &'static str {
+        match self {
+            Output::SprungDisplacement => "sprung displacement",
+            Output::UnsprungDisplacement => "unsprung displacement",
+            Output::BodyAcceleration => "sprung acceleration",
+            Output::UnsprungAcceleration => "unsprung acceleration",
+            Output::SuspensionTravel => "suspension travel",
+            Output::TyreLoad => "tyre load",
+        }
+    }
+
+    /// SI unit of the output in the time domain: `m`, `m/s²` or `N`.
+    pub const fn unit(self) -> &'static str {
+        match self {
+            Output::SprungDisplacement
+            | Output::UnsprungDisplacement
+            | Output::SuspensionTravel => "m",
+            Output::BodyAcceleration | Output::UnsprungAcceleration => "m/s²",
+            Output::TyreLoad => "N",
+        }
+    }
+
+    /// The unit of the output's power spectral density per hertz: `m²/Hz`, `(m/s²)²/Hz`.
+    pub const fn density_unit(self) -> &'static str {
+        match self {
+            Output::SprungDisplacement
+            | Output::UnsprungDisplacement
+            | Output::SuspensionTravel => "m²/Hz",
+            Output::BodyAcceleration | Output::UnsprungAcceleration => "(m/s²)²/Hz",
+            Output::TyreLoad => "N²/Hz",
+        }
+    }
+}
+
+impl std::fmt::Display for Output {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// A name that is not an [`Output`].
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error(
+    "{0:?} is not an output (sprung_displacement, sprung_acceleration, unsprung_displacement, unsprung_acceleration, suspension_travel or tyre_load)"
+)]
+pub struct UnknownOutput(pub String);
+
+impl std::str::FromStr for Output {
+    type Err = UnknownOutput;
+    fn from_str(s: &str) -> Result<Self, UnknownOutput> {
+        Output::ALL
+            .into_iter()
+            .find(|o| o.name() == s)
+            .ok_or_else(|| UnknownOutput(s.to_string()))
+    }
+}
+
+#[cfg(feature = "serde")]
+impl serde::Serialize for Output {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.name())
     }
 }
 

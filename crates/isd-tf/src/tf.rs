@@ -144,6 +144,33 @@ impl Tf<f64> {
         BodePoint::from_gain(self.eval_jw(2.0 * std::f64::consts::PI * frequency_hz))
     }
 
+    /// The continuous phase anchored at `f0_hz` (a grid's first frequency),
+    /// where it lies in (−180°, 180°]; `None` when the roots cannot be found.
+    pub fn phase_from(&self, f0_hz: f64) -> Option<ContinuousPhase> {
+        let w = std::f64::consts::TAU * f0_hz;
+        let at = self.bode_at_hz(f0_hz).phase_deg;
+        ContinuousPhase::new(self).map(|c| c.anchored(w, if at.is_finite() { at } else { 0.0 }))
+    }
+
+    /// Magnitude (dB) and phase (degrees) on frequencies `f_hz`, the phase
+    /// continuous along them with its first value in (−180°, 180°]
+    /// ([`Tf::phase_from`]; wrapped where the roots cannot be found):
+    /// python-control's `bode(sys, omega)`.
+    pub fn bode(&self, f_hz: &[f64]) -> Vec<BodePoint> {
+        let phase = f_hz.first().and_then(|&f0| self.phase_from(f0));
+        f_hz.iter()
+            .map(|&f| {
+                let p = self.bode_at_hz(f);
+                BodePoint {
+                    phase_deg: phase.as_ref().map_or(p.phase_deg, |c| {
+                        c.deg(std::f64::consts::TAU * f, p.phase_deg)
+                    }),
+                    ..p
+                }
+            })
+            .collect()
+    }
+
     /// Poles: roots of the denominator (`None` if root finding fails).
     pub fn poles(&self) -> Option<Vec<Complex64>> {
         self.den.roots()

@@ -407,6 +407,28 @@ proptest! {
         }
     }
 
+    /// `Tf::bode`'s phase is the sampled phase unwrapped (numpy's `unwrap`)
+    /// on a grid fine enough that no step exceeds 180°, its first value in
+    /// (−180°, 180°], and its magnitude the exact `|H(jω)|` in dB.
+    #[test]
+    fn bode_phase_is_the_unwrapped_phase((v, d) in physical()) {
+        let car = QuarterCar::new(&v, &d.admittance());
+        let f: Vec<f64> = (0..4001).map(|i| 0.01 * 1e5f64.powf(i as f64 / 4000.0)).collect();
+        for o in Output::ALL {
+            let tf = car.tf(o);
+            let bode = tf.bode(&f);
+            let mut unwrapped = tf.bode_at_hz(f[0]).phase_deg;
+            prop_assert!((bode[0].phase_deg - unwrapped).abs() < 1e-9);
+            for (k, &x) in f.iter().enumerate().skip(1) {
+                let wrapped = tf.bode_at_hz(x).phase_deg;
+                unwrapped += (wrapped - unwrapped + 180.0).rem_euclid(360.0) - 180.0;
+                prop_assert!((bode[k].phase_deg - unwrapped).abs() < 1e-6, "{o:?} at {x} Hz: {} vs {unwrapped}", bode[k].phase_deg);
+                let db = 20.0 * tf.eval_jw(std::f64::consts::TAU * x).norm().log10();
+                prop_assert!((bode[k].magnitude_db - db).abs() < 1e-9 * db.abs().max(1.0));
+            }
+        }
+    }
+
     /// Closed-form H2 equals the Lyapunov solution (faer) to 1e-9 relative.
     #[test]
     fn h2_matches_lyapunov((v, d) in physical()) {

@@ -271,8 +271,9 @@ fn a_report_never_writes_through_a_planted_link_and_names_each_figure_once() {
         "{written} vs {files:?}"
     );
     // 3 figures (bode, spectra, step) for each of the 6 designs against the
-    // reference, each with the CSV of its data, report.md and .json
-    assert_eq!(files.len(), 2 * 3 * 6 + 2, "{files:?}");
+    // reference and 2 of every design, each with the CSV of its data,
+    // report.md and .json
+    assert_eq!(files.len(), 2 * (3 * 6 + 2) + 2, "{files:?}");
     let md = std::fs::read_to_string(out.join("report.md")).unwrap();
     let doc: Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
@@ -743,7 +744,7 @@ impl Drop for SmallDisk {
 
 #[test]
 fn a_full_disk_leaves_the_previous_files_as_they_were() {
-    let Some(disk) = SmallDisk::mount("3m") else {
+    let Some(disk) = SmallDisk::mount("5m") else {
         eprintln!("skipped: this machine does not let the test mount a tmpfs");
         return;
     };
