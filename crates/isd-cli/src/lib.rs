@@ -93,7 +93,7 @@ struct SweepArgs {
         long,
         value_delimiter = ',',
         value_parser = parse_measure,
-        default_value = "comfort,tyre_load,travel,comfort_iso2631"
+        default_values_t = isd_tf::Measure::EVERY
     )]
     measures: Vec<isd_tf::Measure>,
 }
@@ -109,7 +109,7 @@ struct LayoutsArgs {
     #[arg(long, conflicts_with = "json")]
     csv: bool,
     /// The measure minimised: comfort, tyre_load, travel or comfort_iso2631.
-    #[arg(long, default_value = "comfort", value_parser = parse_measure)]
+    #[arg(long, default_value_t = isd_tf::Measure::Comfort, value_parser = parse_measure)]
     objective: isd_tf::Measure,
     /// Static stiffnesses MIN:MAX:N (N/m); default: the first layout's.
     #[arg(long)]
@@ -333,7 +333,7 @@ struct BodeArgs {
         long,
         value_delimiter = ',',
         value_parser = parse_signal,
-        default_value = "sprung_displacement,sprung_acceleration,unsprung_displacement,unsprung_acceleration,suspension_travel,tyre_load"
+        default_values_t = isd_tf::Output::ALL
     )]
     outputs: Vec<isd_tf::Output>,
 }

@@ -1075,7 +1075,7 @@ impl ReportSpec {
                 let objective: Measure = l
                     .objective
                     .as_deref()
-                    .unwrap_or("comfort")
+                    .unwrap_or(Measure::Comfort.name())
                     .parse()
                     .map_err(|e: isd_tf::UnknownMeasure| {
                         Invalid::new("report.layouts.objective".to_string(), e.to_string())
