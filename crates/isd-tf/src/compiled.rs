@@ -19,13 +19,18 @@ const POWERS: usize = MAX_POWER + 1;
 // power of two.
 const _: () = assert!((MAX_VARS * POWERS).is_power_of_two());
 
-/// A [`MultiPoly`] flattened for evaluation: each term is its coefficient
-/// and, per variable, the index of `x_v^e` in the power table (index `0`,
-/// `x₀⁰ = 1`, for an absent variable), so a term is four loads and four
-/// multiplications with no branches.
+/// A [`MultiPoly`] flattened for evaluation: its terms grouped by the
+/// exponents of every variable but the last one used, so that a term costs
+/// one load and one multiply–add (`c·x_last^e`), and a group one product of
+/// its prefix powers. Power-table indices (`0`, `x₀⁰ = 1`, for an absent
+/// variable) are masked into the table: no bounds checks, no branches.
 #[derive(Clone, Debug, PartialEq)]
 struct CompiledPoly {
-    terms: Vec<(f64, [u8; MAX_VARS])>,
+    /// Per group: the power-table indices of its prefix (every variable
+    /// but the last) and the end of its terms in `terms`.
+    groups: Vec<([u8; MAX_VARS - 1], u32)>,
+    /// Coefficient and power-table index of the last variable's power.
+    terms: Vec<(f64, u8)>,
 }
 
 /// Powers `x_v^e` for every variable `v` and `e ≤ MAX_POWER`, flat.
@@ -45,35 +50,52 @@ impl Powers {
 }
 
 impl CompiledPoly {
-    fn new(p: &MultiPoly) -> Self {
-        let terms = p
-            .terms()
-            .map(|(m, c)| {
-                let mut idx = [0u8; MAX_VARS];
-                for (v, &e) in m.iter().enumerate().take(MAX_VARS) {
-                    if e > 0 {
-                        idx[v] = (v * POWERS + (e as usize).min(MAX_POWER)) as u8;
-                    }
-                }
-                (c, idx)
-            })
-            .collect();
-        Self { terms }
+    /// `p` in variables `0..vars`, grouped by all but variable `vars − 1`.
+    fn new(p: &MultiPoly, vars: usize) -> Self {
+        let last = vars.clamp(1, MAX_VARS) - 1;
+        let index = |v: usize, e: u8| -> u8 {
+            if e == 0 {
+                0
+            } else {
+                (v * POWERS + (e as usize).min(MAX_POWER)) as u8
+            }
+        };
+        let mut groups: Vec<([u8; MAX_VARS - 1], u32)> = Vec::new();
+        let mut terms = Vec::with_capacity(p.len());
+        for (m, c) in p.terms() {
+            let e = |v: usize| m.get(v).copied().unwrap_or(0);
+            let mut prefix = [0u8; MAX_VARS - 1];
+            for (slot, v) in prefix.iter_mut().zip((0..MAX_VARS).filter(|&v| v != last)) {
+                *slot = index(v, e(v));
+            }
+            terms.push((c, index(last, e(last))));
+            match groups.last_mut() {
+                Some((g, end)) if *g == prefix => *end = terms.len() as u32,
+                _ => groups.push((prefix, terms.len() as u32)),
+            }
+        }
+        Self { groups, terms }
     }
 
     #[inline]
     fn eval(&self, pw: &Powers) -> f64 {
         let p = &pw.0;
         let mask = MAX_VARS * POWERS - 1;
-        self.terms
-            .iter()
-            .map(|(c, i)| {
-                c * p[i[0] as usize & mask]
-                    * p[i[1] as usize & mask]
-                    * p[i[2] as usize & mask]
-                    * p[i[3] as usize & mask]
-            })
-            .sum()
+        let mut total = 0.0;
+        let mut start = 0;
+        for &(prefix, end) in &self.groups {
+            let end = end as usize;
+            let sum: f64 = self.terms[start..end]
+                .iter()
+                .map(|&(c, i)| c * p[i as usize & mask])
+                .sum();
+            total += sum
+                * p[prefix[0] as usize & mask]
+                * p[prefix[1] as usize & mask]
+                * p[prefix[2] as usize & mask];
+            start = end;
+        }
+        total
     }
 }
 
@@ -182,7 +204,7 @@ impl RmsFunctions {
             max_power = (0..variables.len())
                 .map(|i| p.degree_in(i) as usize)
                 .fold(max_power, usize::max);
-            CompiledPoly::new(p)
+            CompiledPoly::new(p, variables.len())
         };
         let delta: Vec<CompiledPoly> = sym
             .characteristic()

@@ -181,3 +181,25 @@ fn the_matcher_elides_only_where_told() {
     assert!(!output_matches(&["only".to_string()], &["only", "more"]));
     assert_eq!(shell_words("isd a 'b c' d"), ["isd", "a", "b c", "d"]);
 }
+
+/// The README's "Using the crates" block is the example program
+/// `crates/isd-tf/examples/quarter_car.rs` (built by `cargo test`): its
+/// `use` line and the body of `main` up to the printing, dedented.
+#[test]
+fn the_library_snippet_is_the_example_program() {
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let section = &readme[readme.find("## Using the crates").unwrap()..];
+    let start = section.find("```rust\n").unwrap() + "```rust\n".len();
+    let shown = &section[start..start + section[start..].find("```").unwrap()];
+    let example =
+        std::fs::read_to_string(root().join("crates/isd-tf/examples/quarter_car.rs")).unwrap();
+    let uses = &example[example.find("use isd_tf::").unwrap()..];
+    let uses = &uses[..uses.find(";\n").unwrap() + 2];
+    let body = &example[example.find("fn main() {\n").unwrap() + "fn main() {\n".len()..];
+    let body = &body[..body.find("    println!(").unwrap()];
+    let dedented: String = body
+        .lines()
+        .map(|l| format!("{}\n", l.strip_prefix("    ").unwrap_or(l)))
+        .collect();
+    assert_eq!(shown, format!("{uses}{dedented}"));
+}

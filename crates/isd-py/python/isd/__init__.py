@@ -1,0 +1,310 @@
+"""isd from Python: inerter–spring–damper quarter cars in closed form.
+
+The numbers are those of the ``isd`` command (the same Rust, compiled into
+``isd._isd``); this module gives them the shapes a numpy and python-control
+user expects:
+
+    >>> import isd, numpy as np
+    >>> model = isd.load("specs/smith-wang-2004.json")
+    >>> model.designs
+    ['passive', 'parallel-inerter', 'ball-screw']
+    >>> round(model.norms()["passive"]["comfort"], 6)
+    1.647465
+
+Unbounded or uncomputable quantities are ``None`` (or masked, in arrays)
+with an :class:`IsdWarning` saying why, never NaN or a huge number.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import warnings
+from typing import Any, Dict, Iterable, Mapping, Optional, Sequence, Tuple, Union
+
+import numpy as np
+
+from . import _isd
+
+__all__ = [
+    "Model",
+    "SpecError",
+    "IsdWarning",
+    "CommandError",
+    "OUTPUTS",
+    "MEASURES",
+    "load",
+    "norms_grid",
+    "optimise",
+    "pareto",
+    "layouts",
+]
+
+SpecError = _isd.SpecError
+"""A spec that does not validate (a ``ValueError``): ``file``, ``path`` (the
+field, ``designs[1].inerter.pitch``) and ``message``, as the CLI says them."""
+
+#: The six outputs, in the CLI's column order.
+OUTPUTS = (
+    "sprung_displacement",
+    "sprung_acceleration",
+    "unsprung_displacement",
+    "unsprung_acceleration",
+    "suspension_travel",
+    "tyre_load",
+)
+
+#: The four r.m.s. measures (m/s², N, m, m/s²).
+MEASURES = ("comfort", "tyre_load", "travel", "comfort_iso2631")
+
+
+class IsdWarning(UserWarning):
+    """What an isd document warns of: a quantity unbounded or not computed
+    (its value is then ``None``, or masked), a solver budget, a point of a
+    front left out; the message says which and why."""
+
+
+class CommandError(ValueError):
+    """A request the ``isd`` command refuses (exit status 2: bad input), or
+    an infeasible optimisation; ``status`` is the exit status, and
+    ``document`` the JSON the command printed, when it printed one."""
+
+    def __init__(self, message: str, status: int, document: Optional[dict] = None):
+        super().__init__(message)
+        self.status = status
+        self.document = document
+
+
+def _warn_all(messages: Iterable[str]) -> None:
+    for m in messages:
+        warnings.warn(m, IsdWarning, stacklevel=3)
+
+
+class Model:
+    """A validated spec: its vehicle, road, step and designs."""
+
+    def __init__(self, compiled: "_isd.Model", source: str):
+        self._m = compiled
+        self._source = source
+
+    def __repr__(self) -> str:
+        return f"<isd.Model {self.name!r}: {len(self.designs)} designs>"
+
+    @property
+    def name(self) -> str:
+        """The spec's name."""
+        return self._m.name
+
+    @property
+    def designs(self) -> list:
+        """The designs' names, in spec order."""
+        return self._m.designs
+
+    def norms(self) -> Dict[str, Dict[str, Any]]:
+        """The r.m.s. measures on the spec's road, per design: ``comfort``
+        (m/s²), ``tyre_load`` (N), ``travel`` (m), ``comfort_iso2631``
+        (m/s²), each ``None`` where unbounded (with an
+        :class:`IsdWarning`), and ``hinf``: the H∞ peak of every
+        output, ``{"gain", "frequency_hz"}``. The numbers of ``isd norms``."""
+        doc = json.loads(self._m.norms_json())
+        _warn_all(doc["warnings"])
+        return {
+            d["name"]: {k: d[k] for k in MEASURES + ("hinf",)}
+            for d in doc["designs"]
+        }
+
+    def peaks(self) -> Dict[str, Dict[str, Any]]:
+        """The step-response peaks of ``isd step``, per design: the JSON
+        document's entry for it (``peak_<output>`` and ``time_<output>``)."""
+        doc = json.loads(self._m.peaks_json())
+        _warn_all(doc["warnings"])
+        return {d["name"]: d for d in doc["designs"]}
+
+    def bode(self, f: Union[Sequence[float], np.ndarray]) -> Dict[str, Dict[str, Dict[str, np.ndarray]]]:
+        """The frequency response per metre of road displacement on
+        frequencies ``f`` (Hz): per design and output (:data:`OUTPUTS`),
+        ``magnitude_db``, ``phase_deg`` (continuous along ``f``, its first
+        value in (−180°, 180°], as ``isd bode`` gives it) and ``gain``
+        (complex)."""
+        return self._m.bode(_vector(f, "f"))
+
+    def step(self, t: Union[Sequence[float], np.ndarray]) -> Dict[str, Dict[str, np.ndarray]]:
+        """The exact response to the spec's road step at times ``t`` (s,
+        ≥ 0; 0 is 0⁺), per design and output (:data:`OUTPUTS`). A design
+        whose response cannot be computed maps to ``None`` (with a warning)."""
+        out = self._m.step(_vector(t, "t"))
+        for name, value in list(out.items()):
+            if isinstance(value, str):
+                warnings.warn(f"design {name!r}: step response not computed: {value}", IsdWarning, stacklevel=2)
+                out[name] = None
+        return out
+
+    def tf(self, design: str, output: str) -> Tuple[np.ndarray, np.ndarray]:
+        """Numerator and denominator of ``output`` per metre of road
+        displacement, descending powers of s (``control.tf(num, den)``)."""
+        num, den = self._m.tf(design, output)
+        return np.array(num), np.array(den)
+
+    def to_control(self, design: str, output: str):
+        """The transfer function as a ``control.TransferFunction``
+        (needs python-control: ``pip install control``)."""
+        try:
+            import control
+        except ImportError as e:  # pragma: no cover - depends on the environment
+            raise ImportError("to_control needs python-control: pip install control") from e
+        return control.tf(*self.tf(design, output))
+
+
+def _vector(x, name: str) -> np.ndarray:
+    a = np.ascontiguousarray(np.asarray(x, dtype=np.float64))
+    if a.ndim != 1:
+        raise ValueError(f"{name} must be one-dimensional (got shape {a.shape})")
+    return a
+
+
+def load(spec: Union[str, os.PathLike, Mapping[str, Any]]) -> Model:
+    """A model of a spec file (a path) or of a spec given as a dict; a spec
+    that does not validate raises :class:`SpecError` naming the field by
+    its path (a dict is called ``<dict>`` in the message)."""
+    if isinstance(spec, Mapping):
+        return Model(_isd.load_text(json.dumps(spec), "<dict>"), "<dict>")
+    return Model(_isd.load_path(os.fspath(spec)), os.fspath(spec))
+
+
+def norms_grid(
+    vehicle: Mapping[str, float],
+    spring,
+    damper,
+    inertance,
+    road: Optional[Mapping[str, float]] = None,
+) -> Dict[str, np.ma.MaskedArray]:
+    """The four r.m.s. measures of parallel spring (N/m) – damper (N·s/m) –
+    inerter (kg) designs, over numpy arrays broadcast against each other:
+    ``{"comfort", "tyre_load", "travel", "comfort_iso2631"}``, each a masked
+    array of the broadcast shape, masked where the measure is unbounded or
+    not computed (an :class:`IsdWarning` says where and why).
+
+    ``vehicle``: ``sprung_mass``, ``unsprung_mass``, ``tyre_stiffness`` and
+    optionally ``tyre_damping``; ``road``: ``roughness`` (m³/cycle) and
+    ``speed`` (m/s), by default Smith & Wang's 5e-7 at 25 m/s. The measures
+    are compiled once as exact rational functions of the three elements and
+    evaluated in parallel with the GIL released."""
+    allowed = {"sprung_mass", "unsprung_mass", "tyre_stiffness", "tyre_damping"}
+    unknown = set(vehicle) - allowed
+    if unknown:
+        raise ValueError(f"vehicle: unknown keys {sorted(unknown)} (allowed: {sorted(allowed)})")
+    road = dict(road or {"roughness": 5e-7, "speed": 25.0})
+    unknown = set(road) - {"roughness", "speed"}
+    if unknown:
+        raise ValueError(f"road: unknown keys {sorted(unknown)} (allowed: roughness, speed)")
+    k, c, b = np.broadcast_arrays(
+        np.asarray(spring, dtype=np.float64),
+        np.asarray(damper, dtype=np.float64),
+        np.asarray(inertance, dtype=np.float64),
+    )
+    shape = k.shape
+    flat = [np.ascontiguousarray(x).reshape(-1) for x in (k, c, b)]
+    values, codes, reasons = _isd.norms_grid(
+        float(vehicle["sprung_mass"]),
+        float(vehicle["unsprung_mass"]),
+        float(vehicle["tyre_stiffness"]),
+        float(vehicle.get("tyre_damping", 0.0)),
+        float(road["roughness"]),
+        float(road["speed"]),
+        *flat,
+    )
+    out = {}
+    for j, name in enumerate(MEASURES):
+        why = codes[:, j]
+        missing = why != 0
+        if missing.any():
+            for code in np.unique(why[missing]):
+                n = int(np.count_nonzero(why == code))
+                text, infinite = reasons[code - 1] if code <= len(reasons) else ("not computed", False)
+                state = "unbounded" if infinite else "not computed"
+                warnings.warn(
+                    f"{name} is {state} at {n} of {why.size} designs (masked): {text}",
+                    IsdWarning,
+                    stacklevel=2,
+                )
+        out[name] = np.ma.masked_array(values[:, j].reshape(shape), mask=missing.reshape(shape))
+    return out
+
+
+def _argv(command: str, spec, options: Mapping[str, Any], extra: Sequence[str] = ()) -> list:
+    """The command line of ``command`` with keyword options: ``damper=(500,
+    5000)`` is ``--damper 500:5000``, a list repeats the flag,
+    ``pitch_catalogue=[...]`` is comma separated, ``True`` is a bare flag."""
+    argv = [command, os.fspath(spec)]
+    for key, value in options.items():
+        if value is None or value is False:
+            continue
+        flag = "--" + key.replace("_", "-")
+        if key == "save_spec":
+            raise ValueError("save_spec writes a file: use the isd command for it")
+        if value is True:
+            argv.append(flag)
+        elif key in ("pitch_catalogue", "objectives", "measures", "outputs"):
+            argv += [flag, ",".join(str(v) for v in value)]
+        elif isinstance(value, tuple):
+            argv += [flag, ":".join(str(v) for v in value)]
+        elif isinstance(value, dict):
+            # objective={"comfort": 1, "tyre_load": 2}
+            argv += [flag, ",".join(f"{m}:{w}" for m, w in value.items())]
+        elif isinstance(value, (list,)):
+            for v in value:
+                argv += [flag, str(v)]
+        else:
+            argv += [flag, str(value)]
+    return argv + list(extra)
+
+
+def _command(command: str, spec, options: Mapping[str, Any]) -> dict:
+    if isinstance(spec, Mapping):
+        import tempfile
+
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "spec.json")
+            with open(path, "w", encoding="utf-8") as f:
+                json.dump(spec, f)
+            try:
+                return _command(command, path, options)
+            except CommandError as e:
+                raise CommandError(str(e).replace(path, "<dict>"), e.status, e.document) from None
+    status, text, message = _isd.run(_argv(command, spec, options, ["--json"]))
+    doc = json.loads(text) if text.strip() else None
+    if status != 0:
+        raise CommandError(message.strip(), status, doc)
+    _warn_all(doc.get("warnings", []))
+    return doc
+
+
+def optimise(spec, design: str, **options) -> dict:
+    """The certified optimum of ``isd optimise SPEC --design DESIGN`` with
+    the same options as keywords (``objective="comfort_iso2631"`` or
+    ``{"comfort": 1, "tyre_load": 1}``, ``damper=(200, 5000)``,
+    ``inertance=(0, 500)``, ``pitch=(0.005, 0.05)``, ``mass=(0.1, 3)``,
+    ``pitch_catalogue=[0.01, 0.02]``, ``constraint=["tyre_load<=passive"]``,
+    ``element=["parallel[2]=0:100"]``, ``reference``, ``tolerance``,
+    ``max_boxes``): its JSON document as a dict (``value``,
+    ``lower_bound``, ``gap``, ``design``, ``solver``, …). A refused request
+    or an infeasible one raises :class:`CommandError`."""
+    return _command("optimise", spec, {"design": design, **options})
+
+
+def pareto(spec, design: str, objectives: Sequence[str], **options) -> dict:
+    """The certified front of ``isd pareto SPEC --design DESIGN
+    --objectives A,B`` (``points=11`` and the bounds as in
+    :func:`optimise`): its JSON document as a dict (``points``: value,
+    bound and design of each)."""
+    return _command("pareto", spec, {"design": design, "objectives": list(objectives), **options})
+
+
+def layouts(spec, **options) -> dict:
+    """``isd layouts SPEC`` (``objective``, ``static_stiffness=(min, max,
+    n)``, ``springs``, ``dampers``, ``inerters``): its JSON document."""
+    if "static_stiffness" in options and isinstance(options["static_stiffness"], tuple):
+        lo, hi, n = options["static_stiffness"]
+        options = {**options, "static_stiffness": f"{lo}:{hi}:{int(n)}"}
+    return _command("layouts", spec, options)

@@ -1,0 +1,371 @@
+//! `isd._isd`: the compiled half of the `isd` Python package. Everything
+//! numeric is the same Rust the `isd` command runs (isd-spec, isd-tf,
+//! isd-report, isd-cli), so the numbers are the CLI's; `python/isd`
+//! wraps these functions in the API a python-control user expects.
+
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1};
+use pyo3::exceptions::{PyKeyError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use rayon::prelude::*;
+
+pyo3::create_exception!(
+    _isd,
+    SpecError,
+    PyValueError,
+    "A spec that does not validate: `file`, `path` (the field, e.g. `designs[1].inerter.pitch`) and `message`, as the CLI says them."
+);
+
+/// A spec error as a Python `SpecError` carrying its file, field path and message.
+fn spec_error(py: Python<'_>, e: isd_spec::SpecError) -> PyErr {
+    let err = SpecError::new_err(e.to_string());
+    let value = err.value(py);
+    for (name, text) in [
+        ("file", &e.file),
+        ("path", &e.location),
+        ("message", &e.message),
+    ] {
+        if let Err(failed) = value.setattr(name, text) {
+            return failed;
+        }
+    }
+    err
+}
+
+/// A validated spec: the vehicle, the road, the step and the designs.
+#[pyclass(frozen, module = "isd")]
+struct Model {
+    model: isd_spec::Model,
+}
+
+/// The output named `name`, or a `KeyError` listing the six.
+fn output(name: &str) -> PyResult<isd_tf::Output> {
+    name.parse()
+        .map_err(|e: isd_tf::UnknownOutput| PyKeyError::new_err(e.to_string()))
+}
+
+impl Model {
+    fn design(&self, name: &str) -> PyResult<&isd_spec::Design> {
+        self.model.design(name).ok_or_else(|| {
+            let names: Vec<&str> = self.model.designs.iter().map(|d| d.name.as_str()).collect();
+            PyKeyError::new_err(format!("no design {name:?} (the designs are {names:?})"))
+        })
+    }
+
+    fn car(&self, d: &isd_spec::Design) -> isd_tf::QuarterCar {
+        isd_tf::QuarterCar::new(&self.model.vehicle_for(d), &d.suspension.admittance())
+    }
+}
+
+#[pymethods]
+impl Model {
+    /// The spec's name.
+    #[getter]
+    fn name(&self) -> &str {
+        &self.model.name
+    }
+
+    /// The designs' names, in spec order.
+    #[getter]
+    fn designs(&self) -> Vec<String> {
+        self.model.designs.iter().map(|d| d.name.clone()).collect()
+    }
+
+    /// The `isd norms --json` document, as JSON text.
+    fn norms_json(&self, py: Python<'_>) -> String {
+        let model = &self.model;
+        py.detach(|| {
+            serde_json::to_string(&isd_report::norms(model, None)).expect("documents serialise")
+        })
+    }
+
+    /// The `isd step --json` document (peaks), as JSON text.
+    fn peaks_json(&self, py: Python<'_>) -> String {
+        let model = &self.model;
+        py.detach(|| serde_json::to_string(&isd_report::step(model)).expect("documents serialise"))
+    }
+
+    /// Per design and output: magnitude (dB), continuous phase (degrees)
+    /// and the complex gain per metre of road on frequencies `f` (Hz).
+    fn bode<'py>(
+        &self,
+        py: Python<'py>,
+        f: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let f = f.as_slice()?;
+        if let Some(x) = f.iter().find(|x| !(x.is_finite() && **x > 0.0)) {
+            return Err(PyValueError::new_err(format!(
+                "frequencies must be positive and finite (got {x})"
+            )));
+        }
+        let out = PyDict::new(py);
+        for d in &self.model.designs {
+            let car = self.car(d);
+            let per = PyDict::new(py);
+            for o in isd_tf::Output::ALL {
+                let tf = car.tf(o);
+                let (points, gains) = py.detach(|| {
+                    let points = tf.bode(f);
+                    let gains: Vec<num_complex::Complex64> = f
+                        .iter()
+                        .map(|&x| tf.eval_jw(std::f64::consts::TAU * x))
+                        .collect();
+                    (points, gains)
+                });
+                let entry = PyDict::new(py);
+                entry.set_item(
+                    "magnitude_db",
+                    PyArray1::from_iter(py, points.iter().map(|p| p.magnitude_db)),
+                )?;
+                entry.set_item(
+                    "phase_deg",
+                    PyArray1::from_iter(py, points.iter().map(|p| p.phase_deg)),
+                )?;
+                entry.set_item("gain", PyArray1::from_vec(py, gains))?;
+                per.set_item(o.name(), entry)?;
+            }
+            out.set_item(&d.name, per)?;
+        }
+        Ok(out)
+    }
+
+    /// Per design and output: the exact response to the spec's road step
+    /// at times `t` (s, ≥ 0; 0 means 0⁺); a design whose response cannot be
+    /// computed maps to the reason (a string).
+    fn step<'py>(
+        &self,
+        py: Python<'py>,
+        t: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let t = t.as_slice()?;
+        if let Some(x) = t.iter().find(|x| !(x.is_finite() && **x >= 0.0)) {
+            return Err(PyValueError::new_err(format!(
+                "times must be finite and not negative (got {x})"
+            )));
+        }
+        let out = PyDict::new(py);
+        for d in &self.model.designs {
+            let car = self.car(d);
+            let step = self.model.step;
+            let response = py.detach(|| {
+                car.step_response(&isd_tf::Output::ALL, &step).map(|r| {
+                    let mut columns = vec![Vec::with_capacity(t.len()); isd_tf::Output::ALL.len()];
+                    let mut y = [0.0; isd_tf::Output::ALL.len()];
+                    for &x in t {
+                        r.eval_into(x, &mut y);
+                        for (c, &v) in columns.iter_mut().zip(&y) {
+                            c.push(v);
+                        }
+                    }
+                    columns
+                })
+            });
+            match response {
+                Ok(columns) => {
+                    let per = PyDict::new(py);
+                    for (o, c) in isd_tf::Output::ALL.iter().zip(columns) {
+                        per.set_item(o.name(), PyArray1::from_vec(py, c))?;
+                    }
+                    out.set_item(&d.name, per)?;
+                }
+                Err(e) => out.set_item(&d.name, e.to_string())?,
+            }
+        }
+        Ok(out)
+    }
+
+    /// The transfer function of `output` per metre of road displacement:
+    /// numerator and denominator coefficients in descending powers of `s`
+    /// (as `control.tf` takes them).
+    fn tf(&self, design: &str, output_name: &str) -> PyResult<(Vec<f64>, Vec<f64>)> {
+        let tf = self.car(self.design(design)?).tf(output(output_name)?);
+        let descending = |p: &isd_tf::Poly| p.coeffs().iter().rev().copied().collect();
+        Ok((descending(&tf.num), descending(&tf.den)))
+    }
+}
+
+/// Reads and validates a spec file.
+#[pyfunction]
+fn load_path(py: Python<'_>, path: std::path::PathBuf) -> PyResult<Model> {
+    isd_spec::load(&path)
+        .map(|model| Model { model })
+        .map_err(|e| spec_error(py, e))
+}
+
+/// Validates a spec given as JSON text; `file` names it in errors.
+#[pyfunction]
+fn load_text(py: Python<'_>, text: &str, file: &str) -> PyResult<Model> {
+    isd_spec::parse(file, text)
+        .map(|model| Model { model })
+        .map_err(|e| spec_error(py, e))
+}
+
+/// Runs the `isd` command line `argv` (without the program name) in this
+/// process, the GIL released: `(exit status, what it printed, the error
+/// message)`; a refused request may print a document too (an infeasible
+/// optimisation's, with `"feasible": false`).
+#[pyfunction]
+fn run(py: Python<'_>, argv: Vec<String>) -> (u8, String, String) {
+    use clap::Parser;
+    py.detach(|| {
+        let cli = match isd_cli::Cli::try_parse_from(std::iter::once("isd".to_string()).chain(argv))
+        {
+            Ok(cli) => cli,
+            Err(e) => return (2, String::new(), e.to_string()),
+        };
+        let mut out = Vec::new();
+        let (status, message) = match isd_cli::run(cli, &mut out) {
+            Ok(()) => (0, String::new()),
+            Err(f) => (f.status.max(1), f.message),
+        };
+        (status, String::from_utf8_lossy(&out).into_owned(), message)
+    })
+}
+
+/// Every reason a measure can be missing, in the order of the codes
+/// [`norms_grid`] gives them (code `k + 1` for `REASONS[k]`).
+const REASONS: [isd_tf::Unbounded; 7] = {
+    use isd_tf::Unbounded::*;
+    [
+        DirectFeedthrough,
+        Improper,
+        PoleAtOrigin,
+        NotAsymptoticallyStable,
+        OrderTooHigh,
+        NumericallySingular,
+        Overflow,
+    ]
+};
+
+/// The four r.m.s. measures of parallel spring–damper–inerter designs on
+/// one vehicle and road, one design per index of the (equally long)
+/// arrays: `(values, codes, reasons)`, `values` and `codes` of shape
+/// `(n, 4)` (measures in `isd_tf::Measure::EVERY` order), a code `0` for a
+/// value and `k + 1` where `reasons[k]` says why the value (then NaN) is
+/// missing. Compiled once as exact rational functions of the three
+/// elements, then evaluated in parallel with the GIL released.
+#[pyfunction]
+#[allow(clippy::type_complexity, clippy::too_many_arguments)]
+fn norms_grid<'py>(
+    py: Python<'py>,
+    sprung_mass: f64,
+    unsprung_mass: f64,
+    tyre_stiffness: f64,
+    tyre_damping: f64,
+    roughness: f64,
+    speed: f64,
+    spring: PyReadonlyArray1<'py, f64>,
+    damper: PyReadonlyArray1<'py, f64>,
+    inertance: PyReadonlyArray1<'py, f64>,
+) -> PyResult<(
+    Bound<'py, PyArray2<f64>>,
+    Bound<'py, PyArray2<u8>>,
+    Vec<(String, bool)>,
+)> {
+    use isd_tf::{Measure, ParallelIsd, RmsFunctions};
+    let (k, c, b) = (
+        spring.as_slice()?,
+        damper.as_slice()?,
+        inertance.as_slice()?,
+    );
+    if k.len() != c.len() || k.len() != b.len() {
+        return Err(PyValueError::new_err(
+            "spring, damper and inertance must have the same length",
+        ));
+    }
+    for (name, v, least) in [
+        ("sprung_mass", sprung_mass, f64::MIN_POSITIVE),
+        ("unsprung_mass", unsprung_mass, f64::MIN_POSITIVE),
+        ("tyre_stiffness", tyre_stiffness, f64::MIN_POSITIVE),
+        ("tyre_damping", tyre_damping, 0.0),
+        ("roughness", roughness, f64::MIN_POSITIVE),
+        ("speed", speed, f64::MIN_POSITIVE),
+    ] {
+        if !(v.is_finite() && v >= least) {
+            return Err(PyValueError::new_err(format!(
+                "{name} must be {} and finite (got {v})",
+                if least > 0.0 {
+                    "positive"
+                } else {
+                    "non-negative"
+                }
+            )));
+        }
+    }
+    for (name, xs) in [("spring", k), ("damper", c), ("inertance", b)] {
+        if let Some(x) = xs.iter().find(|x| !(x.is_finite() && **x >= 0.0)) {
+            return Err(PyValueError::new_err(format!(
+                "{name} must be finite and not negative (got {x})"
+            )));
+        }
+    }
+    let vehicle = isd_tf::Vehicle {
+        sprung_mass,
+        unsprung_mass,
+        tyre_stiffness,
+        tyre_damping,
+    };
+    let road = isd_tf::Road { roughness, speed };
+    let base = ParallelIsd {
+        spring: 1.0,
+        damper: 1.0,
+        inertance: 1.0,
+    }
+    .network();
+    let leaves = [
+        ParallelIsd::SPRING,
+        ParallelIsd::DAMPER,
+        ParallelIsd::INERTER,
+    ];
+    let n = k.len();
+    const M: usize = Measure::EVERY.len();
+    let (values, codes) = py
+        .detach(|| {
+            let f = RmsFunctions::with_measures(&vehicle, &base, &leaves, &road, &Measure::EVERY)?;
+            let mut values = vec![0.0f64; n * M];
+            let mut codes = vec![0u8; n * M];
+            values
+                .par_chunks_mut(M)
+                .zip(codes.par_chunks_mut(M))
+                .enumerate()
+                .for_each(|(i, (v, code))| {
+                    let at = f.eval(&[k[i], c[i], b[i]]);
+                    for (j, m) in Measure::EVERY.into_iter().enumerate() {
+                        // Every measure was compiled, so `get` always has it.
+                        match at.get(m) {
+                            Some(Ok(x)) => v[j] = x,
+                            missing => {
+                                v[j] = f64::NAN;
+                                code[j] = missing
+                                    .and_then(|r| r.err())
+                                    .and_then(|u| REASONS.iter().position(|w| *w == u))
+                                    .map_or(u8::MAX, |p| p as u8 + 1);
+                            }
+                        }
+                    }
+                });
+            Ok::<_, isd_tf::CompileError>((values, codes))
+        })
+        .map_err(|e| PyValueError::new_err(e.to_string()))?;
+    let shape = [n, M];
+    Ok((
+        PyArray1::from_vec(py, values).reshape(shape)?,
+        PyArray1::from_vec(py, codes).reshape(shape)?,
+        REASONS
+            .iter()
+            .map(|u| (u.to_string(), u.is_infinite()))
+            .collect(),
+    ))
+}
+
+/// The compiled module.
+#[pymodule]
+fn _isd(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<Model>()?;
+    m.add("SpecError", m.py().get_type::<SpecError>())?;
+    m.add_function(wrap_pyfunction!(load_path, m)?)?;
+    m.add_function(wrap_pyfunction!(load_text, m)?)?;
+    m.add_function(wrap_pyfunction!(run, m)?)?;
+    m.add_function(wrap_pyfunction!(norms_grid, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,275 @@
+"""isd from Python against python-control on random physical cars, against
+the CLI's own documents, and as a hostile user would call it."""
+
+import json
+import math
+import os
+import warnings
+
+import numpy as np
+import pytest
+
+import isd
+
+control = pytest.importorskip("control")
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
+SPECS = os.path.join(ROOT, "specs")
+RNG = np.random.default_rng(20261217)
+CASES = 40
+
+
+def random_spec(tyre_damping: bool, inerter: bool):
+    """A random physical quarter car and a parallel design, as a spec dict."""
+    r = RNG.uniform
+    vehicle = {
+        "sprung_mass": r(100, 1500),
+        "unsprung_mass": r(15, 150),
+        "tyre_stiffness": r(8e4, 6e5),
+    }
+    if tyre_damping:
+        vehicle["tyre_damping"] = r(50, 2000)
+    design = {"name": "d", "spring": r(1e4, 2e5), "damper": r(300, 8000)}
+    if inerter:
+        design["inerter"] = {"inertance": r(1, 400)}
+    return {
+        "name": "random",
+        "vehicle": vehicle,
+        "designs": [design],
+        "road": {"roughness": r(1e-7, 1e-5), "speed": r(5, 40)},
+    }
+
+
+def rel(a, b):
+    return abs(a - b) / max(abs(b), 1e-300)
+
+
+def velocity_sys(model, output):
+    """The output per unit road velocity: the transfer function per unit
+    road displacement over s (its numerator has the factor s: cancelled
+    exactly)."""
+    num, den = model.tf("d", output)
+    assert num[-1] == 0
+    return control.tf(num[:-1], den)
+
+
+@pytest.mark.parametrize("case", range(CASES))
+def test_norms_match_python_control(case):
+    spec = random_spec(tyre_damping=case % 2 == 0, inerter=case % 3 != 0)
+    model = isd.load(spec)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        n = model.norms()["d"]
+    road = spec["road"]
+    scale = 2 * math.pi * math.sqrt(road["roughness"] * road["speed"])
+    for measure, output in [
+        ("comfort", "sprung_acceleration"),
+        ("travel", "suspension_travel"),
+        ("tyre_load", "tyre_load"),
+    ]:
+        sys = velocity_sys(model, output)
+        h2 = control.norm(sys, 2)
+        if math.isinf(h2):
+            assert n[measure] is None
+            assert any(measure in str(w.message) for w in caught), caught
+        else:
+            assert n[measure] is not None
+            assert rel(n[measure], scale * h2) < 1e-10, (measure, n[measure], scale * h2)
+
+
+@pytest.mark.parametrize("case", range(CASES))
+def test_bode_matches_frequency_response(case):
+    spec = random_spec(tyre_damping=case % 2 == 0, inerter=case % 3 != 0)
+    model = isd.load(spec)
+    f = np.logspace(-1, 2.5, 300)
+    bode = model.bode(f)["d"]
+    for output in isd.OUTPUTS:
+        sys = model.to_control("d", output)
+        response = control.frequency_response(sys, 2 * np.pi * f)
+        gain = np.asarray(response.complex).reshape(-1)
+        mine = bode[output]
+        assert np.all(np.abs(mine["gain"] - gain) <= 1e-10 * np.abs(gain)), output
+        db = 20 * np.log10(np.abs(gain))
+        assert np.all(np.abs(mine["magnitude_db"] - db) <= 1e-10 * np.maximum(np.abs(db), 1)), output
+        # continuous phase: numpy's unwrap of the sampled phase, first value in (-180, 180]
+        unwrapped = np.degrees(np.unwrap(np.angle(gain)))
+        assert np.all(np.abs(mine["phase_deg"] - unwrapped) <= 1e-8), output
+
+
+@pytest.mark.parametrize("case", range(CASES))
+def test_step_matches_step_response(case):
+    spec = random_spec(tyre_damping=False, inerter=case % 3 != 0)
+    model = isd.load(spec)
+    t = np.linspace(0, 3, 3001)
+    mine = model.step(t)["d"]
+    height = 0.11  # the spec's default step
+    for output in isd.OUTPUTS:
+        num, den = model.tf("d", output)
+        if len(np.trim_zeros(num, "f")) > len(den):
+            continue  # improper: no step response in python-control
+        _, y = control.step_response(control.tf(num, den), T=t)
+        y = height * np.asarray(y).reshape(-1)
+        scale = np.max(np.abs(y))
+        assert np.max(np.abs(mine[output] - y)) <= 1e-9 * scale, output
+
+
+def test_numbers_are_the_clis():
+    path = os.path.join(SPECS, "smith-wang-2004.json")
+    model = isd.load(path)
+    status, text, _ = isd._isd.run(["norms", path, "--json"])
+    assert status == 0
+    cli = {d["name"]: d for d in json.loads(text)["designs"]}
+    for name, n in model.norms().items():
+        for m in isd.MEASURES:
+            assert n[m] == cli[name][m]
+    f = [0.5, 1.0, 2.0, 5.0, 10.0, 50.0]
+    status, text, _ = isd._isd.run(
+        ["bode", path, "--json", "--frequencies", ",".join(map(str, f))]
+    )
+    assert status == 0
+    cli = {d["name"]: d for d in json.loads(text)["designs"]}
+    for name, per in model.bode(np.array(f)).items():
+        for output, values in per.items():
+            for key in ("magnitude_db", "phase_deg"):
+                got, want = values[key], np.array(cli[name][output][key])
+                assert np.all(np.abs(got - want) <= 1e-12 * np.maximum(np.abs(want), 1)), (name, output, key)
+
+
+def test_spec_errors_name_the_field_as_the_cli_does(tmp_path):
+    spec = random_spec(False, True)
+    spec["vehicle"]["sprung_mass"] = -1
+    with pytest.raises(isd.SpecError) as e:
+        isd.load(spec)
+    assert isinstance(e.value, ValueError)
+    assert e.value.path == "vehicle.sprung_mass"
+    assert "positive" in e.value.message
+    path = tmp_path / "bad.json"
+    path.write_text(json.dumps(spec))
+    with pytest.raises(isd.SpecError) as e:
+        isd.load(path)
+    status, _, message = isd._isd.run(["norms", str(path)])
+    assert status == 2
+    assert str(e.value) == message
+    spec = random_spec(False, True)
+    spec["designs"][0]["dampr"] = 1
+    with pytest.raises(isd.SpecError) as e:
+        isd.load(spec)
+    assert e.value.path.startswith("designs[0]") and "unknown field" in e.value.message
+    with pytest.raises(isd.SpecError):
+        isd.load(tmp_path / "missing.json")
+
+
+def test_grid_matches_the_per_design_path():
+    v = {"sprung_mass": 320.0, "unsprung_mass": 40.0, "tyre_stiffness": 2.2e5, "tyre_damping": 300.0}
+    road = {"roughness": 2e-6, "speed": 20.0}
+    k = np.array([2e4, 5e4, 9e4])[:, None]
+    c = np.array([800.0, 2500.0])[None, :]
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        grid = isd.norms_grid(v, k, c, 120.0, road=road)
+    assert grid["comfort"].shape == (3, 2)
+    # tyre damping and an inerter: unweighted comfort is unbounded everywhere
+    assert grid["comfort"].mask.all()
+    assert any("comfort is unbounded at 6 of 6" in str(w.message) for w in caught)
+    for i in range(3):
+        for j in range(2):
+            spec = {
+                "name": "g",
+                "vehicle": v,
+                "designs": [{"name": "d", "spring": float(k[i, 0]), "damper": float(c[0, j]), "inerter": {"inertance": 120.0}}],
+                "road": road,
+            }
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                n = isd.load(spec).norms()["d"]
+            for m in isd.MEASURES:
+                if n[m] is None:
+                    assert grid[m].mask[i, j]
+                else:
+                    assert rel(float(grid[m][i, j]), n[m]) < 1e-9, (m, grid[m][i, j], n[m])
+
+
+def test_grid_refuses_bad_input():
+    v = {"sprung_mass": 250, "unsprung_mass": 35, "tyre_stiffness": 150e3}
+    with pytest.raises(ValueError, match="inertance must be finite and not negative"):
+        isd.norms_grid(v, 5e4, 3e3, [1.0, float("nan")])
+    with pytest.raises(ValueError, match="unknown keys"):
+        isd.norms_grid({**v, "mass": 1}, 5e4, 3e3, 1.0)
+    with pytest.raises(ValueError, match="broadcast"):
+        isd.norms_grid(v, [1e4, 2e4], [1e3, 2e3, 3e3], 1.0)
+    with pytest.raises(ValueError, match="sprung_mass must be positive"):
+        isd.norms_grid({**v, "sprung_mass": 0}, 5e4, 3e3, 1.0)
+
+
+def test_optimise_and_pareto_take_the_clis_requests():
+    path = os.path.join(SPECS, "smith-wang-2004.json")
+    o = isd.optimise(path, "passive", objective="comfort_iso2631", damper=(200, 5000), inertance=(0, 500))
+    assert o["feasible"] and o["solver"]["certified"]
+    assert o["lower_bound"] <= o["value"] and o["gap"] <= 1e-6
+    status, text, _ = isd._isd.run(
+        ["optimise", path, "--design", "passive", "--objective", "comfort_iso2631", "--damper", "200:5000", "--inertance", "0:500", "--json"]
+    )
+    assert json.loads(text)["value"] == o["value"]
+    front = isd.pareto(path, "passive", ["comfort", "tyre_load"], damper=(500, 5000), inertance=(0, 300), points=4)
+    assert 2 <= len(front["points"]) <= 4
+    assert all(p["certified"] for p in front["points"])
+    with pytest.raises(isd.CommandError) as e:
+        isd.optimise(path, "passive", objective="comfort", damper=(500, 5000), constraint=["travel<=1e-9"])
+    assert e.value.status == 2 and e.value.document["feasible"] is False
+    with pytest.raises(isd.CommandError, match="no design"):
+        isd.optimise(path, "nope", damper=(1, 2))
+    with pytest.raises(ValueError, match="save_spec"):
+        isd.optimise(path, "passive", damper=(500, 5000), save_spec="x.json")
+
+
+def test_hostile_arguments_raise_not_crash():
+    model = isd.load(os.path.join(SPECS, "smith-wang-2004.json"))
+    with pytest.raises(ValueError):
+        model.bode([0.0, 1.0])
+    with pytest.raises(ValueError):
+        model.step([-1.0])
+    with pytest.raises(ValueError):
+        model.bode(np.ones((2, 2)))
+    with pytest.raises(KeyError):
+        model.tf("nope", "tyre_load")
+    with pytest.raises(KeyError):
+        model.tf("passive", "body_acceleration")
+    tiny = random_spec(False, True)
+    tiny["designs"][0]["inerter"]["inertance"] = 1e-300
+    assert isd.load(tiny).norms()["d"]["travel"] > 0
+    huge = random_spec(False, True)
+    huge["designs"][0]["spring"] = 1e300
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        n = isd.load(huge).norms()["d"]
+    assert all(v is None or math.isfinite(v) for k, v in n.items() if k != "hinf")
+
+
+def test_the_readme_example_prints_what_it_says(monkeypatch, capsys):
+    """The README's Python example runs from the clone's root, and each
+    `print` shows what its comment says."""
+    import re
+
+    monkeypatch.chdir(ROOT)
+    readme = open(os.path.join(ROOT, "README.md"), encoding="utf-8").read()
+    block = re.search(r"## From Python.*?```python\n(.*?)```", readme, re.S).group(1)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", isd.IsdWarning)
+        exec(compile(block, "README.md", "exec"), {})
+    printed = capsys.readouterr().out.splitlines()
+    promised = [
+        line.split("#", 1)[1].strip().split(" (")[0].split(";")[0]
+        for line in block.splitlines()
+        if line.startswith("print(")
+    ]
+    assert len(printed) == len(promised)
+    for got, want in zip(printed, promised):
+        assert got == want
+
+
+def test_the_module_docstring_example(monkeypatch):
+    import doctest
+
+    monkeypatch.chdir(ROOT)
+    failures, tried = doctest.testmod(isd)
+    assert tried > 0 and failures == 0
