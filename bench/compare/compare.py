@@ -231,6 +231,24 @@ def main():
     rows.append(("the same, compiled once as exact rational functions of (k, c, b)", rel(ours, py),
                  isd["h2_compiled"]["seconds_per_design"], None, t_py, None, "as above"))
 
+    # From Python: the isd package's norms_grid over numpy arrays (pip install ./crates/isd-py into
+    # this environment), 10⁶ designs; it computes the ISO 2631 comfort too, which the peer's row does not.
+    try:
+        import isd as isd_py
+    except ImportError:
+        isd_py = None
+    if isd_py is not None:
+        vehicle = dict(zip(("sprung_mass", "unsprung_mass", "tyre_stiffness", "tyre_damping"), VEHICLE))
+        road = {"roughness": ROAD[0], "speed": ROAD[1]}
+        n = 1_000_000
+        grid = [RNG.uniform(1e4, 1.2e5, n), RNG.uniform(500.0, 5000.0, n), RNG.uniform(0.0, 300.0, n)]
+        _, t_grid = timed(lambda: isd_py.norms_grid(vehicle, *grid, road=road), reps=5)
+        first = isd_py.norms_grid(vehicle, designs[:100, 0], designs[:100, 1], designs[:100, 2], road=road)
+        ours = np.column_stack([np.ma.getdata(first[m]) for m in ("comfort", "tyre_load", "travel")])
+        rows.append(("from Python: `isd.norms_grid` over numpy arrays of 10⁶ designs, per design (four measures, ISO 2631 included)",
+                     rel(ours, py), t_grid / n, None, t_py, None,
+                     f"as above (the peer's three measures); isd: {t_grid:.2f} s for the 10⁶ designs, GIL released"))
+
     # Frequency response: magnitude (dB) and unwrapped phase (deg) of three outputs of three designs
     # on 10⁶ frequencies. python-control's recommended form: `frequency_response` over a numpy array.
     fmin, fmax, n, every = bode_grid
