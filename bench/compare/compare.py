@@ -242,12 +242,15 @@ def main():
         road = {"roughness": ROAD[0], "speed": ROAD[1]}
         n = 1_000_000
         grid = [RNG.uniform(1e4, 1.2e5, n), RNG.uniform(500.0, 5000.0, n), RNG.uniform(0.0, 300.0, n)]
-        _, t_grid = timed(lambda: isd_py.norms_grid(vehicle, *grid, road=road), reps=5)
+        plain = ("comfort", "tyre_load", "travel")
+        _, t_grid = timed(lambda: isd_py.norms_grid(vehicle, *grid, road=road, measures=plain), reps=5)
+        _, t_four = timed(lambda: isd_py.norms_grid(vehicle, *grid, road=road), reps=3)
         first = isd_py.norms_grid(vehicle, designs[:100, 0], designs[:100, 1], designs[:100, 2], road=road)
-        ours = np.column_stack([np.ma.getdata(first[m]) for m in ("comfort", "tyre_load", "travel")])
-        rows.append(("from Python: `isd.norms_grid` over numpy arrays of 10⁶ designs, per design (four measures, ISO 2631 included)",
+        ours = np.column_stack([np.ma.getdata(first[m]) for m in plain])
+        rows.append(("from Python: `isd.norms_grid` over numpy arrays of 10⁶ designs, per design",
                      rel(ours, py), t_grid / n, None, t_py, None,
-                     f"as above (the peer's three measures); isd: {t_grid:.2f} s for the 10⁶ designs, GIL released"))
+                     f"as above; isd: {t_grid:.2f} s for the 10⁶ designs ({t_four:.2f} s with the ISO 2631 comfort too), "
+                     "numpy in and out, GIL released"))
 
     # Frequency response: magnitude (dB) and unwrapped phase (deg) of three outputs of three designs
     # on 10⁶ frequencies. python-control's recommended form: `frequency_response` over a numpy array.
@@ -406,7 +409,7 @@ CRITERION = [
     ("rms_measures_one_design_from_parameters", 1, "the same by the general path: quarter car built, H2 solver (LU) on Δ", 350,
      "≈ 350: polynomial products of the quarter car (~80), the H2 matrix and its LU (~60), three numerators and norms (~70 each)"),
     ("rms_measures_compiled_rational_k_c_b", 1, "the same from the rational functions compiled in (k, c, b)", "k_c_b",
-     "5 per term of the compiled polynomials (counted by bench/compare) + power table + Routh"),
+     "2 per term and 4 per group of the compiled polynomials (counted by bench/compare) + power table + Routh"),
     ("rms_measures_compiled_rational_b_tyre_damped", 1, "the same compiled in b alone (the sweep's inner loop)", "b",
      "as above, one variable"),
     ("rms_measures_network_isd_layout", 1, "a network's admittance from its tree, then the three measures", 900,

@@ -331,21 +331,37 @@ fn main() {
     let layout_time = median_time(|| layout_problem.solve(&Options::default()).is_ok());
     let le = layout_optimum.design.elements();
 
-    // Operation counts of the compiled evaluations, for BENCHMARKS.md: each
-    // term is a coefficient times four power-table entries and an add (5
-    // flops), plus the power table, Routh's test, three divisions and roots.
+    // Operation counts of the compiled evaluations, for BENCHMARKS.md: the
+    // terms are grouped by the exponents of all variables but the last, so
+    // each term is a coefficient times a power-table entry and an add (2
+    // flops) and each group its prefix's three products and an add (4),
+    // plus the power table, Routh's test, three divisions and roots.
     let flops = |leaves: &[usize]| {
         let vars: Vec<(usize, f64, f64)> = leaves.iter().map(|&i| (i, 0.0, 1.0)).collect();
         let sym = QuarterCar::with_ring(&vehicle, &designs[0].network().symbolic_admittance(&vars));
-        let mut terms: usize = sym.characteristic().coeffs().iter().map(|c| c.len()).sum();
+        let last = leaves.len().max(1) - 1;
+        let cost = |p: &isd_tf::MultiPoly| {
+            let groups: std::collections::BTreeSet<[u8; 4]> = p
+                .terms()
+                .map(|(m, _)| {
+                    let mut prefix = [0u8; 4];
+                    for (v, &e) in m.iter().enumerate().filter(|&(v, _)| v != last) {
+                        prefix[v] = e;
+                    }
+                    prefix
+                })
+                .collect();
+            2 * p.len() + 4 * groups.len()
+        };
+        let mut total: usize = sym.characteristic().coeffs().iter().map(&cost).sum();
         let mut den = 0;
         for m in Measure::ALL {
             if let Ok(r) = sym.squared_rms_rational(m, &road) {
-                terms += r.num.len();
-                den = r.den.len();
+                total += cost(&r.num);
+                den = cost(&r.den);
             }
         }
-        5 * (terms + den) + 7 * leaves.len() + 40
+        total + den + 7 * leaves.len() + 40
     };
 
     println!(

@@ -12,14 +12,19 @@ fn seed() -> isd_spec::Model {
     isd_spec::load(&path).expect("the seed spec loads")
 }
 
-#[test]
-fn pitch_penalty_crossings_are_where_the_measures_equal_passive() {
-    let model = seed();
-    let paper = model
+/// The paper the seed spec checks.
+fn paper_of(model: &isd_spec::Model) -> &isd_spec::Paper {
+    model
         .report
         .paper
         .as_ref()
-        .expect("the seed spec checks a paper");
+        .expect("the seed spec checks a paper")
+}
+
+#[test]
+fn pitch_penalty_crossings_are_where_the_measures_equal_passive() {
+    let model = seed();
+    let paper = paper_of(&model);
     let passive = model.design("passive").unwrap();
     let sweep = PitchSweep::new(&model, paper).expect("the seed spec has a pitch sweep");
     let p = paper::pitch_penalty(&sweep, passive, paper.pitch_penalty.unwrap())
@@ -86,11 +91,7 @@ fn pitch_penalty_crossings_are_where_the_measures_equal_passive() {
 #[test]
 fn claims_readings_agree_with_direct_computations() {
     let model = seed();
-    let paper = model
-        .report
-        .paper
-        .as_ref()
-        .expect("the seed spec checks a paper");
+    let paper = paper_of(&model);
     let readings: Vec<Readings> = model
         .quarter_cars()
         .map(|(_, car)| Readings::of(&car, &model.step))

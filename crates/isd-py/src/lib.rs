@@ -222,27 +222,13 @@ fn run(py: Python<'_>, argv: Vec<String>) -> (u8, String, String) {
     })
 }
 
-/// Every reason a measure can be missing, in the order of the codes
-/// [`norms_grid`] gives them (code `k + 1` for `REASONS[k]`).
-const REASONS: [isd_tf::Unbounded; 7] = {
-    use isd_tf::Unbounded::*;
-    [
-        DirectFeedthrough,
-        Improper,
-        PoleAtOrigin,
-        NotAsymptoticallyStable,
-        OrderTooHigh,
-        NumericallySingular,
-        Overflow,
-    ]
-};
-
 /// The four r.m.s. measures of parallel spring–damper–inerter designs on
 /// one vehicle and road, one design per index of the (equally long)
 /// arrays: `(values, codes, reasons)`, `values` and `codes` of shape
-/// `(n, 4)` (measures in `isd_tf::Measure::EVERY` order), a code `0` for a
-/// value and `k + 1` where `reasons[k]` says why the value (then NaN) is
-/// missing. Compiled once as exact rational functions of the three
+/// `(n, m)` (the `m` measures named, in that order), a code `0` for a
+/// value and `k + 1` where `reasons[k]` (`isd_tf::Unbounded::ALL[k]`: its
+/// text, and whether the value is infinite) says why the value (then NaN)
+/// is missing. Compiled once as exact rational functions of the three
 /// elements, then evaluated in parallel with the GIL released.
 #[pyfunction]
 #[allow(clippy::type_complexity, clippy::too_many_arguments)]
@@ -257,6 +243,7 @@ fn norms_grid<'py>(
     spring: PyReadonlyArray1<'py, f64>,
     damper: PyReadonlyArray1<'py, f64>,
     inertance: PyReadonlyArray1<'py, f64>,
+    measures: Vec<String>,
 ) -> PyResult<(
     Bound<'py, PyArray2<f64>>,
     Bound<'py, PyArray2<u8>>,
@@ -317,20 +304,30 @@ fn norms_grid<'py>(
         ParallelIsd::DAMPER,
         ParallelIsd::INERTER,
     ];
+    let measures: Vec<Measure> = measures
+        .iter()
+        .map(|m| m.parse())
+        .collect::<Result<_, isd_tf::UnknownMeasure>>()
+        .map_err(|e| PyValueError::new_err(e.to_string()))?;
+    if measures.is_empty() || (1..measures.len()).any(|i| measures[..i].contains(&measures[i])) {
+        return Err(PyValueError::new_err(
+            "measures must name at least one measure, each once",
+        ));
+    }
     let n = k.len();
-    const M: usize = Measure::EVERY.len();
+    let width = measures.len();
     let (values, codes) = py
         .detach(|| {
-            let f = RmsFunctions::with_measures(&vehicle, &base, &leaves, &road, &Measure::EVERY)?;
-            let mut values = vec![0.0f64; n * M];
-            let mut codes = vec![0u8; n * M];
+            let f = RmsFunctions::with_measures(&vehicle, &base, &leaves, &road, &measures)?;
+            let mut values = vec![0.0f64; n * width];
+            let mut codes = vec![0u8; n * width];
             values
-                .par_chunks_mut(M)
-                .zip(codes.par_chunks_mut(M))
+                .par_chunks_mut(width)
+                .zip(codes.par_chunks_mut(width))
                 .enumerate()
                 .for_each(|(i, (v, code))| {
                     let at = f.eval(&[k[i], c[i], b[i]]);
-                    for (j, m) in Measure::EVERY.into_iter().enumerate() {
+                    for (j, &m) in measures.iter().enumerate() {
                         // Every measure was compiled, so `get` always has it.
                         match at.get(m) {
                             Some(Ok(x)) => v[j] = x,
@@ -338,7 +335,9 @@ fn norms_grid<'py>(
                                 v[j] = f64::NAN;
                                 code[j] = missing
                                     .and_then(|r| r.err())
-                                    .and_then(|u| REASONS.iter().position(|w| *w == u))
+                                    .and_then(|u| {
+                                        isd_tf::Unbounded::ALL.iter().position(|w| *w == u)
+                                    })
                                     .map_or(u8::MAX, |p| p as u8 + 1);
                             }
                         }
@@ -347,11 +346,11 @@ fn norms_grid<'py>(
             Ok::<_, isd_tf::CompileError>((values, codes))
         })
         .map_err(|e| PyValueError::new_err(e.to_string()))?;
-    let shape = [n, M];
+    let shape = [n, width];
     Ok((
         PyArray1::from_vec(py, values).reshape(shape)?,
         PyArray1::from_vec(py, codes).reshape(shape)?,
-        REASONS
+        isd_tf::Unbounded::ALL
             .iter()
             .map(|u| (u.to_string(), u.is_infinite()))
             .collect(),
@@ -362,6 +361,11 @@ fn norms_grid<'py>(
 #[pymodule]
 fn _isd(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Model>()?;
+    m.add("OUTPUTS", isd_tf::Output::ALL.map(|o| o.name()).to_vec())?;
+    m.add(
+        "MEASURES",
+        isd_tf::Measure::EVERY.map(|m| m.name()).to_vec(),
+    )?;
     m.add("SpecError", m.py().get_type::<SpecError>())?;
     m.add_function(wrap_pyfunction!(load_path, m)?)?;
     m.add_function(wrap_pyfunction!(load_text, m)?)?;

@@ -110,7 +110,7 @@ def test_step_matches_step_response(case):
         _, y = control.step_response(control.tf(num, den), T=t)
         y = height * np.asarray(y).reshape(-1)
         scale = np.max(np.abs(y))
-        assert np.max(np.abs(mine[output] - y)) <= 1e-9 * scale, output
+        assert np.max(np.abs(mine[output] - y)) <= 1e-10 * scale, output
 
 
 def test_numbers_are_the_clis():
@@ -187,6 +187,20 @@ def test_grid_matches_the_per_design_path():
                     assert grid[m].mask[i, j]
                 else:
                     assert rel(float(grid[m][i, j]), n[m]) < 1e-9, (m, grid[m][i, j], n[m])
+
+
+def test_grid_computes_the_measures_asked():
+    v = {"sprung_mass": 250, "unsprung_mass": 35, "tyre_stiffness": 150e3}
+    k, c, b = np.linspace(2e4, 1e5, 7), 3e3, np.linspace(0, 300, 7)
+    all4 = isd.norms_grid(v, k, c, b)
+    two = isd.norms_grid(v, k, c, b, measures=["travel", "comfort_iso2631"])
+    assert list(two) == ["travel", "comfort_iso2631"]
+    for m in two:
+        assert np.array_equal(two[m], all4[m])
+    with pytest.raises(ValueError, match="not a measure"):
+        isd.norms_grid(v, k, c, b, measures=["comfrot"])
+    with pytest.raises(ValueError, match="each once"):
+        isd.norms_grid(v, k, c, b, measures=["travel", "travel"])
 
 
 def test_grid_refuses_bad_input():

@@ -42,6 +42,17 @@ pub enum Unbounded {
 }
 
 impl Unbounded {
+    /// Every reason, in a fixed order (for codes in arrays).
+    pub const ALL: [Unbounded; 7] = [
+        Unbounded::DirectFeedthrough,
+        Unbounded::Improper,
+        Unbounded::PoleAtOrigin,
+        Unbounded::NotAsymptoticallyStable,
+        Unbounded::OrderTooHigh,
+        Unbounded::NumericallySingular,
+        Unbounded::Overflow,
+    ];
+
     /// `true` when the quantity is infinite; `false` when it exists but
     /// could not be computed here (order too high, ill-conditioned, overflow).
     pub fn is_infinite(self) -> bool {

@@ -46,17 +46,10 @@ SpecError = _isd.SpecError
 field, ``designs[1].inerter.pitch``) and ``message``, as the CLI says them."""
 
 #: The six outputs, in the CLI's column order.
-OUTPUTS = (
-    "sprung_displacement",
-    "sprung_acceleration",
-    "unsprung_displacement",
-    "unsprung_acceleration",
-    "suspension_travel",
-    "tyre_load",
-)
+OUTPUTS = tuple(_isd.OUTPUTS)
 
-#: The four r.m.s. measures (m/s², N, m, m/s²).
-MEASURES = ("comfort", "tyre_load", "travel", "comfort_iso2631")
+#: The four r.m.s. measures (m/s², N, m, m/s²), in the CLI's order.
+MEASURES = tuple(_isd.MEASURES)
 
 
 class IsdWarning(UserWarning):
@@ -178,12 +171,15 @@ def norms_grid(
     damper,
     inertance,
     road: Optional[Mapping[str, float]] = None,
+    measures: Sequence[str] = MEASURES,
 ) -> Dict[str, np.ma.MaskedArray]:
     """The four r.m.s. measures of parallel spring (N/m) – damper (N·s/m) –
     inerter (kg) designs, over numpy arrays broadcast against each other:
     ``{"comfort", "tyre_load", "travel", "comfort_iso2631"}``, each a masked
     array of the broadcast shape, masked where the measure is unbounded or
-    not computed (an :class:`IsdWarning` says where and why).
+    not computed (an :class:`IsdWarning` says where and why). ``measures``
+    chooses which (the ISO 2631 comfort is by far the costliest: the three
+    others of 10⁶ designs take a fifth of the time).
 
     ``vehicle``: ``sprung_mass``, ``unsprung_mass``, ``tyre_stiffness`` and
     optionally ``tyre_damping``; ``road``: ``roughness`` (m³/cycle) and
@@ -213,9 +209,10 @@ def norms_grid(
         float(road["roughness"]),
         float(road["speed"]),
         *flat,
+        list(measures),
     )
     out = {}
-    for j, name in enumerate(MEASURES):
+    for j, name in enumerate(measures):
         why = codes[:, j]
         missing = why != 0
         if missing.any():
