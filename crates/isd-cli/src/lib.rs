@@ -31,6 +31,8 @@ enum Command {
     Bode(BodeArgs),
     /// One-sided power spectral densities per Hz of the six outputs and ISO 2631-1 weighted comfort on the spec's random road.
     Psd(PsdArgs),
+    /// Every design driven over a road profile (a CSV file, an ISO 8608 realisation or a bump): the six outputs at every point, exact for the road linear between its points.
+    Simulate(SimulateArgs),
     /// Transfer functions, poles and modes of each design.
     Tf(Common),
     /// Pitch × flywheel-mass grid of one design's r.m.s. measures, written to a file.
@@ -372,6 +374,103 @@ struct PsdArgs {
     grid: GridArgs,
 }
 
+#[derive(Args)]
+struct SimulateArgs {
+    #[command(flatten)]
+    common: Common,
+    /// Print CSV: a row per design and road point (`design,time,distance,road,` then the outputs).
+    #[arg(long, conflicts_with = "json")]
+    csv: bool,
+    /// The road: a CSV file with the header `distance,height` (m; driven at the spec's road.speed) or
+    /// `time,height` (s); `iso8608:CLASS` (A–H: a random realisation, --length, --spacing, --seed); or
+    /// `bump:height=H,length=L` (a half-sine bump, m, after 5 m flat, over --length).
+    #[arg(long)]
+    road: String,
+    /// Length of a generated road (m).
+    #[arg(long, default_value_t = 100.0)]
+    length: f64,
+    /// Spacing of a generated road's points (m).
+    #[arg(long, default_value_t = 0.05)]
+    spacing: f64,
+    /// Seed of an ISO 8608 realisation (the same road on every machine).
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Also write the road driven as CSV (`distance,height`).
+    #[arg(long, value_name = "FILE")]
+    save_road: Option<PathBuf>,
+}
+
+/// The road a `simulate` asks for, at the spec's speed.
+fn road_profile(a: &SimulateArgs, speed: f64) -> Result<isd_spec::Profile, Failure> {
+    let generated = |what: &str| -> Result<(), Failure> {
+        let ok = |x: f64| x.is_finite() && x > 0.0;
+        if !(ok(a.length) && ok(a.spacing) && a.length / a.spacing <= 1e8 && a.length >= a.spacing)
+        {
+            return Err(usage(format!(
+                "--road {what}: --length and --spacing must be positive, the length at least one spacing and at most 10⁸ of them (got {:e} and {:e})",
+                a.length, a.spacing
+            )));
+        }
+        Ok(())
+    };
+    if let Some(class) = a.road.strip_prefix("iso8608:") {
+        let class = isd_tf::RoadClass::ALL
+            .into_iter()
+            .find(|c| c.letter().eq_ignore_ascii_case(class))
+            .ok_or_else(|| {
+                usage(format!(
+                    "--road: {class:?} is not an ISO 8608 class (A to H)"
+                ))
+            })?;
+        generated("iso8608")?;
+        return Ok(isd_spec::Profile::iso8608(
+            class, a.length, a.spacing, speed, a.seed,
+        ));
+    }
+    if let Some(spec) = a.road.strip_prefix("bump:") {
+        let (mut height, mut length) = (None, None);
+        for part in spec.split(',') {
+            let (key, value) = part.split_once('=').unwrap_or((part, ""));
+            let v: f64 = value
+                .trim()
+                .parse()
+                .ok()
+                .filter(|v: &f64| v.is_finite())
+                .ok_or_else(|| usage(format!("--road bump: {part:?} is not KEY=NUMBER")))?;
+            match key.trim() {
+                "height" => height = Some(v),
+                "length" if v > 0.0 => length = Some(v),
+                "length" => {
+                    return Err(usage(format!(
+                        "--road bump: length must be positive (got {v})"
+                    )));
+                }
+                other => {
+                    return Err(usage(format!(
+                        "--road bump: unknown key {other:?} (height, length)"
+                    )));
+                }
+            }
+        }
+        let (Some(h), Some(l)) = (height, length) else {
+            return Err(usage("--road bump: needs height=H,length=L (m)".into()));
+        };
+        generated("bump")?;
+        return Ok(isd_spec::Profile::bump(
+            h,
+            l,
+            5.0,
+            a.length.max(5.0 + l),
+            a.spacing,
+            speed,
+        ));
+    }
+    let path = std::path::Path::new(&a.road);
+    let text = isd_spec::read(path).map_err(|e| usage(e.to_string()))?;
+    isd_spec::Profile::from_csv(&path.display().to_string(), &text, speed)
+        .map_err(|e| usage(format!("--road: {e}")))
+}
+
 /// Most levels of a Pareto front or a layout comparison (each is a
 /// certified optimisation).
 const MAX_PARETO_POINTS: usize = 1_000;
@@ -486,6 +585,21 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
             };
             let doc = isd_report::Bode::new(&load(&b.common)?, b.grid.grid()?, options);
             return print(&doc, b.common.json, b.csv, out);
+        }
+        Command::Simulate(a) => {
+            let model = load(&a.common)?;
+            let saved = a
+                .save_road
+                .as_ref()
+                .map(|p| output::OutputFile::new(p, &[&a.common.spec], "--save-road"))
+                .transpose()?;
+            let profile = road_profile(&a, model.road.speed)?;
+            if let Some(target) = saved {
+                output::catch_signals();
+                target.write(|w| w.write_all(profile.to_csv().as_bytes()))?;
+            }
+            let doc = isd_report::Simulate::new(&model, profile);
+            return print(&doc, a.common.json, a.csv, out);
         }
         Command::Psd(p) => {
             let doc = isd_report::Psd::new(&load(&p.common)?, p.grid.grid()?);

@@ -16,6 +16,7 @@ mod paper;
 mod plots;
 mod psd;
 mod review;
+mod simulate;
 mod step;
 pub mod stream;
 mod sweep;
@@ -34,6 +35,7 @@ pub use review::{
     PeakValued, PlotDoc, Report, ReviewDesign, ReviewDoc, ReviewedDoc, RoadValues, StepValues,
     SummaryDoc, SuspensionDoc, Valued, report,
 };
+pub use simulate::{OutputSummary, Simulate};
 pub use step::{StepDesign, StepDoc, StepSamples, step, step_samples_header};
 pub use sweep::SweepFormat;
 pub use tf::{ModeDoc, ModesDoc, TfDesign, TfDoc, TfPair, tf};

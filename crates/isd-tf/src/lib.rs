@@ -22,6 +22,7 @@
 
 mod compiled;
 mod energy;
+mod forced;
 mod frequency;
 mod h2;
 mod iso;
@@ -37,6 +38,7 @@ mod step;
 mod tf;
 
 pub use compiled::{CompileError, MAX_VARS, RmsFunctions};
+pub use forced::ForcedResponse;
 pub use frequency::{HinfPeak, band_h2_squared, hinf_peak};
 pub use h2::{
     H2Solver, ILL_CONDITIONED, MAX_ORDER, Road, Unbounded, determinant, h2_squared,

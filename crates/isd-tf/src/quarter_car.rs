@@ -210,6 +210,19 @@ impl<R: Ring> QuarterCar<R> {
         Tf::new(self.numerator(output, 0), self.delta.clone())
     }
 
+    /// Transfer function from road displacement to the whole dynamic tyre
+    /// force `k_t(z_u − z_r) + c_t(ż_u − ż_r)` (with the road through the
+    /// tyre spring only, `c_t ż_u` in place of `c_t(ż_u − ż_r)`): what the
+    /// time-domain commands report as `tyre_force` where `c_t > 0`.
+    pub fn tyre_force_tf(&self) -> Tf<R> {
+        // T z_u − road·z_r = road (T A − Δ)/Δ = −road · s² inner / Δ, with
+        // s² inner = m_s m_u s⁴ Q + (m_s + m_u) s² P: the factor s² exact.
+        let ms = self.sprung_mass.clone();
+        let mu = self.unsprung_mass.clone();
+        let inner = &self.q.scale(&(ms.clone() * &mu)).shift(2) + &self.p.scale(&(ms + &mu));
+        Tf::new((-&(&self.road * &inner)).shift(2), self.delta.clone())
+    }
+
     /// Transfer function from road *velocity* to `output` (the white-noise
     /// road model): the displacement transfer function divided by `s`, with
     /// the factor `s` cancelled exactly where the output vanishes at DC.

@@ -42,6 +42,9 @@ pub enum StepError {
     /// An output's transfer function exceeds the relative degree a road
     /// ramp can drive without impulses (none of the quarter car's do).
     Improper,
+    /// A pole on or right of the imaginary axis: the car has no static
+    /// equilibrium to start a road from.
+    NotAsymptoticallyStable,
 }
 
 impl fmt::Display for StepError {
@@ -65,6 +68,9 @@ impl fmt::Display for StepError {
             ),
             StepError::Improper => f.write_str(
                 "an output's transfer function is improper by more than one degree, which a road ramp drives with impulses",
+            ),
+            StepError::NotAsymptoticallyStable => f.write_str(
+                "not asymptotically stable: a pole on or right of the imaginary axis, so there is no static equilibrium to start from",
             ),
         }
     }
@@ -284,7 +290,7 @@ impl QuarterCar {
     }
 }
 
-fn check_separation(roots: &[Complex64]) -> Result<(), StepError> {
+pub(crate) fn check_separation(roots: &[Complex64]) -> Result<(), StepError> {
     let mut worst = f64::INFINITY;
     for (i, a) in roots.iter().enumerate() {
         for b in &roots[i + 1..] {

@@ -13,6 +13,7 @@ mod pareto;
 mod psd;
 mod readme;
 mod report;
+mod simulate;
 mod spec;
 mod step;
 mod sweep;

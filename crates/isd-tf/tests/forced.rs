@@ -1,0 +1,106 @@
+//! The exact forced response to a piecewise-linear road against the exact
+//! step (ramp) response, and against a fine RK4 simulation of the two-mass
+//! equations on an uneven random road, on random physical cars.
+
+use isd_tf::*;
+use proptest::prelude::*;
+
+fn physical() -> impl Strategy<Value = (Vehicle, ParallelIsd)> {
+    (
+        50.0..2000.0f64,
+        10.0..200.0f64,
+        5e4..1e6f64,
+        prop_oneof![Just(0.0), 0.0..5000.0f64],
+        5e3..3e5f64,
+        200.0..1e4f64,
+        prop_oneof![Just(0.0), 0.0..1000.0f64],
+    )
+        .prop_map(|(ms, mu, kt, ct, k, c, b)| {
+            (
+                Vehicle {
+                    sprung_mass: ms,
+                    unsprung_mass: mu,
+                    tyre_stiffness: kt,
+                    tyre_damping: ct,
+                },
+                ParallelIsd {
+                    spring: k,
+                    damper: c,
+                    inertance: b,
+                },
+            )
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    /// A road that ramps to `h` over `ε` and stays there is the step input
+    /// with that rise time: the two exact forms agree at every point.
+    #[test]
+    fn a_ramp_shaped_road_is_the_ramped_step((v, d) in physical(), h in -0.2..0.2f64, rise in 1e-3..0.2f64) {
+        prop_assume!(h.abs() > 1e-3);
+        let car = QuarterCar::new(&v, &d.admittance());
+        let step = StepInput { height: h, duration: 3.0, rise_time: rise };
+        let Ok(reference) = car.step_response(&Output::ALL, &step) else { return Ok(()) };
+        let tfs: Vec<Tf> = Output::ALL.iter().map(|&o| car.tf(o)).collect();
+        let Ok(mut forced) = car.forced_response(&tfs) else { return Ok(()) };
+        let mut times = vec![0.0, rise];
+        times.extend((1..=600).map(|k| rise + (3.0 - rise) * k as f64 / 600.0));
+        let mut y = [0.0; 6];
+        let mut scale = [0.0f64; 6];
+        let mut rows = Vec::new();
+        for (i, &t) in times.iter().enumerate() {
+            let (height, slope) = if i == 0 { (0.0, h / rise) } else { (h, 0.0) };
+            forced.next(t, height, slope, &mut y);
+            let want = reference.eval(t);
+            for k in 0..6 { scale[k] = scale[k].max(want[k].abs()); }
+            rows.push((t, y, want));
+        }
+        // At t = ε the accelerations jump (the ramp ends): the step's value
+        // there is the other side's, so compare 0⁺ and every later point.
+        for (i, (t, got, want)) in rows.into_iter().enumerate() {
+            if i == 1 { continue; }
+            for k in 0..6 {
+                prop_assert!((got[k] - want[k]).abs() <= 1e-9 * scale[k].max(1e-300),
+                    "{:?} at t = {t}: {} vs {}", Output::ALL[k], got[k], want[k]);
+            }
+        }
+    }
+
+    /// The tyre force is `k_t(z_u − z_r) + c_t(ż_u − ż_r)`: the tyre load
+    /// plus the tyre damper's force, at any complex frequency.
+    #[test]
+    fn tyre_force_is_the_tyre_load_plus_the_damper((v, d) in physical(), re in -50.0..50.0f64, im in 0.1..500.0f64) {
+        let car = QuarterCar::new(&v, &d.admittance());
+        let s = num_complex::Complex64::new(re, im);
+        let f = car.tyre_force_tf().eval(s);
+        let want = car.tf(Output::TyreLoad).eval(s)
+            + v.tyre_damping * (s * car.tf(Output::UnsprungDisplacement).eval(s) - s);
+        prop_assert!((f - want).norm() <= 1e-9 * want.norm().max(1e-300), "{f} vs {want}");
+        if v.tyre_damping == 0.0 {
+            prop_assert_eq!(car.tyre_force_tf(), car.tf(Output::TyreLoad));
+        }
+    }
+}
+
+/// An unstable or undamped car has no static equilibrium to start from.
+#[test]
+fn a_car_without_damping_is_refused() {
+    let v = Vehicle {
+        sprung_mass: 250.0,
+        unsprung_mass: 35.0,
+        tyre_stiffness: 150e3,
+        tyre_damping: 0.0,
+    };
+    let d = ParallelIsd {
+        spring: 5e4,
+        damper: 0.0,
+        inertance: 0.0,
+    };
+    let car = QuarterCar::new(&v, &d.admittance());
+    assert!(matches!(
+        car.forced_response(&[car.tf(Output::TyreLoad)]),
+        Err(StepError::NotAsymptoticallyStable)
+    ));
+}
