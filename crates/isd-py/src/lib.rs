@@ -65,6 +65,12 @@ impl Model {
         &self.model.name
     }
 
+    /// The speed of the spec's road (m/s).
+    #[getter]
+    fn road_speed(&self) -> f64 {
+        self.model.road.speed
+    }
+
     /// The designs' names, in spec order.
     #[getter]
     fn designs(&self) -> Vec<String> {
@@ -165,6 +171,76 @@ impl Model {
                     let per = PyDict::new(py);
                     for (o, c) in isd_tf::Output::ALL.iter().zip(columns) {
                         per.set_item(o.name(), PyArray1::from_vec(py, c))?;
+                    }
+                    out.set_item(&d.name, per)?;
+                }
+                Err(e) => out.set_item(&d.name, e.to_string())?,
+            }
+        }
+        Ok(out)
+    }
+
+    /// Per design and output (and `tyre_force` where the tyre is damped):
+    /// the exact response to the road of `height` (m) at `time` (s,
+    /// increasing), linear between its points, the car at rest on the first
+    /// height (`isd simulate`); a design that cannot be driven maps to the
+    /// reason (a string).
+    fn simulate<'py>(
+        &self,
+        py: Python<'py>,
+        time: PyReadonlyArray1<'py, f64>,
+        height: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let (t, h) = (time.as_slice()?, height.as_slice()?);
+        if t.len() != h.len() || t.len() < 2 {
+            return Err(PyValueError::new_err(
+                "time and height must have the same length, at least 2",
+            ));
+        }
+        if let Some(i) = (0..t.len())
+            .find(|&i| !(t[i].is_finite() && h[i].is_finite()) || (i > 0 && t[i] <= t[i - 1]))
+        {
+            return Err(PyValueError::new_err(format!(
+                "point {i}: times must increase and every value be finite (time {}, height {})",
+                t[i], h[i]
+            )));
+        }
+        let tyre_force = self.model.vehicle.tyre_damping > 0.0;
+        let mut names: Vec<&str> = isd_tf::Output::ALL.iter().map(|o| o.name()).collect();
+        if tyre_force {
+            names.push("tyre_force");
+        }
+        let out = PyDict::new(py);
+        for d in &self.model.designs {
+            let car = self.car(d);
+            let columns = py.detach(|| {
+                let mut tfs: Vec<isd_tf::Tf> =
+                    isd_tf::Output::ALL.iter().map(|&o| car.tf(o)).collect();
+                if tyre_force {
+                    tfs.push(car.tyre_force_tf());
+                }
+                car.forced_response(&tfs).map(|mut forced| {
+                    let mut columns = vec![Vec::with_capacity(t.len()); tfs.len()];
+                    let mut y = vec![0.0; tfs.len()];
+                    for i in 0..t.len() {
+                        let slope = if i + 1 < t.len() {
+                            (h[i + 1] - h[i]) / (t[i + 1] - t[i])
+                        } else {
+                            0.0
+                        };
+                        forced.next(t[i], h[i], slope, &mut y);
+                        for (c, &v) in columns.iter_mut().zip(&y) {
+                            c.push(v);
+                        }
+                    }
+                    columns
+                })
+            });
+            match columns {
+                Ok(columns) => {
+                    let per = PyDict::new(py);
+                    for (name, c) in names.iter().zip(columns) {
+                        per.set_item(name, PyArray1::from_vec(py, c))?;
                     }
                     out.set_item(&d.name, per)?;
                 }

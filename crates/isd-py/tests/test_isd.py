@@ -287,3 +287,26 @@ def test_the_module_docstring_example(monkeypatch):
     monkeypatch.chdir(ROOT)
     failures, tried = doctest.testmod(isd)
     assert tried > 0 and failures == 0
+
+
+def test_simulate_is_the_clis(tmp_path):
+    """model.simulate on a road is isd simulate's CSV on the same road."""
+    path = os.path.join(SPECS, "example-car.json")
+    model = isd.load(path)
+    distance = np.linspace(0, 20, 401)
+    height = np.where((distance > 5) & (distance < 5.5), 0.05 * np.sin(np.pi * (distance - 5) / 0.5), 0.0)
+    road = tmp_path / "road.csv"
+    road.write_text("distance,height\n" + "".join(f"{float(d)!r},{float(h)!r}\n" for d, h in zip(distance, height)))
+    mine = model.simulate(height, distance=distance)
+    status, text, _ = isd._isd.run(["simulate", path, "--road", str(road), "--csv"])
+    assert status == 0
+    rows = [line.split(",") for line in text.splitlines()]
+    header = rows[0]
+    for name in model.designs:
+        cli = np.array([[float(v) for v in r[4:]] for r in rows[1:] if r[0] == name])
+        for k, output in enumerate(header[4:]):
+            assert np.array_equal(mine[name][output], cli[:, k]), (name, output)
+    with pytest.raises(ValueError):
+        model.simulate([0.0, 1.0], time=[0.0, 0.0])
+    with pytest.raises(ValueError):
+        model.simulate([0.0, 1.0], time=[0.0, 1.0], distance=[0.0, 1.0])

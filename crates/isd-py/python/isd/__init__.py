@@ -133,6 +133,25 @@ class Model:
                 out[name] = None
         return out
 
+    def simulate(self, height, time=None, distance=None) -> Dict[str, Dict[str, np.ndarray]]:
+        """The exact response to a road profile, linear between its points
+        (``isd simulate``): ``height`` (m) at ``time`` (s) or at
+        ``distance`` (m, driven at the spec's road speed), increasing; per
+        design and output (:data:`OUTPUTS`, and ``tyre_force`` where the
+        tyre is damped) the values just after each point, the car at rest
+        in static equilibrium on the first height. A design that cannot be
+        driven maps to ``None`` (with a warning)."""
+        if (time is None) == (distance is None):
+            raise ValueError("give time or distance (one of them)")
+        if time is None:
+            time = _vector(distance, "distance") / self._m.road_speed
+        out = self._m.simulate(_vector(time, "time"), _vector(height, "height"))
+        for name, value in list(out.items()):
+            if isinstance(value, str):
+                warnings.warn(f"design {name!r}: not simulated: {value}", IsdWarning, stacklevel=2)
+                out[name] = None
+        return out
+
     def tf(self, design: str, output: str) -> Tuple[np.ndarray, np.ndarray]:
         """Numerator and denominator of ``output`` per metre of road
         displacement, descending powers of s (``control.tf(num, den)``)."""
