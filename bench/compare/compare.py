@@ -306,6 +306,38 @@ def main():
     rows.append(("step response and its four peaks, per design", rel(ours, pk), isd["step"]["seconds_per_design"], t_cmd, t_py, None,
                  "`step_response` per system on 30 001 points, peaks of the samples; isd's command: `isd step --json` of 20 designs"))
 
+    # Any road: a 10⁵-point ISO 8608 class C realisation (seed 3) under one design, the road linear
+    # between its points on both sides: `isd simulate` (exact recurrence of the modal form) against
+    # python-control's `forced_response` and scipy's `lsim(interp=True)` (first-order hold).
+    import scipy.signal
+    one_spec = spec(os.path.join(scratch, "simulate.json"), designs[1:2])
+    road_csv = os.path.join(scratch, "road.csv")
+    sim = subprocess.run(["target/release/isd", "simulate", one_spec, "--road", "iso8608:C", "--length", "5000",
+                          "--spacing", "0.05", "--seed", "3", "--save-road", road_csv, "--csv"],
+                         capture_output=True, text=True, check=True).stdout.splitlines()
+    header = sim[0].split(",")
+    table = np.array([[float(v) for v in line.split(",")[1:]] for line in sim[1:]])
+    col = {name: table[:, i - 1] for i, name in enumerate(header) if i > 0}
+    T, U = col["time"], col["road"]
+    n_road = len(T)
+    ours = np.vstack([col[o] for o in ("sprung_displacement", "sprung_acceleration", "unsprung_displacement", "unsprung_acceleration")])
+    sys_sim = displacement_system(*designs[1])
+    fr, t_fr = timed(lambda: np.squeeze(ct.forced_response(sys_sim, T=T, U=U).outputs), reps=3)
+    A, B, C, D = (np.asarray(m) for m in (sys_sim.A, sys_sim.B, sys_sim.C, sys_sim.D))
+    ls, t_ls = timed(lambda: scipy.signal.lsim((A, B, C, D), U, T, interp=True)[1].T, reps=3)
+    spread = lambda theirs: float(max(np.max(np.abs(o - t)) / np.max(np.abs(t)) for o, t in zip(ours, theirs)))
+    t_cmd = command(["simulate", one_spec, "--road", road_csv, "--csv"]) / n_road
+    t_lib = None
+    if isd_py is not None:
+        car = isd_py.load(one_spec)
+        _, t_lib = timed(lambda: car.simulate(U, time=T), reps=3)
+        t_lib /= n_road
+    rows.append((f"response to a road profile ({n_road:,} points of an ISO 8608 class C realisation), per point and design",
+                 spread(ls), t_lib, t_cmd, t_fr / n_road, t_ls / n_road,
+                 f"`forced_response(sys, T, U)` (the road linear between points; agreement {spread(fr):.1e}); per call: "
+                 f"scipy `lsim(…, interp=True)` (first-order hold, the agreement shown); isd's command: `isd simulate --csv` "
+                 "reading the same profile, four of its outputs compared; isd library: `Model.simulate` from Python (six outputs)"))
+
     # Pitch × mass sweep: python-control `norm` over a 20 × 20 grid; isd's command on 1000 × 1000 into a file.
     def py_sweep():
         k, c, _ = designs[0]
@@ -530,7 +562,7 @@ def write(rows, criterion):
     ]
     for task, diff, ours, cmd, theirs, per_call, how in rows:
         ratio = lambda a: f"{theirs / a:,.1f}×" if a else "—"
-        lines.append(f"| {task} | {diff:.1e} | {fmt(ours)} | {fmt(cmd) if cmd else '—'} | {fmt(theirs)} | "
+        lines.append(f"| {task} | {diff:.1e} | {fmt(ours) if ours else '—'} | {fmt(cmd) if cmd else '—'} | {fmt(theirs)} | "
                      f"{fmt(per_call) if per_call else '—'} | {ratio(ours)} | {ratio(cmd)} | {how} |")
     lines += [
         "",
