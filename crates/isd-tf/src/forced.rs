@@ -21,8 +21,10 @@ use num_complex::Complex64;
 pub struct ForcedResponse {
     /// The roots of `Δ` on or above the real axis (one of each pair).
     poles: Vec<Complex64>,
-    /// Per output: `(B, A, cᵢ…)`.
-    weights: Vec<(f64, f64, Vec<Complex64>)>,
+    /// Per output: `(B, A)`.
+    gains: Vec<(f64, f64)>,
+    /// Per output, its `cᵢ` for every pole, output after output.
+    weights: Vec<Complex64>,
     /// `zᵢ`, and the last knot's time and slope (`None` before the first).
     z: Vec<Complex64>,
     last: Option<(f64, f64)>,
@@ -54,29 +56,29 @@ impl QuarterCar {
         let poles: Vec<Complex64> = poles.into_iter().filter(|p| p.im >= 0.0).collect();
         let weight = |p: &Complex64| if p.im > 0.0 { 2.0 } else { 1.0 };
         let d = delta.derivative();
-        let weights = tfs
-            .iter()
-            .map(|tf| {
-                if tf.num.coeffs().len() > delta.coeffs().len() + 1 {
-                    return Err(StepError::Improper);
-                }
-                let (n0, n1) = (tf.num.eval(0.0), tf.num.derivative().eval(0.0));
-                let (d0, d1) = (delta.eval(0.0), d.eval(0.0));
-                let b = n0 / d0;
-                let a = (n1 * d0 - n0 * d1) / (d0 * d0);
-                let c: Vec<Complex64> = poles
-                    .iter()
-                    .map(|&p| weight(&p) * tf.num.eval_complex(p) / (p * p * d.eval_complex(p)))
-                    .collect();
-                if !(a.is_finite() && b.is_finite() && c.iter().all(|c| c.is_finite())) {
-                    return Err(StepError::NotFinite);
-                }
-                Ok((b, a, c))
-            })
-            .collect::<Result<_, _>>()?;
+        let mut gains = Vec::with_capacity(tfs.len());
+        let mut weights = Vec::with_capacity(tfs.len() * poles.len());
+        for tf in tfs {
+            if tf.num.coeffs().len() > delta.coeffs().len() + 1 {
+                return Err(StepError::Improper);
+            }
+            let (n0, n1) = (tf.num.eval(0.0), tf.num.derivative().eval(0.0));
+            let (d0, d1) = (delta.eval(0.0), d.eval(0.0));
+            let b = n0 / d0;
+            let a = (n1 * d0 - n0 * d1) / (d0 * d0);
+            let c = poles
+                .iter()
+                .map(|&p| weight(&p) * tf.num.eval_complex(p) / (p * p * d.eval_complex(p)));
+            weights.extend(c);
+            if !(a.is_finite() && b.is_finite() && weights.iter().all(|c| c.is_finite())) {
+                return Err(StepError::NotFinite);
+            }
+            gains.push((b, a));
+        }
         Ok(ForcedResponse {
             z: vec![Complex64::new(0.0, 0.0); poles.len()],
             poles,
+            gains,
             weights,
             last: None,
             step: (f64::NAN, Vec::new()),
@@ -112,8 +114,17 @@ impl ForcedResponse {
             z.re += change;
         }
         self.last = Some((t, slope));
-        for (out, (b, a, c)) in y.iter_mut().zip(&self.weights) {
-            let modal: f64 = c.iter().zip(&self.z).map(|(c, z)| (c * z).re).sum();
+        let modes = self.z.len().max(1);
+        for ((out, &(b, a)), c) in y
+            .iter_mut()
+            .zip(&self.gains)
+            .zip(self.weights.chunks_exact(modes))
+        {
+            let modal: f64 = c
+                .iter()
+                .zip(&self.z)
+                .map(|(c, z)| c.re * z.re - c.im * z.im)
+                .sum();
             *out = b * height + a * slope + modal;
         }
     }
