@@ -12,38 +12,8 @@ use isd_tf::*;
 use num_complex::Complex64;
 use proptest::prelude::*;
 
-/// Vehicle and design from (m_s, m_u, k_t, c_t, k, c, b).
-fn quarter_car_parameters(
-    (ms, mu, kt, ct, k, c, b): (f64, f64, f64, f64, f64, f64, f64),
-) -> (Vehicle, ParallelIsd) {
-    (
-        Vehicle {
-            sprung_mass: ms,
-            unsprung_mass: mu,
-            tyre_stiffness: kt,
-            tyre_damping: ct,
-        },
-        ParallelIsd {
-            spring: k,
-            damper: c,
-            inertance: b,
-        },
-    )
-}
-
-/// A physical vehicle and parallel ISD design.
-fn physical() -> impl Strategy<Value = (Vehicle, ParallelIsd)> {
-    (
-        50.0..2000.0f64,
-        10.0..200.0f64,
-        5e4..1e6f64,
-        prop_oneof![Just(0.0), 0.0..5000.0f64],
-        5e3..3e5f64,
-        200.0..1e4f64,
-        prop_oneof![Just(0.0), 0.0..1000.0f64],
-    )
-        .prop_map(quarter_car_parameters)
-}
+mod common;
+use common::{physical, quarter_car_parameters};
 
 /// A suspension for the direct solve: its dynamic stiffness `s·Y(s)`
 /// evaluated at complex `s` from the elements themselves (no polynomials),

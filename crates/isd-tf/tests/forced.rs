@@ -5,32 +5,8 @@
 use isd_tf::*;
 use proptest::prelude::*;
 
-fn physical() -> impl Strategy<Value = (Vehicle, ParallelIsd)> {
-    (
-        50.0..2000.0f64,
-        10.0..200.0f64,
-        5e4..1e6f64,
-        prop_oneof![Just(0.0), 0.0..5000.0f64],
-        5e3..3e5f64,
-        200.0..1e4f64,
-        prop_oneof![Just(0.0), 0.0..1000.0f64],
-    )
-        .prop_map(|(ms, mu, kt, ct, k, c, b)| {
-            (
-                Vehicle {
-                    sprung_mass: ms,
-                    unsprung_mass: mu,
-                    tyre_stiffness: kt,
-                    tyre_damping: ct,
-                },
-                ParallelIsd {
-                    spring: k,
-                    damper: c,
-                    inertance: b,
-                },
-            )
-        })
-}
+mod common;
+use common::physical;
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(300))]
