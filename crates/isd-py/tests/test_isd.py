@@ -310,3 +310,23 @@ def test_simulate_is_the_clis(tmp_path):
         model.simulate([0.0, 1.0], time=[0.0, 0.0])
     with pytest.raises(ValueError):
         model.simulate([0.0, 1.0], time=[0.0, 1.0], distance=[0.0, 1.0])
+
+
+@pytest.mark.parametrize("case", range(20))
+def test_simulate_matches_scipy_lsim_first_order_hold(case):
+    """model.simulate against scipy's lsim with the input linear between
+    points (interp=True; scipy needs even spacing) on a random road, random
+    cars without tyre damping (the outputs scipy can take)."""
+    signal = pytest.importorskip("scipy.signal")
+    spec = random_spec(tyre_damping=False, inerter=case % 3 != 0)
+    model = isd.load(spec)
+    t = np.arange(1500) * RNG.uniform(0.002, 0.01)
+    height = np.cumsum(RNG.normal(0, 0.002, t.size))
+    height -= height[0]
+    mine = model.simulate(height, time=t)["d"]
+    for output in ("sprung_displacement", "unsprung_displacement", "suspension_travel", "tyre_load", "sprung_acceleration"):
+        num, den = model.tf("d", output)
+        if len(np.trim_zeros(num, "f")) > len(den):
+            continue
+        _, y, _ = signal.lsim((num, den), height, t, interp=True)
+        assert np.max(np.abs(mine[output] - y)) <= 1e-9 * np.max(np.abs(y)), output
