@@ -114,8 +114,9 @@ pub struct PitchPenaltyDoc {
 }
 
 impl PitchPenaltyDoc {
-    /// The check with its notes and verdict.
-    pub fn of(check: PenaltyCheck) -> Self {
+    /// The check with its notes and verdict, the crossings against the
+    /// design named `reference`.
+    pub fn of(check: PenaltyCheck, reference: &str) -> Self {
         let (below, above) = (check.claimed_below_at_pitch, check.claimed_above_at_pitch);
         let (hi, lo) = (mm(below), mm(above));
         let check = check.map(|crossing| {
@@ -123,19 +124,19 @@ impl PitchPenaltyDoc {
                 Some((b, p)) => {
                     let place = if p > below {
                         format!(
-                            "above {hi} mm: the measure is already above the passive value at the paper's {hi} mm"
+                            "above {hi} mm: the measure is already above the {reference} value at the paper's {hi} mm"
                         )
                     } else if p > above {
                         format!("between {hi} and {lo} mm, where the paper places the penalty")
                     } else {
-                        format!("below {lo} mm: the measure is still below the passive value at {lo} mm")
+                        format!("below {lo} mm: the measure is still below the {reference} value at {lo} mm")
                     };
                     format!(
-                        "returns to the passive value at b = {b:.2} kg, pitch {:.2} mm, {place}",
+                        "returns to the {reference} value at b = {b:.2} kg, pitch {:.2} mm, {place}",
                         p * 1e3
                     )
                 }
-                None => "never returns to the passive value for any positive inertance".into(),
+                None => format!("never returns to the {reference} value for any positive inertance"),
             };
             CrossingDoc { crossing, note }
         });
@@ -157,7 +158,7 @@ impl PitchPenaltyDoc {
             })
             .collect();
         let said = format!(
-            "The paper's claim (acceleration below passive down to {hi} mm, above it at {lo} mm)"
+            "The paper's claim (acceleration below {reference} down to {hi} mm, above it at {lo} mm)"
         );
         let head = if agree.is_empty() {
             format!("{said} holds under none of the three measures")

@@ -580,8 +580,9 @@ impl ReviewDoc {
         }
         if let Some(PitchPenaltyDoc { check: p, verdict }) = &self.pitch_penalty {
             let lo = crate::num(p.claimed_above_at_pitch * 1e3);
+            let reference = md(self.reference.as_deref().unwrap_or("reference"));
             s += &format!(
-                "\n## The {lo} mm acceleration penalty\n\nAlong the pitch sweep b = {:.4} kg·m² / p², where does the body acceleration return to the passive value?\n\n\
+                "\n## The {lo} mm acceleration penalty\n\nAlong the pitch sweep b = {:.4} kg·m² / p², where does the body acceleration return to the {reference} value?\n\n\
                  | measure | crossing inertance kg | crossing pitch mm | change at {lo} mm |\n|---|---:|---:|---:|\n",
                 p.inertance_times_pitch_squared
             );

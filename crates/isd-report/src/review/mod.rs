@@ -124,7 +124,7 @@ pub struct ReviewDoc {
     pub paper_consistency: Vec<Consistency>,
     /// The paper's nominal inertance against its stated ball screw.
     pub nominal: Option<NominalDoc>,
-    /// Where the body acceleration returns to the passive value along the pitch sweep.
+    /// Where the body acceleration returns to the reference's value along the pitch sweep.
     pub pitch_penalty: Option<PitchPenaltyDoc>,
     /// The figures.
     pub plots: Vec<PlotDoc>,
@@ -446,7 +446,7 @@ pub fn report(model: &Model) -> Report {
             let penalty = p.pitch_penalty.and_then(|claim| {
                 PitchSweep::new(model, p)
                     .and_then(|s| check::pitch_penalty(&s, &model.designs[k], claim))
-                    .map(PitchPenaltyDoc::of)
+                    .map(|c| PitchPenaltyDoc::of(c, &model.designs[k].name))
             });
             let claims = checked.into_iter().map(ClaimDoc::of).collect();
             (claims, consistency, nominal(p), penalty)
