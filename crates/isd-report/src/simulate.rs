@@ -7,10 +7,11 @@ use isd_spec::{Model, Profile};
 use isd_tf::{ForcedResponse, Output, QuarterCar, StepError, Tf};
 use std::io::{self, Write};
 
-/// One design's car, or why it cannot be driven.
+/// One design's recurrence at rest (cloned for every pass over the road,
+/// so its poles and weights are found once), or why it cannot be driven.
 struct Design {
     name: String,
-    car: Result<QuarterCar, StepError>,
+    start: Result<ForcedResponse, StepError>,
 }
 
 /// Summary of one output over the profile.
@@ -55,12 +56,9 @@ impl Simulate {
         let tyre_force = model.vehicle.tyre_damping > 0.0;
         let designs: Vec<Design> = model
             .quarter_cars()
-            .map(|(d, car)| {
-                let checked = car.forced_response(&tfs(&car, tyre_force)).map(|_| car);
-                Design {
-                    name: d.name.clone(),
-                    car: checked,
-                }
+            .map(|(d, car)| Design {
+                name: d.name.clone(),
+                start: car.forced_response(&tfs(&car, tyre_force)),
             })
             .collect();
         let mut s = Self {
@@ -141,8 +139,7 @@ impl Simulate {
         j: usize,
         mut each: impl FnMut(usize, &[f64]) -> Result<(), E>,
     ) -> Option<Result<(), E>> {
-        let car = self.designs[j].car.as_ref().ok()?;
-        let mut forced: ForcedResponse = car.forced_response(&tfs(car, self.tyre_force)).ok()?;
+        let mut forced = self.designs[j].start.as_ref().ok()?.clone();
         let mut y = vec![0.0; self.width()];
         let p = &self.profile;
         Some((0..p.len()).try_for_each(|i| {
@@ -160,7 +157,7 @@ impl Simulate {
         self.designs
             .iter()
             .filter_map(|d| {
-                d.car
+                d.start
                     .as_ref()
                     .err()
                     .map(|e| Warning::about(&d.name, format!("not simulated: {e}")))
