@@ -465,9 +465,7 @@ fn road_profile(a: &SimulateArgs, speed: f64) -> Result<isd_spec::Profile, Failu
             speed,
         ));
     }
-    let path = std::path::Path::new(&a.road);
-    let text = isd_spec::read(path).map_err(|e| usage(e.to_string()))?;
-    isd_spec::Profile::from_csv(&path.display().to_string(), &text, speed)
+    isd_spec::Profile::open_csv(std::path::Path::new(&a.road), speed)
         .map_err(|e| usage(format!("--road: {e}")))
 }
 
@@ -588,15 +586,16 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
         }
         Command::Simulate(a) => {
             let model = load(&a.common)?;
+            let road = std::path::Path::new(&a.road);
             let saved = a
                 .save_road
                 .as_ref()
-                .map(|p| output::OutputFile::new(p, &[&a.common.spec], "--save-road"))
+                .map(|p| output::OutputFile::new(p, &[&a.common.spec, road], "--save-road"))
                 .transpose()?;
             let profile = road_profile(&a, model.road.speed)?;
             if let Some(target) = saved {
                 output::catch_signals();
-                target.write(|w| w.write_all(profile.to_csv().as_bytes()))?;
+                target.write(|w| profile.write_csv(w))?;
             }
             let doc = isd_report::Simulate::new(&model, profile);
             return print(&doc, a.common.json, a.csv, out);

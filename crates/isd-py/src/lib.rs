@@ -135,9 +135,10 @@ impl Model {
         Ok(out)
     }
 
-    /// Per design and output: the exact response to the spec's road step
-    /// at times `t` (s, ≥ 0; 0 means 0⁺); a design whose response cannot be
-    /// computed maps to the reason (a string).
+    /// Per design and output (and `tyre_force` where the tyre is damped):
+    /// the exact response to the spec's road step at times `t` (s, ≥ 0; 0
+    /// means 0⁺); a design whose response cannot be computed maps to the
+    /// reason (a string).
     fn step<'py>(
         &self,
         py: Python<'py>,
@@ -150,13 +151,16 @@ impl Model {
             )));
         }
         let out = PyDict::new(py);
+        let signals = self.model.vehicle.time_signals();
         for d in &self.model.designs {
             let car = self.car(d);
             let step = self.model.step;
             let response = py.detach(|| {
-                car.step_response(&isd_tf::Output::ALL, &step).map(|r| {
-                    let mut columns = vec![Vec::with_capacity(t.len()); isd_tf::Output::ALL.len()];
-                    let mut y = [0.0; isd_tf::Output::ALL.len()];
+                car.step_response(&signals, &step).map(|r| {
+                    let mut columns: Vec<Vec<f64>> = (0..signals.len())
+                        .map(|_| Vec::with_capacity(t.len()))
+                        .collect();
+                    let mut y = vec![0.0; signals.len()];
                     for &x in t {
                         r.eval_into(x, &mut y);
                         for (c, &v) in columns.iter_mut().zip(&y) {
@@ -169,7 +173,7 @@ impl Model {
             match response {
                 Ok(columns) => {
                     let per = PyDict::new(py);
-                    for (o, c) in isd_tf::Output::ALL.iter().zip(columns) {
+                    for (o, c) in signals.iter().zip(columns) {
                         per.set_item(o.name(), PyArray1::from_vec(py, c))?;
                     }
                     out.set_item(&d.name, per)?;
@@ -205,22 +209,16 @@ impl Model {
                 t[i], h[i]
             )));
         }
-        let tyre_force = self.model.vehicle.tyre_damping > 0.0;
-        let mut names: Vec<&str> = isd_tf::Output::ALL.iter().map(|o| o.name()).collect();
-        if tyre_force {
-            names.push("tyre_force");
-        }
+        let signals = self.model.vehicle.time_signals();
         let out = PyDict::new(py);
         for d in &self.model.designs {
             let car = self.car(d);
             let columns = py.detach(|| {
-                let mut tfs: Vec<isd_tf::Tf> =
-                    isd_tf::Output::ALL.iter().map(|&o| car.tf(o)).collect();
-                if tyre_force {
-                    tfs.push(car.tyre_force_tf());
-                }
+                let tfs: Vec<isd_tf::Tf> = signals.iter().map(|&s| car.signal_tf(s)).collect();
                 car.forced_response(&tfs).map(|mut forced| {
-                    let mut columns = vec![Vec::with_capacity(t.len()); tfs.len()];
+                    let mut columns: Vec<Vec<f64>> = (0..tfs.len())
+                        .map(|_| Vec::with_capacity(t.len()))
+                        .collect();
                     let mut y = vec![0.0; tfs.len()];
                     for i in 0..t.len() {
                         let slope = if i + 1 < t.len() {
@@ -239,8 +237,8 @@ impl Model {
             match columns {
                 Ok(columns) => {
                     let per = PyDict::new(py);
-                    for (name, c) in names.iter().zip(columns) {
-                        per.set_item(name, PyArray1::from_vec(py, c))?;
+                    for (name, c) in signals.iter().zip(columns) {
+                        per.set_item(name.name(), PyArray1::from_vec(py, c))?;
                     }
                     out.set_item(&d.name, per)?;
                 }

@@ -289,6 +289,25 @@ def test_the_module_docstring_example(monkeypatch):
     assert tried > 0 and failures == 0
 
 
+def test_step_samples_are_the_clis():
+    """model.step on the window's grid is isd step --samples, tyre_force
+    included on the seed's damped tyre."""
+    path = os.path.join(SPECS, "paper-2022.json")
+    model = isd.load(path)
+    status, text, _ = isd._isd.run(["step", path, "--samples", "31", "--csv"])
+    assert status == 0
+    rows = [line.split(",") for line in text.splitlines()]
+    header = rows[0]
+    assert header[-1] == "tyre_force"
+    t = np.array([float(r[1]) for r in rows[1:] if r[0] == model.designs[0]])
+    mine = model.step(t)
+    for name in model.designs:
+        cli = np.array([[float(v) for v in r[2:]] for r in rows[1:] if r[0] == name])
+        assert sorted(mine[name]) == sorted(header[2:])
+        for k, output in enumerate(header[2:]):
+            assert np.array_equal(mine[name][output], cli[:, k]), (name, output)
+
+
 def test_simulate_is_the_clis(tmp_path):
     """model.simulate on a road is isd simulate's CSV on the same road."""
     path = os.path.join(SPECS, "example-car.json")

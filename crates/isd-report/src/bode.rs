@@ -131,13 +131,18 @@ pub struct Bode {
     wrapped: Vec<crate::Warning>,
 }
 
-/// Where each output has no magnitude or phase in one design: `|H| = 0`
-/// (a transmission zero exactly on a grid frequency, or a gain below the
-/// floating-point range: −∞ dB, no phase), or a gain beyond it.
+/// What a scan of the grid carries from row to row: where each output has
+/// no magnitude or phase in one design (`|H| = 0`, a transmission zero
+/// exactly on a grid frequency or a gain below the floating-point range:
+/// −∞ dB, no phase; or a gain beyond it), and each output's last
+/// continuous phase `(ω, degrees)`, the anchor of the next
+/// ([`ContinuousPhase::deg_after`]; not merged: each parallel task starts
+/// from the roots).
 #[derive(Default, Clone, Copy)]
 struct Zeros {
     zero: stream::Gaps,
     beyond: stream::Gaps,
+    phase: [Option<(f64, f64)>; stream::GAP_COLUMNS],
 }
 
 impl Findings for Zeros {
@@ -240,9 +245,11 @@ impl Bode {
         let gain = d.tfs[k].eval_jw(w);
         let p = BodePoint::from_gain(gain);
         if p.magnitude_db.is_finite() {
-            let phase_deg = d.phases[k]
-                .as_ref()
-                .map_or(p.phase_deg, |c| c.deg(w, p.phase_deg));
+            let phase_deg = d.phases[k].as_ref().map_or(p.phase_deg, |c| {
+                let deg = c.deg_after(w, p.phase_deg, zeros.phase[k]);
+                zeros.phase[k] = Some((w, deg));
+                deg
+            });
             Some(Point {
                 magnitude_db: p.magnitude_db,
                 phase_deg,
@@ -343,8 +350,8 @@ impl stream::Streamed for Bode {
                 ];
                 for (key, part) in parts.iter().take(if self.options.complex { 3 } else { 1 }) {
                     write!(w, "],\n        \"{key}\": [")?;
-                    stream::json_numbers(w, n, |i, _: &mut ()| {
-                        Self::point(d, k, at.at(i), &mut Zeros::default()).map(|p| part(&p))
+                    stream::json_numbers(w, n, |i, z: &mut Zeros| {
+                        Self::point(d, k, at.at(i), z).map(|p| part(&p))
                     })?;
                 }
                 w.write_all(b"]\n      }")?;

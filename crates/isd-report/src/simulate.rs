@@ -4,7 +4,8 @@
 
 use crate::{Warning, number};
 use isd_spec::{Model, Profile};
-use isd_tf::{ForcedResponse, Output, QuarterCar, StepError, Tf};
+use isd_tf::{ForcedResponse, Signal, StepError};
+use rayon::prelude::*;
 use std::io::{self, Write};
 
 /// One design's recurrence at rest (cloned for every pass over the road,
@@ -14,7 +15,7 @@ struct Design {
     start: Result<ForcedResponse, StepError>,
 }
 
-/// Summary of one output over the profile.
+/// Summary of one signal over the profile.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct OutputSummary {
     /// r.m.s. over the profile's duration (trapezoidal in time, exact for
@@ -26,131 +27,178 @@ pub struct OutputSummary {
     pub peak_time: f64,
 }
 
-/// The responses of a spec's designs to one road profile.
+/// The responses of a spec's designs to one road profile, computed as they
+/// are written: the profile is visited once per design (and once for the
+/// summaries), never held in memory.
 pub struct Simulate {
     spec: String,
     profile: Profile,
     designs: Vec<Design>,
     /// The six outputs, and `tyre_force` where the vehicle has tyre damping.
-    tyre_force: bool,
-    summaries: Vec<Option<Vec<OutputSummary>>>,
+    signals: Vec<Signal>,
 }
 
-/// The CSV header: `design,time,distance,road,` then the outputs.
-fn header(tyre_force: bool) -> String {
+/// A running summary of one signal: the peak, and the trapezoidal sum of
+/// squares accumulated scaled by the largest value so far (as dnrm2 does),
+/// so that heights near 1e300 do not overflow the squares.
+#[derive(Clone, Copy)]
+struct Running {
+    peak: f64,
+    peak_time: f64,
+    inverse: f64,
+    sum: f64,
+}
+
+impl Running {
+    const START: Running = Running {
+        peak: 0.0,
+        peak_time: 0.0,
+        inverse: 0.0,
+        sum: 0.0,
+    };
+
+    #[inline]
+    fn add(&mut self, v: f64, t: f64, weight: f64) {
+        let a = v.abs();
+        if a > self.peak {
+            // the sum so far, rescaled to the new peak
+            let r = self.peak / a;
+            self.sum = weight + self.sum * r * r;
+            (self.peak, self.peak_time, self.inverse) = (a, t, 1.0 / a);
+        } else {
+            let r = a * self.inverse;
+            self.sum += weight * r * r;
+        }
+    }
+
+    fn summary(&self, span: f64) -> OutputSummary {
+        OutputSummary {
+            rms: self.peak * (self.sum / span).sqrt(),
+            peak: self.peak,
+            peak_time: self.peak_time,
+        }
+    }
+}
+
+/// One of the road's columns of a point, in `samples`.
+type RoadColumn = fn(&isd_spec::RoadPoint) -> f64;
+
+/// Why `signal` of `design` has no values (and no summary) somewhere.
+fn overflow(design: &str, signal: Signal) -> Warning {
+    Warning::about(
+        design,
+        format!(
+            "{} leaves the floating-point range on this road: its values there, and its summary, are null (or empty in CSV)",
+            signal.name()
+        ),
+    )
+}
+
+/// The CSV header: `design,time,distance,road,` then the signals.
+fn header(signals: &[Signal]) -> String {
     let mut s = String::from("design,time,distance,road");
-    for o in Output::ALL {
+    for o in signals {
         s.push(',');
         s.push_str(o.name());
-    }
-    if tyre_force {
-        s.push_str(",tyre_force");
     }
     s + "\n"
 }
 
 impl Simulate {
-    /// The designs of `model` on `profile`; each is driven once here for its
-    /// summary, and again as its rows are written.
+    /// The designs of `model`, to be driven over `profile`.
     pub fn new(model: &Model, profile: Profile) -> Self {
-        let tyre_force = model.vehicle.tyre_damping > 0.0;
+        let signals = model.vehicle.time_signals();
         let designs: Vec<Design> = model
             .quarter_cars()
-            .map(|(d, car)| Design {
-                name: d.name.clone(),
-                start: car.forced_response(&tfs(&car, tyre_force)),
+            .map(|(d, car)| {
+                let tfs: Vec<_> = signals.iter().map(|&s| car.signal_tf(s)).collect();
+                Design {
+                    name: d.name.clone(),
+                    start: car.forced_response(&tfs),
+                }
             })
             .collect();
-        let mut s = Self {
+        Self {
             spec: model.name.clone(),
             profile,
             designs,
-            tyre_force,
-            summaries: Vec::new(),
-        };
-        s.summaries = (0..s.designs.len())
-            .map(|j| {
-                let width = s.width();
-                // r.m.s. by the trapezoidal rule, point i weighted by half
-                // its two intervals, accumulated scaled (as dnrm2 does) so
-                // that heights near 1e300 do not overflow the squares.
-                let mut scaled = vec![(0.0f64, 0.0f64); width];
-                let mut peak = vec![(0.0f64, 0.0f64); width];
-                let time = &s.profile.time;
-                let ok = s.drive(j, |i, y| {
-                    let t = time[i];
-                    let weight = 0.5
-                        * (time.get(i + 1).copied().unwrap_or(t)
-                            - time.get(i.wrapping_sub(1)).copied().unwrap_or(t));
-                    for (k, &v) in y.iter().enumerate() {
-                        let a = v.abs();
-                        if a > peak[k].0 {
-                            peak[k] = (a, t);
-                        }
-                        let (scale, ssq) = &mut scaled[k];
-                        if a > *scale {
-                            *ssq = weight + *ssq * (*scale / a) * (*scale / a);
-                            *scale = a;
-                        } else if a > 0.0 {
-                            *ssq += weight * (a / *scale) * (a / *scale);
-                        }
-                    }
-                    Ok::<(), io::Error>(())
-                });
-                let span = s.profile.time[s.profile.len() - 1] - s.profile.time[0];
-                matches!(ok, Some(Ok(()))).then(|| {
-                    (0..width)
-                        .map(|k| OutputSummary {
-                            rms: scaled[k].0 * (scaled[k].1 / span).sqrt(),
-                            peak: peak[k].0,
-                            peak_time: peak[k].1,
-                        })
-                        .collect()
-                })
+            signals,
+        }
+    }
+
+    /// Per design (`None` where it cannot be driven), per signal: r.m.s.,
+    /// peak and its time, the designs driven side by side (in parallel) over
+    /// one pass of the road, a block of points at a time.
+    pub fn summaries(&self) -> io::Result<Vec<Option<Vec<OutputSummary>>>> {
+        let width = self.signals.len();
+        let mut states: Vec<Option<(ForcedResponse, Vec<Running>)>> = self
+            .designs
+            .iter()
+            .map(|d| {
+                d.start
+                    .clone()
+                    .ok()
+                    .map(|f| (f, vec![Running::START; width]))
             })
             .collect();
-        s
-    }
-
-    fn width(&self) -> usize {
-        Output::ALL.len() + usize::from(self.tyre_force)
-    }
-
-    fn names(&self) -> Vec<&'static str> {
-        let mut n: Vec<&'static str> = Output::ALL.iter().map(|o| o.name()).collect();
-        if self.tyre_force {
-            n.push("tyre_force");
-        }
-        n
-    }
-
-    fn units(&self) -> Vec<&'static str> {
-        let mut u: Vec<&'static str> = Output::ALL.iter().map(|o| o.unit()).collect();
-        if self.tyre_force {
-            u.push("N");
-        }
-        u
+        let mut previous = f64::NAN;
+        self.profile.each_block(BLOCK, |points, after| {
+            states
+                .par_iter_mut()
+                .flatten()
+                .for_each(|(forced, running)| {
+                    let mut y = vec![0.0; width];
+                    let mut before = previous;
+                    for (i, p) in points.iter().enumerate() {
+                        let next = points.get(i + 1).or(after);
+                        // trapezoidal weight: half of the intervals on either side
+                        let weight = 0.5
+                            * (next.map_or(p.time, |n| n.time)
+                                - if before.is_nan() { p.time } else { before });
+                        before = p.time;
+                        forced.next(p.time, p.height, p.slope_to(next), &mut y);
+                        for (r, &v) in running.iter_mut().zip(&y) {
+                            r.add(v, p.time, weight);
+                        }
+                    }
+                });
+            previous = points.last().map_or(previous, |p| p.time);
+            Ok(())
+        })?;
+        let span = self.profile.last().time - self.profile.first().time;
+        Ok(states
+            .into_iter()
+            .map(|s| s.map(|(_, running)| running.iter().map(|r| r.summary(span)).collect()))
+            .collect())
     }
 
     /// Drives design `j` over the profile, `each(point, outputs)` at every
     /// point; `None` when the design cannot be driven.
-    fn drive<E>(
+    fn drive(
         &self,
         j: usize,
-        mut each: impl FnMut(usize, &[f64]) -> Result<(), E>,
-    ) -> Option<Result<(), E>> {
+        mut each: impl FnMut(&isd_spec::RoadPoint, &[f64]) -> io::Result<()>,
+    ) -> Option<io::Result<()>> {
         let mut forced = self.designs[j].start.as_ref().ok()?.clone();
-        let mut y = vec![0.0; self.width()];
-        let p = &self.profile;
-        Some((0..p.len()).try_for_each(|i| {
-            forced.next(p.time[i], p.height[i], p.slope(i), &mut y);
-            each(i, &y)
+        let mut y = vec![0.0; self.signals.len()];
+        Some(self.profile.each(|_, p, next| {
+            forced.next(p.time, p.height, p.slope_to(next), &mut y);
+            each(p, &y)
         }))
     }
 
-    /// The summaries: per design, per output (r.m.s., peak, its time).
-    pub fn summaries(&self) -> &[Option<Vec<OutputSummary>>] {
-        &self.summaries
+    /// A warning per signal whose values leave the floating-point range on
+    /// this road (they are null in JSON, empty in CSV).
+    fn overflows(&self, summaries: &[Option<Vec<OutputSummary>>]) -> Vec<Warning> {
+        let mut out = Vec::new();
+        for (d, summary) in self.designs.iter().zip(summaries) {
+            for (n, o) in self.signals.iter().zip(summary.iter().flatten()) {
+                if !(o.rms.is_finite() && o.peak.is_finite()) {
+                    out.push(overflow(&d.name, *n));
+                }
+            }
+        }
+        out
     }
 
     fn warnings(&self) -> Vec<Warning> {
@@ -166,17 +214,12 @@ impl Simulate {
     }
 }
 
-/// The transfer functions driven: the six outputs, then the tyre force.
-fn tfs(car: &QuarterCar, tyre_force: bool) -> Vec<Tf> {
-    let mut t: Vec<Tf> = Output::ALL.iter().map(|&o| car.tf(o)).collect();
-    if tyre_force {
-        t.push(car.tyre_force_tf());
-    }
-    t
-}
-
-/// Rows are handed to the writer in pieces of about this many bytes.
+/// JSON numbers are handed to the writer in pieces of about this many bytes.
 const CHUNK: usize = 1 << 16;
+/// Road points driven (and CSV rows formatted) at a time.
+const BLOCK: usize = 1 << 14;
+/// CSV rows per parallel formatting task.
+const TASK_ROWS: usize = 1 << 10;
 
 /// The inside of a JSON array of numbers, written in pieces of about
 /// [`CHUNK`] bytes as the numbers come.
@@ -213,46 +256,80 @@ impl<'w> Numbers<'w> {
 }
 
 impl crate::stream::Streamed for Simulate {
+    /// Per design, a block of points at a time: the recurrence run over the
+    /// block, its rows formatted in parallel and written in order.
     fn write_csv(&self, w: &mut dyn Write) -> io::Result<Vec<Warning>> {
-        w.write_all(header(self.tyre_force).as_bytes())?;
-        let p = &self.profile;
-        let mut s = String::with_capacity(2 * CHUNK);
-        for (j, d) in self.designs.iter().enumerate() {
+        w.write_all(header(&self.signals).as_bytes())?;
+        let width = self.signals.len();
+        let mut warnings = self.warnings();
+        let mut values = Vec::with_capacity(BLOCK * width);
+        let mut texts: Vec<String> = Vec::new();
+        for d in &self.designs {
+            let Ok(start) = &d.start else { continue };
+            let mut forced = start.clone();
             let mut name = String::new();
             number::csv_text(&mut name, &d.name);
-            if let Some(done) = self.drive(j, |i, y| {
-                s.push_str(&name);
-                for v in [p.time[i], p.distance[i], p.height[i]].iter().chain(y) {
-                    s.push(',');
-                    number::csv(&mut s, Some(*v));
+            let mut beyond = vec![false; width];
+            let mut y = vec![0.0; width];
+            self.profile.each_block(BLOCK, |points, after| {
+                values.clear();
+                for (i, p) in points.iter().enumerate() {
+                    forced.next(
+                        p.time,
+                        p.height,
+                        p.slope_to(points.get(i + 1).or(after)),
+                        &mut y,
+                    );
+                    for (b, v) in beyond.iter_mut().zip(&y) {
+                        *b |= !v.is_finite();
+                    }
+                    values.extend_from_slice(&y);
                 }
-                s.push('\n');
-                if s.len() >= CHUNK {
-                    w.write_all(s.as_bytes())?;
+                let tasks = points.len().div_ceil(TASK_ROWS);
+                texts.resize_with(tasks, String::new);
+                texts.par_iter_mut().enumerate().for_each(|(t, s)| {
                     s.clear();
-                }
-                Ok::<(), io::Error>(())
-            }) {
-                done?;
-            }
+                    let rows = t * TASK_ROWS..((t + 1) * TASK_ROWS).min(points.len());
+                    for (p, y) in points[rows.clone()]
+                        .iter()
+                        .zip(values[rows.start * width..rows.end * width].chunks_exact(width))
+                    {
+                        s.push_str(&name);
+                        for v in [p.time, p.distance, p.height].iter().chain(y) {
+                            s.push(',');
+                            number::csv(s, Some(*v));
+                        }
+                        s.push('\n');
+                    }
+                });
+                texts[..tasks]
+                    .iter()
+                    .try_for_each(|t| w.write_all(t.as_bytes()))
+            })?;
+            warnings.extend(
+                self.signals
+                    .iter()
+                    .zip(&beyond)
+                    .filter(|(_, b)| **b)
+                    .map(|(n, _)| overflow(&d.name, *n)),
+            );
         }
-        w.write_all(s.as_bytes())?;
-        Ok(self.warnings())
+        Ok(warnings)
     }
 
     fn write_json(&self, w: &mut dyn Write) -> io::Result<()> {
-        let p = &self.profile;
+        let summaries = self.summaries()?;
         let mut s = String::from("{\n  \"spec\": ");
         number::json_text(&mut s, &self.spec);
         s.push_str(",\n  \"units\": {\"time\": \"s\", \"distance\": \"m\", \"road\": \"m\"");
-        for (n, u) in self.names().iter().zip(self.units()) {
-            s.push_str(&format!(", \"{n}\": \"{u}\""));
+        for o in &self.signals {
+            s.push_str(&format!(", \"{}\": \"{}\"", o.name(), o.unit()));
         }
         s.push_str("},\n  \"points\": ");
-        number::json(&mut s, Some(p.len() as f64));
+        number::json(&mut s, Some(self.profile.len() as f64));
         s.push_str(",\n  \"designs\": [");
         w.write_all(s.as_bytes())?;
-        for (j, d) in self.designs.iter().enumerate() {
+        for (j, (d, summary)) in self.designs.iter().zip(&summaries).enumerate() {
             let mut head = String::from(if j == 0 {
                 "\n    {\"name\": "
             } else {
@@ -260,16 +337,16 @@ impl crate::stream::Streamed for Simulate {
             });
             number::json_text(&mut head, &d.name);
             w.write_all(head.as_bytes())?;
-            let Some(summary) = &self.summaries[j] else {
+            let Some(summary) = summary else {
                 w.write_all(b", \"summary\": null, \"samples\": null}")?;
                 continue;
             };
             let mut s = String::from(", \"summary\": {");
-            for (k, (n, o)) in self.names().iter().zip(summary).enumerate() {
+            for (k, (n, o)) in self.signals.iter().zip(summary).enumerate() {
                 if k > 0 {
                     s.push_str(", ");
                 }
-                s.push_str(&format!("\"{n}\": {{\"rms\": "));
+                s.push_str(&format!("\"{}\": {{\"rms\": ", n.name()));
                 number::json(&mut s, Some(o.rms));
                 s.push_str(", \"peak\": ");
                 number::json(&mut s, Some(o.peak));
@@ -279,62 +356,68 @@ impl crate::stream::Streamed for Simulate {
             }
             s.push_str("},\n     \"samples\": {\"time\": [");
             w.write_all(s.as_bytes())?;
-            for (key, column) in [
-                ("time", &p.time),
-                ("distance", &p.distance),
-                ("road", &p.height),
-            ] {
+            let road: [(&str, RoadColumn); 3] = [
+                ("time", |p| p.time),
+                ("distance", |p| p.distance),
+                ("road", |p| p.height),
+            ];
+            for (key, part) in road {
                 if key != "time" {
                     write!(w, "],\n     \"{key}\": [")?;
                 }
                 let mut a = Numbers::new(w);
-                column.iter().try_for_each(|&v| a.push(v))?;
+                self.profile.each(|_, p, _| a.push(part(p)))?;
                 a.finish()?;
             }
-            for (k, n) in self.names().iter().enumerate() {
-                write!(w, "],\n     \"{n}\": [")?;
+            for (k, n) in self.signals.iter().enumerate() {
+                write!(w, "],\n     \"{}\": [", n.name())?;
                 let mut a = Numbers::new(w);
                 self.drive(j, |_, y| a.push(y[k])).unwrap_or(Ok(()))?;
                 a.finish()?;
             }
             w.write_all(b"]}}")?;
         }
-        crate::stream::json_tail(w, self.designs.is_empty(), &self.warnings())
+        let mut warnings = self.warnings();
+        warnings.extend(self.overflows(&summaries));
+        crate::stream::json_tail(w, self.designs.is_empty(), &warnings)
     }
 
     fn write_text(&self, w: &mut dyn Write) -> io::Result<()> {
-        let p = &self.profile;
+        let summaries = self.summaries()?;
+        let (first, last) = (self.profile.first(), self.profile.last());
         writeln!(
             w,
             "{}: {} road points over {} m ({} s)\n",
             self.spec,
-            p.len(),
-            crate::num(p.distance[p.len() - 1] - p.distance[0]),
-            crate::num(p.time[p.len() - 1] - p.time[0])
+            self.profile.len(),
+            crate::num(last.distance - first.distance),
+            crate::num(last.time - first.time)
         )?;
         writeln!(
             w,
             "{:<24} {:<24} {:>14} {:>14} {:>10}",
             "design", "output", "r.m.s.", "peak", "at s"
         )?;
-        for (d, summary) in self.designs.iter().zip(&self.summaries) {
+        for (d, summary) in self.designs.iter().zip(&summaries) {
             let Some(summary) = summary else {
                 writeln!(w, "{:<24} (not simulated)", d.name)?;
                 continue;
             };
-            for ((n, u), o) in self.names().iter().zip(self.units()).zip(summary) {
+            for (n, o) in self.signals.iter().zip(summary) {
                 writeln!(
                     w,
                     "{:<24} {:<24} {:>14.5e} {:>14.5e} {:>10.4}",
                     d.name,
-                    format!("{n} {u}"),
+                    format!("{} {}", n.name(), n.unit()),
                     o.rms,
                     o.peak,
                     o.peak_time
                 )?;
             }
         }
-        for warning in self.warnings() {
+        let mut warnings = self.warnings();
+        warnings.extend(self.overflows(&summaries));
+        for warning in warnings {
             write!(w, "\nwarning: {warning}\n")?;
         }
         Ok(())

@@ -3,7 +3,7 @@
 
 use crate::{DesignInfo, number, stream};
 use isd_spec::Model;
-use isd_tf::{Output, StepResponse};
+use isd_tf::{Output, Signal, StepResponse};
 use serde::Serialize;
 use std::io::{self, Write};
 
@@ -151,26 +151,36 @@ impl StepDoc {
 
 /// The exact response of every design at `n` times `t_i = i·T/(n−1)` over
 /// the spec's window `T` (`t = 0` meaning 0⁺), from the modal closed form,
-/// written as it is computed.
+/// written as it is computed: the six outputs, and `tyre_force` where the
+/// tyre is damped.
 pub struct StepSamples {
     spec: String,
+    signals: Vec<Signal>,
     designs: Vec<(String, Result<StepResponse, isd_tf::StepError>)>,
     duration: f64,
     n: usize,
 }
 
-/// The CSV header of [`StepSamples::write_csv`].
-pub fn step_samples_header() -> String {
-    let names: Vec<&str> = Output::ALL.iter().map(|o| o.name()).collect();
+/// The CSV header of [`StepSamples::write_csv`] for these signals.
+pub fn step_samples_header(signals: &[Signal]) -> String {
+    let names: Vec<&str> = signals.iter().map(|o| o.name()).collect();
     format!("design,time,{}\n", names.join(","))
 }
+
+/// Most signals a sample row holds (the six outputs and the tyre force).
+const MOST_SIGNALS: usize = Output::ALL.len() + 1;
 
 impl StepSamples {
     /// The responses of `model`'s designs, to be sampled at `n ≥ 2` times.
     pub fn new(model: &Model, n: usize) -> Self {
+        let signals = model.vehicle.time_signals();
         Self {
             spec: model.name.clone(),
-            designs: responses(model),
+            designs: model
+                .quarter_cars()
+                .map(|(d, car)| (d.name.clone(), car.step_response(&signals, &model.step)))
+                .collect(),
+            signals,
             duration: model.step.duration,
             n,
         }
@@ -199,7 +209,7 @@ impl stream::Streamed for StepSamples {
     /// One row per design and time under [`step_samples_header`]; a design
     /// whose response cannot be computed has no rows. Returns why.
     fn write_csv(&self, w: &mut dyn Write) -> io::Result<Vec<crate::Warning>> {
-        w.write_all(step_samples_header().as_bytes())?;
+        w.write_all(step_samples_header(&self.signals).as_bytes())?;
         for (name, response) in &self.designs {
             let Ok(r) = response else { continue };
             let mut quoted = String::new();
@@ -211,9 +221,10 @@ impl stream::Streamed for StepSamples {
                     s.push_str(&quoted);
                     s.push(',');
                     number::csv(s, Some(t));
-                    let mut y = [0.0; Output::ALL.len()];
-                    r.eval_into(t, &mut y);
-                    for v in y {
+                    let mut y = [0.0; MOST_SIGNALS];
+                    let y = &mut y[..self.signals.len()];
+                    r.eval_into(t, y);
+                    for &mut v in y {
                         s.push(',');
                         number::csv(s, Some(v));
                     }
@@ -234,7 +245,7 @@ impl stream::Streamed for StepSamples {
         s.push_str(",\n  \"duration\": ");
         number::json(&mut s, Some(self.duration));
         s.push_str(",\n  \"units\": {\"time\": \"s\"");
-        for o in Output::ALL {
+        for o in &self.signals {
             s.push_str(", \"");
             s.push_str(o.name());
             s.push_str("\": ");
@@ -257,11 +268,12 @@ impl stream::Streamed for StepSamples {
             };
             w.write_all(b"{\n     \"time\": [")?;
             stream::json_numbers(w, self.n, |i, _: &mut ()| Some(self.time(i)))?;
-            for (k, o) in Output::ALL.iter().enumerate() {
-                write!(w, "],\n     \"{o}\": [")?;
+            for (k, o) in self.signals.iter().enumerate() {
+                write!(w, "],\n     \"{}\": [", o.name())?;
                 stream::json_numbers(w, self.n, |i, _: &mut ()| {
-                    let mut y = [0.0; Output::ALL.len()];
-                    r.eval_into(self.time(i), &mut y);
+                    let mut y = [0.0; MOST_SIGNALS];
+                    let y = &mut y[..self.signals.len()];
+                    r.eval_into(self.time(i), y);
                     Some(y[k])
                 })?;
             }
@@ -282,8 +294,8 @@ impl stream::Streamed for StepSamples {
         )?;
         for (name, response) in &self.designs {
             write!(w, "\n{name}\n{:>10}", "t s")?;
-            for o in Output::ALL {
-                write!(w, " {:>22}", format!("{o} {}", o.unit()))?;
+            for o in &self.signals {
+                write!(w, " {:>22}", format!("{} {}", o.name(), o.unit()))?;
             }
             writeln!(w)?;
             let Ok(r) = response else {
@@ -294,10 +306,11 @@ impl stream::Streamed for StepSamples {
                 self.n,
                 |i, s, _: &mut ()| {
                     let t = self.time(i);
-                    let mut y = [0.0; Output::ALL.len()];
-                    r.eval_into(t, &mut y);
+                    let mut y = [0.0; MOST_SIGNALS];
+                    let y = &mut y[..self.signals.len()];
+                    r.eval_into(t, y);
                     let _ = write!(s, "{t:>10.5}");
-                    for v in y {
+                    for &mut v in y {
                         let _ = write!(s, " {v:>22.5e}");
                     }
                     s.push('\n');

@@ -23,12 +23,15 @@ impl Findings for () {
     fn merge(&mut self, _: ()) {}
 }
 
+/// Most columns [`Gaps`] keeps apart.
+pub const GAP_COLUMNS: usize = 8;
+
 /// Per column, the grid frequencies where a value is missing: how many and
 /// the first, so that one warning per column says where, whatever the grid.
 #[derive(Clone, Copy, Default)]
 pub struct Gaps {
-    count: [usize; 8],
-    first: [Option<f64>; 8],
+    count: [usize; GAP_COLUMNS],
+    first: [Option<f64>; GAP_COLUMNS],
 }
 
 impl Gaps {

@@ -30,7 +30,7 @@ pub use model::{
     MAX_NETWORK_ELEMENTS, Model, Nominal, OptimiseBounds, Paper, PitchPenalty, Report,
     ReportLayouts, ReportOptimise, Roles, Suspension,
 };
-pub use profile::{Profile, ProfileError};
+pub use profile::{Profile, ProfileError, RoadPoint};
 pub use raw::{
     ClaimSpec, DesignSpec, FlywheelShapeSpec, InerterLeaf, InerterSpec, NetworkSpec, NominalSpec,
     PaperSpec, PitchPenaltySpec, QuantitySpec, ReportLayoutsSpec, ReportOptimiseSpec, ReportSpec,

@@ -213,3 +213,22 @@ fn every_leaf_has_its_source_in_the_spec() {
         }
     }
 }
+
+/// Every number of a spec is read as the f64 its text names, correctly
+/// rounded: `0.010499999999999999` (as isd itself prints it) is not read as
+/// `0.0105`, the neighbouring f64, as a fast approximate parse would.
+#[test]
+fn numbers_are_read_exactly() {
+    let text = "0.010499999999999999";
+    let exact: f64 = text.parse().unwrap();
+    assert_ne!(exact, 0.0105);
+    let m = parse(
+        "t.json",
+        &spec(&format!(
+            r#", "step": {{"height": {text}, "duration": 3.0000000000000004}}"#
+        )),
+    )
+    .unwrap();
+    assert_eq!(m.step.height, exact);
+    assert_eq!(m.step.duration, 3.0000000000000004);
+}

@@ -98,6 +98,33 @@ fn step(c: &mut Criterion) {
             black_box(car.step_peaks(&input).unwrap())
         })
     });
+    // `isd simulate`'s recurrence: one road point, the seven signals of a
+    // tyre-damped car, points 2.5 ms apart (the exponentials reused).
+    let car = QuarterCar::new(&seed, &DESIGN.admittance());
+    let tfs: Vec<_> = seed
+        .time_signals()
+        .into_iter()
+        .map(|s| car.signal_tf(s))
+        .collect();
+    let start = car.forced_response(&tfs).unwrap();
+    let road: Vec<(f64, f64, f64)> = (0..1000)
+        .map(|i| {
+            let t = i as f64 * 2.5e-3;
+            (t, (t * 7.0).sin() * 0.01, (t * 7.0).cos() * 0.07)
+        })
+        .collect();
+    c.bench_function("forced_response/1000_points_7_signals", |b| {
+        let mut y = [0.0; 7];
+        b.iter(|| {
+            let mut f = start.clone();
+            let mut sum = 0.0;
+            for &(t, h, slope) in &road {
+                f.next(t, h, slope, &mut y);
+                sum += y[6];
+            }
+            black_box(sum)
+        })
+    });
 }
 
 /// The network path: admittance of the ISD layout derived from its tree,

@@ -23,14 +23,62 @@ pub struct ForcedResponse {
     poles: Vec<Complex64>,
     /// Per output: `(B, A)`.
     gains: Vec<(f64, f64)>,
-    /// Per output, its `cᵢ` for every pole, output after output.
-    weights: Vec<Complex64>,
+    /// The real and imaginary parts of every `cᵢ`, pole after pole (each
+    /// pole's weights of all outputs side by side, so that one pole's
+    /// contribution to every output is one vectorised multiply–add).
+    weights_re: Vec<f64>,
+    weights_im: Vec<f64>,
     /// `zᵢ`, and the last knot's time and slope (`None` before the first).
     z: Vec<Complex64>,
     last: Option<(f64, f64)>,
-    /// `e^{pᵢh}` for the last step `h` (reused while the spacing repeats,
-    /// to a relative 1e-13).
-    step: (f64, Vec<Complex64>),
+    /// The exponentials of the steps: see [`Exponentials`].
+    step: Exponentials,
+}
+
+/// `e^{pᵢh}` for the step `h` between two points, found without calling
+/// `exp` again while the spacing repeats: evenly spaced points differ in
+/// their last bits once divided by a speed or printed and read back, so
+/// the step `h` is mostly a base step `h₀` plus a rounding-level `δ`, where
+/// `e^{pᵢh} = e^{pᵢh₀}·(1 + u + u²/2)`, `u = pᵢδ`, exact to rounding while
+/// `|pᵢδ| ≤ 1e-8` (the next term is below 2e-25).
+#[derive(Clone, Debug)]
+struct Exponentials {
+    /// `h₀` and `e^{pᵢh₀}` (no base before the first step).
+    base: (f64, Vec<Complex64>),
+    /// The last step and its exponentials.
+    last: (f64, Vec<Complex64>),
+    /// `max |pᵢ|`.
+    largest: f64,
+}
+
+impl Exponentials {
+    fn new(poles: &[Complex64]) -> Self {
+        Self {
+            base: (f64::NAN, Vec::new()),
+            last: (f64::NAN, vec![Complex64::new(0.0, 0.0); poles.len()]),
+            largest: poles.iter().map(|p| p.norm()).fold(0.0, f64::max),
+        }
+    }
+
+    /// `e^{pᵢh}` for every pole.
+    #[inline]
+    fn of(&mut self, h: f64, poles: &[Complex64]) -> &[Complex64] {
+        if h != self.last.0 {
+            let delta = h - self.base.0;
+            let near = delta.abs() * self.largest <= 1e-8;
+            if self.base.1.is_empty() || !near {
+                self.base = (h, poles.iter().map(|p| (p * h).exp()).collect());
+                self.last.1.copy_from_slice(&self.base.1);
+            } else {
+                for ((e, b), p) in self.last.1.iter_mut().zip(&self.base.1).zip(poles) {
+                    let u = p * delta;
+                    *e = b * (1.0 + u * (1.0 + 0.5 * u));
+                }
+            }
+            self.last.0 = h;
+        }
+        &self.last.1
+    }
 }
 
 impl QuarterCar {
@@ -57,8 +105,8 @@ impl QuarterCar {
         let weight = |p: &Complex64| if p.im > 0.0 { 2.0 } else { 1.0 };
         let d = delta.derivative();
         let mut gains = Vec::with_capacity(tfs.len());
-        let mut weights = Vec::with_capacity(tfs.len() * poles.len());
-        for tf in tfs {
+        let mut weights = vec![Complex64::new(0.0, 0.0); tfs.len() * poles.len()];
+        for (k, tf) in tfs.iter().enumerate() {
             if tf.num.coeffs().len() > delta.coeffs().len() + 1 {
                 return Err(StepError::Improper);
             }
@@ -66,22 +114,26 @@ impl QuarterCar {
             let (d0, d1) = (delta.eval(0.0), d.eval(0.0));
             let b = n0 / d0;
             let a = (n1 * d0 - n0 * d1) / (d0 * d0);
-            let c = poles
-                .iter()
-                .map(|&p| weight(&p) * tf.num.eval_complex(p) / (p * p * d.eval_complex(p)));
-            weights.extend(c);
-            if !(a.is_finite() && b.is_finite() && weights.iter().all(|c| c.is_finite())) {
+            for (i, &p) in poles.iter().enumerate() {
+                let c = weight(&p) * tf.num.eval_complex(p) / (p * p * d.eval_complex(p));
+                if !c.is_finite() {
+                    return Err(StepError::NotFinite);
+                }
+                weights[i * tfs.len() + k] = c;
+            }
+            if !(a.is_finite() && b.is_finite()) {
                 return Err(StepError::NotFinite);
             }
             gains.push((b, a));
         }
         Ok(ForcedResponse {
             z: vec![Complex64::new(0.0, 0.0); poles.len()],
+            step: Exponentials::new(&poles),
             poles,
             gains,
-            weights,
+            weights_re: weights.iter().map(|c| c.re).collect(),
+            weights_im: weights.iter().map(|c| c.im).collect(),
             last: None,
-            step: (f64::NAN, Vec::new()),
         })
     }
 }
@@ -97,14 +149,7 @@ impl ForcedResponse {
             None => slope,
             Some((t0, s0)) => {
                 let h = t - t0;
-                // Evenly spaced points differ in their last bits once
-                // divided by a speed: the exponentials are reused within a
-                // relative 1e-13 of the step, where the change in e^{ph} is
-                // below |ph|·1e-13, the order of its own rounding.
-                if self.step.1.is_empty() || (h - self.step.0).abs() > 1e-13 * h {
-                    self.step = (h, self.poles.iter().map(|p| (p * h).exp()).collect());
-                }
-                for (z, e) in self.z.iter_mut().zip(&self.step.1) {
+                for (z, e) in self.z.iter_mut().zip(self.step.of(h, &self.poles)) {
                     *z *= e;
                 }
                 slope - s0
@@ -114,18 +159,21 @@ impl ForcedResponse {
             z.re += change;
         }
         self.last = Some((t, slope));
-        let modes = self.z.len().max(1);
-        for ((out, &(b, a)), c) in y
-            .iter_mut()
-            .zip(&self.gains)
-            .zip(self.weights.chunks_exact(modes))
+        let n = self.gains.len();
+        let y = &mut y[..n];
+        y.fill(0.0);
+        for ((z, re), im) in self
+            .z
+            .iter()
+            .zip(self.weights_re.chunks_exact(n))
+            .zip(self.weights_im.chunks_exact(n))
         {
-            let modal: f64 = c
-                .iter()
-                .zip(&self.z)
-                .map(|(c, z)| c.re * z.re - c.im * z.im)
-                .sum();
-            *out = b * height + a * slope + modal;
+            for ((out, &cr), &ci) in y.iter_mut().zip(re).zip(im) {
+                *out += cr * z.re - ci * z.im;
+            }
+        }
+        for (out, &(b, a)) in y.iter_mut().zip(&self.gains) {
+            *out += b * height + a * slope;
         }
     }
 }

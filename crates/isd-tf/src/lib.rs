@@ -50,7 +50,7 @@ pub use modes::{Mode, Modes};
 pub use multipoly::{Monomial, MultiPoly, Rational};
 pub use network::{Admittance, Element, FlywheelShape, Network, ParallelIsd, ball_screw_inertance};
 pub use poly::Poly;
-pub use quarter_car::{Output, QuarterCar, UnknownOutput, Vehicle};
+pub use quarter_car::{Output, QuarterCar, Signal, UnknownOutput, Vehicle};
 pub use ring::Ring;
 pub use step::{PEAK_OUTPUTS, Peak, StepError, StepInput, StepPeaks, StepResponse};
 pub use tf::{BodePoint, ContinuousPhase, Tf};

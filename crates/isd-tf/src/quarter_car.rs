@@ -127,6 +127,54 @@ impl std::str::FromStr for Output {
     }
 }
 
+/// A signal of the time-domain commands (`step --samples`, `simulate`): one
+/// of the six outputs, or the whole dynamic tyre force
+/// `k_t(z_u − z_r) + c_t(ż_u − ż_r)` ([`QuarterCar::tyre_force_tf`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Signal {
+    /// One of the six outputs.
+    Output(Output),
+    /// The whole dynamic tyre force (N), damper included.
+    TyreForce,
+}
+
+impl Signal {
+    /// Column name and JSON key: the output's, or `tyre_force`.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Signal::Output(o) => o.name(),
+            Signal::TyreForce => "tyre_force",
+        }
+    }
+
+    /// SI unit in the time domain.
+    pub const fn unit(self) -> &'static str {
+        match self {
+            Signal::Output(o) => o.unit(),
+            Signal::TyreForce => "N",
+        }
+    }
+}
+
+impl From<Output> for Signal {
+    fn from(o: Output) -> Self {
+        Signal::Output(o)
+    }
+}
+
+impl Vehicle {
+    /// The time-domain commands' signals, in column order: the six outputs,
+    /// then `tyre_force` where the tyre is damped (without damping it is
+    /// the tyre load).
+    pub fn time_signals(&self) -> Vec<Signal> {
+        let mut s: Vec<Signal> = Output::ALL.map(Signal::Output).to_vec();
+        if self.tyre_damping > 0.0 {
+            s.push(Signal::TyreForce);
+        }
+        s
+    }
+}
+
 #[cfg(feature = "serde")]
 impl serde::Serialize for Output {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
@@ -221,6 +269,14 @@ impl<R: Ring> QuarterCar<R> {
         let mu = self.unsprung_mass.clone();
         let inner = &self.q.scale(&(ms.clone() * &mu)).shift(2) + &self.p.scale(&(ms + &mu));
         Tf::new((-&(&self.road * &inner)).shift(2), self.delta.clone())
+    }
+
+    /// Transfer function from road displacement to `signal`.
+    pub fn signal_tf(&self, signal: Signal) -> Tf<R> {
+        match signal {
+            Signal::Output(o) => self.tf(o),
+            Signal::TyreForce => self.tyre_force_tf(),
+        }
     }
 
     /// Transfer function from road *velocity* to `output` (the white-noise

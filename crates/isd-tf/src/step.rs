@@ -8,7 +8,7 @@
 //! (accelerations of an improper output) are outside `(0, T]` and so do not
 //! enter the peaks, whose supremum includes the limit `t → 0⁺`.
 
-use crate::quarter_car::{Output, QuarterCar};
+use crate::quarter_car::{Output, QuarterCar, Signal};
 use num_complex::Complex64;
 use std::fmt;
 
@@ -104,7 +104,7 @@ struct Segment {
     end: f64,
     /// Pieces in the shifted form `e^z − 1 − z`.
     shifted: bool,
-    /// One entry per output, in the order of `StepResponse::outputs`.
+    /// One entry per signal, in the order of `StepResponse::signals`.
     pieces: Vec<Piece>,
 }
 
@@ -119,10 +119,10 @@ pub struct Peak {
     pub signed_value: f64,
 }
 
-/// The exact response of several outputs to one road input.
+/// The exact response of several signals to one road input.
 #[derive(Clone, Debug, PartialEq)]
 pub struct StepResponse {
-    outputs: Vec<Output>,
+    signals: Vec<Signal>,
     /// The step height: the response is computed for a unit step and scaled,
     /// so that it stays finite up to the floating-point range.
     height: f64,
@@ -154,12 +154,13 @@ pub const PEAK_OUTPUTS: [Output; 4] = [
 ];
 
 impl QuarterCar {
-    /// Exact response of `outputs` to the road input.
-    pub fn step_response(
+    /// Exact response of `signals` (outputs, or [`Signal`]s) to the road input.
+    pub fn step_response<S: Copy + Into<Signal>>(
         &self,
-        outputs: &[Output],
+        signals: &[S],
         input: &StepInput,
     ) -> Result<StepResponse, StepError> {
+        let signals: Vec<Signal> = signals.iter().map(|&s| s.into()).collect();
         let delta = self.characteristic();
         if delta.overflows() {
             return Err(StepError::Overflow);
@@ -173,7 +174,7 @@ impl QuarterCar {
             .map(|&p| (p, if p.im > 0.0 { 2.0 } else { 1.0 }))
             .collect();
         let tau = input.rise_time;
-        let tfs: Vec<_> = outputs.iter().map(|&o| self.tf(o)).collect();
+        let tfs: Vec<_> = signals.iter().map(|&o| self.signal_tf(o)).collect();
         // H(p)/(p Δ'(p)) without the factor Δ: N(p) / (p Δ'(p)).
         let residue = |num: &crate::Poly, p: Complex64, power: i32| {
             let (a, b) = (num.eval_complex(p), p.powi(power) * d_delta.eval_complex(p));
@@ -261,7 +262,7 @@ impl QuarterCar {
             });
         }
         Ok(StepResponse {
-            outputs: outputs.to_vec(),
+            signals,
             height: input.height,
             poles,
             segments,
@@ -390,16 +391,16 @@ fn at_infinity(tf: &crate::Tf, delta: &crate::Poly) -> (f64, f64) {
 }
 
 impl StepResponse {
-    /// The outputs, in the order of [`StepResponse::peaks`] and
+    /// The signals, in the order of [`StepResponse::peaks`] and
     /// [`StepResponse::eval`].
-    pub fn outputs(&self) -> &[Output] {
-        &self.outputs
+    pub fn signals(&self) -> &[Signal] {
+        &self.signals
     }
 
     /// Value of each output at time `t` in `(0, T]` (the right limit at
     /// `t = 0` and at the end of a ramp).
     pub fn eval(&self, t: f64) -> Vec<f64> {
-        let mut out = vec![0.0; self.outputs.len()];
+        let mut out = vec![0.0; self.signals.len()];
         self.eval_into(t, &mut out);
         out
     }
@@ -435,10 +436,10 @@ impl StepResponse {
     /// precision by safeguarded Newton iteration on `y' = 0`.
     pub fn peaks(&self) -> Result<Vec<Peak>, StepError> {
         // No placeholder can leak: every output starts from its value at 0⁺.
-        let mut best: Vec<Option<Peak>> = vec![None; self.outputs.len()];
+        let mut best: Vec<Option<Peak>> = vec![None; self.signals.len()];
         let n = self.poles.len();
         let mut f = vec![[Complex64::new(0.0, 0.0); 3]; n];
-        let mut prev: Vec<[f64; 3]> = vec![[0.0; 3]; self.outputs.len()];
+        let mut prev: Vec<[f64; 3]> = vec![[0.0; 3]; self.signals.len()];
         let mut prev_u = 0.0;
         let mut samples = 0usize;
         for seg in &self.segments {
@@ -515,7 +516,7 @@ impl StepResponse {
         self.duration
     }
 
-    /// `∫_0^T y(t)² dt` of output `k` (index into [`StepResponse::outputs`]),
+    /// `∫_0^T y(t)² dt` of output `k` (index into [`StepResponse::signals`]),
     /// in closed form: on each segment `y = a + b·u + Σ κⱼ e^{λⱼ u}` (each
     /// pole with its conjugate), and every product integrates exactly.
     pub fn integral_of_square(&self, k: usize) -> f64 {

@@ -53,6 +53,11 @@ pub struct ContinuousPhase {
     poles: Vec<Complex64>,
     /// `arg(a/b)` in degrees, plus the whole turns [`ContinuousPhase::anchored`] adds.
     offset: f64,
+    /// A bound on `|dφ/dω|` for `ω > 0` (degrees per rad/s): `Σ 1/|Re r|`
+    /// over the roots off the imaginary axis (a root at the origin adds a
+    /// constant 90°), infinite with a root on the axis elsewhere (the phase
+    /// jumps by 180° there).
+    rate: f64,
 }
 
 /// `atan2(y, x)` in degrees to within 0.3° (a cubic on the octant).
@@ -86,11 +91,38 @@ impl ContinuousPhase {
         if !ratio.is_finite() || ratio == 0.0 {
             return None;
         }
+        let (zeros, poles) = (tf.num.roots()?, tf.den.roots()?);
+        let rate = zeros
+            .iter()
+            .chain(&poles)
+            .map(|r| match (r.re, r.im) {
+                (0.0, 0.0) => 0.0,
+                (0.0, _) => f64::INFINITY,
+                (re, _) => 1.0 / re.abs(),
+            })
+            .sum::<f64>()
+            .to_degrees();
         Some(Self {
-            zeros: tf.num.roots()?,
-            poles: tf.den.roots()?,
+            zeros,
+            poles,
             offset: if ratio < 0.0 { 180.0 } else { 0.0 },
+            rate,
         })
+    }
+
+    /// [`ContinuousPhase::deg`] at `omega`, given its value `previous.1`
+    /// at a nearby `previous.0` (both > 0): where the phase cannot move by
+    /// 90° between them ([`ContinuousPhase::rate`]'s bound), the turn is
+    /// the one nearest the previous value, the same exact phase without
+    /// summing over the roots; otherwise the sum decides.
+    #[inline]
+    pub fn deg_after(&self, omega: f64, wrapped: f64, previous: Option<(f64, f64)>) -> f64 {
+        match previous {
+            Some((w0, d0)) if w0 > 0.0 && omega > 0.0 && (omega - w0).abs() * self.rate < 90.0 => {
+                wrapped + 360.0 * ((d0 - wrapped) / 360.0).round()
+            }
+            _ => self.deg(omega, wrapped),
+        }
     }
 
     /// The same, shifted by whole turns so that its value at `omega`, where
@@ -158,12 +190,19 @@ impl Tf<f64> {
     /// python-control's `bode(sys, omega)`.
     pub fn bode(&self, f_hz: &[f64]) -> Vec<BodePoint> {
         let phase = f_hz.first().and_then(|&f0| self.phase_from(f0));
+        let mut previous = None;
         f_hz.iter()
             .map(|&f| {
                 let p = self.bode_at_hz(f);
+                let w = std::f64::consts::TAU * f;
                 BodePoint {
                     phase_deg: phase.as_ref().map_or(p.phase_deg, |c| {
-                        c.deg(std::f64::consts::TAU * f, p.phase_deg)
+                        let d = c.deg_after(w, p.phase_deg, previous);
+                        // no anchor where |H| = 0 (its phase is arbitrary)
+                        if p.magnitude_db.is_finite() {
+                            previous = Some((w, d));
+                        }
+                        d
                     }),
                     ..p
                 }

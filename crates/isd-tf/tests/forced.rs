@@ -12,34 +12,40 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(300))]
 
     /// A road that ramps to `h` over `ε` and stays there is the step input
-    /// with that rise time: the two exact forms agree at every point.
+    /// with that rise time: the two exact forms agree at every point, for
+    /// every time-domain signal (the tyre force included where damped).
     #[test]
     fn a_ramp_shaped_road_is_the_ramped_step((v, d) in physical(), h in -0.2..0.2f64, rise in 1e-3..0.2f64) {
         prop_assume!(h.abs() > 1e-3);
         let car = QuarterCar::new(&v, &d.admittance());
         let step = StepInput { height: h, duration: 3.0, rise_time: rise };
-        let Ok(reference) = car.step_response(&Output::ALL, &step) else { return Ok(()) };
-        let tfs: Vec<Tf> = Output::ALL.iter().map(|&o| car.tf(o)).collect();
+        let signals = v.time_signals();
+        let n = signals.len();
+        prop_assert_eq!(n, 6 + usize::from(v.tyre_damping > 0.0));
+        let Ok(reference) = car.step_response(&signals, &step) else { return Ok(()) };
+        prop_assert_eq!(reference.signals(), &signals[..]);
+        let tfs: Vec<Tf> = signals.iter().map(|&s| car.signal_tf(s)).collect();
         let Ok(mut forced) = car.forced_response(&tfs) else { return Ok(()) };
         let mut times = vec![0.0, rise];
         times.extend((1..=600).map(|k| rise + (3.0 - rise) * k as f64 / 600.0));
-        let mut y = [0.0; 6];
-        let mut scale = [0.0f64; 6];
+        let mut y = vec![0.0; n];
+        let mut scale = vec![0.0f64; n];
         let mut rows = Vec::new();
         for (i, &t) in times.iter().enumerate() {
             let (height, slope) = if i == 0 { (0.0, h / rise) } else { (h, 0.0) };
             forced.next(t, height, slope, &mut y);
             let want = reference.eval(t);
-            for k in 0..6 { scale[k] = scale[k].max(want[k].abs()); }
-            rows.push((t, y, want));
+            for k in 0..n { scale[k] = scale[k].max(want[k].abs()); }
+            rows.push((t, y.clone(), want));
         }
-        // At t = ε the accelerations jump (the ramp ends): the step's value
-        // there is the other side's, so compare 0⁺ and every later point.
+        // At t = ε the accelerations and the tyre force jump (the ramp
+        // ends): the step's value there is the other side's, so compare 0⁺
+        // and every later point.
         for (i, (t, got, want)) in rows.into_iter().enumerate() {
             if i == 1 { continue; }
-            for k in 0..6 {
+            for k in 0..n {
                 prop_assert!((got[k] - want[k]).abs() <= 1e-9 * scale[k].max(1e-300),
-                    "{:?} at t = {t}: {} vs {}", Output::ALL[k], got[k], want[k]);
+                    "{:?} at t = {t}: {} vs {}", signals[k], got[k], want[k]);
             }
         }
     }

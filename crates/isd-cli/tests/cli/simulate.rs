@@ -164,6 +164,37 @@ fn a_saved_road_reads_back_to_the_same_response() {
     let text = std::fs::read_to_string(&saved).unwrap();
     assert!(text.starts_with("distance,height\n"));
     assert_eq!(text.lines().count(), 2002);
+    // the road file is an input: --save-road onto it is refused, untouched
+    let out = isd(&[
+        "simulate",
+        &spec("example-car.json"),
+        "--road",
+        saved.to_str().unwrap(),
+        "--save-road",
+        saved.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("is the input"));
+    assert_eq!(std::fs::read_to_string(&saved).unwrap(), text);
+    // JSON and CSV hold the same numbers
+    let doc = json(&[
+        "simulate",
+        &spec("example-car.json"),
+        "--road",
+        saved.to_str().unwrap(),
+        "--json",
+    ]);
+    let rows = csv(&again);
+    let first_design = &doc["designs"][0];
+    let name = first_design["name"].as_str().unwrap();
+    let ours: Vec<&Vec<String>> = rows.iter().skip(1).filter(|r| r[0] == name).collect();
+    for (k, key) in rows[0].iter().enumerate().skip(1) {
+        let values = first_design["samples"][key].as_array().unwrap();
+        assert_eq!(values.len(), ours.len(), "{key}");
+        for (v, r) in values.iter().zip(&ours) {
+            assert_eq!(v.as_f64().unwrap(), r[k].parse::<f64>().unwrap(), "{key}");
+        }
+    }
 }
 
 #[test]

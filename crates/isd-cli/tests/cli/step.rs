@@ -108,3 +108,76 @@ fn step_samples_agree_with_the_peaks_and_each_other() {
         "{text}"
     );
 }
+
+/// On the seed's damped tyre `--samples` adds `tyre_force`, the whole
+/// dynamic tyre force k_t(z_u − z_r) + c_t(ż_u − ż_r): just after the step
+/// the road is still and the tyre damper's impulse c_t·h has given the
+/// wheel the velocity c_t·h / (m_u + b·m_s/(m_s + b)) (the inerter b
+/// shares it with the body), so the force is −k_t·h + c_t·ż_u(0⁺); later
+/// it is the tyre load plus c_t·ż_u, ż_u from the wheel's samples.
+#[test]
+fn step_samples_add_the_tyre_force_on_a_damped_tyre() {
+    let seed = spec("paper-2022.json");
+    let doc = json(&["step", &seed, "--json", "--samples", "20001"]);
+    assert_eq!(doc["units"]["tyre_force"], "N");
+    let (ms, mu, kt, ct, h) = (118.0, 30.0, 2e5, 2000.0, 0.11);
+    let dt = 3.0 / 20000.0;
+    for (name, b) in [("passive", 0.0), ("isd", 250.0)] {
+        let d = doc["designs"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|d| d["name"] == name)
+            .unwrap();
+        let column = |k: &str| -> Vec<f64> {
+            d["samples"][k]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|v| v.as_f64().unwrap())
+                .collect()
+        };
+        let (force, load, wheel) = (
+            column("tyre_force"),
+            column("tyre_load"),
+            column("unsprung_displacement"),
+        );
+        let velocity = ct * h / (mu + b * ms / (ms + b));
+        let want = -kt * h + ct * velocity;
+        assert!(
+            (force[0] - want).abs() <= 1e-9 * want.abs(),
+            "{name}: {} vs {want}",
+            force[0]
+        );
+        for i in (1000..20000).step_by(997) {
+            let rate = (wheel[i + 1] - wheel[i - 1]) / (2.0 * dt);
+            let want = load[i] + ct * rate;
+            assert!(
+                (force[i] - want).abs() <= 1e-4 * kt * h,
+                "{name} at {i}: {} vs {want}",
+                force[i]
+            );
+        }
+    }
+    let csv = String::from_utf8(isd(&["step", &seed, "--samples", "3", "--csv"]).stdout).unwrap();
+    assert!(
+        csv.lines()
+            .next()
+            .unwrap()
+            .ends_with(",tyre_load,tyre_force"),
+        "{csv}"
+    );
+    // without tyre damping, no seventh column
+    let sw = String::from_utf8(
+        isd(&[
+            "step",
+            &spec("smith-wang-2004.json"),
+            "--samples",
+            "3",
+            "--csv",
+        ])
+        .stdout,
+    )
+    .unwrap();
+    assert!(sw.lines().next().unwrap().ends_with(",tyre_load"), "{sw}");
+}

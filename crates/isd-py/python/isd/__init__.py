@@ -124,8 +124,10 @@ class Model:
 
     def step(self, t: Union[Sequence[float], np.ndarray]) -> Dict[str, Dict[str, np.ndarray]]:
         """The exact response to the spec's road step at times ``t`` (s,
-        ≥ 0; 0 is 0⁺), per design and output (:data:`OUTPUTS`). A design
-        whose response cannot be computed maps to ``None`` (with a warning)."""
+        ≥ 0; 0 is 0⁺), per design and output (:data:`OUTPUTS`, and
+        ``tyre_force`` where the tyre is damped: ``isd step --samples``). A
+        design whose response cannot be computed maps to ``None`` (with a
+        warning)."""
         out = self._m.step(_vector(t, "t"))
         for name, value in list(out.items()):
             if isinstance(value, str):
