@@ -38,17 +38,34 @@ impl SweepFormat {
     /// Appends one row of `measures`; every number reads back as the f64
     /// computed, an unbounded measure is an empty field (CSV) or `null`.
     pub fn write_row(self, out: &mut String, p: &SweepPoint, measures: &[Measure]) {
+        self.write_row_with(out, p, measures, [None, None]);
+    }
+
+    /// [`SweepFormat::write_row`], the pitch and the flywheel mass given
+    /// already spelled (`axes`, as this format spells them) where known.
+    fn write_row_with(
+        self,
+        out: &mut String,
+        p: &SweepPoint,
+        measures: &[Measure],
+        axes: [Option<&str>; 2],
+    ) {
         let value = |m: &Measure| p.measures.get(*m).and_then(Result::ok);
+        let fixed = [
+            ("pitch", p.pitch, axes[0]),
+            ("flywheel_mass", p.flywheel_mass, axes[1]),
+            ("inertance", p.inertance, None),
+        ];
         match self {
             SweepFormat::Csv => {
-                for (k, v) in [p.pitch, p.flywheel_mass, p.inertance]
-                    .into_iter()
-                    .enumerate()
-                {
+                for (k, (_, v, spelled)) in fixed.into_iter().enumerate() {
                     if k > 0 {
                         out.push(',');
                     }
-                    number::csv(out, Some(v));
+                    match spelled {
+                        Some(t) => out.push_str(t),
+                        None => number::csv(out, Some(v)),
+                    }
                 }
                 for m in measures {
                     out.push(',');
@@ -57,22 +74,39 @@ impl SweepFormat {
                 out.push('\n');
             }
             SweepFormat::JsonLines => {
-                let fixed = [
-                    ("pitch", p.pitch),
-                    ("flywheel_mass", p.flywheel_mass),
-                    ("inertance", p.inertance),
-                ];
-                let all = fixed.into_iter().map(|(k, v)| (k, Some(v)));
-                let measured = measures.iter().map(|m| (m.name(), value(m)));
-                for (i, (k, v)) in all.chain(measured).enumerate() {
+                let all = fixed
+                    .into_iter()
+                    .map(|(k, v, spelled)| (k, Some(v), spelled));
+                let measured = measures.iter().map(|m| (m.name(), value(m), None));
+                for (i, (k, v, spelled)) in all.chain(measured).enumerate() {
                     out.push_str(if i == 0 { "{\"" } else { ",\"" });
                     out.push_str(k);
                     out.push_str("\":");
-                    number::json(out, v);
+                    match spelled {
+                        Some(t) => out.push_str(t),
+                        None => number::json(out, v),
+                    }
                 }
                 out.push_str("}\n");
             }
         }
+    }
+
+    /// The values of an axis spelled once, for axes of up to [`SPELLED_AXIS`]
+    /// points (every row repeats one of them).
+    fn spelled(self, axis: &isd_opt::Range) -> Option<Vec<String>> {
+        (axis.points <= SPELLED_AXIS).then(|| {
+            (0..axis.points)
+                .map(|i| {
+                    let mut t = String::new();
+                    match self {
+                        SweepFormat::Csv => number::csv(&mut t, Some(axis.value(i))),
+                        SweepFormat::JsonLines => number::json(&mut t, Some(axis.value(i))),
+                    }
+                    t
+                })
+                .collect()
+        })
     }
 
     /// Writes the whole sweep to `w` (the header, then a row per grid point,
@@ -90,12 +124,18 @@ impl SweepFormat {
             w.write_all(h.as_bytes())?;
         }
         let columns = sweep.mass.points;
+        let (pitches, masses) = (self.spelled(&sweep.pitch), self.spelled(&sweep.mass));
         let found = stream::rows(
             sweep.len(),
             |k, s, found: &mut Unbounded| {
-                let p = sweep.point(k / columns, k % columns);
+                let (i, j) = (k / columns, k % columns);
+                let p = sweep.point(i, j);
                 found.0.add(&p.measures);
-                self.write_row(s, &p, &measures);
+                let axes = [
+                    pitches.as_ref().map(|t| t[i].as_str()),
+                    masses.as_ref().map(|t| t[j].as_str()),
+                ];
+                self.write_row_with(s, &p, &measures, axes);
             },
             |text, done| {
                 progress(done)?;
@@ -105,6 +145,9 @@ impl SweepFormat {
         Ok(found.0)
     }
 }
+
+/// Most points of an axis spelled once ([`SweepFormat::spelled`]).
+const SPELLED_AXIS: usize = 1 << 16;
 
 /// What a block of the sweep found unbounded.
 #[derive(Default)]

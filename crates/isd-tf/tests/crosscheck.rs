@@ -399,6 +399,28 @@ proptest! {
         }
     }
 
+    /// Carrying the continuous phase from point to point (where the roots
+    /// bound its change below 90°) gives, bit for bit, the phase the sum
+    /// over the roots gives at every point alone, on grids from 3 points to
+    /// 3000, fine or coarse, in either direction.
+    #[test]
+    fn carried_phase_is_the_phase_from_the_roots((v, d) in physical(), points in 3usize..3000, low in -3.0..1.0f64, decades in 0.01..6.0f64, reverse: bool) {
+        let car = QuarterCar::new(&v, &d.admittance());
+        let mut f: Vec<f64> = (0..points).map(|i| 10f64.powf(low + decades * i as f64 / (points - 1) as f64)).collect();
+        if reverse {
+            f.reverse();
+        }
+        for o in Output::ALL {
+            let tf = car.tf(o);
+            let Some(alone) = tf.phase_from(f[0]) else { continue };
+            for (p, &x) in tf.bode(&f).iter().zip(&f) {
+                let wrapped = tf.bode_at_hz(x).phase_deg;
+                let want = alone.deg(std::f64::consts::TAU * x, wrapped);
+                prop_assert_eq!(p.phase_deg, want, "{:?} at {} Hz", o, x);
+            }
+        }
+    }
+
     /// Closed-form H2 equals the Lyapunov solution (faer) to 1e-9 relative.
     #[test]
     fn h2_matches_lyapunov((v, d) in physical()) {
