@@ -331,6 +331,18 @@ def test_simulate_is_the_clis(tmp_path):
         model.simulate([0.0, 1.0], time=[0.0, 1.0], distance=[0.0, 1.0])
 
 
+def test_simulate_beyond_the_floating_point_range_is_masked():
+    model = isd.load(os.path.join(SPECS, "paper-2022.json"))
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        out = model.simulate([1e306, -1e306, 1e306], time=[0.0, 0.01, 0.02])
+    column = out["passive"]["tyre_force"]
+    assert isinstance(column, np.ma.MaskedArray) and column.mask.any()
+    assert any("tyre_force leaves the floating-point range" in str(w.message) for w in caught)
+    fine = model.simulate([1e300, -1e300, 1e300], time=[0.0, 1.0, 2.0])["passive"]["tyre_force"]
+    assert not isinstance(fine, np.ma.MaskedArray) and np.all(np.isfinite(fine))
+
+
 @pytest.mark.parametrize("case", range(20))
 def test_simulate_matches_scipy_lsim_first_order_hold(case):
     """model.simulate against scipy's lsim with the input linear between

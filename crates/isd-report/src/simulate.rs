@@ -47,6 +47,8 @@ struct Running {
     peak_time: f64,
     inverse: f64,
     sum: f64,
+    /// A value beyond the floating-point range (or not a number) was seen.
+    beyond: bool,
 }
 
 impl Running {
@@ -55,10 +57,12 @@ impl Running {
         peak_time: 0.0,
         inverse: 0.0,
         sum: 0.0,
+        beyond: false,
     };
 
     #[inline]
     fn add(&mut self, v: f64, t: f64, weight: f64) {
+        self.beyond |= !v.is_finite();
         let a = v.abs();
         if a > self.peak {
             // the sum so far, rescaled to the new peak
@@ -71,12 +75,14 @@ impl Running {
         }
     }
 
-    fn summary(&self, span: f64) -> OutputSummary {
-        OutputSummary {
-            rms: self.peak * (self.sum / span).sqrt(),
+    /// `None` where the signal left the floating-point range.
+    fn summary(&self, span: f64) -> Option<OutputSummary> {
+        let rms = self.peak * (self.sum / span).sqrt();
+        (!self.beyond && rms.is_finite()).then_some(OutputSummary {
+            rms,
             peak: self.peak,
             peak_time: self.peak_time,
-        }
+        })
     }
 }
 
@@ -126,10 +132,10 @@ impl Simulate {
         }
     }
 
-    /// Per design (`None` where it cannot be driven), per signal: r.m.s.,
-    /// peak and its time, the designs driven side by side (in parallel) over
+    /// Per design (`None` where it cannot be driven), per signal (`None`
+    /// where it leaves the floating-point range): r.m.s., peak and its time, the designs driven side by side (in parallel) over
     /// one pass of the road, a block of points at a time.
-    pub fn summaries(&self) -> io::Result<Vec<Option<Vec<OutputSummary>>>> {
+    pub fn summaries(&self) -> io::Result<Vec<Option<Vec<Option<OutputSummary>>>>> {
         let width = self.signals.len();
         let mut states: Vec<Option<(ForcedResponse, Vec<Running>)>> = self
             .designs
@@ -189,11 +195,11 @@ impl Simulate {
 
     /// A warning per signal whose values leave the floating-point range on
     /// this road (they are null in JSON, empty in CSV).
-    fn overflows(&self, summaries: &[Option<Vec<OutputSummary>>]) -> Vec<Warning> {
+    fn overflows(&self, summaries: &[Option<Vec<Option<OutputSummary>>>]) -> Vec<Warning> {
         let mut out = Vec::new();
         for (d, summary) in self.designs.iter().zip(summaries) {
             for (n, o) in self.signals.iter().zip(summary.iter().flatten()) {
-                if !(o.rms.is_finite() && o.peak.is_finite()) {
+                if o.is_none() {
                     out.push(overflow(&d.name, *n));
                 }
             }
@@ -346,7 +352,12 @@ impl crate::stream::Streamed for Simulate {
                 if k > 0 {
                     s.push_str(", ");
                 }
-                s.push_str(&format!("\"{}\": {{\"rms\": ", n.name()));
+                s.push_str(&format!("\"{}\": ", n.name()));
+                let Some(o) = o else {
+                    s.push_str("null");
+                    continue;
+                };
+                s.push_str("{\"rms\": ");
                 number::json(&mut s, Some(o.rms));
                 s.push_str(", \"peak\": ");
                 number::json(&mut s, Some(o.peak));
@@ -404,15 +415,19 @@ impl crate::stream::Streamed for Simulate {
                 continue;
             };
             for (n, o) in self.signals.iter().zip(summary) {
-                writeln!(
-                    w,
-                    "{:<24} {:<24} {:>14.5e} {:>14.5e} {:>10.4}",
-                    d.name,
-                    format!("{} {}", n.name(), n.unit()),
-                    o.rms,
-                    o.peak,
-                    o.peak_time
-                )?;
+                let signal = format!("{} {}", n.name(), n.unit());
+                match o {
+                    Some(o) => writeln!(
+                        w,
+                        "{:<24} {:<24} {:>14.5e} {:>14.5e} {:>10.4}",
+                        d.name, signal, o.rms, o.peak, o.peak_time
+                    )?,
+                    None => writeln!(
+                        w,
+                        "{:<24} {:<24} (beyond the floating-point range)",
+                        d.name, signal
+                    )?,
+                }
             }
         }
         let mut warnings = self.warnings();

@@ -2,9 +2,10 @@
 //! read from a CSV file (`distance,height` or `time,height`) or generated
 //! (an ISO 8608 class's random realisation, a half-sine bump).
 //!
-//! A profile is never held in memory: each pass over it reads the file
+//! A profile is not held in memory: each pass over it reads the file
 //! again (or generates the same points again, from the same seed), so a
-//! road of 10⁷ points takes no more memory than one of ten.
+//! road of 10⁷ points takes no more memory than one of ten. Only a stream
+//! that cannot be read twice (a pipe, `<(…)` in a shell) is held.
 
 use isd_tf::RoadClass;
 use rand::{Rng, SeedableRng};
@@ -47,6 +48,12 @@ pub struct Profile {
 enum Source {
     /// A CSV file, checked whole when opened and read again on each pass.
     Csv { path: PathBuf, by_time: bool },
+    /// The points of a CSV stream that cannot be read twice (a pipe, a
+    /// terminal), held in memory.
+    Held {
+        path: PathBuf,
+        points: Vec<RoadPoint>,
+    },
     /// A Brownian road: normal increments of standard deviation `sigma`.
     Iso8608 { sigma: f64, spacing: f64, seed: u64 },
     /// A half-sine bump after a flat run-up.
@@ -125,10 +132,16 @@ impl Profile {
             },
         };
         let (mut first, mut last) = (None, None);
+        // Only a regular file can be read again; anything else is read once.
+        let again = std::fs::metadata(path).is_ok_and(|m| m.is_file());
+        let mut held = Vec::new();
         let (n, by_time) = p
             .csv_pass(None, &mut |_, point, next| {
                 first.get_or_insert(*point);
                 last = Some(*next.unwrap_or(point));
+                if !again {
+                    held.push(*point);
+                }
                 Ok(())
             })
             .map_err(|stop| match stop {
@@ -138,9 +151,16 @@ impl Profile {
         if n < 2 {
             return Err(p.error(0, format!("has {n} point(s): at least two are needed")));
         }
-        p.source = Source::Csv {
-            path: path.to_path_buf(),
-            by_time,
+        p.source = if again {
+            Source::Csv {
+                path: path.to_path_buf(),
+                by_time,
+            }
+        } else {
+            Source::Held {
+                path: path.to_path_buf(),
+                points: held,
+            }
         };
         p.len = n;
         p.first = first.expect("two points were read");
@@ -256,6 +276,10 @@ impl Profile {
                 }
                 Ok(())
             }
+            Source::Held { points, .. } => points
+                .iter()
+                .enumerate()
+                .try_for_each(|(i, p)| visit(i, p, points.get(i + 1))),
             _ => self.generate(&mut visit),
         }
     }
@@ -288,7 +312,9 @@ impl Profile {
         };
         let spacing = match self.source {
             Source::Iso8608 { spacing, .. } | Source::Bump { spacing, .. } => spacing,
-            Source::Csv { .. } => unreachable!("a CSV profile is read, not generated"),
+            Source::Csv { .. } | Source::Held { .. } => {
+                unreachable!("a CSV profile is read, not generated")
+            }
         };
         let mut height = match self.source {
             Source::Iso8608 { sigma, seed, .. } => {
@@ -316,7 +342,9 @@ impl Profile {
                     0.0
                 }
             }),
-            Source::Csv { .. } => unreachable!("a CSV profile is read, not generated"),
+            Source::Csv { .. } | Source::Held { .. } => {
+                unreachable!("a CSV profile is read, not generated")
+            }
         };
         let mut now = point(0.0, height(0, 0.0));
         for i in 0..self.len {
@@ -447,7 +475,7 @@ impl Profile {
 
     fn name(&self) -> String {
         match &self.source {
-            Source::Csv { path, .. } => path.display().to_string(),
+            Source::Csv { path, .. } | Source::Held { path, .. } => path.display().to_string(),
             _ => "(generated road)".into(),
         }
     }

@@ -197,6 +197,46 @@ fn a_saved_road_reads_back_to_the_same_response() {
     }
 }
 
+/// A road file is read again on every pass; a stream that cannot be (a
+/// pipe on stdin) is read once and held: both give the same document.
+#[test]
+fn a_road_on_a_pipe_is_read_once() {
+    use std::io::Write;
+    use std::process::{Command, Stdio};
+    let dir = tempfile::tempdir().unwrap();
+    let road = dir.path().join("road.csv");
+    let mut text = String::from("time,height\n");
+    for i in 0..=400 {
+        let t = i as f64 * 0.0025;
+        text += &format!("{t},{}\n", 0.02 * (7.0 * t).sin());
+    }
+    std::fs::write(&road, &text).unwrap();
+    let example = spec("example-car.json");
+    let from_file = isd(&[
+        "simulate",
+        &example,
+        "--road",
+        road.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(from_file.status.success());
+    let mut child = Command::new(env!("CARGO_BIN_EXE_isd"))
+        .args(["simulate", &example, "--road", "/dev/stdin", "--json"])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(text.as_bytes())
+        .unwrap();
+    let from_pipe = child.wait_with_output().unwrap();
+    assert!(from_pipe.status.success());
+    assert_eq!(from_pipe.stdout, from_file.stdout);
+}
+
 #[test]
 fn bad_profiles_are_refused_naming_the_line() {
     let dir = tempfile::tempdir().unwrap();
@@ -256,4 +296,63 @@ fn bad_profiles_are_refused_naming_the_line() {
         "0",
     ]);
     assert_eq!(out.status.code(), Some(2));
+}
+
+/// A road whose slope leaves the floating-point range (heights ±1e306 a
+/// hundredth of a second apart): no NaN and no made-up peak anywhere, every
+/// summary null with a warning saying why, the text saying so; an extreme
+/// but representable road (±1e300 a second apart) is summarised.
+#[test]
+fn a_road_beyond_the_floating_point_range_is_reported_as_such() {
+    let dir = tempfile::tempdir().unwrap();
+    let road = dir.path().join("road.csv");
+    std::fs::write(&road, "time,height\n0,1e306\n0.01,-1e306\n0.02,1e306\n").unwrap();
+    let seed = spec("paper-2022.json");
+    let doc = json(&[
+        "simulate",
+        &seed,
+        "--road",
+        road.to_str().unwrap(),
+        "--json",
+    ]);
+    for d in doc["designs"].as_array().unwrap() {
+        for (name, s) in d["summary"].as_object().unwrap() {
+            assert!(s.is_null(), "{name}: {s}");
+        }
+    }
+    let warnings = doc["warnings"].as_array().unwrap();
+    assert!(warnings.iter().any(|w| {
+        w.as_str()
+            .unwrap()
+            .contains("tyre_force leaves the floating-point range")
+    }));
+    let text = isd(&["simulate", &seed, "--road", road.to_str().unwrap()]);
+    let text = String::from_utf8_lossy(&text.stdout);
+    assert!(
+        !text.contains("NaN")
+            && !text.contains("inf")
+            && text.contains("(beyond the floating-point range)"),
+        "{text}"
+    );
+    let csv = isd(&["simulate", &seed, "--road", road.to_str().unwrap(), "--csv"]);
+    assert!(String::from_utf8_lossy(&csv.stderr).contains("leaves the floating-point range"));
+    assert!(!String::from_utf8_lossy(&csv.stdout).contains("NaN"));
+    std::fs::write(&road, "time,height\n0,1e300\n1,-1e300\n2,1e300\n").unwrap();
+    let doc = json(&[
+        "simulate",
+        &seed,
+        "--road",
+        road.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(
+        doc["warnings"].as_array().unwrap().len(),
+        0,
+        "{}",
+        doc["warnings"]
+    );
+    let peak = doc["designs"][0]["summary"]["sprung_displacement"]["peak"]
+        .as_f64()
+        .unwrap();
+    assert!(peak > 1e299 && peak.is_finite());
 }

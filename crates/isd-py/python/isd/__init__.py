@@ -142,7 +142,9 @@ class Model:
         design and output (:data:`OUTPUTS`, and ``tyre_force`` where the
         tyre is damped) the values just after each point, the car at rest
         in static equilibrium on the first height. A design that cannot be
-        driven maps to ``None`` (with a warning)."""
+        driven maps to ``None`` (with a warning); a signal that leaves the
+        floating-point range is a masked array, masked there (with a
+        warning)."""
         if (time is None) == (distance is None):
             raise ValueError("give time or distance (one of them)")
         if time is None:
@@ -152,6 +154,16 @@ class Model:
             if isinstance(value, str):
                 warnings.warn(f"design {name!r}: not simulated: {value}", IsdWarning, stacklevel=2)
                 out[name] = None
+                continue
+            for signal, column in value.items():
+                if not np.all(np.isfinite(column)):
+                    warnings.warn(
+                        f"design {name!r}: {signal} leaves the floating-point range on this road: "
+                        "masked where it does",
+                        IsdWarning,
+                        stacklevel=2,
+                    )
+                    value[signal] = np.ma.masked_invalid(column)
         return out
 
     def tf(self, design: str, output: str) -> Tuple[np.ndarray, np.ndarray]:
