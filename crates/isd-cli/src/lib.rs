@@ -94,7 +94,7 @@ struct SweepArgs {
     #[arg(
         long,
         value_delimiter = ',',
-        value_parser = parse_measure,
+        value_parser = isd_spec::parse_measure,
         default_values_t = isd_tf::Measure::EVERY
     )]
     measures: Vec<isd_tf::Measure>,
@@ -111,7 +111,7 @@ struct LayoutsArgs {
     #[arg(long, conflicts_with = "json")]
     csv: bool,
     /// The measure minimised: comfort, tyre_load, travel or comfort_iso2631.
-    #[arg(long, default_value_t = isd_tf::Measure::Comfort, value_parser = parse_measure)]
+    #[arg(long, default_value_t = isd_tf::Measure::Comfort, value_parser = isd_spec::parse_measure)]
     objective: isd_tf::Measure,
     /// Static stiffnesses MIN:MAX:N (N/m); default: the first layout's.
     #[arg(long)]
@@ -126,7 +126,7 @@ struct LayoutsArgs {
     #[arg(long, default_value_t = isd_spec::LAYOUT_BOUNDS[2].into())]
     inerters: isd_opt::Interval,
     /// MEASURE<=LIMIT (SI units), met by every layout and the reference; repeatable.
-    #[arg(long = "constraint", value_parser = parse_constraint)]
+    #[arg(long = "constraint", value_parser = isd_spec::parse_constraint)]
     constraints: Vec<(isd_tf::Measure, isd_opt::Limit)>,
     /// Most boxes each branch and bound may bound.
     #[arg(long, default_value_t = isd_opt::Options::default().max_boxes)]
@@ -172,7 +172,7 @@ struct SearchArgs {
     #[arg(long = "element", value_parser = parse_element)]
     elements: Vec<(String, isd_opt::Interval)>,
     /// MEASURE<=LIMIT (SI units), or MEASURE<=passive for the design without inerter; repeatable.
-    #[arg(long = "constraint", value_parser = parse_constraint)]
+    #[arg(long = "constraint", value_parser = isd_spec::parse_constraint)]
     constraints: Vec<(isd_tf::Measure, isd_opt::Limit)>,
     /// Stop once the relative gap between the value and the certified lower bound is at most this.
     #[arg(long, default_value_t = 1e-6)]
@@ -226,7 +226,7 @@ struct ParetoArgs {
     #[command(flatten)]
     search: SearchArgs,
     /// The two measures, e.g. comfort,tyre_load: the first is minimised for levels of the second.
-    #[arg(long, value_delimiter = ',', value_parser = parse_measure, num_args = 1..)]
+    #[arg(long, value_delimiter = ',', value_parser = isd_spec::parse_measure, num_args = 1..)]
     objectives: Vec<isd_tf::Measure>,
     /// Number of levels of the second measure.
     #[arg(long, default_value_t = 11)]
@@ -236,27 +236,8 @@ struct ParetoArgs {
     csv: bool,
 }
 
-fn parse_measure(s: &str) -> Result<isd_tf::Measure, String> {
-    s.trim()
-        .parse()
-        .map_err(|e: isd_tf::UnknownMeasure| e.to_string())
-}
-
 fn parse_objective(s: &str) -> Result<ObjectiveTerms, String> {
-    let terms = s
-        .split(',')
-        .map(|term| {
-            let (name, weight) = term.split_once(':').unwrap_or((term, "1"));
-            let w: f64 = weight
-                .trim()
-                .parse()
-                .ok()
-                .filter(|w: &f64| w.is_finite() && *w > 0.0)
-                .ok_or_else(|| format!("weight {weight:?} of {name:?} is not a positive number"))?;
-            Ok((parse_measure(name)?, w))
-        })
-        .collect::<Result<Vec<_>, String>>()?;
-    Ok(ObjectiveTerms(terms))
+    isd_spec::parse_objective(s).map(ObjectiveTerms)
 }
 
 fn parse_element(s: &str) -> Result<(String, isd_opt::Interval), String> {
@@ -267,22 +248,6 @@ fn parse_element(s: &str) -> Result<(String, isd_opt::Interval), String> {
         .parse()
         .map_err(|e| format!("{s:?}: bounds {bounds:?}: {e}"))?;
     Ok((path.trim().to_string(), bounds))
-}
-
-fn parse_constraint(s: &str) -> Result<(isd_tf::Measure, isd_opt::Limit), String> {
-    let (name, limit) = s.split_once("<=").ok_or_else(|| {
-        format!("{s:?}: expected MEASURE<=LIMIT, e.g. tyre_load<=passive or travel<=0.01")
-    })?;
-    let limit = match limit.trim() {
-        "passive" => isd_opt::Limit::Passive,
-        v => isd_opt::Limit::Value(
-            v.parse()
-                .ok()
-                .filter(|v: &f64| v.is_finite() && *v > 0.0)
-                .ok_or_else(|| format!("limit {v:?} is not a positive number or \"passive\""))?,
-        ),
-    };
-    Ok((parse_measure(name)?, limit))
 }
 
 #[derive(Args)]

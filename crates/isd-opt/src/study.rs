@@ -154,14 +154,7 @@ pub enum InerterBounds {
     },
 }
 
-/// A constraint's limit: a value, or the passive design's value.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Limit {
-    /// A value in the measure's SI unit.
-    Value(f64),
-    /// The value of the passive design (the spec's design without inerter).
-    Passive,
-}
+pub use isd_spec::Limit;
 
 /// An optimisation as the user states it.
 #[derive(Clone, Debug, PartialEq)]
@@ -254,42 +247,59 @@ pub struct StudyResult {
 
 impl Study {
     /// The study a spec's `report.optimise` asks for: its design's inerter
-    /// free (as an inertance, or as a pitch and flywheel mass on the
-    /// design's flywheel), the other elements as designed, one objective.
+    /// free (as an inertance, as a pitch and flywheel mass on the design's
+    /// flywheel, or a catalogue pitch and a flywheel mass), the spring and
+    /// damper too where bounded, the objective, constraints and reference
+    /// as `isd optimise` takes them.
     pub fn of_report(model: &isd_spec::Model, o: &isd_spec::ReportOptimise) -> Self {
         let design = &model.designs[o.design];
-        let bounds = match o.bounds {
+        let interval = |(min, max): (f64, f64)| Interval { min, max };
+        let screw = |f: &isd_spec::Flywheel| BallScrew {
+            radius: f.radius,
+            shape: f.shape,
+        };
+        let bounds = match &o.bounds {
             isd_spec::OptimiseBounds::Inertance(min, max) => {
-                InerterBounds::Inertance(Interval { min, max })
+                InerterBounds::Inertance(interval((*min, *max)))
             }
             isd_spec::OptimiseBounds::BallScrew {
                 pitch,
                 flywheel_mass,
-                flywheel: f,
+                flywheel,
             } => InerterBounds::BallScrew {
-                screw: BallScrew {
-                    radius: f.radius,
-                    shape: f.shape,
-                },
-                pitch: Interval {
-                    min: pitch.0,
-                    max: pitch.1,
-                },
-                mass: Interval {
-                    min: flywheel_mass.0,
-                    max: flywheel_mass.1,
-                },
+                screw: screw(flywheel),
+                pitch: interval(*pitch),
+                mass: interval(*flywheel_mass),
+            },
+            isd_spec::OptimiseBounds::Catalogue {
+                pitches,
+                flywheel_mass,
+                flywheel,
+            } => InerterBounds::Catalogue {
+                screw: screw(flywheel),
+                pitches: pitches.clone(),
+                mass: interval(*flywheel_mass),
             },
         };
+        let elements = [
+            (isd_tf::ParallelIsd::SPRING, o.spring),
+            (isd_tf::ParallelIsd::DAMPER, o.damper),
+        ]
+        .into_iter()
+        .filter_map(|(leaf, b)| b.map(|b| (leaf, interval(b))))
+        .collect();
         Self {
             vehicle: model.vehicle_for(design),
             base: design.network(),
             road: model.road,
-            objective: vec![(o.objective, 1.0)],
-            elements: Vec::new(),
+            objective: o.objective.clone(),
+            elements,
             inerter: Some((isd_tf::ParallelIsd::INERTER, bounds)),
-            constraints: Vec::new(),
-            reference: None,
+            constraints: o.constraints.clone(),
+            reference: o.reference.map(|r| {
+                let r = &model.designs[r];
+                (model.vehicle_for(r), r.network())
+            }),
             options: Options::default(),
         }
     }

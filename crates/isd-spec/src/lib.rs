@@ -23,6 +23,7 @@ mod derive;
 mod model;
 mod profile;
 mod raw;
+mod request;
 
 pub use derive::{Derived, derive};
 pub use model::{
@@ -36,6 +37,7 @@ pub use raw::{
     PaperSpec, PitchPenaltySpec, QuantitySpec, ReportLayoutsSpec, ReportOptimiseSpec, ReportSpec,
     RoadClassSpec, RoadSpec, Spec, StepSpec, VehicleSpec,
 };
+pub use request::{Limit, parse_constraint, parse_measure, parse_objective};
 
 use std::fmt;
 use std::path::Path;

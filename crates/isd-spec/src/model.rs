@@ -148,14 +148,23 @@ pub struct Claim {
 pub struct ReportOptimise {
     /// The design (parallel layout).
     pub design: usize,
-    /// The objective.
-    pub objective: Measure,
-    /// What is free, within which bounds.
+    /// The measures minimised and their weights (one of weight 1: that
+    /// measure in its unit).
+    pub objective: Vec<(Measure, f64)>,
+    /// The inerter's bounds.
     pub bounds: OptimiseBounds,
+    /// Spring bounds `(min, max)` (N/m), when the spring is free too.
+    pub spring: Option<(f64, f64)>,
+    /// Damper bounds `(min, max)` (N·s/m), when the damper is free too.
+    pub damper: Option<(f64, f64)>,
+    /// `measure ≤ limit`.
+    pub constraints: Vec<(Measure, crate::Limit)>,
+    /// The reference design (index), when not this design without its inerter.
+    pub reference: Option<usize>,
 }
 
 /// The free inerter of a report's optimisation.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum OptimiseBounds {
     /// Inertance within `(min, max)` (kg).
     Inertance(f64, f64),
@@ -167,6 +176,16 @@ pub enum OptimiseBounds {
         /// Flywheel mass bounds (kg).
         flywheel_mass: (f64, f64),
         /// The design's flywheel: its radius and shape hold, its mass varies.
+        flywheel: Flywheel,
+    },
+    /// One of the listed pitches (m), the flywheel mass (kg) within `(min,
+    /// max)`, on the design's flywheel.
+    Catalogue {
+        /// Available pitches (m).
+        pitches: Vec<f64>,
+        /// Flywheel mass bounds (kg).
+        flywheel_mass: (f64, f64),
+        /// The design's flywheel.
         flywheel: Flywheel,
     },
 }
@@ -998,10 +1017,8 @@ impl ReportSpec {
                         "must be a parallel spring–damper–inerter design".into(),
                     ));
                 }
-                let objective: Measure =
-                    o.objective.parse().map_err(|e: isd_tf::UnknownMeasure| {
-                        Invalid::new("report.optimise.objective".to_string(), e.to_string())
-                    })?;
+                let objective = crate::parse_objective(&o.objective)
+                    .map_err(|e| Invalid::new("report.optimise.objective".to_string(), e))?;
                 let interval = |field: &str, [lo, hi]: [f64; 2], least: f64| {
                     if lo.is_finite() && hi.is_finite() && lo >= least && hi > lo {
                         Ok((lo, hi))
@@ -1013,42 +1030,77 @@ impl ReportSpec {
                         ))
                     }
                 };
-                let bounds = match (o.inertance, o.pitch, o.flywheel_mass) {
-                    (Some(b), None, None) => {
+                let flywheel = |field: &str| {
+                    designs[design].geometry.and_then(|g| g.flywheel).ok_or_else(|| {
+                        Invalid::new(
+                            format!("report.optimise.{field}"),
+                            format!(
+                                "needs a design with a ball screw and flywheel_mass and flywheel_radius \
+                                 ({:?} has none); or give inertance",
+                                designs[design].name
+                            ),
+                        )
+                    })
+                };
+                let bounds = match (o.inertance, o.pitch, &o.pitch_catalogue, o.flywheel_mass) {
+                    (Some(b), None, None, None) => {
                         let (lo, hi) = interval("inertance", b, 0.0)?;
                         OptimiseBounds::Inertance(lo, hi)
                     }
-                    (None, Some(p), Some(m)) => {
-                        let Some(flywheel) = designs[design].geometry.and_then(|g| g.flywheel)
-                        else {
+                    (None, Some(p), None, Some(m)) => OptimiseBounds::BallScrew {
+                        flywheel: flywheel("pitch")?,
+                        pitch: interval("pitch", p, f64::MIN_POSITIVE)?,
+                        flywheel_mass: interval("flywheel_mass", m, f64::MIN_POSITIVE)?,
+                    },
+                    (None, None, Some(pitches), Some(m)) => {
+                        if let Some((k, p)) = pitches
+                            .iter()
+                            .enumerate()
+                            .find(|(_, p)| !(p.is_finite() && **p > 0.0))
+                        {
                             return Err(Invalid::new(
-                                "report.optimise.pitch".into(),
-                                format!(
-                                    "needs a design with a ball screw and flywheel_mass and flywheel_radius \
-                                     ({:?} has none); or give inertance",
-                                    designs[design].name
-                                ),
+                                format!("report.optimise.pitch_catalogue[{k}]"),
+                                format!("must be a positive pitch in metres (got {p})"),
                             ));
-                        };
-                        OptimiseBounds::BallScrew {
-                            pitch: interval("pitch", p, f64::MIN_POSITIVE)?,
+                        }
+                        if pitches.is_empty() {
+                            return Err(Invalid::new(
+                                "report.optimise.pitch_catalogue".into(),
+                                "must list at least one pitch".into(),
+                            ));
+                        }
+                        OptimiseBounds::Catalogue {
+                            flywheel: flywheel("pitch_catalogue")?,
+                            pitches: pitches.clone(),
                             flywheel_mass: interval("flywheel_mass", m, f64::MIN_POSITIVE)?,
-                            flywheel,
                         }
                     }
-                    (None, Some(_), None) => {
+                    (None, Some(_), Some(_), _) => {
                         return Err(Invalid::new(
-                            "report.optimise".into(),
-                            "gives pitch without flywheel_mass (give both, or inertance)".into(),
+                            "report.optimise.pitch_catalogue".into(),
+                            "cannot be given with pitch (give one or the other)".into(),
                         ));
                     }
-                    (None, None, Some(_)) => {
+                    (None, Some(_), None, None) | (None, None, Some(_), None) => {
+                        return Err(Invalid::new(
+                            "report.optimise".into(),
+                            format!(
+                                "gives {} without flywheel_mass (give both, or inertance)",
+                                if o.pitch.is_some() {
+                                    "pitch"
+                                } else {
+                                    "pitch_catalogue"
+                                }
+                            ),
+                        ));
+                    }
+                    (None, None, None, Some(_)) => {
                         return Err(Invalid::new(
                             "report.optimise".into(),
                             "gives flywheel_mass without pitch (give both, or inertance)".into(),
                         ));
                     }
-                    (None, None, None) => {
+                    (None, None, None, None) => {
                         return Err(Invalid::new(
                             "report.optimise".into(),
                             "must give inertance, or pitch and flywheel_mass".into(),
@@ -1057,15 +1109,39 @@ impl ReportSpec {
                     (Some(_), ..) => {
                         return Err(Invalid::new(
                             "report.optimise.inertance".into(),
-                            "cannot be given with pitch or flywheel_mass (give one or the other)"
+                            "cannot be given with pitch, pitch_catalogue or flywheel_mass (give one or the other)"
                                 .into(),
                         ));
                     }
                 };
+                let spring = o
+                    .spring
+                    .map(|b| interval("spring", b, f64::MIN_POSITIVE))
+                    .transpose()?;
+                let damper = o.damper.map(|b| interval("damper", b, 0.0)).transpose()?;
+                let constraints = o
+                    .constraints
+                    .iter()
+                    .enumerate()
+                    .map(|(k, c)| {
+                        crate::parse_constraint(c).map_err(|e| {
+                            Invalid::new(format!("report.optimise.constraints[{k}]"), e)
+                        })
+                    })
+                    .collect::<Result<Vec<_>, _>>()?;
+                let reference = o
+                    .reference
+                    .as_ref()
+                    .map(|r| find("report.optimise.reference", r))
+                    .transpose()?;
                 Some(ReportOptimise {
                     design,
                     objective,
                     bounds,
+                    spring,
+                    damper,
+                    constraints,
+                    reference,
                 })
             }
         };

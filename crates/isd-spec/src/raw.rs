@@ -145,14 +145,35 @@ pub enum QuantitySpec {
     UnsprungAcceleration,
 }
 
-/// A certified optimisation of a design's inertance for the report.
+/// A certified optimisation of a design's inertance for the report: the
+/// request `isd optimise` takes, in the same words.
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(remote = "Self", deny_unknown_fields)]
 pub struct ReportOptimiseSpec {
     /// The design whose inertance is optimised (parallel layout).
     pub design: String,
-    /// `comfort`, `tyre_load`, `travel` or `comfort_iso2631`.
+    /// `comfort`, `tyre_load`, `travel` or `comfort_iso2631`; or weighted,
+    /// `comfort_iso2631:1,tyre_load:0.5` (Σ w·(J/J_reference)²), as
+    /// `--objective` takes it.
     pub objective: String,
+    /// Spring bounds `[min, max]` (N/m): the spring free too.
+    #[serde(default)]
+    pub spring: Option<[f64; 2]>,
+    /// Damper bounds `[min, max]` (N·s/m): the damper free too.
+    #[serde(default)]
+    pub damper: Option<[f64; 2]>,
+    /// Constraints `MEASURE<=LIMIT` (SI units, or `passive` for the
+    /// reference design's value), as `--constraint` takes them.
+    #[serde(default)]
+    pub constraints: Vec<String>,
+    /// The design whose measures normalise a weighted objective and give
+    /// `passive` limits (default: this design without its inerter).
+    #[serde(default)]
+    pub reference: Option<String>,
+    /// Available pitches (m), with `flywheel_mass`: the best flywheel for
+    /// each, and the best overall.
+    #[serde(default)]
+    pub pitch_catalogue: Option<Vec<f64>>,
     /// Inertance bounds `[min, max]` (kg); or give `pitch` and `flywheel_mass`.
     #[serde(default)]
     pub inertance: Option<[f64; 2]>,
@@ -161,7 +182,7 @@ pub struct ReportOptimiseSpec {
     /// radius and shape), the answer in the designer's terms.
     #[serde(default)]
     pub pitch: Option<[f64; 2]>,
-    /// Flywheel mass bounds `[min, max]` (kg), with `pitch`.
+    /// Flywheel mass bounds `[min, max]` (kg), with `pitch` or `pitch_catalogue`.
     #[serde(default)]
     pub flywheel_mass: Option<[f64; 2]>,
 }

@@ -105,6 +105,49 @@ fn each_bad_field_is_named_by_its_path() {
             "report.optimise.pitch",
             "0 < min",
         ),
+        (
+            spec(
+                r#", "report": {"optimise": {"design": "passive", "objective": "comfort:1,tyre_load:-2", "inertance": [0, 1]}}"#,
+            ),
+            "report.optimise.objective",
+            "not a positive number",
+        ),
+        (
+            spec(
+                r#", "report": {"optimise": {"design": "passive", "objective": "comfort", "inertance": [0, 1], "constraints": ["travel<=0.01", "tyre_load<passive"]}}"#,
+            ),
+            "report.optimise.constraints[1]",
+            "MEASURE<=LIMIT",
+        ),
+        (
+            spec(
+                r#", "report": {"optimise": {"design": "passive", "objective": "comfort", "inertance": [0, 1], "damper": [5000, 300]}}"#,
+            ),
+            "report.optimise.damper",
+            "0 ≤ min < max",
+        ),
+        (
+            spec(
+                r#", "report": {"optimise": {"design": "passive", "objective": "comfort", "inertance": [0, 1], "reference": "nobody"}}"#,
+            ),
+            "report.optimise.reference",
+            "nobody",
+        ),
+        (
+            BASE.replace(
+                r#"{"name": "passive", "spring": 50000, "damper": 3000}"#,
+                r#"{"name": "passive", "spring": 50000, "damper": 3000, "inerter": {"pitch": 0.02, "flywheel_mass": 1, "flywheel_radius": 0.05}}"#,
+            ) + r#", "report": {"optimise": {"design": "passive", "objective": "comfort", "pitch_catalogue": [0.01, -0.02], "flywheel_mass": [1, 2]}}}"#,
+            "report.optimise.pitch_catalogue[1]",
+            "positive pitch",
+        ),
+        (
+            spec(
+                r#", "report": {"optimise": {"design": "passive", "objective": "comfort", "pitch_catalogue": [0.01], "pitch": [0.01, 0.02], "flywheel_mass": [1, 2]}}"#,
+            ),
+            "report.optimise.pitch_catalogue",
+            "cannot be given with pitch",
+        ),
     ] {
         let (at, message) = error(&text);
         assert!(

@@ -169,3 +169,97 @@ fn every_figure_has_its_data_beside_it() {
         "x increases along a curve"
     );
 }
+
+/// `report.optimise` takes the request `isd optimise` takes — a weighted
+/// objective, the damper free too, a constraint against the reference,
+/// a catalogue — and the report's optimum is the command's, constraint met.
+#[test]
+fn the_report_optimises_what_the_command_line_would() {
+    let mut spec: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(spec("example-car.json")).unwrap()).unwrap();
+    spec["report"]["optimise"] = serde_json::json!({
+        "design": "parallel-inerter",
+        "objective": "comfort:1,tyre_load:0.5",
+        "inertance": [0.0, 400.0],
+        "damper": [300.0, 6000.0],
+        "constraints": ["travel<=passive"],
+        "reference": "passive"
+    });
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("car.json");
+    std::fs::write(&path, spec.to_string()).unwrap();
+    let out = dir.path().join("report");
+    let run = isd(&[
+        "report",
+        path.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    let o = &report["optimum"];
+    assert_eq!(o["free"], serde_json::json!(["inertance", "damper"]));
+    let c = &o["constraints"][0];
+    assert_eq!(c["measure"], "travel");
+    assert!(c["value"].as_f64().unwrap() <= c["limit"].as_f64().unwrap());
+    let command = json(&[
+        "optimise",
+        path.to_str().unwrap(),
+        "--json",
+        "--design",
+        "parallel-inerter",
+        "--objective",
+        "comfort:1,tyre_load:0.5",
+        "--inertance",
+        "0:400",
+        "--damper",
+        "300:6000",
+        "--constraint",
+        "travel<=passive",
+        "--reference",
+        "passive",
+    ]);
+    for key in ["value", "lower_bound"] {
+        assert_eq!(o[key], command[key], "{key}");
+    }
+    assert_eq!(o["design"], command["design"]);
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(
+        md.contains("the inertance within the spec's bounds, the damper within its bounds, the spring as designed")
+            && md.contains("| travel ≤ limit |")
+            && md.contains("damper N·s/m"),
+        "{md}"
+    );
+    // a catalogue on the ball-screw design: each pitch's best flywheel
+    spec["report"]["optimise"] = serde_json::json!({
+        "design": "ball-screw",
+        "objective": "comfort_iso2631",
+        "pitch_catalogue": [0.01, 0.02, 0.04],
+        "flywheel_mass": [0.1, 3.0]
+    });
+    std::fs::write(&path, spec.to_string()).unwrap();
+    let run = isd(&[
+        "report",
+        path.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    assert_eq!(report["optimum"]["catalogue"].as_array().unwrap().len(), 3);
+    assert!(
+        std::fs::read_to_string(out.join("report.md"))
+            .unwrap()
+            .contains("| pitch mm | flywheel kg | inertance kg | value | lower bound |")
+    );
+}

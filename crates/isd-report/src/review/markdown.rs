@@ -462,44 +462,8 @@ impl ReviewDoc {
             );
         }
 
-        if let Some(o) = &self.optimum {
-            let screw = o.design.pitch.zip(o.design.flywheel_mass);
-            let (free, head, cells) = match screw {
-                Some((p, m)) => (
-                    "the pitch and flywheel mass within the spec's bounds (on the design's flywheel)",
-                    " pitch mm | flywheel kg | inertance kg |",
-                    format!(
-                        " {} | {} | {} |",
-                        num(Some(p * 1e3), 3),
-                        num(Some(m), 3),
-                        num(o.design.inertance, 3)
-                    ),
-                ),
-                None => (
-                    "the inertance within the spec's bounds",
-                    " inertance kg |",
-                    format!(" {} |", num(o.design.inertance, 3)),
-                ),
-            };
-            let columns = head.matches('|').count();
-            s += &format!(
-                "\n## Certified optimum\n\nObjective {} ({}), {free}, spring and damper as designed.\n\n\
-                 | | value | lower bound | gap |{head} certified | boxes |\n|---|---:|---:|---:|{}---|---:|\n\
-                 | optimum | {} | {} | {} |{cells} {} | {} |\n| without inerter | {} | | |{} | |\n",
-                o.objective,
-                o.unit,
-                "---:|".repeat(columns),
-                num(Some(o.value), 6),
-                num(o.lower_bound, 6),
-                o.gap.map_or("—".into(), |g| format!("{g:.1e}")),
-                o.solver.certified,
-                o.solver.boxes,
-                num(o.passive_value, 6),
-                " |".repeat(columns - 1) + " 0 |",
-            );
-            for n in o.notes.iter().chain(&o.warnings) {
-                s += &format!("\n{}\n", md(n));
-            }
+        if let Some(opt) = &self.optimum {
+            s += &optimum_markdown(opt);
         }
 
         if let Some(l) = &self.layouts {
@@ -629,4 +593,106 @@ impl ReviewDoc {
         }
         s
     }
+}
+
+/// The report's certified-optimum section: what was free, the optimum
+/// against the best design without inerter, its constraints and, for a
+/// catalogue, each pitch's best flywheel.
+fn optimum_markdown(opt: &super::ReportOptimum) -> String {
+    let o = &opt.result;
+    let is_free = |name: &str| opt.free.contains(&name);
+    let inerter = if is_free("pitch") {
+        "the pitch and flywheel mass within the spec's bounds (on the design's flywheel)"
+    } else if is_free("pitch_catalogue") {
+        "a pitch of the spec's catalogue and the flywheel mass within its bounds (on the design's flywheel)"
+    } else {
+        "the inertance within the spec's bounds"
+    };
+    let held = match (is_free("spring"), is_free("damper")) {
+        (false, false) => ", spring and damper as designed",
+        (true, false) => ", the spring within its bounds, the damper as designed",
+        (false, true) => ", the damper within its bounds, the spring as designed",
+        (true, true) => ", the spring and damper within their bounds",
+    };
+    // Columns of the design: header, the optimum's value, the value without inerter.
+    let mut columns: Vec<(&str, String, String)> = Vec::new();
+    let passive = o.passive_design.as_ref();
+    if is_free("spring") {
+        columns.push((
+            "spring N/m",
+            num(o.design.spring, 6),
+            num(passive.and_then(|p| p.spring), 6),
+        ));
+    }
+    if is_free("damper") {
+        columns.push((
+            "damper N·s/m",
+            num(o.design.damper, 6),
+            num(passive.and_then(|p| p.damper), 6),
+        ));
+    }
+    if o.design.pitch.is_some() {
+        columns.push((
+            "pitch mm",
+            num(o.design.pitch.map(|p| p * 1e3), 3),
+            String::new(),
+        ));
+        columns.push(("flywheel kg", num(o.design.flywheel_mass, 3), String::new()));
+    }
+    columns.push(("inertance kg", num(o.design.inertance, 3), "0".into()));
+    let cells = |texts: Vec<&str>| -> String {
+        texts
+            .into_iter()
+            .map(|t| match t {
+                "" => " |".to_string(),
+                t => format!(" {t} |"),
+            })
+            .collect()
+    };
+    let head = cells(columns.iter().map(|c| c.0).collect());
+    let optimum = cells(columns.iter().map(|c| c.1.as_str()).collect());
+    let without = cells(columns.iter().map(|c| c.2.as_str()).collect());
+    let mut s = format!(
+        "\n## Certified optimum\n\nObjective {} ({}), {inerter}{held}.\n\n\
+         | | value | lower bound | gap |{head} certified | boxes |\n|---|---:|---:|---:|{}---|---:|\n\
+         | optimum | {} | {} | {} |{optimum} {} | {} |\n| without inerter | {} | | |{without} | |\n",
+        o.objective,
+        o.unit,
+        "---:|".repeat(columns.len()),
+        num(Some(o.value), 6),
+        num(o.lower_bound, 6),
+        o.gap.map_or("—".into(), |g| format!("{g:.1e}")),
+        o.solver.certified,
+        o.solver.boxes,
+        num(o.passive_value, 6),
+    );
+    if !o.constraints.is_empty() {
+        s += "\n| constraint | limit | at the optimum |\n|---|---:|---:|\n";
+        for c in &o.constraints {
+            s += &format!(
+                "| {} ≤ limit | {} | {} |\n",
+                c.measure,
+                num(Some(c.limit), 6),
+                num(Some(c.value), 6)
+            );
+        }
+    }
+    if !o.catalogue.is_empty() {
+        s += "\n| pitch mm | flywheel kg | inertance kg | value | lower bound |\n|---:|---:|---:|---:|---:|\n";
+        for c in &o.catalogue {
+            s += &format!(
+                "| {} | {} | {} | {} | {} |\n",
+                num(Some(c.pitch * 1e3), 3),
+                num(c.flywheel_mass, 3),
+                num(c.inertance, 3),
+                c.value
+                    .map_or_else(|| c.error.clone().unwrap_or_default(), |v| num(Some(v), 6)),
+                num(c.lower_bound, 6)
+            );
+        }
+    }
+    for n in o.notes.iter().chain(&o.warnings) {
+        s += &format!("\n{}\n", md(n));
+    }
+    s
 }

@@ -92,6 +92,18 @@ pub struct CriterionDoc {
     pub relative: f64,
 }
 
+/// The report's certified optimum: `isd optimise`'s document, and what the
+/// spec set free, for the words.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ReportOptimum {
+    /// The optimisation's result, as `isd optimise --json` gives it.
+    #[serde(flatten)]
+    pub result: OptimiseDoc,
+    /// What was free: `inertance`, or `pitch` and `flywheel_mass`, or
+    /// `pitch_catalogue` and `flywheel_mass`; then `spring`, `damper`.
+    pub free: Vec<&'static str>,
+}
+
 /// The report.json document.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ReviewDoc {
@@ -110,7 +122,7 @@ pub struct ReviewDoc {
     /// Every design.
     pub designs: Vec<ReviewDesign>,
     /// The certified optimum the spec asks for.
-    pub optimum: Option<OptimiseDoc>,
+    pub optimum: Option<ReportOptimum>,
     /// The spec's layouts compared at equal static stiffness, when it asks.
     pub layouts: Option<crate::LayoutsDoc>,
     /// The paper checked, when the spec gives one.
@@ -418,8 +430,18 @@ pub fn report(model: &Model) -> Report {
     let optimum = model.report.optimise.as_ref().and_then(|o| {
         let design = &model.designs[o.design];
         let study = isd_opt::Study::of_report(model, o);
+        let mut free = match o.bounds {
+            isd_spec::OptimiseBounds::Inertance(..) => vec!["inertance"],
+            isd_spec::OptimiseBounds::BallScrew { .. } => vec!["pitch", "flywheel_mass"],
+            isd_spec::OptimiseBounds::Catalogue { .. } => vec!["pitch_catalogue", "flywheel_mass"],
+        };
+        free.extend(o.spring.map(|_| "spring"));
+        free.extend(o.damper.map(|_| "damper"));
         match study.run() {
-            Ok(result) => Some(crate::optimise(&result)),
+            Ok(result) => Some(ReportOptimum {
+                result: crate::optimise(&result),
+                free,
+            }),
             Err(e) => {
                 warnings.push(Warning::about(&design.name, format!("optimise: {e}")));
                 None
@@ -597,7 +619,7 @@ pub fn report(model: &Model) -> Report {
         &claims,
         nominal.as_ref(),
         penalty.as_ref(),
-        optimum.as_ref(),
+        optimum.as_ref().map(|o| &o.result),
     );
     let clashes: Vec<&Consistency> = consistency.iter().filter(|c| !c.consistent).collect();
     if !clashes.is_empty() {
