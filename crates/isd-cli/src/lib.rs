@@ -198,6 +198,13 @@ struct OptimiseArgs {
     /// comfort, tyre_load, travel or comfort_iso2631; or weighted, e.g. comfort:1,tyre_load:0.5 (Σ w·(J/J_passive)²).
     #[arg(long, default_value_t = ObjectiveTerms(vec![(isd_tf::Measure::Comfort, 1.0)]), value_parser = parse_objective)]
     objective: ObjectiveTerms,
+    /// Robust to payload: sprung mass MIN:MAX (kg). The worst case of the objective over the masses is
+    /// minimised, the constraints held throughout them, both bounds certified.
+    #[arg(long, value_name = "MIN:MAX")]
+    sprung_mass: Option<isd_opt::Interval>,
+    /// Robust to payload: unsprung mass MIN:MAX (kg), alone or with --sprung-mass.
+    #[arg(long, value_name = "MIN:MAX")]
+    unsprung_mass: Option<isd_opt::Interval>,
 }
 
 /// `--objective`: measures and their weights.
@@ -590,9 +597,23 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
         }
         Command::Optimise(a) => {
             let save = a.search.save_target()?;
-            let study = a.search.study(a.objective.0.clone())?;
+            let mut study = a.search.study(a.objective.0.clone())?;
+            if a.sprung_mass.is_some() || a.unsprung_mass.is_some() {
+                let payload = isd_opt::Payload {
+                    sprung: a.sprung_mass,
+                    unsprung: a.unsprung_mass,
+                };
+                payload
+                    .check()
+                    .map_err(|e| usage(format!("optimise: {e}")))?;
+                study.payload = Some(payload);
+            }
             let result = match study.run() {
-                Err(e @ isd_opt::OptError::Infeasible) if a.search.json => {
+                Err(
+                    e @ (isd_opt::OptError::Infeasible
+                    | isd_opt::OptError::NoFeasibleDesign(_)
+                    | isd_opt::OptError::NotRobust(_)),
+                ) if a.search.json => {
                     // Still a document, saying so; and still a failure.
                     let fail = |e: isd_opt::OptError| usage(format!("optimise: {e}"));
                     let doc = isd_report::infeasible(
@@ -645,7 +666,11 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
             let save = a.search.save_target()?;
             let study = a.search.study(vec![(first, 1.0)])?;
             let front = match study.pareto(first, second, a.points) {
-                Err(e @ isd_opt::OptError::Infeasible) if a.search.json => {
+                Err(
+                    e @ (isd_opt::OptError::Infeasible
+                    | isd_opt::OptError::NoFeasibleDesign(_)
+                    | isd_opt::OptError::NotRobust(_)),
+                ) if a.search.json => {
                     let doc = isd_report::pareto_infeasible(first, second, e.to_string());
                     out.write_all(json(&doc).as_bytes())
                         .map_err(stdout_failure)?;
@@ -1052,6 +1077,7 @@ impl SearchArgs {
                 tolerance: self.tolerance,
                 max_boxes: self.max_boxes,
             },
+            payload: None,
         })
     }
 }

@@ -153,10 +153,13 @@ pub(crate) struct Outcome {
     pub weakest: Vec<f64>,
 }
 
-/// The problem: minimise `p/d` on `[0, 1]ⁿ` where every `gⱼ ≥ 0`.
+/// The problem: minimise `p/d` (or the largest of several `pₖ/dₖ`) on
+/// `[0, 1]ⁿ` where every `gⱼ ≥ 0`.
 pub(crate) struct Search {
     n: usize,
-    objective: Ratio,
+    /// The objective is the largest of these: a box's bound is the largest
+    /// of their bounds.
+    objectives: Vec<Ratio>,
     lagrangian: Option<Ratio>,
     constraints: Vec<Dense>,
 }
@@ -164,9 +167,23 @@ pub(crate) struct Search {
 impl Search {
     /// `p/d` (nonnegative where `d > 0`, as squared measures are) under `g ≥ 0`.
     pub fn new(n: usize, p: &MultiPoly, d: &MultiPoly, g: &[MultiPoly]) -> Search {
+        Self::largest(n, &[(p, d)], g, true)
+    }
+
+    /// `maxₖ pₖ/dₖ` under `g ≥ 0`; `nonnegative` when every `pₖ/dₖ` is
+    /// (squared measures), else a maximum sought as the least of `−f`.
+    pub fn largest(
+        n: usize,
+        ratios: &[(&MultiPoly, &MultiPoly)],
+        g: &[MultiPoly],
+        nonnegative: bool,
+    ) -> Search {
         Search {
             n,
-            objective: Ratio::new(p, d, n, true),
+            objectives: ratios
+                .iter()
+                .map(|(p, d)| Ratio::new(p, d, n, nonnegative))
+                .collect(),
             lagrangian: None,
             constraints: g.iter().map(|g| Dense::new(g, n)).collect(),
         }
@@ -203,7 +220,11 @@ impl Search {
                 return None;
             }
         }
-        let plain = self.objective.bound(lo, hi, w);
+        let plain = self
+            .objectives
+            .iter()
+            .map(|o| o.bound(lo, hi, w))
+            .fold(f64::NEG_INFINITY, f64::max);
         let lagrange = self
             .lagrangian
             .as_ref()

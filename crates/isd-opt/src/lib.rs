@@ -40,11 +40,12 @@ mod study;
 
 pub use layouts::{Comparison, KindBounds, Layout, LayoutResult, Level};
 pub use optimise::{
-    Constraint, Objective, OptError, Optimum, Options, Problem, Variable, WeightedTerm,
+    Constraint, Objective, OptError, Optimum, Options, Payload, Problem, RobustOptimum, Variable,
+    WeightedTerm, WorstCase,
 };
 pub use study::{
     AtBound, BallScrew, CatalogueEntry, InerterBounds, Interval, IntervalError, Limit, ParetoPoint,
-    Study, StudyResult,
+    RobustResult, Study, StudyResult,
 };
 
 /// `points` values evenly spaced from `min` to `max`, both included.

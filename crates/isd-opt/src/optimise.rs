@@ -13,9 +13,12 @@
 //! function from a coarse grid and from every box centre that improves it.
 
 use crate::branch::{Incumbent, Search};
+
+mod robust;
 use faer::Mat;
 use faer::prelude::Solve;
 use isd_tf::{Measure, MultiPoly, Network, QuarterCar, Rational, Ring, Road, Unbounded, Vehicle};
+pub use robust::{Payload, RobustOptimum, WorstCase};
 
 /// A free element: `value = min + width·u` for `u ∈ [0, 1]`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -217,6 +220,14 @@ pub enum OptError {
     /// them was found within the box budget.
     #[error("no design meeting the constraints was found (best lower bound {0:.6e})")]
     NoFeasibleDesign(f64),
+    /// Robust to payload: every design found met the constraints at the
+    /// masses tried but not throughout the payload, for as many rounds as
+    /// the exchange may take.
+    #[error(
+        "no design was found that meets the constraints over the whole payload: each design found in {0} rounds \
+         met them at the masses tried but not between them (widen the limits or narrow the payload)"
+    )]
+    NotRobust(usize),
 }
 
 /// A finite alternative for an unbounded measure.
@@ -408,6 +419,17 @@ impl Problem {
         let scaled: Vec<(usize, f64, f64)> =
             free.iter().map(|f| (f.leaf, f.min, f.width)).collect();
         let sym = QuarterCar::with_ring(&self.vehicle, &base.symbolic_admittance(&scaled));
+        self.rationals_of(&sym, free.len())
+    }
+
+    /// [`Problem::rational_functions`] of a quarter car whose coefficients
+    /// are polynomials in `n` variables of `[0, 1]` (free elements, or a
+    /// payload's masses).
+    pub(crate) fn rationals_of(
+        &self,
+        sym: &QuarterCar<MultiPoly>,
+        n: usize,
+    ) -> Result<(MultiPoly, MultiPoly, Vec<Rational>), OptError> {
         let rational = |m: Measure| {
             sym.squared_rms_rational(m, &self.road)
                 .map_err(|reason| OptError::Unbounded { measure: m, reason })
@@ -446,7 +468,7 @@ impl Problem {
         // of both at a bound, where no box could be bounded otherwise).
         let common = p.monomial_gcd(&d);
         let (p, d) = (p.div_monomial(&common), d.div_monomial(&common));
-        let mid = vec![0.5; free.len()];
+        let mid = vec![0.5; n];
         let g = self
             .constraints
             .iter()

@@ -5,7 +5,8 @@
 //! [`Problem`]s, solves, and compares with the best passive design.
 
 use crate::optimise::{
-    Constraint, Objective, OptError, Optimum, Options, Problem, Variable, WeightedTerm,
+    Constraint, Objective, OptError, Optimum, Options, Payload, Problem, Variable, WeightedTerm,
+    WorstCase,
 };
 use isd_tf::{FlywheelShape, Measure, Network, QuarterCar, Road, Vehicle};
 use rayon::prelude::*;
@@ -183,6 +184,21 @@ pub struct Study {
     pub reference: Option<(Vehicle, Network)>,
     /// Solver options.
     pub options: Options,
+    /// A payload: the worst case of the objective over these masses is
+    /// minimised, the constraints held throughout them
+    /// ([`Problem::solve_robust`]).
+    pub payload: Option<Payload>,
+}
+
+/// What a robust study adds to its answer.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RobustResult {
+    /// The payload.
+    pub payload: Payload,
+    /// Where the optimum's worst case is.
+    pub worst_case: WorstCase,
+    /// The spec's design as given: its own worst case over the payload.
+    pub nominal: Result<WorstCase, OptError>,
 }
 
 /// The best mass for one catalogue pitch.
@@ -241,6 +257,8 @@ pub struct StudyResult {
     pub constraints: Vec<Constraint>,
     /// Per catalogue pitch, when a catalogue was given.
     pub catalogue: Vec<CatalogueEntry>,
+    /// The payload's worst cases, for a robust study.
+    pub robust: Option<RobustResult>,
     /// Plain statements about the result (which flywheel, why).
     pub notes: Vec<String>,
 }
@@ -301,6 +319,7 @@ impl Study {
                 (model.vehicle_for(r), r.network())
             }),
             options: Options::default(),
+            payload: None,
         }
     }
 
@@ -476,8 +495,13 @@ impl Study {
         let objective = self.resolved_objective()?;
         let constraints = self.resolved_constraints()?;
         let solve = |b: Option<Interval>| {
-            self.problem(&objective, &constraints, b)
-                .solve(&self.options)
+            let problem = self.problem(&objective, &constraints, b);
+            match &self.payload {
+                None => problem.solve(&self.options),
+                Some(payload) => problem
+                    .solve_robust(payload, &self.options)
+                    .map(|r| r.optimum),
+            }
         };
         let inertance_at = |o: &Optimum, leaf: usize| o.design.elements()[leaf].1;
         let mut notes = Vec::new();
@@ -548,7 +572,7 @@ impl Study {
             }
         };
         let passive = self.passive_design().and_then(|(base, map)| {
-            Problem {
+            let problem = Problem {
                 vehicle: self.vehicle,
                 base,
                 road: self.road,
@@ -560,9 +584,30 @@ impl Study {
                     .collect(),
                 objective: objective.clone(),
                 constraints: constraints.clone(),
+            };
+            match &self.payload {
+                None => problem.solve(&self.options),
+                Some(payload) => problem
+                    .solve_robust(payload, &self.options)
+                    .map(|r| r.optimum),
             }
-            .solve(&self.options)
         });
+        let robust = match &self.payload {
+            None => None,
+            Some(payload) => {
+                let problem = self.problem(&objective, &constraints, None);
+                Some(RobustResult {
+                    payload: *payload,
+                    worst_case: problem.worst_case(
+                        &optimum.design,
+                        payload,
+                        None,
+                        &self.options,
+                    )?,
+                    nominal: problem.worst_case(&self.base, payload, None, &self.options),
+                })
+            }
+        };
         Ok(StudyResult {
             objective,
             optimum,
@@ -574,6 +619,7 @@ impl Study {
             constraints,
             catalogue,
             notes,
+            robust,
         })
     }
 

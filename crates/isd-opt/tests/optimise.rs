@@ -352,6 +352,7 @@ fn seed_study(inerter: InerterBounds) -> Study {
         constraints: vec![],
         reference: None,
         options: Options::default(),
+        payload: None,
     }
 }
 
@@ -549,6 +550,7 @@ fn a_network_study_compares_with_its_passive_limit() {
         constraints: vec![(Measure::TyreLoad, Limit::Passive)],
         reference: None,
         options: Options::default(),
+        payload: None,
     };
     let r = study.run().unwrap();
     // The passive limit is parallel(spring, damper) with the same damper bounds.
@@ -734,6 +736,7 @@ fn an_iso_comfort_pareto_front_is_non_dominated() {
         constraints: vec![],
         reference: None,
         options: Options::default(),
+        payload: None,
     };
     let front = study
         .pareto(Measure::ComfortIso2631, Measure::TyreLoad, 8)

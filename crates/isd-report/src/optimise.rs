@@ -57,6 +57,31 @@ pub struct ConstraintDoc {
     pub value: f64,
 }
 
+/// Where a design's objective is worst over the payload.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WorstCaseDoc {
+    /// Certified upper bound of the objective over the whole payload.
+    pub value: f64,
+    /// The sprung mass where it is largest (kg).
+    pub sprung_mass: f64,
+    /// The unsprung mass where it is largest (kg).
+    pub unsprung_mass: f64,
+}
+
+/// The masses a robust optimum holds over.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PayloadDoc {
+    /// Sprung mass interval `[min, max]` (kg), when given.
+    pub sprung_mass: Option<[f64; 2]>,
+    /// Unsprung mass interval `[min, max]` (kg), when given.
+    pub unsprung_mass: Option<[f64; 2]>,
+    /// The optimum's worst case.
+    pub worst_case: WorstCaseDoc,
+    /// The spec's design as given: its own worst case (`null` when it
+    /// cannot be computed, with a warning).
+    pub nominal_worst_case: Option<WorstCaseDoc>,
+}
+
 /// One catalogue pitch.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CatalogueDoc {
@@ -108,6 +133,12 @@ pub struct OptimiseDoc {
     /// Per catalogue pitch (when `--pitch-catalogue` was given).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub catalogue: Vec<CatalogueDoc>,
+    /// The payload of a robust optimum (`--sprung-mass`, `--unsprung-mass`):
+    /// `value` is then a certified upper bound of the design's worst case
+    /// over it, `lower_bound` one of the min–max, and the constraints'
+    /// values their worst cases.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub payload: Option<PayloadDoc>,
     /// Plain statements about the result.
     pub notes: Vec<String>,
     /// What could not be done, and why.
@@ -289,6 +320,27 @@ pub fn optimise(r: &StudyResult) -> OptimiseDoc {
                 },
             })
             .collect(),
+        payload: r.robust.as_ref().map(|robust| {
+            let worst = |w: &isd_opt::WorstCase| WorstCaseDoc {
+                value: w.value,
+                sprung_mass: w.sprung_mass,
+                unsprung_mass: w.unsprung_mass,
+            };
+            let nominal = match &robust.nominal {
+                Ok(w) => Some(worst(w)),
+                Err(e) => {
+                    warnings.push(format!("no worst case of the design as given: {e}"));
+                    None
+                }
+            };
+            let interval = |i: Option<isd_opt::Interval>| i.map(|i| [i.min, i.max]);
+            PayloadDoc {
+                sprung_mass: interval(robust.payload.sprung),
+                unsprung_mass: interval(robust.payload.unsprung),
+                worst_case: worst(&robust.worst_case),
+                nominal_worst_case: nominal,
+            }
+        }),
         notes: r.notes.clone(),
         warnings,
     }
@@ -340,6 +392,36 @@ impl OptimiseDoc {
                 opt(c.flywheel_mass),
                 opt(c.value)
             );
+        }
+        if let Some(p) = &self.payload {
+            let range = |name: &str, i: Option<[f64; 2]>| {
+                i.map(|[a, b]| format!("{name} {a}–{b} kg"))
+                    .unwrap_or_default()
+            };
+            let at = |w: &WorstCaseDoc| {
+                format!(
+                    "{:.6} at sprung mass {:.3} kg, unsprung mass {:.3} kg",
+                    w.value, w.sprung_mass, w.unsprung_mass
+                )
+            };
+            s += &format!(
+                "payload      {}\nworst case   {} (the value above: certified over the whole payload)\n",
+                [
+                    range("sprung mass", p.sprung_mass),
+                    range("unsprung mass", p.unsprung_mass)
+                ]
+                .into_iter()
+                .filter(|t| !t.is_empty())
+                .collect::<Vec<_>>()
+                .join(", "),
+                at(&p.worst_case)
+            );
+            if let Some(n) = &p.nominal_worst_case {
+                s += &format!(
+                    "as designed  {} (the spec's design, its worst case)\n",
+                    at(n)
+                );
+            }
         }
         for n in self.notes.iter().chain(&self.warnings) {
             s += &format!("{n}\n");

@@ -217,9 +217,18 @@ impl<R: Ring> QuarterCar<R> {
     /// Builds the quarter car from the vehicle (converted into the ring) and
     /// the suspension admittance.
     pub fn with_ring(vehicle: &Vehicle, suspension: &Admittance<R>) -> Self {
+        Self::with_masses(
+            R::constant(vehicle.sprung_mass),
+            R::constant(vehicle.unsprung_mass),
+            vehicle,
+            suspension,
+        )
+    }
+
+    /// The same with the masses `ms`, `mu` given in the ring (a payload
+    /// interval's mass as a variable), the tyre from `vehicle`.
+    pub fn with_masses(ms: R, mu: R, vehicle: &Vehicle, suspension: &Admittance<R>) -> Self {
         let (p, q) = suspension.dynamic_stiffness();
-        let ms = R::constant(vehicle.sprung_mass);
-        let mu = R::constant(vehicle.unsprung_mass);
         let kt = R::constant(vehicle.tyre_stiffness);
         let tyre = Poly::new([kt.clone(), R::constant(vehicle.tyre_damping)]);
         let a = &q.scale(&ms).shift(2) + &p;

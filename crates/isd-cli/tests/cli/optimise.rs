@@ -604,3 +604,86 @@ fn weighted_objectives_take_a_reference_design() {
     let got = doc["value"].as_f64().unwrap();
     assert!((got - want).abs() <= 1e-9 * want, "{got} vs {want}");
 }
+
+/// `--sprung-mass`/`--unsprung-mass`: the worst case over the payload,
+/// minimised and certified; the document names the worst-case masses and
+/// the design as given's own worst case (larger); bad intervals are
+/// refused; an impossible robust constraint is a failure with a JSON
+/// document saying so.
+#[test]
+fn optimise_robust_to_payload() {
+    let sw = spec("smith-wang-2004.json");
+    let base = [
+        "optimise",
+        sw.as_str(),
+        "--json",
+        "--design",
+        "parallel-inerter",
+        "--inertance",
+        "0:400",
+        "--damper",
+        "500:6000",
+    ];
+    let mut args = base.to_vec();
+    args.extend([
+        "--sprung-mass",
+        "200:450",
+        "--unsprung-mass",
+        "30:40",
+        "--constraint",
+        "travel<=0.0075",
+    ]);
+    let doc = json(&args);
+    let p = &doc["payload"];
+    assert_eq!(p["sprung_mass"], serde_json::json!([200.0, 450.0]));
+    assert_eq!(p["unsprung_mass"], serde_json::json!([30.0, 40.0]));
+    let (value, bound) = (
+        doc["value"].as_f64().unwrap(),
+        doc["lower_bound"].as_f64().unwrap(),
+    );
+    assert!(bound <= value && (value - bound) <= 1e-6 * value, "{doc}");
+    assert_eq!(p["worst_case"]["value"], doc["value"]);
+    let ms = p["worst_case"]["sprung_mass"].as_f64().unwrap();
+    assert!((200.0..=450.0).contains(&ms));
+    assert!(p["nominal_worst_case"]["value"].as_f64().unwrap() >= value);
+    let c = &doc["constraints"][0];
+    assert!(c["value"].as_f64().unwrap() <= c["limit"].as_f64().unwrap());
+    // travel no larger than the passive design's at the nominal masses
+    // cannot be had at 450 kg: refused, saying so
+    let mut passive = base.to_vec();
+    passive.extend([
+        "--sprung-mass",
+        "200:450",
+        "--constraint",
+        "travel<=passive",
+    ]);
+    let out = isd(&passive);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("meeting the constraints"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(doc["feasible"], false, "{doc}");
+    // the optimum at the nominal masses alone is better there
+    let mut nominal = base.to_vec();
+    nominal.extend(["--constraint", "travel<=0.0075"]);
+    assert!(json(&nominal)["value"].as_f64().unwrap() <= value);
+    for bad in [
+        ["--sprung-mass", "0:300"],
+        ["--sprung-mass", "300:200"],
+        ["--unsprung-mass", "x"],
+    ] {
+        let mut a = base.to_vec();
+        a.extend(bad);
+        let out = isd(&a);
+        assert_eq!(out.status.code(), Some(2), "{bad:?}");
+    }
+    let mut impossible = base.to_vec();
+    impossible.extend(["--sprung-mass", "200:450", "--constraint", "travel<=1e-7"]);
+    let out = isd(&impossible);
+    assert_ne!(out.status.code(), Some(0));
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(doc["feasible"], false, "{doc}");
+}
