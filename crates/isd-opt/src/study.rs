@@ -266,9 +266,9 @@ pub struct StudyResult {
 impl Study {
     /// The study a spec's `report.optimise` asks for: its design's inerter
     /// free (as an inertance, as a pitch and flywheel mass on the design's
-    /// flywheel, or a catalogue pitch and a flywheel mass), the spring and
-    /// damper too where bounded, the objective, constraints and reference
-    /// as `isd optimise` takes them.
+    /// flywheel, or a catalogue pitch and a flywheel mass), the other
+    /// elements it bounds too, the objective, constraints and reference as
+    /// `isd optimise` takes them.
     pub fn of_report(model: &isd_spec::Model, o: &isd_spec::ReportOptimise) -> Self {
         let design = &model.designs[o.design];
         let interval = |(min, max): (f64, f64)| Interval { min, max };
@@ -276,43 +276,43 @@ impl Study {
             radius: f.radius,
             shape: f.shape,
         };
-        let bounds = match &o.bounds {
-            isd_spec::OptimiseBounds::Inertance(min, max) => {
-                InerterBounds::Inertance(interval((*min, *max)))
-            }
-            isd_spec::OptimiseBounds::BallScrew {
-                pitch,
-                flywheel_mass,
-                flywheel,
-            } => InerterBounds::BallScrew {
-                screw: screw(flywheel),
-                pitch: interval(*pitch),
-                mass: interval(*flywheel_mass),
-            },
-            isd_spec::OptimiseBounds::Catalogue {
-                pitches,
-                flywheel_mass,
-                flywheel,
-            } => InerterBounds::Catalogue {
-                screw: screw(flywheel),
-                pitches: pitches.clone(),
-                mass: interval(*flywheel_mass),
-            },
-        };
-        let elements = [
-            (isd_tf::ParallelIsd::SPRING, o.spring),
-            (isd_tf::ParallelIsd::DAMPER, o.damper),
-        ]
-        .into_iter()
-        .filter_map(|(leaf, b)| b.map(|b| (leaf, interval(b))))
-        .collect();
+        let inerter = o.bounds.as_ref().map(|(leaf, bounds)| {
+            let bounds = match bounds {
+                isd_spec::OptimiseBounds::Inertance(min, max) => {
+                    InerterBounds::Inertance(interval((*min, *max)))
+                }
+                isd_spec::OptimiseBounds::BallScrew {
+                    pitch,
+                    flywheel_mass,
+                    flywheel,
+                } => InerterBounds::BallScrew {
+                    screw: screw(flywheel),
+                    pitch: interval(*pitch),
+                    mass: interval(*flywheel_mass),
+                },
+                isd_spec::OptimiseBounds::Catalogue {
+                    pitches,
+                    flywheel_mass,
+                    flywheel,
+                } => InerterBounds::Catalogue {
+                    screw: screw(flywheel),
+                    pitches: pitches.clone(),
+                    mass: interval(*flywheel_mass),
+                },
+            };
+            (*leaf, bounds)
+        });
         Self {
             vehicle: model.vehicle_for(design),
             base: design.network(),
             road: model.road,
             objective: o.objective.clone(),
-            elements,
-            inerter: Some((isd_tf::ParallelIsd::INERTER, bounds)),
+            elements: o
+                .elements
+                .iter()
+                .map(|&(leaf, b)| (leaf, interval(b)))
+                .collect(),
+            inerter,
             constraints: o.constraints.clone(),
             reference: o.reference.map(|r| {
                 let r = &model.designs[r];

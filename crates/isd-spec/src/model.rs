@@ -146,17 +146,20 @@ pub struct Claim {
 /// A certified optimisation for the report.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ReportOptimise {
-    /// The design (parallel layout).
+    /// The design.
     pub design: usize,
     /// The measures minimised and their weights (one of weight 1: that
     /// measure in its unit).
     pub objective: Vec<(Measure, f64)>,
-    /// The inerter's bounds.
-    pub bounds: OptimiseBounds,
-    /// Spring bounds `(min, max)` (N/m), when the spring is free too.
-    pub spring: Option<(f64, f64)>,
-    /// Damper bounds `(min, max)` (N·s/m), when the damper is free too.
-    pub damper: Option<(f64, f64)>,
+    /// The design's inerter (its role's leaf) and its bounds, when given.
+    pub bounds: Option<(usize, OptimiseBounds)>,
+    /// Other free elements by leaf (depth-first index), `(min, max)` in
+    /// their units: the spring and damper given by role, then the
+    /// network's by path.
+    pub elements: Vec<(usize, (f64, f64))>,
+    /// What is free, for people: `inertance`, `pitch`, `flywheel_mass`,
+    /// `pitch_catalogue`, `spring`, `damper`, or an element's path.
+    pub free: Vec<String>,
     /// `measure ≤ limit`.
     pub constraints: Vec<(Measure, crate::Limit)>,
     /// The reference design (index), when not this design without its inerter.
@@ -1011,12 +1014,8 @@ impl ReportSpec {
             None => None,
             Some(o) => {
                 let design = find("report.optimise.design", &o.design)?;
-                if designs[design].suspension.parallel().is_none() {
-                    return Err(Invalid::new(
-                        "report.optimise.design".into(),
-                        "must be a parallel spring–damper–inerter design".into(),
-                    ));
-                }
+                let roles = designs[design].roles;
+                let paths = designs[design].network().leaf_paths();
                 let objective = crate::parse_objective(&o.objective)
                     .map_err(|e| Invalid::new("report.optimise.objective".to_string(), e))?;
                 let interval = |field: &str, [lo, hi]: [f64; 2], least: f64| {
@@ -1043,15 +1042,16 @@ impl ReportSpec {
                     })
                 };
                 let bounds = match (o.inertance, o.pitch, &o.pitch_catalogue, o.flywheel_mass) {
+                    (None, None, None, None) => None,
                     (Some(b), None, None, None) => {
                         let (lo, hi) = interval("inertance", b, 0.0)?;
-                        OptimiseBounds::Inertance(lo, hi)
+                        Some(OptimiseBounds::Inertance(lo, hi))
                     }
-                    (None, Some(p), None, Some(m)) => OptimiseBounds::BallScrew {
+                    (None, Some(p), None, Some(m)) => Some(OptimiseBounds::BallScrew {
                         flywheel: flywheel("pitch")?,
                         pitch: interval("pitch", p, f64::MIN_POSITIVE)?,
                         flywheel_mass: interval("flywheel_mass", m, f64::MIN_POSITIVE)?,
-                    },
+                    }),
                     (None, None, Some(pitches), Some(m)) => {
                         if let Some((k, p)) = pitches
                             .iter()
@@ -1069,11 +1069,11 @@ impl ReportSpec {
                                 "must list at least one pitch".into(),
                             ));
                         }
-                        OptimiseBounds::Catalogue {
+                        Some(OptimiseBounds::Catalogue {
                             flywheel: flywheel("pitch_catalogue")?,
                             pitches: pitches.clone(),
                             flywheel_mass: interval("flywheel_mass", m, f64::MIN_POSITIVE)?,
-                        }
+                        })
                     }
                     (None, Some(_), Some(_), _) => {
                         return Err(Invalid::new(
@@ -1100,12 +1100,6 @@ impl ReportSpec {
                             "gives flywheel_mass without pitch (give both, or inertance)".into(),
                         ));
                     }
-                    (None, None, None, None) => {
-                        return Err(Invalid::new(
-                            "report.optimise".into(),
-                            "must give inertance, or pitch and flywheel_mass".into(),
-                        ));
-                    }
                     (Some(_), ..) => {
                         return Err(Invalid::new(
                             "report.optimise.inertance".into(),
@@ -1114,11 +1108,74 @@ impl ReportSpec {
                         ));
                     }
                 };
-                let spring = o
-                    .spring
-                    .map(|b| interval("spring", b, f64::MIN_POSITIVE))
-                    .transpose()?;
-                let damper = o.damper.map(|b| interval("damper", b, 0.0)).transpose()?;
+                let missing = |field: &str, what: &str| {
+                    Invalid::new(
+                        format!("report.optimise.{field}"),
+                        format!(
+                            "{:?} has no single {what} to bound (bound a network's elements by path in \
+                             `elements`; its elements: {paths:?})",
+                            designs[design].name
+                        ),
+                    )
+                };
+                let mut free: Vec<String> = Vec::new();
+                let bounds = match bounds {
+                    None => None,
+                    Some(b) => {
+                        let names: &[&str] = match b {
+                            OptimiseBounds::Inertance(..) => &["inertance"],
+                            OptimiseBounds::BallScrew { .. } => &["pitch", "flywheel_mass"],
+                            OptimiseBounds::Catalogue { .. } => {
+                                &["pitch_catalogue", "flywheel_mass"]
+                            }
+                        };
+                        free.extend(names.iter().map(|n| n.to_string()));
+                        Some((
+                            roles.inerter.ok_or_else(|| missing(names[0], "inerter"))?,
+                            b,
+                        ))
+                    }
+                };
+                let mut elements: Vec<(usize, (f64, f64))> = Vec::new();
+                for (field, leaf, least, bound) in [
+                    ("spring", roles.spring, f64::MIN_POSITIVE, o.spring),
+                    ("damper", roles.damper, 0.0, o.damper),
+                ] {
+                    if let Some(b) = bound {
+                        let leaf = leaf.ok_or_else(|| missing(field, field))?;
+                        elements.push((leaf, interval(field, b, least)?));
+                        free.push(field.into());
+                    }
+                }
+                for (path, &b) in &o.elements {
+                    let field = format!("elements.{path}");
+                    let Some(leaf) = paths.iter().position(|p| p == path) else {
+                        return Err(Invalid::new(
+                            format!("report.optimise.{field}"),
+                            format!(
+                                "{:?} has no element {path:?} (its elements: {paths:?})",
+                                designs[design].name
+                            ),
+                        ));
+                    };
+                    let taken = elements.iter().any(|e| e.0 == leaf)
+                        || bounds.as_ref().is_some_and(|(l, _)| *l == leaf);
+                    if taken {
+                        return Err(Invalid::new(
+                            format!("report.optimise.{field}"),
+                            "is bounded twice (also as spring, damper or the inerter)".into(),
+                        ));
+                    }
+                    elements.push((leaf, interval(&field, b, 0.0)?));
+                    free.push(path.clone());
+                }
+                if free.is_empty() {
+                    return Err(Invalid::new(
+                        "report.optimise".into(),
+                        "must free something: inertance (or pitch and flywheel_mass), spring, damper or elements"
+                            .into(),
+                    ));
+                }
                 let constraints = o
                     .constraints
                     .iter()
@@ -1138,8 +1195,8 @@ impl ReportSpec {
                     design,
                     objective,
                     bounds,
-                    spring,
-                    damper,
+                    elements,
+                    free,
                     constraints,
                     reference,
                 })

@@ -150,7 +150,7 @@ pub enum QuantitySpec {
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(remote = "Self", deny_unknown_fields)]
 pub struct ReportOptimiseSpec {
-    /// The design whose inertance is optimised (parallel layout).
+    /// The design optimised (a parallel layout or a network).
     pub design: String,
     /// `comfort`, `tyre_load`, `travel` or `comfort_iso2631`; or weighted,
     /// `comfort_iso2631:1,tyre_load:0.5` (Σ w·(J/J_reference)²), as
@@ -174,7 +174,13 @@ pub struct ReportOptimiseSpec {
     /// each, and the best overall.
     #[serde(default)]
     pub pitch_catalogue: Option<Vec<f64>>,
-    /// Inertance bounds `[min, max]` (kg); or give `pitch` and `flywheel_mass`.
+    /// A network's elements free within `[min, max]` (N/m, N·s/m or kg), by
+    /// path below the design's `network`, as `--element` takes them:
+    /// `{"parallel[1].series[0].damper": [500, 5000]}`.
+    #[serde(default)]
+    pub elements: std::collections::BTreeMap<String, [f64; 2]>,
+    /// Inertance bounds `[min, max]` (kg) of the design's inerter; or give
+    /// `pitch` and `flywheel_mass`.
     #[serde(default)]
     pub inertance: Option<[f64; 2]>,
     /// Screw pitch bounds `[min, max]` (m), with `flywheel_mass`: the optimum

@@ -95,7 +95,7 @@ fn each_bad_field_is_named_by_its_path() {
         (
             spec(r#", "report": {"optimise": {"design": "passive", "objective": "comfort"}}"#),
             "report.optimise",
-            "must give inertance, or pitch and flywheel_mass",
+            "must free something",
         ),
         (
             BASE.replace(

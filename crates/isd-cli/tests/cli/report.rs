@@ -262,4 +262,76 @@ fn the_report_optimises_what_the_command_line_would() {
             .unwrap()
             .contains("| pitch mm | flywheel kg | inertance kg | value | lower bound |")
     );
+    // a network's elements by path, as --element takes them
+    spec["report"]["optimise"] = serde_json::json!({
+        "design": "inerter-series-spring",
+        "objective": "comfort",
+        "damper": [500.0, 5000.0],
+        "elements": {"parallel[2].series[1].inerter": [1.0, 300.0], "parallel[2].series[0].spring": [5000.0, 80000.0]}
+    });
+    std::fs::write(&path, spec.to_string()).unwrap();
+    let run = isd(&[
+        "report",
+        path.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    let o = &report["optimum"];
+    let command = json(&[
+        "optimise",
+        path.to_str().unwrap(),
+        "--json",
+        "--design",
+        "inerter-series-spring",
+        "--damper",
+        "500:5000",
+        // the spec's elements in path order (the order of the variables
+        // moves the last digits)
+        "--element",
+        "parallel[2].series[0].spring=5000:80000",
+        "--element",
+        "parallel[2].series[1].inerter=1:300",
+    ]);
+    assert_eq!(o["value"], command["value"]);
+    assert_eq!(o["design"], command["design"]);
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(md.contains("damper, `parallel[2].series[0].spring`, `parallel[2].series[1].inerter` within their bounds"), "{md}");
+    // bad requests name the field
+    for (request, field) in [
+        (
+            serde_json::json!({"design": "inerter-series-spring", "objective": "comfort", "elements": {"parallel[9].spring": [1.0, 2.0]}}),
+            "report.optimise.elements.parallel[9].spring",
+        ),
+        (
+            serde_json::json!({"design": "inerter-series-spring", "objective": "comfort", "spring": [1.0, 2.0]}),
+            "report.optimise.spring",
+        ),
+        (
+            serde_json::json!({"design": "inerter-series-spring", "objective": "comfort"}),
+            "report.optimise",
+        ),
+        (
+            serde_json::json!({"design": "parallel-inerter", "objective": "comfort", "inertance": [0.0, 9.0], "elements": {"inerter": [0.0, 9.0]}}),
+            "report.optimise.elements.inerter",
+        ),
+    ] {
+        spec["report"]["optimise"] = request;
+        std::fs::write(&path, spec.to_string()).unwrap();
+        let run = isd(&[
+            "report",
+            path.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(run.status.code(), Some(2));
+        let err = String::from_utf8_lossy(&run.stderr);
+        assert!(err.contains(field), "{field}: {err}");
+    }
 }

@@ -600,19 +600,49 @@ impl ReviewDoc {
 /// catalogue, each pitch's best flywheel.
 fn optimum_markdown(opt: &super::ReportOptimum) -> String {
     let o = &opt.result;
-    let is_free = |name: &str| opt.free.contains(&name);
+    let is_free = |name: &str| opt.free.iter().any(|f| f == name);
     let inerter = if is_free("pitch") {
         "the pitch and flywheel mass within the spec's bounds (on the design's flywheel)"
     } else if is_free("pitch_catalogue") {
         "a pitch of the spec's catalogue and the flywheel mass within its bounds (on the design's flywheel)"
-    } else {
+    } else if is_free("inertance") {
         "the inertance within the spec's bounds"
+    } else {
+        "the inerter as designed"
     };
-    let held = match (is_free("spring"), is_free("damper")) {
-        (false, false) => ", spring and damper as designed",
-        (true, false) => ", the spring within its bounds, the damper as designed",
-        (false, true) => ", the damper within its bounds, the spring as designed",
-        (true, true) => ", the spring and damper within their bounds",
+    let paths: Vec<&str> = opt
+        .free
+        .iter()
+        .map(String::as_str)
+        .filter(|f| {
+            ![
+                "inertance",
+                "pitch",
+                "flywheel_mass",
+                "pitch_catalogue",
+                "spring",
+                "damper",
+            ]
+            .contains(f)
+        })
+        .collect();
+    let held = match (is_free("spring"), is_free("damper"), paths.is_empty()) {
+        (false, false, true) => ", spring and damper as designed".to_string(),
+        (true, false, true) => ", the spring within its bounds, the damper as designed".to_string(),
+        (false, true, true) => ", the damper within its bounds, the spring as designed".to_string(),
+        (true, true, true) => ", the spring and damper within their bounds".to_string(),
+        (spring, damper, false) => {
+            let mut named: Vec<String> = [("spring", spring), ("damper", damper)]
+                .into_iter()
+                .filter(|x| x.1)
+                .map(|x| x.0.to_string())
+                .collect();
+            named.extend(paths.iter().map(|p| format!("`{p}`")));
+            format!(
+                ", {} within their bounds, the rest as designed",
+                named.join(", ")
+            )
+        }
     };
     // Columns of the design: header, the optimum's value, the value without inerter.
     let mut columns: Vec<(&str, String, String)> = Vec::new();
@@ -690,6 +720,9 @@ fn optimum_markdown(opt: &super::ReportOptimum) -> String {
                 num(c.lower_bound, 6)
             );
         }
+    }
+    if !o.design.elements.is_empty() {
+        s += &format!("\nThe optimum: {}.\n", md(&o.design.describe()));
     }
     for n in o.notes.iter().chain(&o.warnings) {
         s += &format!("\n{}\n", md(n));

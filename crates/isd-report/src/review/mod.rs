@@ -100,8 +100,9 @@ pub struct ReportOptimum {
     #[serde(flatten)]
     pub result: OptimiseDoc,
     /// What was free: `inertance`, or `pitch` and `flywheel_mass`, or
-    /// `pitch_catalogue` and `flywheel_mass`; then `spring`, `damper`.
-    pub free: Vec<&'static str>,
+    /// `pitch_catalogue` and `flywheel_mass`; then `spring`, `damper`, and
+    /// network elements by path.
+    pub free: Vec<String>,
 }
 
 /// The report.json document.
@@ -430,17 +431,10 @@ pub fn report(model: &Model) -> Report {
     let optimum = model.report.optimise.as_ref().and_then(|o| {
         let design = &model.designs[o.design];
         let study = isd_opt::Study::of_report(model, o);
-        let mut free = match o.bounds {
-            isd_spec::OptimiseBounds::Inertance(..) => vec!["inertance"],
-            isd_spec::OptimiseBounds::BallScrew { .. } => vec!["pitch", "flywheel_mass"],
-            isd_spec::OptimiseBounds::Catalogue { .. } => vec!["pitch_catalogue", "flywheel_mass"],
-        };
-        free.extend(o.spring.map(|_| "spring"));
-        free.extend(o.damper.map(|_| "damper"));
         match study.run() {
             Ok(result) => Some(ReportOptimum {
                 result: crate::optimise(&result),
-                free,
+                free: o.free.clone(),
             }),
             Err(e) => {
                 warnings.push(Warning::about(&design.name, format!("optimise: {e}")));
