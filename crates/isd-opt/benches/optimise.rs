@@ -1,10 +1,10 @@
 //! Certified optima on the Smith & Wang quarter car: one variable
 //! (inertance) and two (damper, inertance) on comfort and on ISO 2631-1
-//! comfort, and a whole layout (the `isd` layout's inerter, second spring
+//! comfort (and its robust optimum over a payload), and a whole layout (the `isd` layout's inerter, second spring
 //! and damper free, then the static spring too) on comfort and ISO comfort.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use isd_opt::{Objective, Options, Problem, Variable};
+use isd_opt::{Interval, Objective, Options, Payload, Problem, Variable};
 use isd_tf::{Measure, Network, ParallelIsd, Road, Vehicle};
 use std::hint::black_box;
 
@@ -55,6 +55,20 @@ fn certified(c: &mut Criterion) {
         objective: Objective::Measure(Measure::ComfortIso2631),
         ..two.clone()
     };
+    let payload = Payload {
+        sprung: Some(Interval {
+            min: 200.0,
+            max: 450.0,
+        }),
+        unsprung: Some(Interval {
+            min: 30.0,
+            max: 40.0,
+        }),
+    };
+    c.bench_function(
+        "robust optimum, 2 variables, ISO comfort, 2 mass intervals",
+        |bench| bench.iter(|| black_box(iso.solve_robust(&payload, &opts).unwrap())),
+    );
     c.bench_function(
         "certified optimum, 2 variables, ISO 2631-1 comfort",
         |bench| bench.iter(|| black_box(iso.solve(&opts).unwrap())),
