@@ -361,3 +361,18 @@ def test_simulate_matches_scipy_lsim_first_order_hold(case):
             continue
         _, y, _ = signal.lsim((num, den), height, t, interp=True)
         assert np.max(np.abs(mine[output] - y)) <= 1e-9 * np.max(np.abs(y)), output
+
+
+def test_optimise_robust_to_payload():
+    """optimise(sprung_mass=...) is isd optimise --sprung-mass: the worst
+    case over the payload, certified, its masses named, the design as
+    given worse."""
+    path = os.path.join(SPECS, "smith-wang-2004.json")
+    doc = isd.optimise(path, "passive", damper=(500, 5000), inertance=(0, 250), sprung_mass=(200, 400))
+    assert doc["lower_bound"] <= doc["value"] <= doc["lower_bound"] * (1 + 1e-6)
+    payload = doc["payload"]
+    assert payload["sprung_mass"] == [200.0, 400.0] and payload["unsprung_mass"] is None
+    assert payload["worst_case"]["value"] == doc["value"]
+    assert payload["nominal_worst_case"]["value"] >= doc["value"]
+    with pytest.raises(isd.CommandError):
+        isd.optimise(path, "passive", damper=(500, 5000), sprung_mass=(0, 400))

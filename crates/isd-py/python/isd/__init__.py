@@ -317,7 +317,8 @@ def optimise(spec, design: str, **options) -> dict:
     ``inertance=(0, 500)``, ``pitch=(0.005, 0.05)``, ``mass=(0.1, 3)``,
     ``pitch_catalogue=[0.01, 0.02]``, ``constraint=["tyre_load<=passive"]``,
     ``element=["parallel[2]=0:100"]``, ``reference``, ``tolerance``,
-    ``max_boxes``): its JSON document as a dict (``value``,
+    ``max_boxes``; robust to payload: ``sprung_mass=(200, 450)``,
+    ``unsprung_mass=(30, 40)``): its JSON document as a dict (``value``,
     ``lower_bound``, ``gap``, ``design``, ``solver``, …). A refused request
     or an infeasible one raises :class:`CommandError`."""
     return _command("optimise", spec, {"design": design, **options})
