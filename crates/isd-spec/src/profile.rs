@@ -14,7 +14,7 @@ use std::io::{self, BufRead, Write};
 use std::path::{Path, PathBuf};
 
 /// One point of a road.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct RoadPoint {
     /// Time (s), strictly increasing along the road.
     pub time: f64,
@@ -120,16 +120,8 @@ impl Profile {
             },
             speed,
             len: 0,
-            first: RoadPoint {
-                time: 0.0,
-                distance: 0.0,
-                height: 0.0,
-            },
-            last: RoadPoint {
-                time: 0.0,
-                distance: 0.0,
-                height: 0.0,
-            },
+            first: RoadPoint::default(),
+            last: RoadPoint::default(),
         };
         let (mut first, mut last) = (None, None);
         // Only a regular file can be read again; anything else is read once.
@@ -220,16 +212,8 @@ impl Profile {
             source,
             speed,
             len: n,
-            first: RoadPoint {
-                time: 0.0,
-                distance: 0.0,
-                height: 0.0,
-            },
-            last: RoadPoint {
-                time: 0.0,
-                distance: 0.0,
-                height: 0.0,
-            },
+            first: RoadPoint::default(),
+            last: RoadPoint::default(),
         };
         let mut ends = (None, None);
         p.generate(&mut |i, point, _| {

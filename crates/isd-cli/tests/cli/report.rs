@@ -187,21 +187,28 @@ fn the_report_optimises_what_the_command_line_would() {
     });
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("car.json");
-    std::fs::write(&path, spec.to_string()).unwrap();
     let out = dir.path().join("report");
-    let run = isd(&[
-        "report",
-        path.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
-    let report: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    // The report of `spec`: its report.json and report.md.
+    let report_of = |spec: &serde_json::Value| -> (serde_json::Value, String) {
+        std::fs::write(&path, spec.to_string()).unwrap();
+        let run = isd(&[
+            "report",
+            path.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(
+            run.status.success(),
+            "{}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        let read = |name: &str| std::fs::read_to_string(out.join(name)).unwrap();
+        (
+            serde_json::from_str(&read("report.json")).unwrap(),
+            read("report.md"),
+        )
+    };
+    let (report, md) = report_of(&spec);
     let o = &report["optimum"];
     assert_eq!(o["free"], serde_json::json!(["inertance", "damper"]));
     let c = &o["constraints"][0];
@@ -228,7 +235,6 @@ fn the_report_optimises_what_the_command_line_would() {
         assert_eq!(o[key], command[key], "{key}");
     }
     assert_eq!(o["design"], command["design"]);
-    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
     assert!(
         md.contains("the inertance within the spec's bounds, the damper within its bounds, the spring as designed")
             && md.contains("| travel ≤ limit |")
@@ -242,26 +248,9 @@ fn the_report_optimises_what_the_command_line_would() {
         "pitch_catalogue": [0.01, 0.02, 0.04],
         "flywheel_mass": [0.1, 3.0]
     });
-    std::fs::write(&path, spec.to_string()).unwrap();
-    let run = isd(&[
-        "report",
-        path.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
-    let report: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    let (report, md) = report_of(&spec);
     assert_eq!(report["optimum"]["catalogue"].as_array().unwrap().len(), 3);
-    assert!(
-        std::fs::read_to_string(out.join("report.md"))
-            .unwrap()
-            .contains("| pitch mm | flywheel kg | inertance kg | value | lower bound |")
-    );
+    assert!(md.contains("| pitch mm | flywheel kg | inertance kg | value | lower bound |"));
     // a network's elements by path, as --element takes them
     spec["report"]["optimise"] = serde_json::json!({
         "design": "inerter-series-spring",
@@ -269,20 +258,7 @@ fn the_report_optimises_what_the_command_line_would() {
         "damper": [500.0, 5000.0],
         "elements": {"parallel[2].series[1].inerter": [1.0, 300.0], "parallel[2].series[0].spring": [5000.0, 80000.0]}
     });
-    std::fs::write(&path, spec.to_string()).unwrap();
-    let run = isd(&[
-        "report",
-        path.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
-    let report: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    let (report, md) = report_of(&spec);
     let o = &report["optimum"];
     let command = json(&[
         "optimise",
@@ -301,7 +277,6 @@ fn the_report_optimises_what_the_command_line_would() {
     ]);
     assert_eq!(o["value"], command["value"]);
     assert_eq!(o["design"], command["design"]);
-    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
     assert!(md.contains("damper, `parallel[2].series[0].spring`, `parallel[2].series[1].inerter` within their bounds"), "{md}");
     // bad requests name the field
     for (request, field) in [
