@@ -319,7 +319,13 @@ impl Study {
                 (model.vehicle_for(r), r.network())
             }),
             options: Options::default(),
-            payload: None,
+            payload: match o.payload {
+                [None, None] => None,
+                [sprung, unsprung] => Some(Payload {
+                    sprung: sprung.map(interval),
+                    unsprung: unsprung.map(interval),
+                }),
+            },
         }
     }
 

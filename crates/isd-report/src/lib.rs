@@ -27,7 +27,8 @@ pub use layouts::{BoundsDoc, LayoutDoc, LayoutsDoc, LevelDoc, layouts};
 pub use norms::{HinfDoc, NormsDesign, NormsDoc, norms};
 pub use optimise::{
     CatalogueDoc, ConstraintDoc, InfeasibleDoc, LimitDoc, OptimalDesign, OptimiseDoc, ParetoDoc,
-    ParetoPointDoc, SolverDoc, infeasible, optimise, pareto, pareto_infeasible,
+    ParetoPointDoc, PayloadDoc, SolverDoc, WorstCaseDoc, infeasible, optimise, pareto,
+    pareto_infeasible,
 };
 pub use paper::{ClaimDoc, CrossingDoc, NominalDoc, PitchPenaltyDoc};
 pub use psd::{Psd, psd_csv_header};

@@ -164,6 +164,8 @@ pub struct ReportOptimise {
     pub constraints: Vec<(Measure, crate::Limit)>,
     /// The reference design (index), when not this design without its inerter.
     pub reference: Option<usize>,
+    /// Robust to payload: sprung and unsprung mass intervals `(min, max)` (kg).
+    pub payload: [Option<(f64, f64)>; 2],
 }
 
 /// The free inerter of a report's optimisation.
@@ -1191,6 +1193,13 @@ impl ReportSpec {
                     .as_ref()
                     .map(|r| find("report.optimise.reference", r))
                     .transpose()?;
+                let mass = |field: &str, b: Option<[f64; 2]>| {
+                    b.map(|b| interval(field, b, f64::MIN_POSITIVE)).transpose()
+                };
+                let payload = [
+                    mass("sprung_mass", o.sprung_mass)?,
+                    mass("unsprung_mass", o.unsprung_mass)?,
+                ];
                 Some(ReportOptimise {
                     design,
                     objective,
@@ -1199,6 +1208,7 @@ impl ReportSpec {
                     free,
                     constraints,
                     reference,
+                    payload,
                 })
             }
         };

@@ -179,6 +179,13 @@ pub struct ReportOptimiseSpec {
     /// `{"parallel[1].series[0].damper": [500, 5000]}`.
     #[serde(default)]
     pub elements: std::collections::BTreeMap<String, [f64; 2]>,
+    /// Robust to payload: sprung mass bounds `[min, max]` (kg), as
+    /// `--sprung-mass` takes them.
+    #[serde(default)]
+    pub sprung_mass: Option<[f64; 2]>,
+    /// Robust to payload: unsprung mass bounds `[min, max]` (kg).
+    #[serde(default)]
+    pub unsprung_mass: Option<[f64; 2]>,
     /// Inertance bounds `[min, max]` (kg) of the design's inerter; or give
     /// `pitch` and `flywheel_mass`.
     #[serde(default)]

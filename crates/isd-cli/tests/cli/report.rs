@@ -278,6 +278,34 @@ fn the_report_optimises_what_the_command_line_would() {
     assert_eq!(o["value"], command["value"]);
     assert_eq!(o["design"], command["design"]);
     assert!(md.contains("damper, `parallel[2].series[0].spring`, `parallel[2].series[1].inerter` within their bounds"), "{md}");
+    // robust to payload, as --sprung-mass takes it
+    spec["report"]["optimise"] = serde_json::json!({
+        "design": "parallel-inerter",
+        "objective": "comfort",
+        "inertance": [0.0, 400.0],
+        "damper": [500.0, 6000.0],
+        "sprung_mass": [300.0, 600.0]
+    });
+    let (report, md) = report_of(&spec);
+    let command = json(&[
+        "optimise",
+        path.to_str().unwrap(),
+        "--json",
+        "--design",
+        "parallel-inerter",
+        "--inertance",
+        "0:400",
+        "--damper",
+        "500:6000",
+        "--sprung-mass",
+        "300:600",
+    ]);
+    assert_eq!(report["optimum"]["value"], command["value"]);
+    assert_eq!(report["optimum"]["payload"], command["payload"]);
+    assert!(
+        md.contains("Robust to payload (sprung mass 300–600 kg)"),
+        "{md}"
+    );
     // bad requests name the field
     for (request, field) in [
         (
@@ -295,6 +323,10 @@ fn the_report_optimises_what_the_command_line_would() {
         (
             serde_json::json!({"design": "parallel-inerter", "objective": "comfort", "inertance": [0.0, 9.0], "elements": {"inerter": [0.0, 9.0]}}),
             "report.optimise.elements.inerter",
+        ),
+        (
+            serde_json::json!({"design": "parallel-inerter", "objective": "comfort", "inertance": [0.0, 9.0], "sprung_mass": [0.0, 300.0]}),
+            "report.optimise.sprung_mass",
         ),
     ] {
         spec["report"]["optimise"] = request;

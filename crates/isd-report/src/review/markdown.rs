@@ -724,6 +724,36 @@ fn optimum_markdown(opt: &super::ReportOptimum) -> String {
     if !o.design.elements.is_empty() {
         s += &format!("\nThe optimum: {}.\n", md(&o.design.describe()));
     }
+    if let Some(p) = &o.payload {
+        let range = |name: &str, i: Option<[f64; 2]>| i.map(|[a, b]| format!("{name} {a}–{b} kg"));
+        let over: Vec<String> = [
+            range("sprung mass", p.sprung_mass),
+            range("unsprung mass", p.unsprung_mass),
+        ]
+        .into_iter()
+        .flatten()
+        .collect();
+        let at = |w: &crate::WorstCaseDoc| {
+            format!(
+                "{} at sprung mass {} kg, unsprung mass {} kg",
+                num(Some(w.value), 6),
+                crate::num(w.sprung_mass),
+                crate::num(w.unsprung_mass)
+            )
+        };
+        s += &format!(
+            "\nRobust to payload ({}): the value is a certified upper bound of the optimum's worst case over it, {}; \
+             the lower bound is the min–max's, the constraints' values their worst cases{}.\n",
+            over.join(", "),
+            at(&p.worst_case),
+            p.nominal_worst_case
+                .as_ref()
+                .map_or(String::new(), |n| format!(
+                    "; the design as given: {}",
+                    at(n)
+                ))
+        );
+    }
     for n in o.notes.iter().chain(&o.warnings) {
         s += &format!("\n{}\n", md(n));
     }
