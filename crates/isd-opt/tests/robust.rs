@@ -139,6 +139,28 @@ fn the_robust_optimum_is_the_brute_force_min_max() {
     }
 }
 
+/// Nothing free: the design's own worst case, bounded above by the oracle
+/// and below by the value attained at the worst mass.
+#[test]
+fn a_fixed_design_has_its_worst_case() {
+    let payload = Payload {
+        sprung: Some(Interval {
+            min: 200.0,
+            max: 450.0,
+        }),
+        unsprung: None,
+    };
+    let fixed = Problem {
+        variables: Vec::new(),
+        ..problem(Measure::TyreLoad, Vec::new())
+    };
+    let r = fixed.solve_robust(&payload, &Options::default()).unwrap();
+    let (worst, _) = sampled_worst(&fixed.base, Measure::TyreLoad, (200.0, 450.0), 401);
+    let o = &r.optimum;
+    assert!(o.lower_bound.unwrap() <= o.value && o.value >= worst * (1.0 - 1e-12));
+    assert!(o.value <= worst * (1.0 + 1e-6), "{} vs {worst}", o.value);
+}
+
 /// A constraint holds over the whole payload at the robust design (its
 /// worst case, certified, within the limit), not only at the masses the
 /// master used; an impossible one is refused.

@@ -165,9 +165,7 @@ impl Problem {
         payload.check()?;
         let (base, free) = self.split()?;
         if free.is_empty() {
-            return Err(OptError::Variables(
-                "nothing is free: bound an element to optimise over the payload".into(),
-            ));
+            return self.fixed_worst_case(&base, payload, options);
         }
         let mut masses = payload.corners(&self.vehicle);
         for round in 1..=ROUNDS {
@@ -228,6 +226,50 @@ impl Problem {
             }
         }
         unreachable!("the last round returns")
+    }
+
+    /// Nothing free: the design's own worst case, its value certified from
+    /// above by the oracle and from below by the value attained where the
+    /// worst case is; the constraints checked over the whole payload.
+    fn fixed_worst_case(
+        &self,
+        design: &Network,
+        payload: &Payload,
+        options: &Options,
+    ) -> Result<RobustOptimum, OptError> {
+        let worst = self.worst_case(design, payload, None, options)?;
+        let constraint_worst: Vec<WorstCase> = (0..self.constraints.len())
+            .map(|j| self.worst_case(design, payload, Some(j), options))
+            .collect::<Result<_, _>>()?;
+        if self
+            .constraints
+            .iter()
+            .zip(&constraint_worst)
+            .any(|(c, w)| w.value > c.limit)
+        {
+            return Err(OptError::NotRobust(1));
+        }
+        let at = self.carrying((worst.sprung_mass, worst.unsprung_mass));
+        let attained = self
+            .squared_at(&at, design)
+            .map_or(worst.value, |(f, _)| self.objective.of_squared(f))
+            .min(worst.value);
+        Ok(RobustOptimum {
+            optimum: Optimum {
+                value: worst.value,
+                lower_bound: Some(attained),
+                gap: Some((worst.value - attained) / worst.value.abs().max(f64::MIN_POSITIVE)),
+                design: design.clone(),
+                certified: true,
+                converged: true,
+                boxes: 0,
+                weakest: Vec::new(),
+                constraint_values: constraint_worst.iter().map(|w| w.value).collect(),
+            },
+            worst_case: worst,
+            masses: vec![(worst.sprung_mass, worst.unsprung_mass)],
+            rounds: 0,
+        })
     }
 
     /// The master: the design minimising the largest objective over
