@@ -178,6 +178,9 @@ pub struct Optimum {
     pub weakest: Vec<(String, f64)>,
     /// Value of each constraint's measure at the design.
     pub constraint_values: Vec<f64>,
+    /// For a robust optimum ([`Problem::solve_robust`]): where the design's
+    /// worst case over the payload is.
+    pub worst_case: Option<WorstCase>,
 }
 
 /// Why a problem cannot be optimised.
@@ -403,6 +406,7 @@ impl Problem {
                 .iter()
                 .map(|c| rms(c.measure).unwrap_or(f64::INFINITY))
                 .collect(),
+            worst_case: None,
         })
     }
 
@@ -517,6 +521,7 @@ impl Problem {
             boxes: 0,
             weakest: Vec::new(),
             constraint_values,
+            worst_case: None,
         })
     }
 }

@@ -496,19 +496,21 @@ impl Study {
         }
     }
 
+    /// Solves `problem`, robustly when the study has a payload.
+    fn solve(&self, problem: &Problem) -> Result<Optimum, OptError> {
+        match &self.payload {
+            None => problem.solve(&self.options),
+            Some(payload) => problem
+                .solve_robust(payload, &self.options)
+                .map(|r| r.optimum),
+        }
+    }
+
     /// Solves the study.
     pub fn run(&self) -> Result<StudyResult, OptError> {
         let objective = self.resolved_objective()?;
         let constraints = self.resolved_constraints()?;
-        let solve = |b: Option<Interval>| {
-            let problem = self.problem(&objective, &constraints, b);
-            match &self.payload {
-                None => problem.solve(&self.options),
-                Some(payload) => problem
-                    .solve_robust(payload, &self.options)
-                    .map(|r| r.optimum),
-            }
-        };
+        let solve = |b: Option<Interval>| self.solve(&self.problem(&objective, &constraints, b));
         let inertance_at = |o: &Optimum, leaf: usize| o.design.elements()[leaf].1;
         let mut notes = Vec::new();
         let (optimum, inertance, pitch, flywheel_mass, catalogue) = match &self.inerter {
@@ -591,29 +593,21 @@ impl Study {
                 objective: objective.clone(),
                 constraints: constraints.clone(),
             };
-            match &self.payload {
-                None => problem.solve(&self.options),
-                Some(payload) => problem
-                    .solve_robust(payload, &self.options)
-                    .map(|r| r.optimum),
-            }
+            self.solve(&problem)
         });
-        let robust = match &self.payload {
-            None => None,
-            Some(payload) => {
-                let problem = self.problem(&objective, &constraints, None);
-                Some(RobustResult {
-                    payload: *payload,
-                    worst_case: problem.worst_case(
-                        &optimum.design,
-                        payload,
-                        None,
-                        &self.options,
-                    )?,
-                    nominal: problem.worst_case(&self.base, payload, None, &self.options),
-                })
-            }
-        };
+        let robust = self
+            .payload
+            .zip(optimum.worst_case)
+            .map(|(payload, worst_case)| RobustResult {
+                payload,
+                worst_case,
+                nominal: self.problem(&objective, &constraints, None).worst_case(
+                    &self.base,
+                    &payload,
+                    None,
+                    &self.options,
+                ),
+            });
         Ok(StudyResult {
             objective,
             optimum,

@@ -110,9 +110,9 @@ fn the_robust_optimum_is_the_brute_force_min_max() {
             o.value
         );
         assert!(
-            (r.worst_case.sprung_mass - at).abs() <= 0.01 * (masses.1 - masses.0),
+            (r.optimum.worst_case.unwrap().sprung_mass - at).abs() <= 0.01 * (masses.1 - masses.0),
             "{objective:?}: {:?} vs {at}",
-            r.worst_case
+            r.optimum.worst_case
         );
         // brute force: 41 × 41 designs, 41 masses each
         let mut brute = f64::INFINITY;

@@ -2,8 +2,8 @@
 //! at every point exact for the road linear between its points
 //! ([`isd_tf::ForcedResponse`]), written as it is computed.
 
-use crate::{Warning, number};
-use isd_spec::{Model, Profile};
+use crate::{Warning, number, stream};
+use isd_spec::{Model, Profile, RoadPoint};
 use isd_tf::{ForcedResponse, Signal, StepError};
 use rayon::prelude::*;
 use std::io::{self, Write};
@@ -87,7 +87,22 @@ impl Running {
 }
 
 /// One of the road's columns of a point, in `samples`.
-type RoadColumn = fn(&isd_spec::RoadPoint) -> f64;
+type RoadColumn = fn(&RoadPoint) -> f64;
+
+/// Runs `forced` over a block of points (`after`: the point after the
+/// block, for the last slope), `each(i, point, values)` at every point.
+fn drive(
+    forced: &mut ForcedResponse,
+    points: &[RoadPoint],
+    after: Option<&RoadPoint>,
+    y: &mut [f64],
+    mut each: impl FnMut(usize, &RoadPoint, &[f64]),
+) {
+    for (i, p) in points.iter().enumerate() {
+        forced.next(p.time, p.height, p.slope_to(points.get(i + 1).or(after)), y);
+        each(i, p, y);
+    }
+}
 
 /// Why `signal` of `design` has no values (and no summary) somewhere.
 fn overflow(design: &str, signal: Signal) -> Warning {
@@ -154,42 +169,45 @@ impl Simulate {
                 .flatten()
                 .for_each(|(forced, running)| {
                     let mut y = vec![0.0; width];
-                    let mut before = previous;
-                    for (i, p) in points.iter().enumerate() {
-                        let next = points.get(i + 1).or(after);
+                    drive(forced, points, after, &mut y, |i, p, y| {
                         // trapezoidal weight: half of the intervals on either side
+                        let before = if i > 0 { points[i - 1].time } else { previous };
+                        let next = points.get(i + 1).or(after);
                         let weight = 0.5
                             * (next.map_or(p.time, |n| n.time)
                                 - if before.is_nan() { p.time } else { before });
-                        before = p.time;
-                        forced.next(p.time, p.height, p.slope_to(next), &mut y);
-                        for (r, &v) in running.iter_mut().zip(&y) {
+                        for (r, &v) in running.iter_mut().zip(y) {
                             r.add(v, p.time, weight);
                         }
-                    }
+                    });
                 });
             previous = points.last().map_or(previous, |p| p.time);
             Ok(())
         })?;
-        let span = self.profile.last().time - self.profile.first().time;
+        let span = self.profile.duration();
         Ok(states
             .into_iter()
             .map(|s| s.map(|(_, running)| running.iter().map(|r| r.summary(span)).collect()))
             .collect())
     }
 
-    /// Drives design `j` over the profile, `each(point, outputs)` at every
-    /// point; `None` when the design cannot be driven.
-    fn drive(
+    /// Drives design `j` over the profile, a block of points at a time,
+    /// `each(points, values)` on each block (the values point after point);
+    /// `None` when the design cannot be driven.
+    fn drive_design(
         &self,
         j: usize,
-        mut each: impl FnMut(&isd_spec::RoadPoint, &[f64]) -> io::Result<()>,
+        mut each: impl FnMut(&[RoadPoint], &[f64]) -> io::Result<()>,
     ) -> Option<io::Result<()>> {
         let mut forced = self.designs[j].start.as_ref().ok()?.clone();
-        let mut y = vec![0.0; self.signals.len()];
-        Some(self.profile.each(|_, p, next| {
-            forced.next(p.time, p.height, p.slope_to(next), &mut y);
-            each(p, &y)
+        let width = self.signals.len();
+        let (mut y, mut values) = (vec![0.0; width], Vec::with_capacity(BLOCK * width));
+        Some(self.profile.each_block(BLOCK, |points, after| {
+            values.clear();
+            drive(&mut forced, points, after, &mut y, |_, _, y| {
+                values.extend_from_slice(y)
+            });
+            each(points, &values)
         }))
     }
 
@@ -224,8 +242,6 @@ impl Simulate {
 const CHUNK: usize = 1 << 16;
 /// Road points driven (and CSV rows formatted) at a time.
 const BLOCK: usize = 1 << 14;
-/// CSV rows per parallel formatting task.
-const TASK_ROWS: usize = 1 << 10;
 
 /// The inside of a JSON array of numbers, written in pieces of about
 /// [`CHUNK`] bytes as the numbers come.
@@ -268,50 +284,36 @@ impl crate::stream::Streamed for Simulate {
         w.write_all(header(&self.signals).as_bytes())?;
         let width = self.signals.len();
         let mut warnings = self.warnings();
-        let mut values = Vec::with_capacity(BLOCK * width);
-        let mut texts: Vec<String> = Vec::new();
-        for d in &self.designs {
-            let Ok(start) = &d.start else { continue };
-            let mut forced = start.clone();
+        for (j, d) in self.designs.iter().enumerate() {
             let mut name = String::new();
             number::csv_text(&mut name, &d.name);
             let mut beyond = vec![false; width];
-            let mut y = vec![0.0; width];
-            self.profile.each_block(BLOCK, |points, after| {
-                values.clear();
-                for (i, p) in points.iter().enumerate() {
-                    forced.next(
-                        p.time,
-                        p.height,
-                        p.slope_to(points.get(i + 1).or(after)),
-                        &mut y,
-                    );
-                    for (b, v) in beyond.iter_mut().zip(&y) {
+            let done = self.drive_design(j, |points, values| {
+                for y in values.chunks_exact(width) {
+                    for (b, v) in beyond.iter_mut().zip(y) {
                         *b |= !v.is_finite();
                     }
-                    values.extend_from_slice(&y);
                 }
-                let tasks = points.len().div_ceil(TASK_ROWS);
-                texts.resize_with(tasks, String::new);
-                texts.par_iter_mut().enumerate().for_each(|(t, s)| {
-                    s.clear();
-                    let rows = t * TASK_ROWS..((t + 1) * TASK_ROWS).min(points.len());
-                    for (p, y) in points[rows.clone()]
-                        .iter()
-                        .zip(values[rows.start * width..rows.end * width].chunks_exact(width))
-                    {
+                stream::rows(
+                    points.len(),
+                    |i, s, _: &mut ()| {
+                        let p = &points[i];
                         s.push_str(&name);
-                        for v in [p.time, p.distance, p.height].iter().chain(y) {
+                        for v in [p.time, p.distance, p.height]
+                            .iter()
+                            .chain(&values[i * width..(i + 1) * width])
+                        {
                             s.push(',');
                             number::csv(s, Some(*v));
                         }
                         s.push('\n');
-                    }
-                });
-                texts[..tasks]
-                    .iter()
-                    .try_for_each(|t| w.write_all(t.as_bytes()))
-            })?;
+                    },
+                    stream::to(w),
+                )
+            });
+            if let Some(done) = done {
+                done?;
+            }
             warnings.extend(
                 self.signals
                     .iter()
@@ -383,7 +385,11 @@ impl crate::stream::Streamed for Simulate {
             for (k, n) in self.signals.iter().enumerate() {
                 write!(w, "],\n     \"{}\": [", n.name())?;
                 let mut a = Numbers::new(w);
-                self.drive(j, |_, y| a.push(y[k])).unwrap_or(Ok(()))?;
+                let width = self.signals.len();
+                self.drive_design(j, |_, values| {
+                    values.chunks_exact(width).try_for_each(|y| a.push(y[k]))
+                })
+                .unwrap_or(Ok(()))?;
                 a.finish()?;
             }
             w.write_all(b"]}}")?;
@@ -395,14 +401,13 @@ impl crate::stream::Streamed for Simulate {
 
     fn write_text(&self, w: &mut dyn Write) -> io::Result<()> {
         let summaries = self.summaries()?;
-        let (first, last) = (self.profile.first(), self.profile.last());
         writeln!(
             w,
             "{}: {} road points over {} m ({} s)\n",
             self.spec,
             self.profile.len(),
-            crate::num(last.distance - first.distance),
-            crate::num(last.time - first.time)
+            crate::num(self.profile.length()),
+            crate::num(self.profile.duration())
         )?;
         writeln!(
             w,

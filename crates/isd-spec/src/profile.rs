@@ -14,7 +14,7 @@ use std::io::{self, BufRead, Write};
 use std::path::{Path, PathBuf};
 
 /// One point of a road.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RoadPoint {
     /// Time (s), strictly increasing along the road.
     pub time: f64,
@@ -39,8 +39,9 @@ pub struct Profile {
     source: Source,
     speed: f64,
     len: usize,
-    first: RoadPoint,
-    last: RoadPoint,
+    /// From the first point to the last: time (s) and distance (m).
+    duration: f64,
+    length: f64,
 }
 
 /// Where a profile's points come from.
@@ -120,8 +121,8 @@ impl Profile {
             },
             speed,
             len: 0,
-            first: RoadPoint::default(),
-            last: RoadPoint::default(),
+            duration: 0.0,
+            length: 0.0,
         };
         let (mut first, mut last) = (None, None);
         // Only a regular file can be read again; anything else is read once.
@@ -154,9 +155,13 @@ impl Profile {
                 points: held,
             }
         };
+        let (first, last): (RoadPoint, RoadPoint) = (
+            first.expect("two points were read"),
+            last.expect("two points were read"),
+        );
         p.len = n;
-        p.first = first.expect("two points were read");
-        p.last = last.expect("two points were read");
+        p.duration = last.time - first.time;
+        p.length = last.distance - first.distance;
         Ok(p)
     }
 
@@ -205,32 +210,18 @@ impl Profile {
         )
     }
 
-    /// A generated profile: points every `spacing` m over `length` m.
+    /// A generated profile: points every `spacing` m over `length` m, from
+    /// 0 (its span known without generating it).
     fn sampled(source: Source, length: f64, spacing: f64, speed: f64) -> Self {
         let n = (length / spacing).round().max(1.0) as usize + 1;
-        let mut p = Self {
+        let length = (n - 1) as f64 * spacing;
+        Self {
             source,
             speed,
             len: n,
-            first: RoadPoint::default(),
-            last: RoadPoint::default(),
-        };
-        let mut ends = (None, None);
-        p.generate(&mut |i, point, _| {
-            if i == 0 {
-                ends.0 = Some(*point);
-            }
-            if i + 1 == n {
-                ends.1 = Some(*point);
-            }
-            Ok(())
-        })
-        .expect("collecting the ends cannot fail");
-        (p.first, p.last) = (
-            ends.0.expect("a first point"),
-            ends.1.expect("a last point"),
-        );
-        p
+            duration: length / speed,
+            length,
+        }
     }
 
     /// Visits every point in order, with the next one: the file read again
@@ -498,14 +489,14 @@ impl Profile {
         false
     }
 
-    /// The first point.
-    pub fn first(&self) -> RoadPoint {
-        self.first
+    /// Time from the first point to the last (s).
+    pub fn duration(&self) -> f64 {
+        self.duration
     }
 
-    /// The last point.
-    pub fn last(&self) -> RoadPoint {
-        self.last
+    /// Distance from the first point to the last (m).
+    pub fn length(&self) -> f64 {
+        self.length
     }
 }
 
@@ -545,7 +536,10 @@ mod tests {
             }
         );
         assert!((v[1].1 - 0.04).abs() < 1e-15 && v[2].1 == 0.0);
-        assert_eq!((p.first(), p.last()), (v[0].0, v[2].0));
+        assert_eq!(
+            (p.duration(), p.length()),
+            (v[2].0.time - v[0].0.time, v[2].0.distance - v[0].0.distance)
+        );
         for changed in [
             "time,height\n0,0\n0.5,0.01\n",
             "time,height\n0,0\n0.5,0.01\n1,0\n2,0\n",
@@ -589,7 +583,13 @@ mod tests {
         let v = points(&road);
         assert_eq!(v, points(&road));
         assert_eq!(v[0].0.height, 0.0);
-        assert_eq!((road.first(), road.last()), (v[0].0, v[200].0));
+        assert_eq!(
+            (road.duration(), road.length()),
+            (
+                v[200].0.time - v[0].0.time,
+                v[200].0.distance - v[0].0.distance
+            )
+        );
         assert!((v[200].0.distance - 10.0).abs() < 1e-12 && (v[200].0.time - 0.5).abs() < 1e-12);
         let mut blocks = Vec::new();
         road.each_block(64, |b, after| {

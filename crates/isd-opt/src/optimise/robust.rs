@@ -52,10 +52,9 @@ pub struct WorstCase {
 pub struct RobustOptimum {
     /// The design; `value` is a certified upper bound of its worst case
     /// over the payload, `lower_bound` a certified lower bound of the
-    /// min–max, `constraint_values` the constrained measures' worst cases.
+    /// min–max, `constraint_values` the constrained measures' worst cases,
+    /// `worst_case` where the objective's is.
     pub optimum: Optimum,
-    /// Where the design's worst case is.
-    pub worst_case: WorstCase,
     /// The masses the master held the constraints and objective at.
     pub masses: Vec<(f64, f64)>,
     /// Rounds of the exchange.
@@ -90,40 +89,42 @@ impl Payload {
         Ok(())
     }
 
-    /// The intervals given, as `(min, width)`, sprung first.
-    fn axes(&self) -> Vec<(f64, f64)> {
-        [self.sprung, self.unsprung]
-            .into_iter()
-            .flatten()
-            .map(|i| (i.min, i.max - i.min))
-            .collect()
+    /// The number of intervals given: the payload's scaled coordinates.
+    fn dimension(&self) -> usize {
+        usize::from(self.sprung.is_some()) + usize::from(self.unsprung.is_some())
+    }
+
+    /// The sprung and unsprung masses in the ring: `at(k, interval)` for the
+    /// `k`-th interval given (sprung first), the vehicle's own otherwise.
+    fn masses_in<R: Ring>(&self, vehicle: &Vehicle, at: impl Fn(usize, Interval) -> R) -> (R, R) {
+        let mut k = 0;
+        let mut one = |i: Option<Interval>, own: f64| match i {
+            Some(i) => {
+                k += 1;
+                at(k - 1, i)
+            }
+            None => R::constant(own),
+        };
+        let ms = one(self.sprung, vehicle.sprung_mass);
+        (ms, one(self.unsprung, vehicle.unsprung_mass))
     }
 
     /// The masses at scaled point `u` (one coordinate per interval given).
     fn masses(&self, vehicle: &Vehicle, u: &[f64]) -> (f64, f64) {
-        let mut k = 0;
-        let mut at = |i: Option<Interval>, own: f64| match i {
-            Some(i) => {
-                let m = i.min + (i.max - i.min) * u[k];
-                k += 1;
-                m
-            }
-            None => own,
-        };
-        let ms = at(self.sprung, vehicle.sprung_mass);
-        (ms, at(self.unsprung, vehicle.unsprung_mass))
+        self.masses_in(vehicle, |k, i| i.min + (i.max - i.min) * u[k])
     }
 
     /// The corners of the payload box, as masses.
     fn corners(&self, vehicle: &Vehicle) -> Vec<(f64, f64)> {
-        let n = self.axes().len();
-        (0..1usize << n)
-            .map(|c| {
-                let u: Vec<f64> = (0..n).map(|k| ((c >> k) & 1) as f64).collect();
-                self.masses(vehicle, &u)
-            })
+        corners(self.dimension())
+            .map(|u| self.masses(vehicle, &u))
             .collect()
     }
+}
+
+/// The corners of `[0, 1]ⁿ`.
+fn corners(n: usize) -> impl Iterator<Item = Vec<f64>> {
+    (0..1usize << n).map(move |c| (0..n).map(|k| ((c >> k) & 1) as f64).collect())
 }
 
 impl Problem {
@@ -172,9 +173,7 @@ impl Problem {
             let (design, lower_bound, boxes, converged) =
                 self.master(&base, &free, &masses, options)?;
             let worst = self.worst_case(&design, payload, None, options)?;
-            let constraint_worst: Vec<WorstCase> = (0..self.constraints.len())
-                .map(|j| self.worst_case(&design, payload, Some(j), options))
-                .collect::<Result<_, _>>()?;
+            let constraint_worst = self.constraints_worst(&design, payload, options)?;
             let violated: Vec<(f64, f64)> = self
                 .constraints
                 .iter()
@@ -218,14 +217,26 @@ impl Problem {
                         boxes,
                         weakest: Vec::new(),
                         constraint_values: constraint_worst.iter().map(|w| w.value).collect(),
+                        worst_case: Some(worst),
                     },
-                    worst_case: worst,
                     masses,
                     rounds: round,
                 });
             }
         }
         unreachable!("the last round returns")
+    }
+
+    /// Every constrained measure's certified worst case at `design`.
+    fn constraints_worst(
+        &self,
+        design: &Network,
+        payload: &Payload,
+        options: &Options,
+    ) -> Result<Vec<WorstCase>, OptError> {
+        (0..self.constraints.len())
+            .map(|j| self.worst_case(design, payload, Some(j), options))
+            .collect()
     }
 
     /// Nothing free: the design's own worst case, its value certified from
@@ -238,9 +249,7 @@ impl Problem {
         options: &Options,
     ) -> Result<RobustOptimum, OptError> {
         let worst = self.worst_case(design, payload, None, options)?;
-        let constraint_worst: Vec<WorstCase> = (0..self.constraints.len())
-            .map(|j| self.worst_case(design, payload, Some(j), options))
-            .collect::<Result<_, _>>()?;
+        let constraint_worst = self.constraints_worst(design, payload, options)?;
         if self
             .constraints
             .iter()
@@ -265,8 +274,8 @@ impl Problem {
                 boxes: 0,
                 weakest: Vec::new(),
                 constraint_values: constraint_worst.iter().map(|w| w.value).collect(),
+                worst_case: Some(worst),
             },
-            worst_case: worst,
             masses: vec![(worst.sprung_mass, worst.unsprung_mass)],
             rounds: 0,
         })
@@ -354,20 +363,10 @@ impl Problem {
         constraint: Option<usize>,
         options: &Options,
     ) -> Result<WorstCase, OptError> {
-        let axes = payload.axes();
-        let n = axes.len();
-        let mut k = 0;
-        let mut mass = |i: Option<Interval>, own: f64| match i {
-            Some(_) => {
-                let (min, width) = axes[k];
-                let m = MultiPoly::constant(min) + MultiPoly::var(k) * &MultiPoly::constant(width);
-                k += 1;
-                m
-            }
-            None => MultiPoly::constant(own),
-        };
-        let ms = mass(payload.sprung, self.vehicle.sprung_mass);
-        let mu = mass(payload.unsprung, self.vehicle.unsprung_mass);
+        let n = payload.dimension();
+        let (ms, mu) = payload.masses_in(&self.vehicle, |k, i| {
+            MultiPoly::constant(i.min) + MultiPoly::var(k) * &MultiPoly::constant(i.max - i.min)
+        });
         let sym = QuarterCar::with_masses(ms, mu, &self.vehicle, &design.symbolic_admittance(&[]));
         // The function maximised: the objective, or constraint j's measure.
         let problem = match constraint {
@@ -402,8 +401,8 @@ impl Problem {
             scale,
             point: None,
         };
-        for c in 0..1usize << n {
-            best.offer(&(0..n).map(|k| ((c >> k) & 1) as f64).collect::<Vec<_>>());
+        for u in corners(n) {
+            best.offer(&u);
         }
         let outcome = search.run(options.tolerance * 0.1, options.max_boxes, &mut best);
         let Some((u, _)) = best.point else {
