@@ -529,7 +529,8 @@ impl Problem {
 /// Scales `p/d` and the constraints `g ≥ 0`: `d` to unit
 /// coefficients and positive at the centre of the box, `p/d` of unit size
 /// there (the factor is returned: bounds of the scaled ratio times it are
-/// bounds of `p/d`), each `g` to unit coefficients. `None` when `d` has no
+/// bounds of `p/d`), each `g` to unit coefficients (each already signed
+/// by its own denominator, so never by `d`'s). `None` when `d` has no
 /// finite nonzero coefficient.
 fn normalise(
     p: MultiPoly,
@@ -538,30 +539,35 @@ fn normalise(
     n: usize,
 ) -> Option<(MultiPoly, MultiPoly, Vec<MultiPoly>, f64)> {
     let mid = vec![0.5; n];
-    let sign = if d.eval(&mid) < 0.0 { -1.0 } else { 1.0 };
-    let sd = sign * d.max_abs_coeff();
-    if !sd.is_finite() || sd == 0.0 {
-        return None;
-    }
+    let sd = denominator_scale(&d, &mid)?;
     let ratio = p.eval(&mid) / d.eval(&mid);
     let scale = if ratio > 0.0 && ratio.is_finite() {
         ratio
     } else {
         1.0
     };
-    let g = g
-        .into_iter()
-        .map(|g| {
-            let s = sign * g.max_abs_coeff().max(f64::MIN_POSITIVE);
-            g * &MultiPoly::constant(1.0 / s)
-        })
-        .collect();
     Some((
         p * &MultiPoly::constant(1.0 / (sd * scale)),
         d * &MultiPoly::constant(1.0 / sd),
-        g,
+        g.into_iter().map(unit_coefficients).collect(),
         scale,
     ))
+}
+
+/// The factor that brings `d` to unit coefficients, positive at `mid`:
+/// its largest coefficient's size, signed as `d(mid)`; `None` when `d` has
+/// no finite nonzero coefficient.
+fn denominator_scale(d: &MultiPoly, mid: &[f64]) -> Option<f64> {
+    let sign = if d.eval(mid) < 0.0 { -1.0 } else { 1.0 };
+    let sd = sign * d.max_abs_coeff();
+    (sd.is_finite() && sd != 0.0).then_some(sd)
+}
+
+/// A constraint `g ≥ 0` scaled to unit coefficients (by a positive factor,
+/// so the constraint is the same).
+fn unit_coefficients(g: MultiPoly) -> MultiPoly {
+    let s = g.max_abs_coeff().max(f64::MIN_POSITIVE);
+    g * &MultiPoly::constant(1.0 / s)
 }
 
 /// Local refinement on the exact scaled rational function `p/d` over the

@@ -20,7 +20,10 @@
 //! Every count is fixed (rounds, boxes), so the result is the same on any
 //! machine.
 
-use super::{Free, INSIDE, Objective, OptError, Optimum, Options, Problem};
+use super::{
+    Free, INSIDE, Objective, OptError, Optimum, Options, Problem, denominator_scale,
+    unit_coefficients,
+};
 use crate::branch::{Incumbent, Search};
 use crate::study::Interval;
 use isd_tf::{Measure, MultiPoly, Network, QuarterCar, Rational, Ring, Vehicle};
@@ -304,9 +307,9 @@ impl Problem {
             let (p, d) = unit_denominator(p, d, &mid).ok_or(OptError::Overflow)?;
             ratios.push((p, d));
             for (c, Rational { num, den }) in self.constraints.iter().zip(constraints) {
-                let gj = den * &MultiPoly::constant(c.limit * c.limit) - num;
-                let s = gj.max_abs_coeff().max(f64::MIN_POSITIVE);
-                g.push(gj * &MultiPoly::constant(1.0 / s));
+                g.push(unit_coefficients(
+                    den * &MultiPoly::constant(c.limit * c.limit) - num,
+                ));
             }
         }
         // One scale for every mass, so that their bounds compare.
@@ -426,12 +429,7 @@ impl Problem {
 /// `p/d` with `d` of unit coefficients and positive at `mid` (the ratio
 /// unchanged); `None` when `d` has no finite nonzero coefficient.
 fn unit_denominator(p: MultiPoly, d: MultiPoly, mid: &[f64]) -> Option<(MultiPoly, MultiPoly)> {
-    let sign = if d.eval(mid) < 0.0 { -1.0 } else { 1.0 };
-    let sd = sign * d.max_abs_coeff();
-    if !sd.is_finite() || sd == 0.0 {
-        return None;
-    }
-    let k = MultiPoly::constant(1.0 / sd);
+    let k = MultiPoly::constant(1.0 / denominator_scale(&d, mid)?);
     Some((p * &k, d * &k))
 }
 
