@@ -566,7 +566,6 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
                 .transpose()?;
             let profile = road_profile(&a, model.road.speed)?;
             if let Some(target) = saved {
-                output::catch_signals();
                 target.write(|w| profile.write_csv(w))?;
             }
             let doc = isd_report::Simulate::new(&model, profile);
@@ -581,7 +580,6 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
             let model = isd_spec::load(&a.spec).map_err(|e| usage(e.to_string()))?;
             // Computed whole before the first file is written.
             let report = isd_report::report(&model);
-            output::catch_signals();
             output::write_files(&a.out, &report.files, &[&a.spec], "--out")?;
             // Unbounded quantities are part of the report (its Warnings section), not errors.
             let mut out = format!(
@@ -905,7 +903,6 @@ impl SearchArgs {
         let text = isd_spec::read(&self.spec).map_err(|e| usage(e.to_string()))?;
         let (spec, names) = isd_spec::derive(&file, &text, &self.design, &designs)
             .map_err(|e| usage(format!("--save-spec: {e}")))?;
-        output::catch_signals();
         target.write(|w| w.write_all(spec.as_bytes()))?;
         let quoted: Vec<String> = names.iter().map(|n| format!("{n:?}")).collect();
         let path = self
@@ -1133,7 +1130,6 @@ fn sweep(a: &SweepArgs) -> Result<String, Failure> {
     }
     // A signal stops the sweep between blocks; the temporary is removed and
     // the output is left as it was.
-    output::catch_signals();
     let bar = if std::io::stderr().is_terminal() {
         indicatif::ProgressBar::new(points as u64)
     } else {

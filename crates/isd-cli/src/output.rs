@@ -8,15 +8,23 @@
 use crate::Failure;
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, LazyLock, Once};
 
 /// The last of SIGINT, SIGTERM or SIGHUP caught while a file is written (0: none).
 static SIGNAL: LazyLock<Arc<AtomicUsize>> = LazyLock::new(|| Arc::new(AtomicUsize::new(0)));
 
-/// From now on SIGINT, SIGTERM and SIGHUP stop the command at its next check
-/// of [`interrupted`] instead of killing it, so that its temporaries are removed.
-pub fn catch_signals() {
+/// `true` outside a write: a signal then has its default effect.
+static RELEASED: LazyLock<Arc<AtomicBool>> = LazyLock::new(|| Arc::new(AtomicBool::new(true)));
+
+/// While a file is written: SIGINT, SIGTERM and SIGHUP stop the write at
+/// its next write or check of [`interrupted`], instead of killing the
+/// command, so that its temporary is removed. Dropped, the signals kill the
+/// command again, as by default (the computation after a write is not
+/// left to run on).
+struct Catching;
+
+fn catch_signals() -> Catching {
     static ONCE: Once = Once::new();
     ONCE.call_once(|| {
         use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
@@ -24,8 +32,36 @@ pub fn catch_signals() {
             // A failed registration leaves the default: the process dies and
             // its temporary is orphaned, but no user file is touched.
             let _ = signal_hook::flag::register_usize(signal, Arc::clone(&SIGNAL), signal as usize);
+            let _ = signal_hook::flag::register_conditional_default(signal, Arc::clone(&RELEASED));
         }
     });
+    RELEASED.store(false, Ordering::SeqCst);
+    Catching
+}
+
+impl Drop for Catching {
+    fn drop(&mut self) {
+        RELEASED.store(true, Ordering::SeqCst);
+    }
+}
+
+/// A writer that fails with [`interruption`] once a signal has been caught.
+struct Interruptible<W>(W);
+
+impl<W: Write> Write for Interruptible<W> {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        match interrupted() {
+            Some(_) => Err(interruption()),
+            None => self.0.write(buf),
+        }
+    }
+
+    fn flush(&mut self) -> io::Result<()> {
+        match interrupted() {
+            Some(_) => Err(interruption()),
+            None => self.0.flush(),
+        }
+    }
 }
 
 /// The signal that asked the command to stop, if any.
@@ -36,9 +72,10 @@ pub fn interrupted() -> Option<i32> {
     }
 }
 
-/// An error that stops a write because a signal arrived.
+/// An error that stops a write because a signal arrived (not of kind
+/// `Interrupted`, which `write_all` would retry forever).
 pub fn interruption() -> io::Error {
-    io::Error::new(io::ErrorKind::Interrupted, "interrupted")
+    io::Error::other("interrupted by a signal")
 }
 
 fn signal_name(signal: i32) -> &'static str {
@@ -148,12 +185,14 @@ impl OutputFile {
     }
 
     /// Writes the file with `fill`: complete and renamed into place, or not
-    /// at all (the temporary removed). A signal caught by [`catch_signals`]
-    /// that `fill` reports as [`interruption`] exits 128 + its number.
+    /// at all (the temporary removed). A signal while it is written stops
+    /// it (every write fails from then on, and nothing is renamed) and the
+    /// command exits 128 + its number.
     pub fn write<T>(
         &self,
         fill: impl FnOnce(&mut dyn Write) -> io::Result<T>,
     ) -> Result<T, Failure> {
+        let _catching = catch_signals();
         let fail = |e: io::Error| self.failure(e);
         match &self.sink {
             Sink::Special => {
@@ -161,17 +200,21 @@ impl OutputFile {
                     .write(true)
                     .open(&self.path)
                     .map_err(fail)?;
-                let mut w = io::BufWriter::with_capacity(1 << 16, file);
+                let mut w = io::BufWriter::with_capacity(1 << 16, Interruptible(file));
                 let out = fill(&mut w).map_err(fail)?;
                 w.flush().map_err(fail)?;
                 Ok(out)
             }
             Sink::Replace { target, dir } => {
                 let temp = Temporary::new(target, dir).map_err(fail)?;
-                let mut w = io::BufWriter::with_capacity(1 << 16, temp.file.as_file());
+                let mut w =
+                    io::BufWriter::with_capacity(1 << 16, Interruptible(temp.file.as_file()));
                 let out = fill(&mut w).map_err(fail)?;
                 w.flush().map_err(fail)?;
                 drop(w);
+                if interrupted().is_some() {
+                    return Err(fail(interruption()));
+                }
                 temp.persist().map_err(fail)?;
                 Ok(out)
             }
@@ -179,8 +222,8 @@ impl OutputFile {
     }
 
     fn failure(&self, e: io::Error) -> Failure {
-        match (e.kind(), interrupted()) {
-            (io::ErrorKind::Interrupted, Some(signal)) => Failure {
+        match interrupted() {
+            Some(signal) => Failure {
                 status: 128 + signal as u8,
                 message: format!(
                     "interrupted by {}: {} was not written",
@@ -188,7 +231,7 @@ impl OutputFile {
                     self.path.display()
                 ),
             },
-            _ => io_failure(&self.path, e),
+            None => io_failure(&self.path, e),
         }
     }
 }
@@ -246,6 +289,7 @@ pub fn write_files(
     inputs: &[&Path],
     flag: &str,
 ) -> Result<(), Failure> {
+    let _catching = catch_signals();
     std::fs::create_dir_all(dir).map_err(|e| io_failure(dir, e))?;
     let real = std::fs::canonicalize(dir).map_err(|e| io_failure(dir, e))?;
     let mut temps = Vec::with_capacity(files.len());
@@ -261,16 +305,20 @@ pub fn write_files(
             }
         }
     }
+    // A signal before the last temporary is complete: nothing is renamed.
+    let stopped = || {
+        interrupted().map(|signal| Failure {
+            status: 128 + signal as u8,
+            message: format!(
+                "interrupted by {}: nothing was written to {}",
+                signal_name(signal),
+                dir.display()
+            ),
+        })
+    };
     for (name, text) in files {
-        if let Some(signal) = interrupted() {
-            return Err(Failure {
-                status: 128 + signal as u8,
-                message: format!(
-                    "interrupted by {}: nothing was written to {}",
-                    signal_name(signal),
-                    dir.display()
-                ),
-            });
+        if let Some(f) = stopped() {
+            return Err(f);
         }
         let target = real.join(name);
         let fail = |e: io::Error| io_failure(&dir.join(name), e);
@@ -280,6 +328,9 @@ pub fn write_files(
         w.flush().map_err(fail)?;
         drop(w);
         temps.push(temp);
+    }
+    if let Some(f) = stopped() {
+        return Err(f);
     }
     for temp in temps {
         let shown = dir.join(temp.target.file_name().unwrap_or_default());

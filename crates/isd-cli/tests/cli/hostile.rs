@@ -171,26 +171,20 @@ fn sweep_temporaries_are_unique_and_never_touch_a_users_files() {
     );
 }
 
-/// Starts a large sweep, sends `signal` and checks that nothing is left.
+/// Starts a command writing `grid.csv` in a fresh folder (`args(out)`),
+/// sends `signal` while the temporary is written and checks that nothing
+/// is left.
 #[cfg(unix)]
-fn signalled_sweep_leaves_nothing(signal: &str, status: i32) {
+fn signalled_write_leaves_nothing(args: impl Fn(&str) -> Vec<String>, signal: &str, status: i32) {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("grid.csv");
     let child = Command::new(env!("CARGO_BIN_EXE_isd"))
-        .args(["sweep", &spec("paper-2022.json"), "--design", "ball-screw"])
-        .args([
-            "--pitch",
-            "0.005:0.04:20000",
-            "--mass",
-            "0.1:3:20000",
-            "--force",
-            "--out",
-            out.to_str().unwrap(),
-        ])
+        .args(args(out.to_str().unwrap()))
+        .stdout(std::process::Stdio::null())
         .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
-    // wait until the temporary exists: the sweep is writing
+    // wait until the temporary exists: the command is writing
     for _ in 0..200 {
         if !temporaries(dir.path()).is_empty() {
             break;
@@ -216,9 +210,44 @@ fn signalled_sweep_leaves_nothing(signal: &str, status: i32) {
 #[test]
 #[cfg(unix)]
 fn sigterm_and_sighup_clean_up_as_sigint_does() {
-    signalled_sweep_leaves_nothing("-TERM", 143);
-    signalled_sweep_leaves_nothing("-HUP", 129);
-    signalled_sweep_leaves_nothing("-INT", 130);
+    let sweep = |out: &str| -> Vec<String> {
+        let mut a: Vec<String> = ["sweep", &spec("paper-2022.json"), "--design", "ball-screw"]
+            .map(String::from)
+            .to_vec();
+        a.extend(
+            [
+                "--pitch",
+                "0.005:0.04:20000",
+                "--mass",
+                "0.1:3:20000",
+                "--force",
+                "--out",
+                out,
+            ]
+            .map(String::from),
+        );
+        a
+    };
+    signalled_write_leaves_nothing(sweep, "-TERM", 143);
+    signalled_write_leaves_nothing(sweep, "-HUP", 129);
+    signalled_write_leaves_nothing(sweep, "-INT", 130);
+    // a generated road being saved (10⁸ points): the write stops at once,
+    // not after the road (a write whose error std would retry forever)
+    let save_road = |out: &str| -> Vec<String> {
+        [
+            "simulate",
+            &spec("example-car.json"),
+            "--road",
+            "iso8608:C",
+            "--length",
+            "5000000",
+            "--save-road",
+            out,
+        ]
+        .map(String::from)
+        .to_vec()
+    };
+    signalled_write_leaves_nothing(save_road, "-TERM", 143);
 }
 
 #[test]
