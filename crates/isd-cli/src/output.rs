@@ -64,6 +64,67 @@ impl<W: Write> Write for Interruptible<W> {
     }
 }
 
+/// A file written front to back whose data is sent to the disk as it is
+/// written, a chunk at a time, not all at the sync before the rename: the
+/// disk then works while the rest is computed, and the final sync waits
+/// only for the last chunk (Linux `sync_file_range`, which starts the
+/// write-back without waiting for it; elsewhere a plain writer).
+struct WriteBehind<'f> {
+    file: &'f std::fs::File,
+    /// Bytes written so far, and where the last chunk sent to disk ended.
+    written: u64,
+    sent: u64,
+}
+
+impl<'f> WriteBehind<'f> {
+    /// The chunk handed to the disk at a time.
+    const CHUNK: u64 = 8 << 20;
+
+    fn new(file: &'f std::fs::File) -> Self {
+        Self {
+            file,
+            written: 0,
+            sent: 0,
+        }
+    }
+
+    #[cfg(target_os = "linux")]
+    fn send(&mut self) {
+        use std::os::fd::AsRawFd;
+        if self.written - self.sent >= Self::CHUNK {
+            let (from, len) = (self.sent, self.written - self.sent);
+            // SAFETY: a plain system call on an open descriptor of ours; it
+            // reads no memory of this process. Only a hint: its failure
+            // leaves the write-back to the final sync, which reports errors.
+            unsafe {
+                libc::sync_file_range(
+                    self.file.as_raw_fd(),
+                    from as libc::off64_t,
+                    len as libc::off64_t,
+                    libc::SYNC_FILE_RANGE_WRITE,
+                );
+            }
+            self.sent = self.written;
+        }
+    }
+
+    #[cfg(not(target_os = "linux"))]
+    fn send(&mut self) {}
+}
+
+impl Write for WriteBehind<'_> {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        let n = self.file.write(buf)?;
+        self.written += n as u64;
+        self.send();
+        Ok(n)
+    }
+
+    fn flush(&mut self) -> io::Result<()> {
+        self.file.flush()
+    }
+}
+
 /// The signal that asked the command to stop, if any.
 pub fn interrupted() -> Option<i32> {
     match SIGNAL.load(Ordering::SeqCst) {
@@ -207,8 +268,10 @@ impl OutputFile {
             }
             Sink::Replace { target, dir } => {
                 let temp = Temporary::new(target, dir).map_err(fail)?;
-                let mut w =
-                    io::BufWriter::with_capacity(1 << 16, Interruptible(temp.file.as_file()));
+                let mut w = io::BufWriter::with_capacity(
+                    1 << 16,
+                    Interruptible(WriteBehind::new(temp.file.as_file())),
+                );
                 let out = fill(&mut w).map_err(fail)?;
                 w.flush().map_err(fail)?;
                 drop(w);

@@ -2,7 +2,9 @@
 //! is measured end to end by the commands themselves): a 1000 × 1000 pitch ×
 //! flywheel-mass sweep of the seed's ball-screw design on Smith & Wang's
 //! road, and the frequency response of Smith & Wang's three designs at 10⁶
-//! frequencies (six outputs each, phase continuous), both as CSV.
+//! frequencies (six outputs each, phase continuous), both as CSV; and the
+//! floor under `bode`'s CSV, per item: a shortest round-trip number, and
+//! glibc's `log10` and `atan2` of a gain, which fix each digit written.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use isd_opt::{Range, Sweep};
@@ -85,5 +87,57 @@ fn bode(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, sweep, bode);
+/// The parts of a bode row that no reorganisation removes, on the values a
+/// bode CSV holds (magnitudes in dB, phases in degrees, frequencies), per
+/// 10⁶ items: one number appended by [`isd_report::number::csv`], and one
+/// gain's `10·log10|H|²` and phase (`BodePoint::from_gain`).
+fn floor(c: &mut Criterion) {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../specs/smith-wang-2004.json");
+    let model = isd_spec::load(&path).unwrap();
+    let (_, car) = model.quarter_cars().next().unwrap();
+    let tf = car.tf(isd_tf::Output::BodyAcceleration);
+    let gains: Vec<num_complex::Complex64> = (0..1_000_000)
+        .map(|i| tf.eval_jw(std::f64::consts::TAU * 0.1 * 1000f64.powf(i as f64 / 1e6)))
+        .collect();
+    let values: Vec<f64> = gains
+        .iter()
+        .flat_map(|&h| {
+            let p = isd_tf::BodePoint::from_gain(h);
+            [p.magnitude_db, p.phase_deg]
+        })
+        .take(1_000_000)
+        .collect();
+    let mut group = c.benchmark_group("floor");
+    group.sample_size(10);
+    group.bench_function("1e6_numbers_shortest_round_trip", |b| {
+        let mut s = String::with_capacity(1 << 16);
+        b.iter(|| {
+            let mut n = 0;
+            for &v in &values {
+                isd_report::number::csv(&mut s, Some(v));
+                s.push(',');
+                if s.len() > (1 << 16) - 32 {
+                    n += s.len();
+                    s.clear();
+                }
+            }
+            n
+        })
+    });
+    group.bench_function("1e6_gains_log10_and_atan2", |b| {
+        b.iter(|| {
+            gains
+                .iter()
+                .map(|&h| {
+                    let p = isd_tf::BodePoint::from_gain(std::hint::black_box(h));
+                    p.magnitude_db + p.phase_deg
+                })
+                .sum::<f64>()
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, sweep, bode, floor);
 criterion_main!(benches);

@@ -4,7 +4,7 @@
 use crate::number;
 use crate::stream::{self, Findings};
 use isd_spec::Model;
-use isd_tf::{BodePoint, ContinuousPhase, Output, Tf};
+use isd_tf::{BodePoint, ContinuousPhase, Output, Poly, Tf};
 use num_complex::Complex64;
 use std::f64::consts::TAU;
 use std::fmt::Write as _;
@@ -114,8 +114,31 @@ struct Design {
     name: String,
     inertance: f64,
     tfs: Vec<Tf<f64>>,
+    /// The denominator all `tfs` share (every output's is the quarter
+    /// car's characteristic polynomial), evaluated once per frequency.
+    den: Option<Poly>,
     /// `None` where the phase stays wrapped (asked, or roots not found).
     phases: Vec<Option<ContinuousPhase>>,
+}
+
+/// One frequency of one design: `f` Hz, `ω = 2πf` and the shared
+/// denominator there.
+#[derive(Clone, Copy)]
+struct At {
+    f: f64,
+    w: f64,
+    den: Option<Complex64>,
+}
+
+impl Design {
+    fn at(&self, f: f64) -> At {
+        let w = TAU * f;
+        At {
+            f,
+            w,
+            den: self.den.as_ref().map(|d| d.eval_jw(w)),
+        }
+    }
 }
 
 /// The frequency response of every design of a spec on a grid, evaluated as
@@ -220,10 +243,16 @@ impl Bode {
                         phase
                     })
                     .collect();
+                let den = tfs
+                    .iter()
+                    .all(|t| t.den == tfs[0].den)
+                    .then(|| tfs.first().map(|t| t.den.clone()))
+                    .flatten();
                 Design {
                     name: d.name.clone(),
                     inertance: d.suspension.inertance(),
                     tfs,
+                    den,
                     phases,
                 }
             })
@@ -238,11 +267,16 @@ impl Bode {
         }
     }
 
-    /// Output `k` of `d` at `f` Hz: `None` where `|H|` is 0 or not finite.
+    /// Output `k` of `d` at `at`: `None` where `|H|` is 0 or not finite.
+    /// (The gain is `Tf::eval_jw`'s to the bit: numerator over denominator.)
     #[inline]
-    fn point(d: &Design, k: usize, f: f64, zeros: &mut Zeros) -> Option<Point> {
-        let w = TAU * f;
-        let gain = d.tfs[k].eval_jw(w);
+    fn point(d: &Design, k: usize, at: &At, zeros: &mut Zeros) -> Option<Point> {
+        let (f, w) = (at.f, at.w);
+        let tf = &d.tfs[k];
+        let gain = match at.den {
+            Some(den) => tf.num.eval_jw(w) / den,
+            None => tf.eval_jw(w),
+        };
         let p = BodePoint::from_gain(gain);
         if p.magnitude_db.is_finite() {
             let phase_deg = d.phases[k].as_ref().map_or(p.phase_deg, |c| {
@@ -287,12 +321,12 @@ impl stream::Streamed for Bode {
             let zeros = stream::rows(
                 self.grid.len(),
                 |i, s, z| {
-                    let f = at.at(i);
+                    let f = d.at(at.at(i));
                     s.push_str(&name);
                     s.push(',');
-                    number::csv(s, Some(f));
+                    number::csv(s, Some(f.f));
                     for k in 0..self.names.len() {
-                        let p = Self::point(d, k, f, z);
+                        let p = Self::point(d, k, &f, z);
                         let mut field = |v: Option<f64>| {
                             s.push(',');
                             number::csv(s, v);
@@ -341,7 +375,7 @@ impl stream::Streamed for Bode {
             for (k, name) in self.names.iter().enumerate() {
                 write!(w, ",\n      \"{name}\": {{\n        \"magnitude_db\": [")?;
                 zeros.merge(stream::json_numbers(w, n, |i, z| {
-                    Self::point(d, k, at.at(i), z).map(|p| p.magnitude_db)
+                    Self::point(d, k, &d.at(at.at(i)), z).map(|p| p.magnitude_db)
                 })?);
                 let parts: [(&str, Part); 3] = [
                     ("phase_deg", |p| p.phase_deg),
@@ -351,7 +385,7 @@ impl stream::Streamed for Bode {
                 for (key, part) in parts.iter().take(if self.options.complex { 3 } else { 1 }) {
                     write!(w, "],\n        \"{key}\": [")?;
                     stream::json_numbers(w, n, |i, z: &mut Zeros| {
-                        Self::point(d, k, at.at(i), z).map(|p| part(&p))
+                        Self::point(d, k, &d.at(at.at(i)), z).map(|p| part(&p))
                     })?;
                 }
                 w.write_all(b"]\n      }")?;
@@ -386,11 +420,11 @@ impl stream::Streamed for Bode {
             let zeros = stream::rows(
                 self.grid.len(),
                 |i, s, z| {
-                    let f = at.at(i);
+                    let f = d.at(at.at(i));
                     // `write!` into a String cannot fail
-                    let _ = write!(s, "{f:>12.4}");
+                    let _ = write!(s, "{:>12.4}", f.f);
                     for k in 0..self.names.len() {
-                        let _ = match Self::point(d, k, f, z) {
+                        let _ = match Self::point(d, k, &f, z) {
                             Some(p) => write!(s, " {:>12.3} {:>10.2}", p.magnitude_db, p.phase_deg),
                             None => write!(s, " {:>12} {:>10}", "-inf", "-"),
                         };

@@ -119,7 +119,7 @@ impl ContinuousPhase {
     pub fn deg_after(&self, omega: f64, wrapped: f64, previous: Option<(f64, f64)>) -> f64 {
         match previous {
             Some((w0, d0)) if w0 > 0.0 && omega > 0.0 && (omega - w0).abs() * self.rate < 90.0 => {
-                wrapped + 360.0 * ((d0 - wrapped) / 360.0).round()
+                wrapped + 360.0 * round((d0 - wrapped) / 360.0)
             }
             _ => self.deg(omega, wrapped),
         }
@@ -143,7 +143,26 @@ impl ContinuousPhase {
         };
         let rough = self.offset + self.zeros.iter().map(term).sum::<f64>()
             - self.poles.iter().map(term).sum::<f64>();
-        wrapped + 360.0 * ((rough - wrapped) / 360.0).round()
+        wrapped + 360.0 * round((rough - wrapped) / 360.0)
+    }
+}
+
+/// `x.round()` (half away from zero), inline: without SSE4.1, which the
+/// baseline x86-64 target lacks, `round` is a call into libm, a fiftieth of
+/// a many-row `bode`. Exact: below 2⁵² in magnitude `x − trunc(x)` is
+/// exact; beyond, and for NaN and infinities, `f64::round` itself.
+#[inline]
+fn round(x: f64) -> f64 {
+    if x.abs() < 4_503_599_627_370_496.0 {
+        let t = x as i64 as f64;
+        let r = if (x - t).abs() >= 0.5 {
+            t + x.signum()
+        } else {
+            t
+        };
+        r.copysign(x)
+    } else {
+        x.round()
     }
 }
 
@@ -213,5 +232,23 @@ impl Tf<f64> {
     /// Poles: roots of the denominator (`None` if root finding fails).
     pub fn poles(&self) -> Option<Vec<Complex64>> {
         self.den.roots()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(20_000))]
+        /// The inline `round` is `f64::round` bit for bit: any f64 (NaN
+        /// compared as NaN), and the halves and turn counts the phase takes.
+        #[test]
+        fn round_is_libm_round(bits in any::<u64>(), n in -1e6f64..1e6) {
+            for x in [f64::from_bits(bits), n, n.trunc() + 0.5, n.trunc() - 0.5, n / 360.0] {
+                let (ours, libm) = (super::round(x), x.round());
+                prop_assert!(ours.to_bits() == libm.to_bits() || (ours.is_nan() && libm.is_nan()), "{x}");
+            }
+        }
     }
 }

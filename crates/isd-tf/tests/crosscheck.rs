@@ -101,8 +101,26 @@ fn direct_output(v: &Vehicle, d: &impl Strut, o: Output, s: Complex64) -> Comple
 /// ‖B/A‖₂² from the controllability Gramian: A_c P + P A_cᵀ + B Bᵀ = 0,
 /// solved as a Kronecker linear system with faer's LU.
 fn lyapunov_h2(tf: &Tf) -> f64 {
-    let a = tf.den.coeffs();
+    // Time scaled first, s = σ·s̃ with σ = (a₀/aₙ)^(1/n), so that the
+    // companion matrix's entries are balanced (unscaled, a light wheel on a
+    // stiff tyre under a heavy body costs the solve 1e-9 relative):
+    // ‖H‖₂² = σ·‖H(σ·)‖₂².
+    let (a, b) = (tf.den.coeffs(), tf.num.coeffs());
     let n = a.len() - 1;
+    let sigma = match (a[0] / a[n]).abs().powf(1.0 / n as f64) {
+        x if x.is_normal() => x,
+        _ => 1.0,
+    };
+    let a: Vec<f64> = a
+        .iter()
+        .enumerate()
+        .map(|(j, c)| c * sigma.powi(j as i32))
+        .collect();
+    let b: Vec<f64> = b
+        .iter()
+        .enumerate()
+        .map(|(j, c)| c * sigma.powi(j as i32))
+        .collect();
     let lead = a[n];
     // controllable canonical form of the strictly proper B/A
     let ac = Mat::<f64>::from_fn(n, n, |i, j| {
@@ -114,7 +132,9 @@ fn lyapunov_h2(tf: &Tf) -> f64 {
             0.0
         }
     });
-    let cvec: Vec<f64> = (0..n).map(|j| tf.num.coeff(j) / lead).collect();
+    let cvec: Vec<f64> = (0..n)
+        .map(|j| b.get(j).copied().unwrap_or(0.0) / lead)
+        .collect();
     // (I ⊗ A + A ⊗ I) vec(P) = −vec(B Bᵀ), B = e_n
     let big = Mat::<f64>::from_fn(n * n, n * n, |r, c| {
         let (i, j) = (r % n, r / n);
@@ -136,7 +156,7 @@ fn lyapunov_h2(tf: &Tf) -> f64 {
             s += cvec[i] * p[(i + j * n, 0)] * cvec[j];
         }
     }
-    s
+    sigma * s
 }
 
 /// Exact ‖·‖₂² of an output from road velocity: the model's polynomials and

@@ -207,3 +207,49 @@ fn sweep_rejects_bad_requests() {
         assert!(err.contains(needle), "{err:?} should contain {needle:?}");
     }
 }
+
+/// A file of many chunks (about 20 MB), handed to the disk as it is written
+/// and replaced through its temporary, holds exactly the bytes the same
+/// sweep writes straight into a pipe; replacing it again leaves no
+/// temporary behind.
+#[test]
+fn a_large_file_is_written_whole() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("grid.csv");
+    let p = spec("paper-2022.json");
+    let args = |out: &str| {
+        isd(&[
+            "sweep",
+            &p,
+            "--design",
+            "ball-screw",
+            "--pitch",
+            "0.005:0.04:450",
+            "--mass",
+            "0.1:3:450",
+            "--measures",
+            "tyre_load,travel",
+            "--out",
+            out,
+        ])
+    };
+    for _ in 0..2 {
+        let out = args(csv.to_str().unwrap());
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    let piped = args("/dev/stdout");
+    assert!(piped.status.success());
+    let file = std::fs::read(&csv).unwrap();
+    assert!(file.len() > 16 << 20, "{} bytes", file.len());
+    // (stdout also carries the closing "wrote N designs" line)
+    assert!(piped.stdout.starts_with(&file));
+    let names: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(names, ["grid.csv"]);
+}
