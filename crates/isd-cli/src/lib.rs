@@ -936,8 +936,14 @@ impl SearchArgs {
                     }
                     .to_string()
                 };
+                let then = if value == 0.0 {
+                    "an element of value 0 does nothing (in series, its branch carries no force): \
+                     within these bounds the layout is better without it"
+                } else {
+                    "widening it may give a better design"
+                };
                 format!(
-                    "the optimum is at the {} bound of {flag} ({path} = {value} {}): widening it may give a better design",
+                    "the optimum is at the {} bound of {flag} ({path} = {value} {}): {then}",
                     end(upper),
                     kind.unit()
                 )

@@ -223,6 +223,26 @@ pub enum OptError {
     /// them was found within the box budget.
     #[error("no design meeting the constraints was found (best lower bound {0:.6e})")]
     NoFeasibleDesign(f64),
+    /// The exact rational functions and the numeric closed form disagree at
+    /// the design found (or the numeric one has no value there): near an
+    /// element value where the model changes — an element in series near,
+    /// not at, 0 — floating point resolves neither, and no bound is given.
+    #[error(
+        "the exact rational functions and the numeric closed form disagree at the design found ({measure}: \
+         {rational:.6e} against {numeric}): the bounds reach where double precision cannot resolve the model \
+         (an element in series near 0: modes decades apart); raise that element's lower bound, or start it at \
+         exactly 0 (the design without its branch)",
+        measure = .measure.name(),
+        numeric = .numeric.map_or("no value".to_string(), |x| format!("{x:.6e}"))
+    )]
+    Unresolved {
+        /// The measure.
+        measure: Measure,
+        /// Its value from the rational functions.
+        rational: f64,
+        /// Its value from the numeric closed form, if it has one.
+        numeric: Option<f64>,
+    },
     /// Robust to payload: every design found met the constraints at the
     /// masses tried but not throughout the payload, for as many rounds as
     /// the exchange may take.
@@ -299,7 +319,42 @@ impl Problem {
     /// Minimises the objective: a design, its value, and a verified lower
     /// bound of the objective over every design within the bounds that
     /// meets the constraints.
+    ///
+    /// An element in a series chain free from 0 splits the box: at 0 the
+    /// chain carries no force and the network is another one, where a
+    /// measure may jump (comfort under a tyre damper, as a spring–inerter
+    /// branch's resonance runs off to infinite frequency). The face where
+    /// it is 0 is solved as that network, the rest over its closure (the
+    /// rational functions are continuous to the face: their limit), and the
+    /// better design is taken with the lesser of the two bounds.
     pub fn solve(&self, options: &Options) -> Result<Optimum, OptError> {
+        self.split_faces(0, options.tolerance, &|p| p.solve_closure(options), |o| o)
+    }
+
+    /// Solves with `solve` the box split at the faces of the variables from
+    /// `from` on (see [`Problem::solve`]), `optimum` the optimum within a
+    /// result.
+    pub(crate) fn split_faces<T>(
+        &self,
+        from: usize,
+        tolerance: f64,
+        solve: &dyn Fn(&Problem) -> Result<T, OptError>,
+        optimum: fn(&mut T) -> &mut Optimum,
+    ) -> Result<T, OptError> {
+        let opens = |v: &Variable| v.min == 0.0 && v.max > 0.0 && self.base.in_series(v.leaf);
+        let Some(i) = (from..self.variables.len()).find(|&i| opens(&self.variables[i])) else {
+            return solve(self);
+        };
+        let closure = self.split_faces(i + 1, tolerance, solve, optimum);
+        let mut face = self.clone();
+        let v = face.variables.remove(i);
+        face.base.set_leaf(v.leaf, 0.0);
+        let face = face.split_faces(i, tolerance, solve, optimum);
+        better_of(closure, face, v.leaf, tolerance, optimum)
+    }
+
+    /// Minimises over the box's closure.
+    fn solve_closure(&self, options: &Options) -> Result<Optimum, OptError> {
         let (base, free) = self.split()?;
         let needed: Vec<Measure> = self
             .objective
@@ -359,7 +414,7 @@ impl Problem {
             .map_or_else(Vec::new, |(t, _)| local.multipliers(t));
         let search = Search::new(n, &p, &d, &g).with_multipliers(&p, &d, &g, &lambda);
         let outcome = search.run(options.tolerance, options.max_boxes, &mut best);
-        let Some((t, _)) = best.point else {
+        let Some((t, f)) = best.point else {
             return Err(if outcome.lower_bound == f64::INFINITY {
                 OptError::Infeasible
             } else {
@@ -368,13 +423,85 @@ impl Problem {
         };
         let design = self.design_at(&base, &free, &t);
         let rms = self.rms(&design);
+        let numeric =
+            |m: Measure| rms(m).map_err(|reason| OptError::Unbounded { measure: m, reason });
         let value = self
             .objective
             .value(&rms)
             .map_err(|reason| OptError::Unbounded {
                 measure: needed[0],
                 reason,
-            })?;
+            });
+        let constraint_values: Vec<f64> = self
+            .constraints
+            .iter()
+            .map(|c| rms(c.measure).unwrap_or(f64::INFINITY))
+            .collect();
+        // (A design on a face where an element in series is 0 is another
+        // network, the rational functions' limit there: `split_faces`
+        // drops it and solves the face apart.)
+        let on_face = free
+            .iter()
+            .zip(&t)
+            .any(|(f, &x)| f.min == 0.0 && x == 0.0 && self.base.in_series(f.leaf));
+        // The bound is of the rational functions, the values of the numeric
+        // closed form: the two must agree at the design, to their rounding
+        // (near an element value where the model changes — an element in
+        // series near, not at, 0 — floating point resolves neither).
+        let car = QuarterCar::new(&self.vehicle, &design.admittance());
+        let bound = |measures: &[Measure]| {
+            measures
+                .iter()
+                .map(|&m| {
+                    car.rms_with_error_bound(m, &self.road)
+                        .map_or(f64::INFINITY, |b| b.1)
+                })
+                .fold(0.0, f64::max)
+        };
+        let agree = |m: Measure, bound: f64, rational: f64, numeric: &Result<f64, OptError>| {
+            match numeric {
+                Ok(x) if (x - rational).abs() <= DISAGREE.max(10.0 * bound) * x.abs() => Ok(()),
+                x => Err(OptError::Unresolved {
+                    measure: m,
+                    rational,
+                    numeric: x.as_ref().ok().copied(),
+                }),
+            }
+        };
+        if !on_face {
+            let objective = self.objective.measures();
+            agree(
+                needed[0],
+                bound(&objective),
+                self.objective.of_squared(f * f_scale),
+                &value,
+            )?;
+            for ((c, r), &x) in self
+                .constraints
+                .iter()
+                .zip(&constraints)
+                .zip(&constraint_values)
+            {
+                let rational = (r.num.eval(&t) / r.den.eval(&t)).max(0.0).sqrt();
+                agree(
+                    c.measure,
+                    bound(&[c.measure]),
+                    rational,
+                    &numeric(c.measure),
+                )?;
+                // The rational functions' sign, not only their value, must
+                // hold: where their digits are lost the design may be taken
+                // for feasible.
+                if x > c.limit * (1.0 + DISAGREE) {
+                    return Err(OptError::Unresolved {
+                        measure: c.measure,
+                        rational: c.limit,
+                        numeric: Some(x),
+                    });
+                }
+            }
+        }
+        let value = value?;
         let lower_bound = self
             .objective
             .of_squared(outcome.lower_bound.max(0.0) * f_scale)
@@ -401,11 +528,7 @@ impl Problem {
             converged: outcome.converged,
             boxes: outcome.boxes,
             weakest,
-            constraint_values: self
-                .constraints
-                .iter()
-                .map(|c| rms(c.measure).unwrap_or(f64::INFINITY))
-                .collect(),
+            constraint_values,
             worst_case: None,
         })
     }
@@ -478,6 +601,10 @@ impl Problem {
             .iter()
             .map(|c| {
                 let Rational { num, den } = rational(c.measure)?;
+                // (the common monomial cancelled as the objective's is: a
+                // constraint would otherwise be 0 = 0 along the face)
+                let common = num.monomial_gcd(&den);
+                let (num, den) = (num.div_monomial(&common), den.div_monomial(&common));
                 let sign = MultiPoly::constant(if den.eval(&mid) < 0.0 { -1.0 } else { 1.0 });
                 Ok(Rational {
                     num: num * &sign,
@@ -524,6 +651,114 @@ impl Problem {
             worst_case: None,
         })
     }
+}
+
+/// Relative disagreement between the rational functions and the numeric
+/// closed form beyond which a design is unresolved ([`OptError::Unresolved`])
+/// where the numeric one's own error bound is smaller: the Wk-weighted
+/// comfort's agree to about 5e-8.
+const DISAGREE: f64 = 1e-6;
+
+/// What one part of a split box says: its lower bound (infinite where it
+/// is certified infeasible, or on a face where a measure is infinite) and
+/// its result, when it has a design; its box count and whether its bound
+/// is certified.
+struct Part<T> {
+    lower_bound: Option<f64>,
+    result: Option<T>,
+    boxes: usize,
+    certified: bool,
+}
+
+impl<T> Part<T> {
+    fn of(
+        result: Result<T, OptError>,
+        face: bool,
+        optimum: fn(&mut T) -> &mut Optimum,
+    ) -> Result<Self, OptError> {
+        let none = |lower_bound: f64| Part {
+            lower_bound: Some(lower_bound),
+            result: None,
+            boxes: 0,
+            certified: true,
+        };
+        match result {
+            Ok(mut r) => {
+                let o = optimum(&mut r);
+                Ok(Part {
+                    lower_bound: o.lower_bound,
+                    boxes: o.boxes,
+                    certified: o.certified,
+                    result: Some(r),
+                })
+            }
+            Err(OptError::Infeasible) => Ok(none(f64::INFINITY)),
+            Err(OptError::NoFeasibleDesign(lower_bound)) => Ok(none(lower_bound)),
+            Err(OptError::Unbounded { reason, .. }) if face && reason.is_infinite() => {
+                Ok(none(f64::INFINITY))
+            }
+            Err(e) => Err(e),
+        }
+    }
+}
+
+/// The better of a box's closure and its face where leaf `leaf` is 0. A
+/// design of the closure on that face is a limit, not that face's design
+/// (its network is the face's own, solved apart), so it is not taken.
+fn better_of<T>(
+    closure: Result<T, OptError>,
+    face: Result<T, OptError>,
+    leaf: usize,
+    tolerance: f64,
+    optimum: fn(&mut T) -> &mut Optimum,
+) -> Result<T, OptError> {
+    let mut closure = Part::of(closure, false, optimum)?;
+    let face = Part::of(face, true, optimum)?;
+    let on_face = |r: &mut T| {
+        let e = optimum(r).design.elements();
+        e.get(leaf).is_some_and(|e| e.1 == 0.0)
+    };
+    if let Some(r) = closure.result.as_mut() {
+        if on_face(r) {
+            closure.result = None;
+        }
+    }
+    let lower_bound = closure
+        .lower_bound
+        .zip(face.lower_bound)
+        .map(|(a, b)| a.min(b));
+    let (boxes, certified) = (
+        closure.boxes + face.boxes,
+        closure.certified && face.certified,
+    );
+    let mut best: Option<T> = None;
+    for mut r in [closure.result, face.result].into_iter().flatten() {
+        let better = match best.as_mut() {
+            None => true,
+            Some(b) => optimum(&mut r).value < optimum(b).value,
+        };
+        if better {
+            best = Some(r);
+        }
+    }
+    let Some(mut r) = best else {
+        return Err(match lower_bound {
+            Some(b) if b == f64::INFINITY => OptError::Infeasible,
+            b => OptError::NoFeasibleDesign(b.unwrap_or(f64::NEG_INFINITY)),
+        });
+    };
+    let o = optimum(&mut r);
+    o.lower_bound = lower_bound;
+    o.gap = lower_bound.map(|b| {
+        if o.value != 0.0 {
+            (o.value - b) / o.value.abs()
+        } else {
+            0.0
+        }
+    });
+    o.converged = o.gap.is_some_and(|g| g <= tolerance);
+    (o.boxes, o.certified) = (boxes, certified);
+    Ok(r)
 }
 
 /// Scales `p/d` and the constraints `g ≥ 0`: `d` to unit

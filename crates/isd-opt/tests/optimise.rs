@@ -526,6 +526,93 @@ fn network_elements_against_a_grid() {
     assert!((rms_of(&SMITH_WANG, &opt.design, Measure::Comfort) / opt.value - 1.0).abs() < 1e-12);
 }
 
+/// An element of a series branch free from 0, where the branch opens and
+/// the model's order drops (the inerter of a spring–inerter branch: both
+/// determinants of the H2 rational vanish there, to the third power) or
+/// does not (the spring): the certified optimum against a grid of the
+/// numeric closed form that includes 0, for comfort, ISO 2631-1 comfort and
+/// tyre load, without and with a tyre damper (with one, comfort jumps at
+/// 0: the branch's resonance keeps what white road velocity gives it as it
+/// runs off to infinity, and the best design is the one without the
+/// branch, below every design with it). At the bound the design is the one
+/// without the branch.
+#[test]
+fn series_elements_free_from_zero_against_a_grid() {
+    for tyre_damping in [0.0, 1500.0] {
+        series_elements_from_zero(Vehicle {
+            sprung_mass: 400.0,
+            unsprung_mass: 45.0,
+            tyre_stiffness: 250e3,
+            tyre_damping,
+        });
+    }
+}
+
+fn series_elements_from_zero(car: Vehicle) {
+    let base = Network::Parallel(vec![
+        Network::Spring(40e3),
+        Network::Damper(2500.0),
+        Network::Series(vec![Network::Spring(30e3), Network::Inerter(40.0)]),
+    ]);
+    for (leaf, max, measure) in [
+        (3, 300.0, Measure::Comfort),
+        (3, 300.0, Measure::ComfortIso2631),
+        (3, 300.0, Measure::TyreLoad),
+        (2, 1e5, Measure::Comfort),
+    ] {
+        let p = Problem {
+            vehicle: car,
+            base: base.clone(),
+            road: Road::SMITH_WANG,
+            variables: vec![
+                Variable {
+                    leaf: 1,
+                    min: 500.0,
+                    max: 5000.0,
+                },
+                Variable {
+                    leaf,
+                    min: 0.0,
+                    max,
+                },
+            ],
+            objective: Objective::Measure(measure),
+            constraints: vec![],
+        };
+        let opt = p.solve(&Options::default()).unwrap();
+        let at = |c: f64, x: f64| {
+            let mut n = base.clone();
+            n.set_leaf(1, c);
+            n.set_leaf(leaf, x);
+            rms_of(&car, &n, measure)
+        };
+        let best = (0..=40)
+            .map(|i| scan_min(500.0, 5000.0, |c| at(c, max * i as f64 / 40.0)).1)
+            .fold(f64::INFINITY, f64::min);
+        let lb = opt.lower_bound.unwrap();
+        assert!(
+            opt.certified && lb <= best,
+            "{measure:?}: {opt:?} vs {best}"
+        );
+        assert!(
+            opt.value <= best * (1.0 + 1e-9),
+            "{measure:?}: {opt:?} vs {best}"
+        );
+        let numeric = rms_of(&car, &opt.design, measure);
+        assert!(
+            (numeric / opt.value - 1.0).abs() < 1e-9,
+            "{measure:?}: {numeric} vs {opt:?}"
+        );
+    }
+    // The branch without force at 0: exactly the design without it.
+    let mut open = base.clone();
+    open.set_leaf(3, 0.0);
+    let without = Network::Parallel(vec![Network::Spring(40e3), Network::Damper(2500.0)]);
+    for m in [Measure::Comfort, Measure::TyreLoad, Measure::Travel] {
+        assert_eq!(rms_of(&car, &open, m), rms_of(&car, &without, m), "{m:?}");
+    }
+}
+
 #[test]
 fn a_network_study_compares_with_its_passive_limit() {
     let study = Study {

@@ -249,3 +249,79 @@ fn constraints_hold_over_the_whole_payload() {
         );
     }
 }
+
+/// A spring–inerter branch in series, its inerter free from 0, under a tyre
+/// damper: comfort jumps where the inerter is 0 (the branch's resonance
+/// keeps what white road velocity gives it as it runs off to infinity), so
+/// the robust optimum is the design without the branch — against a
+/// brute-force min–max over a grid of dampers and inertances, 0 included.
+#[test]
+fn a_series_inerter_from_zero_under_a_tyre_damper() {
+    let car = Vehicle {
+        sprung_mass: 50.0,
+        unsprung_mass: 10.0,
+        tyre_stiffness: 5e4,
+        tyre_damping: 4000.0,
+    };
+    let network = |c: f64, b: f64| {
+        Network::Parallel(vec![
+            Network::Spring(5000.0),
+            Network::Damper(c),
+            Network::Series(vec![Network::Spring(1000.0), Network::Inerter(b)]),
+        ])
+    };
+    let p = Problem {
+        vehicle: car,
+        base: network(200.0, 1.0),
+        road: Road::SMITH_WANG,
+        variables: vec![
+            Variable {
+                leaf: 1,
+                min: 100.0,
+                max: 3000.0,
+            },
+            Variable {
+                leaf: 3,
+                min: 0.0,
+                max: 10.0,
+            },
+        ],
+        objective: Objective::Measure(Measure::Comfort),
+        constraints: vec![],
+    };
+    let payload = Payload {
+        sprung: Some(Interval {
+            min: 40.0,
+            max: 60.0,
+        }),
+        unsprung: None,
+    };
+    let r = p
+        .solve_robust(&payload, &Options::default())
+        .unwrap()
+        .optimum;
+    let worst = |d: &Network| {
+        (0..21)
+            .map(|i| {
+                let v = Vehicle {
+                    sprung_mass: 40.0 + i as f64,
+                    ..car
+                };
+                QuarterCar::new(&v, &d.admittance())
+                    .rms(Measure::Comfort, &Road::SMITH_WANG)
+                    .unwrap_or(f64::INFINITY)
+            })
+            .fold(f64::NEG_INFINITY, f64::max)
+    };
+    let best = (0..=29)
+        .flat_map(|i| (0..=20).map(move |j| (100.0 + 100.0 * i as f64, 0.5 * j as f64)))
+        .map(|(c, b)| worst(&network(c, b)))
+        .fold(f64::INFINITY, f64::min);
+    let lb = r.lower_bound.unwrap();
+    assert!(
+        lb <= best && r.value <= best * (1.0 + 1e-6),
+        "{r:?} vs {best}"
+    );
+    assert_eq!(r.design.elements()[3].1, 0.0, "{r:?}");
+    assert!((worst(&r.design) / r.value - 1.0).abs() < 1e-9);
+}

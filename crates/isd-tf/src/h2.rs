@@ -684,11 +684,126 @@ pub fn h2_squared_rational(tf: &Tf<MultiPoly>) -> Result<Rational, Unbounded> {
     h2_matrix(&den_s, |i, j, v| mt[j][i] = v);
     let minors = leading_minors(&mt, n - 1);
     let rhs: Vec<MultiPoly> = (0..n).map(|i| h2_rhs(&num_s, i)).collect();
+    let (mut num, mut den) = (
+        with_last_row(&minors, &rhs),
+        with_last_row(&minors, &mt[n - 1]) * &den_s[n],
+    );
+    // Where a variable at 0 drops a root of the denominator (its leading or
+    // its constant coefficient has a factor of it: an inerter, or the
+    // spring, of a spring–inerter branch in series free from 0), both
+    // determinants have a power of it as a factor in exact arithmetic,
+    // which rounding hides from the optimiser's cancellation: the lowest
+    // powers come out as sums that should cancel and leave rounding. The
+    // same expansions in magnitudes bound that rounding, and a lowest power
+    // whose every term (in both) is below it is completed to zero, until a
+    // power with a term above it is left. (Only there: elsewhere the second
+    // expansion would double the time and memory of the largest.)
+    let vanishing: Vec<usize> = {
+        let factor = |c: &MultiPoly| c.monomial_gcd(c);
+        let (low, high) = (factor(&den_s[0]), factor(&den_s[n]));
+        (0..low.len().max(high.len()))
+            .filter(|&i| low.get(i).is_some_and(|&e| e > 0) || high.get(i).is_some_and(|&e| e > 0))
+            .collect()
+    };
+    if !vanishing.is_empty() {
+        let magnitudes = |row: &[MultiPoly]| -> Vec<Magnitude> {
+            row.iter().map(|c| Magnitude(c.abs())).collect()
+        };
+        let mt_abs: Vec<Vec<Magnitude>> = mt.iter().map(|r| magnitudes(r)).collect();
+        let minors_abs = leading_minors(&mt_abs, n - 1);
+        let num_abs = magnitudes(&num_s);
+        let rhs_abs: Vec<Magnitude> = (0..n).map(|i| h2_rhs(&num_abs, i)).collect();
+        let num_sums = with_last_row(&minors_abs, &rhs_abs).0;
+        let den_sums = with_last_row(&minors_abs, &mt_abs[n - 1]).0 * &den_s[n].abs();
+        for i in vanishing {
+            while let Some(k) = num.order_in(i).into_iter().chain(den.order_in(i)).min() {
+                let rest =
+                    |p: &MultiPoly| p.terms().any(|(m, _)| m.get(i).copied().unwrap_or(0) > k);
+                let noise = num.is_rounding_at(i, k, &num_sums, ROUNDING)
+                    && den.is_rounding_at(i, k, &den_sums, ROUNDING);
+                if !(noise && rest(&num) && rest(&den)) {
+                    break;
+                }
+                num = num.without_order(i, k);
+                den = den.without_order(i, k);
+            }
+        }
+    }
     let factor = w0 * (c_n / c_d) * (c_n / c_d);
     Ok(Rational {
-        num: with_last_row(&minors, &rhs) * &MultiPoly::constant(factor),
-        den: with_last_row(&minors, &mt[n - 1]) * &den_s[n],
+        num: num * &MultiPoly::constant(factor),
+        den,
     })
+}
+
+/// Relative size below which a coefficient of an H2 determinant is
+/// rounding: 2⁻⁴⁰ of the sum of magnitudes it comes from, 4 096 machine
+/// epsilons — the expansions are at most 16 rows deep, each a sum
+/// of products, so their rounding is far smaller (it is near one unit
+/// where seen), while a whole power of real coefficients that small would
+/// carry no correct digit.
+const ROUNDING: f64 = 1.0 / (1u64 << 40) as f64;
+
+/// A polynomial of magnitudes: subtraction adds, so that an expansion run
+/// in it gives, per coefficient, the sum of the magnitudes of the terms
+/// the signed expansion adds and subtracts.
+#[derive(Clone, PartialEq)]
+struct Magnitude(MultiPoly);
+
+impl Ring for Magnitude {
+    fn zero() -> Self {
+        Magnitude(MultiPoly::zero())
+    }
+    fn constant(value: f64) -> Self {
+        Magnitude(MultiPoly::constant(value.abs()))
+    }
+    fn is_zero(&self) -> bool {
+        self.0.is_zero()
+    }
+}
+
+impl std::ops::Add for Magnitude {
+    type Output = Magnitude;
+    fn add(self, rhs: Magnitude) -> Magnitude {
+        Magnitude(self.0 + &rhs.0)
+    }
+}
+
+impl<'a> std::ops::Add<&'a Magnitude> for Magnitude {
+    type Output = Magnitude;
+    fn add(self, rhs: &'a Magnitude) -> Magnitude {
+        Magnitude(self.0 + &rhs.0)
+    }
+}
+
+impl std::ops::Sub for Magnitude {
+    type Output = Magnitude;
+    // a magnitude bound: what is subtracted adds to it
+    #[allow(clippy::suspicious_arithmetic_impl)]
+    fn sub(self, rhs: Magnitude) -> Magnitude {
+        Magnitude(self.0 + &rhs.0)
+    }
+}
+
+impl std::ops::Neg for Magnitude {
+    type Output = Magnitude;
+    fn neg(self) -> Magnitude {
+        self
+    }
+}
+
+impl std::ops::Mul for Magnitude {
+    type Output = Magnitude;
+    fn mul(self, rhs: Magnitude) -> Magnitude {
+        Magnitude(self.0 * &rhs.0)
+    }
+}
+
+impl<'a> std::ops::Mul<&'a Magnitude> for Magnitude {
+    type Output = Magnitude;
+    fn mul(self, rhs: &'a Magnitude) -> Magnitude {
+        Magnitude(self.0 * &rhs.0)
+    }
 }
 
 /// Random road whose vertical velocity is white noise (Smith & Wang 2004):

@@ -151,6 +151,50 @@ impl MultiPoly {
         }))
     }
 
+    /// Every coefficient replaced by its magnitude.
+    pub fn abs(&self) -> MultiPoly {
+        Self {
+            terms: self
+                .terms
+                .iter()
+                .map(|(m, c)| (m.clone(), c.abs()))
+                .collect(),
+        }
+    }
+
+    /// The least power of variable `index` among the terms (`None` for the
+    /// zero polynomial).
+    pub fn order_in(&self, index: usize) -> Option<u8> {
+        self.terms
+            .keys()
+            .map(|m| m.get(index).copied().unwrap_or(0))
+            .min()
+    }
+
+    /// `true` when every term with power `order` of variable `index` has a
+    /// coefficient no larger than `relative` times the same term of `sums`
+    /// (the magnitudes it was computed from, [`MultiPoly::abs`] of the
+    /// inputs carried through the same expansion): below their own
+    /// rounding, those terms are indistinguishable from zero.
+    pub fn is_rounding_at(&self, index: usize, order: u8, sums: &MultiPoly, relative: f64) -> bool {
+        self.terms
+            .iter()
+            .filter(|(m, _)| m.get(index).copied().unwrap_or(0) == order)
+            .all(|(m, c)| c.abs() <= relative * sums.terms.get(m).copied().unwrap_or(0.0))
+    }
+
+    /// `self` without its terms of power `order` in variable `index`.
+    pub fn without_order(&self, index: usize, order: u8) -> MultiPoly {
+        Self {
+            terms: self
+                .terms
+                .iter()
+                .filter(|(m, _)| m.get(index).copied().unwrap_or(0) != order)
+                .map(|(m, &c)| (m.clone(), c))
+                .collect(),
+        }
+    }
+
     /// Value at `x`.
     pub fn eval(&self, x: &[f64]) -> f64 {
         self.terms

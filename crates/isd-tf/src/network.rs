@@ -307,6 +307,25 @@ impl Network {
         }
     }
 
+    /// `true` when leaf `index` (depth-first) lies in a series chain, which
+    /// it leaves without force at the value 0: the network then changes
+    /// (a spring–inerter branch loses its resonance, at a frequency that
+    /// tends to 0 or infinity as the element does), so that a measure's
+    /// value at 0 may differ from its limit there.
+    pub fn in_series(&self, index: usize) -> bool {
+        fn go(n: &Network, index: usize, next: &mut usize, series: bool) -> Option<bool> {
+            match n {
+                Network::Spring(_) | Network::Damper(_) | Network::Inerter(_) => {
+                    *next += 1;
+                    (*next - 1 == index).then_some(series)
+                }
+                Network::Parallel(b) => b.iter().find_map(|c| go(c, index, next, series)),
+                Network::Series(b) => b.iter().find_map(|c| go(c, index, next, true)),
+            }
+        }
+        go(self, index, &mut 0, false).unwrap_or(false)
+    }
+
     /// Sets leaf `index`'s (depth-first) value; `false` when there is no such leaf.
     pub fn set_leaf(&mut self, index: usize, value: f64) -> bool {
         fn go(n: &mut Network, index: usize, value: f64, next: &mut usize) -> bool {
@@ -398,19 +417,28 @@ impl Network {
             Network::Inerter(b) => leaf(*b, |v| vec![R::zero(), v], vec![one]),
             Network::Parallel(branches) | Network::Series(branches) => {
                 let series = matches!(self, Network::Series(_));
+                let open = || Admittance {
+                    num: Poly::zero(),
+                    den: Poly::new([R::constant(1.0)]),
+                };
+                let ys: Vec<Admittance<R>> = branches
+                    .iter()
+                    .map(|b| b.admittance_from(value, next))
+                    .collect();
+                // An element of value 0 (exactly) in series passes no force:
+                // the chain is open, Y = 0, rather than 1/(… + 1/0).
+                if series && ys.iter().any(|y| y.num.is_zero()) {
+                    return open();
+                }
                 let mut total: Option<Admittance<R>> = None;
-                for b in branches {
-                    let y = b.admittance_from(value, next);
+                for y in ys {
                     let y = if series { y.inverse() } else { y };
                     total = Some(match total {
                         None => y,
                         Some(acc) => Admittance::sum(&acc, &y),
                     });
                 }
-                let total = total.unwrap_or(Admittance {
-                    num: Poly::zero(),
-                    den: Poly::new([one]),
-                });
+                let total = total.unwrap_or_else(open);
                 if series { total.inverse() } else { total }
             }
         }

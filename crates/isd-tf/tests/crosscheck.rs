@@ -1108,6 +1108,55 @@ proptest! {
 }
 
 proptest! {
+    #![proptest_config(ProptestConfig::with_cases(100))]
+
+    /// A spring–inerter branch in series beside the spring and damper, its
+    /// inerter or its spring a variable from 0, where the branch carries no
+    /// force and the denominator loses a root: numerator and denominator of
+    /// every bounded measure share a power of the variable, which is found
+    /// and cancelled, and the cancelled ratio at 0 is the design without the
+    /// branch, at 1 the numeric closed form.
+    #[test]
+    fn a_series_element_from_zero_cancels_exactly(
+        (v, d) in physical(), k2 in 1e3..3e5f64, b in 1.0..500.0f64, spring_free: bool,
+    ) {
+        let net = Network::Parallel(vec![
+            Network::Spring(d.spring),
+            Network::Damper(d.damper),
+            Network::Series(vec![Network::Spring(k2), Network::Inerter(b)]),
+        ]);
+        let (leaf, top) = if spring_free { (2, k2) } else { (3, b) };
+        let sym = QuarterCar::with_ring(&v, &net.symbolic_admittance(&[(leaf, 0.0, top)]));
+        let without = QuarterCar::new(&v, &Network::Parallel(vec![Network::Spring(d.spring), Network::Damper(d.damper)]).admittance());
+        let car = QuarterCar::new(&v, &net.admittance());
+        for m in Measure::EVERY {
+            let (Ok(r), Ok((limit, bound))) = (sym.squared_rms_rational(m, &Road::SMITH_WANG), without.rms_with_error_bound(m, &Road::SMITH_WANG)) else { continue };
+            if bound > ILL_CONDITIONED {
+                continue;
+            }
+            let common = r.num.monomial_gcd(&r.den);
+            prop_assert!(common.first().is_some_and(|&e| e >= 1), "{m:?}: no common factor ({common:?})");
+            let (num, den) = (r.num.div_monomial(&common), r.den.div_monomial(&common));
+            let at = |u: f64| (num.eval(&[u]) / den.eval(&[u])).sqrt();
+            // Without a tyre damper the road reaches the wheel through the
+            // tyre spring only, its force spectrum falling as 1/ω², and the
+            // branch's resonance (at √(k₂/b), off to 0 or infinity) takes
+            // nothing with it: the limit is the design without the branch.
+            // Under a tyre damper the force c_t·ż_r is white, and comfort
+            // keeps what the resonance takes: the limit is not that value.
+            if v.tyre_damping == 0.0 {
+                prop_assert!((at(0.0) / limit - 1.0).abs() < 1e-7, "{m:?} at 0: {} vs {limit}", at(0.0));
+            }
+            if let Ok((exact, bound)) = car.rms_with_error_bound(m, &Road::SMITH_WANG) {
+                if bound <= ILL_CONDITIONED {
+                    prop_assert!((at(1.0) / exact - 1.0).abs() < 1e-7, "{m:?} at 1: {} vs {exact}", at(1.0));
+                }
+            }
+        }
+    }
+}
+
+proptest! {
     #![proptest_config(ProptestConfig::with_cases(200))]
 
     /// Leaf access (`elements`, `set_leaf`, `leaf_paths`) agrees with the

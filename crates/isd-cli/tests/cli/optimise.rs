@@ -417,6 +417,108 @@ fn an_optimum_on_a_bound_names_the_flag_to_widen() {
     assert_eq!(screw(&["--pitch", "0.01:0.04", "--mass", "0.2:3"]), "[]");
 }
 
+/// An element in series free from exactly 0 (the example car's spring–
+/// inerter branch): the optimum is the design without the branch, said so,
+/// its value that design's own (`isd norms`); a lower bound near but not at
+/// 0, where double precision cannot resolve the model under a tyre damper,
+/// is refused with exit 2 rather than answered with a design that breaks
+/// its constraint.
+#[test]
+fn an_element_in_series_from_zero() {
+    let car = spec("example-car.json");
+    let inerter = |bounds: &str, extra: &[&str]| {
+        let b = format!("parallel[2].series[1].inerter={bounds}");
+        let mut a = vec![
+            "optimise",
+            car.as_str(),
+            "--design",
+            "inerter-series-spring",
+            "--element",
+            "parallel[1].damper=500:5000",
+            "--element",
+            b.as_str(),
+        ];
+        a.extend_from_slice(extra);
+        isd(&a)
+    };
+    let out = inerter("0:300", &["--json"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(
+        doc["design"]["elements"]["parallel[2].series[1].inerter"],
+        0.0
+    );
+    assert!(
+        doc["warnings"]
+            .to_string()
+            .contains("within these bounds the layout is better without it"),
+        "{doc}"
+    );
+    // the value is that of the spring and damper alone, at the damper found
+    let damper = doc["design"]["elements"]["parallel[1].damper"]
+        .as_f64()
+        .unwrap();
+    let alone = format!(
+        r#"{{"name": "alone", "vehicle": {{"sprung_mass": 400.0, "unsprung_mass": 45.0, "tyre_stiffness": 250000.0}},
+        "designs": [{{"name": "d", "spring": 40000.0, "damper": {damper}}}], "road": {{"class": "C", "speed": 20.0}}}}"#
+    );
+    let (norms, _) = with_spec("norms", &alone);
+    let norms: Value = serde_json::from_slice(&norms.stdout).unwrap();
+    assert_eq!(doc["value"], norms["designs"][0]["comfort"]);
+    assert!(doc["gap"].as_f64().unwrap() <= 1e-6);
+
+    let damped = r#"{"name": "damped", "vehicle": {"sprung_mass": 50.0, "unsprung_mass": 10.0, "tyre_stiffness": 50000.0, "tyre_damping": 4396.0},
+        "designs": [{"name": "d", "network": {"parallel": [{"spring": 5000.0}, {"damper": 200.0}, {"series": [{"spring": 1000.0}, {"inerter": 1.0}]}]}}],
+        "road": {"class": "C", "speed": 20.0}}"#;
+    let (_, file) = with_spec("norms", damped);
+    let near = isd(&[
+        "optimise",
+        &file,
+        "--design",
+        "d",
+        "--element",
+        "parallel[1].damper=100:3000",
+        "--element",
+        "parallel[2].series[1].inerter=0.000001:10",
+        "--constraint",
+        "tyre_load<=64.5",
+    ]);
+    let err = String::from_utf8_lossy(&near.stderr);
+    assert_eq!(near.status.code(), Some(2), "{err}");
+    assert!(err.contains("start it at exactly 0"), "{err}");
+    let at = isd(&[
+        "optimise",
+        &file,
+        "--design",
+        "d",
+        "--json",
+        "--element",
+        "parallel[1].damper=100:3000",
+        "--element",
+        "parallel[2].series[1].inerter=0:10",
+        "--constraint",
+        "tyre_load<=64.5",
+    ]);
+    assert!(
+        at.status.success(),
+        "{}",
+        String::from_utf8_lossy(&at.stderr)
+    );
+    let doc: Value = serde_json::from_slice(&at.stdout).unwrap();
+    assert!(
+        doc["constraints"][0]["value"].as_f64().unwrap() <= 64.5,
+        "{doc}"
+    );
+    assert_eq!(
+        doc["design"]["elements"]["parallel[2].series[1].inerter"],
+        0.0
+    );
+}
+
 /// No design meets the constraints: exit status 2 and the reason on
 /// stderr, and with --json still a document that says so.
 #[test]

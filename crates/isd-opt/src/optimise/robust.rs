@@ -167,6 +167,21 @@ impl Problem {
         options: &Options,
     ) -> Result<RobustOptimum, OptError> {
         payload.check()?;
+        // An element in series free from 0: its face apart, as in `solve`.
+        self.split_faces(
+            0,
+            options.tolerance,
+            &|p| p.solve_robust_closure(payload, options),
+            |r| &mut r.optimum,
+        )
+    }
+
+    /// [`Problem::solve_robust`] over the box's closure.
+    fn solve_robust_closure(
+        &self,
+        payload: &Payload,
+        options: &Options,
+    ) -> Result<RobustOptimum, OptError> {
         let (base, free) = self.split()?;
         if free.is_empty() {
             return self.fixed_worst_case(&base, payload, options);
