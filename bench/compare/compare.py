@@ -473,6 +473,10 @@ CRITERION = [
      None, "compiled in b; the Wk-weighted comfort's rational (degree 11–13 in b) about as long as the three others; seven shortest round-trip numbers (zmij)"),
     ("bode/1e6_points_3_designs_6_outputs_csv_in_memory", 18_000_000, "`bode` CSV, per frequency and output (six outputs, continuous phase), formatted in memory (both cores)",
      None, "evaluation, log10 and atan2 (glibc), the phase's turn from its roots, two shortest round-trip numbers (zmij)"),
+    ("floor/1e6_numbers_shortest_round_trip", 1_000_000, "the floor under a CSV number: one shortest round-trip f64 appended (zmij), per number",
+     None, "Schubfach/xjb digit generation, and taking the digits out of its buffer"),
+    ("floor/1e6_gains_log10_and_atan2", 1_000_000, "the floor under a bode point: `10·log10|H|²` and `atan2` of one gain (glibc), per gain",
+     None, "which fix each digit of the output, so they stay"),
     ("report/paper_2022_in_memory", 1, "the seed paper's design-review report, in memory", None, "22 figures, 20 claims × 6 readings, the optimum"),
 ]
 
