@@ -189,8 +189,14 @@ pub enum OptError {
     /// Bad variable bounds.
     #[error("{0}")]
     Variables(String),
-    /// A measure is infinite throughout (or at the centre of) the box.
-    #[error("{measure} is unbounded for these bounds: {reason}{hint}", measure = .measure.name(), hint = hint(*.measure, *.reason))]
+    /// A measure is infinite (or cannot be computed in double precision)
+    /// throughout, or at the centre of, the box.
+    #[error(
+        "{measure} {is} for these bounds: {reason}{hint}",
+        measure = .measure.name(),
+        is = if .reason.is_infinite() { "is unbounded" } else { "cannot be computed" },
+        hint = hint(*.measure, *.reason)
+    )]
     Unbounded {
         /// The measure.
         measure: Measure,

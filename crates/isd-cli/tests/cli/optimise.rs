@@ -475,34 +475,30 @@ fn an_element_in_series_from_zero() {
         "designs": [{"name": "d", "network": {"parallel": [{"spring": 5000.0}, {"damper": 200.0}, {"series": [{"spring": 1000.0}, {"inerter": 1.0}]}]}}],
         "road": {"class": "C", "speed": 20.0}}"#;
     let (_, file) = with_spec("norms", damped);
-    let near = isd(&[
-        "optimise",
-        &file,
-        "--design",
-        "d",
-        "--element",
-        "parallel[1].damper=100:3000",
-        "--element",
-        "parallel[2].series[1].inerter=0.000001:10",
-        "--constraint",
-        "tyre_load<=64.5",
-    ]);
+    let constrained = |inerter: &str, json: bool| {
+        let b = format!("parallel[2].series[1].inerter={inerter}");
+        let mut a = vec![
+            "optimise",
+            file.as_str(),
+            "--design",
+            "d",
+            "--element",
+            "parallel[1].damper=100:3000",
+            "--element",
+            b.as_str(),
+            "--constraint",
+            "tyre_load<=64.5",
+        ];
+        if json {
+            a.push("--json");
+        }
+        isd(&a)
+    };
+    let near = constrained("0.000001:10", false);
     let err = String::from_utf8_lossy(&near.stderr);
     assert_eq!(near.status.code(), Some(2), "{err}");
     assert!(err.contains("start it at exactly 0"), "{err}");
-    let at = isd(&[
-        "optimise",
-        &file,
-        "--design",
-        "d",
-        "--json",
-        "--element",
-        "parallel[1].damper=100:3000",
-        "--element",
-        "parallel[2].series[1].inerter=0:10",
-        "--constraint",
-        "tyre_load<=64.5",
-    ]);
+    let at = constrained("0:10", true);
     assert!(
         at.status.success(),
         "{}",
