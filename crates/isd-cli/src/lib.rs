@@ -198,6 +198,13 @@ struct OptimiseArgs {
     /// comfort, tyre_load, travel or comfort_iso2631; or weighted, e.g. comfort:1,tyre_load:0.5 (Σ w·(J/J_passive)²).
     #[arg(long, default_value_t = ObjectiveTerms(vec![(isd_tf::Measure::Comfort, 1.0)]), value_parser = parse_objective)]
     objective: ObjectiveTerms,
+    #[command(flatten)]
+    payload: PayloadArgs,
+}
+
+/// `--sprung-mass`, `--unsprung-mass`: a payload to be robust to.
+#[derive(Args)]
+struct PayloadArgs {
     /// Robust to payload: sprung mass MIN:MAX (kg). The worst case of the objective over the masses is
     /// minimised, the constraints held throughout them, both bounds certified.
     #[arg(long, value_name = "MIN:MAX")]
@@ -205,6 +212,24 @@ struct OptimiseArgs {
     /// Robust to payload: unsprung mass MIN:MAX (kg), alone or with --sprung-mass.
     #[arg(long, value_name = "MIN:MAX")]
     unsprung_mass: Option<isd_opt::Interval>,
+}
+
+impl PayloadArgs {
+    /// The payload, checked (`command` names the command in messages);
+    /// `None` without either flag.
+    fn payload(&self, command: &str) -> Result<Option<isd_opt::Payload>, Failure> {
+        if self.sprung_mass.is_none() && self.unsprung_mass.is_none() {
+            return Ok(None);
+        }
+        let payload = isd_opt::Payload {
+            sprung: self.sprung_mass,
+            unsprung: self.unsprung_mass,
+        };
+        payload
+            .check()
+            .map_err(|e| usage(format!("{command}: {e}")))?;
+        Ok(Some(payload))
+    }
 }
 
 /// `--objective`: measures and their weights.
@@ -241,6 +266,8 @@ struct ParetoArgs {
     /// Print CSV: a row per point (both measures, the bound, the design).
     #[arg(long, conflicts_with = "json")]
     csv: bool,
+    #[command(flatten)]
+    payload: PayloadArgs,
 }
 
 fn parse_objective(s: &str) -> Result<ObjectiveTerms, String> {
@@ -596,16 +623,7 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
         Command::Optimise(a) => {
             let save = a.search.save_target()?;
             let mut study = a.search.study(a.objective.0.clone())?;
-            if a.sprung_mass.is_some() || a.unsprung_mass.is_some() {
-                let payload = isd_opt::Payload {
-                    sprung: a.sprung_mass,
-                    unsprung: a.unsprung_mass,
-                };
-                payload
-                    .check()
-                    .map_err(|e| usage(format!("optimise: {e}")))?;
-                study.payload = Some(payload);
-            }
+            study.payload = a.payload.payload("optimise")?;
             let result = match study.run() {
                 Err(
                     e @ (isd_opt::OptError::Infeasible
@@ -662,21 +680,27 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
                 )));
             }
             let save = a.search.save_target()?;
-            let study = a.search.study(vec![(first, 1.0)])?;
+            let mut study = a.search.study(vec![(first, 1.0)])?;
+            study.payload = a.payload.payload("pareto")?;
             let front = match study.pareto(first, second, a.points) {
                 Err(
                     e @ (isd_opt::OptError::Infeasible
                     | isd_opt::OptError::NoFeasibleDesign(_)
                     | isd_opt::OptError::NotRobust(_)),
                 ) if a.search.json => {
-                    let doc = isd_report::pareto_infeasible(first, second, e.to_string());
+                    let doc = isd_report::pareto_infeasible(
+                        first,
+                        second,
+                        e.to_string(),
+                        study.payload.as_ref(),
+                    );
                     out.write_all(json(&doc).as_bytes())
                         .map_err(stdout_failure)?;
                     return Err(usage(format!("pareto: {e}")));
                 }
                 r => r.map_err(|e| usage(format!("pareto: {e}")))?,
             };
-            let doc = isd_report::pareto(first, second, &front, a.points);
+            let doc = isd_report::pareto(first, second, &front, a.points, study.payload.as_ref());
             let saved = match &save {
                 Some(target) => {
                     let designs = front

@@ -246,7 +246,10 @@ impl Search {
         if let Some(bound) = self.bound(&lo, &hi, &mut w) {
             heap.push(Leaf { lo, hi, bound });
         }
-        let close = |best: f64, bound: f64| best - bound <= tolerance * best.abs();
+        // (Without an incumbent nothing is close: ∞ − b ≤ tol·∞ would stop
+        // the search before any feasible design is offered.)
+        let close =
+            |best: f64, bound: f64| best.is_finite() && best - bound <= tolerance * best.abs();
         loop {
             let best = incumbent.value();
             // Boxes no better than the incumbent need no more work.

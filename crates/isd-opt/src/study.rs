@@ -628,6 +628,9 @@ impl Study {
     /// first measure subject to the second at most a level, the levels
     /// evenly spaced between the second's certified minimum and its value at
     /// the first's optimum (the ε-constraint method, every point certified).
+    /// With a payload every point is robust: its first measure's worst case
+    /// over the masses minimised, its second's held below the level
+    /// throughout them, and both reported as certified worst cases.
     pub fn pareto(
         &self,
         first: Measure,
@@ -645,8 +648,7 @@ impl Study {
             let found: Vec<_> = boxes
                 .par_iter()
                 .map(|&(b, pitch)| {
-                    self.problem(&Objective::Measure(m), &c, b)
-                        .solve(&self.options)
+                    self.solve(&self.problem(&Objective::Measure(m), &c, b))
                         .map(|o| (o, pitch))
                 })
                 .collect();
@@ -685,10 +687,16 @@ impl Study {
         };
         let best_first = solve(first, None)?;
         let best_second = solve(second, None)?;
-        let rms = |o: &Optimum, m: Measure| {
-            QuarterCar::new(&self.vehicle, &o.design.admittance())
+        // A point's measures at its design; over a payload, their
+        // certified worst cases.
+        let rms = |o: &Optimum, m: Measure| match &self.payload {
+            None => QuarterCar::new(&self.vehicle, &o.design.admittance())
                 .rms(m, &self.road)
-                .unwrap_or(f64::INFINITY)
+                .unwrap_or(f64::INFINITY),
+            Some(payload) => self
+                .problem(&Objective::Measure(m), &[], None)
+                .worst_case(&o.design, payload, None, &self.options)
+                .map_or(f64::INFINITY, |w| w.value),
         };
         let (lo, hi) = (best_second.0.value, rms(&best_first.0, second));
         let points = points.max(2);

@@ -2,7 +2,10 @@
 //! designs, each design's worst case over a fine grid of masses, all from
 //! the numeric closed form.
 
-use isd_opt::{Constraint, Interval, Objective, OptError, Options, Payload, Problem, Variable};
+use isd_opt::{
+    Constraint, InerterBounds, Interval, Objective, OptError, Options, Payload, Problem, Study,
+    Variable,
+};
 use isd_tf::{Measure, Network, ParallelIsd, QuarterCar, Road, Vehicle};
 
 const SMITH_WANG: Vehicle = Vehicle {
@@ -324,4 +327,120 @@ fn a_series_inerter_from_zero_under_a_tyre_damper() {
     );
     assert_eq!(r.design.elements()[3].1, 0.0, "{r:?}");
     assert!((worst(&r.design) / r.value - 1.0).abs() < 1e-9);
+}
+
+/// A constraint the centre of the box breaks (tyre load ≤ 600 N, where the
+/// centre's is 790 N): the search goes on until a design meeting it is
+/// found — it used to stop at once, without an incumbent, and report none —
+/// and the robust optimum is the brute-force min–max of the designs whose
+/// worst tyre load is within the limit.
+#[test]
+fn a_constraint_the_centre_breaks() {
+    let payload = Payload {
+        sprung: Some(Interval {
+            min: 200.0,
+            max: 350.0,
+        }),
+        unsprung: None,
+    };
+    let limit = 600.0;
+    let p = problem(
+        Measure::Comfort,
+        vec![Constraint {
+            measure: Measure::TyreLoad,
+            limit,
+        }],
+    );
+    let centre = design(3250.0, 150.0);
+    assert!(sampled_worst(&centre, Measure::TyreLoad, (200.0, 350.0), 41).0 > limit);
+    let o = p
+        .solve_robust(&payload, &Options::default())
+        .unwrap()
+        .optimum;
+    assert!(o.certified && o.converged, "{o:?}");
+    assert!(o.constraint_values[0] <= limit);
+    let mut brute = f64::INFINITY;
+    for i in 0..=40 {
+        for j in 0..=40 {
+            let d = design(500.0 + 5500.0 * i as f64 / 40.0, 300.0 * j as f64 / 40.0);
+            if sampled_worst(&d, Measure::TyreLoad, (200.0, 350.0), 21).0 <= limit {
+                brute = brute.min(sampled_worst(&d, Measure::Comfort, (200.0, 350.0), 21).0);
+            }
+        }
+    }
+    let lb = o.lower_bound.unwrap();
+    assert!(
+        lb <= brute * (1.0 + 1e-9) && o.value <= brute * (1.0 + 1e-6),
+        "{o:?} vs {brute}"
+    );
+}
+
+/// A Pareto front robust to payload: each point's measures are its design's
+/// worst cases over the masses (certified upper bounds that close on a fine
+/// grid of masses), the points are non-dominated, and the last is the
+/// robust optimum of the first measure alone.
+#[test]
+fn a_robust_pareto_front() {
+    let payload = Payload {
+        sprung: Some(Interval {
+            min: 200.0,
+            max: 350.0,
+        }),
+        unsprung: None,
+    };
+    let study = Study {
+        vehicle: SMITH_WANG,
+        base: design(2000.0, 0.0),
+        road: Road::SMITH_WANG,
+        objective: vec![(Measure::Comfort, 1.0)],
+        elements: vec![(
+            ParallelIsd::DAMPER,
+            Interval {
+                min: 500.0,
+                max: 6000.0,
+            },
+        )],
+        inerter: Some((
+            ParallelIsd::INERTER,
+            InerterBounds::Inertance(Interval {
+                min: 0.0,
+                max: 300.0,
+            }),
+        )),
+        constraints: vec![],
+        reference: None,
+        options: Options::default(),
+        payload: Some(payload),
+    };
+    let front = study
+        .pareto(Measure::Comfort, Measure::TyreLoad, 5)
+        .unwrap();
+    assert!(front.len() >= 3, "{front:?}");
+    for w in front.windows(2) {
+        assert!(
+            w[0].second < w[1].second && w[0].first > w[1].first,
+            "{w:?}"
+        );
+    }
+    for p in &front {
+        for (m, v) in [(Measure::Comfort, p.first), (Measure::TyreLoad, p.second)] {
+            let (worst, _) = sampled_worst(&p.optimum.design, m, (200.0, 350.0), 301);
+            assert!(
+                v >= worst * (1.0 - 1e-12) && v <= worst * (1.0 + 1e-5),
+                "{m:?}: {v} vs {worst}"
+            );
+        }
+        assert!(p.second <= p.level * (1.0 + 1e-6), "{p:?}");
+    }
+    let alone = problem(Measure::Comfort, Vec::new())
+        .solve_robust(&payload, &Options::default())
+        .unwrap()
+        .optimum;
+    let last = front.last().unwrap();
+    assert!(
+        (last.first / alone.value - 1.0).abs() < 1e-9,
+        "{} vs {}",
+        last.first,
+        alone.value
+    );
 }

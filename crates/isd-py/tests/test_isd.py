@@ -363,6 +363,20 @@ def test_simulate_matches_scipy_lsim_first_order_hold(case):
         assert np.max(np.abs(mine[output] - y)) <= 1e-9 * np.max(np.abs(y)), output
 
 
+def test_pareto_robust_to_payload():
+    """pareto(sprung_mass=...) is isd pareto --sprung-mass: every point's
+    measures are worst cases over the payload, the last point is the
+    robust optimum of the first measure."""
+    path = os.path.join(SPECS, "smith-wang-2004.json")
+    bounds = dict(damper=(500, 5000), inertance=(0, 250), sprung_mass=(200, 400))
+    front = isd.pareto(path, "passive", ["comfort", "tyre_load"], points=3, **bounds)
+    assert front["payload"]["sprung_mass"] == [200.0, 400.0]
+    points = front["points"]
+    assert len(points) >= 2
+    assert all(a["tyre_load"] < b["tyre_load"] and a["comfort"] > b["comfort"] for a, b in zip(points, points[1:]))
+    assert points[-1]["comfort"] == isd.optimise(path, "passive", **bounds)["value"]
+
+
 def test_optimise_robust_to_payload():
     """optimise(sprung_mass=...) is isd optimise --sprung-mass: the worst
     case over the payload, certified, its masses named, the design as

@@ -26,8 +26,8 @@ pub use bode::{Bode, BodeOptions, FrequencyGrid, bode_csv_header};
 pub use layouts::{BoundsDoc, LayoutDoc, LayoutsDoc, LevelDoc, layouts};
 pub use norms::{HinfDoc, NormsDesign, NormsDoc, norms};
 pub use optimise::{
-    CatalogueDoc, ConstraintDoc, InfeasibleDoc, LimitDoc, OptimalDesign, OptimiseDoc, ParetoDoc,
-    ParetoPointDoc, PayloadDoc, SolverDoc, WorstCaseDoc, infeasible, optimise, pareto,
+    CatalogueDoc, ConstraintDoc, InfeasibleDoc, LimitDoc, MassesDoc, OptimalDesign, OptimiseDoc,
+    ParetoDoc, ParetoPointDoc, PayloadDoc, SolverDoc, WorstCaseDoc, infeasible, optimise, pareto,
     pareto_infeasible,
 };
 pub use paper::{ClaimDoc, CrossingDoc, NominalDoc, PitchPenaltyDoc};

@@ -68,13 +68,45 @@ pub struct WorstCaseDoc {
     pub unsprung_mass: f64,
 }
 
-/// The masses a robust optimum holds over.
+/// The masses of a payload.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct PayloadDoc {
+pub struct MassesDoc {
     /// Sprung mass interval `[min, max]` (kg), when given.
     pub sprung_mass: Option<[f64; 2]>,
     /// Unsprung mass interval `[min, max]` (kg), when given.
     pub unsprung_mass: Option<[f64; 2]>,
+}
+
+impl MassesDoc {
+    /// The intervals of `payload`.
+    pub fn of(payload: &isd_opt::Payload) -> Self {
+        let interval = |i: Option<isd_opt::Interval>| i.map(|i| [i.min, i.max]);
+        Self {
+            sprung_mass: interval(payload.sprung),
+            unsprung_mass: interval(payload.unsprung),
+        }
+    }
+
+    /// "sprung mass 200–450 kg, unsprung mass 30–40 kg".
+    pub fn describe(&self) -> String {
+        let range = |name: &str, i: Option<[f64; 2]>| i.map(|[a, b]| format!("{name} {a}–{b} kg"));
+        [
+            range("sprung mass", self.sprung_mass),
+            range("unsprung mass", self.unsprung_mass),
+        ]
+        .into_iter()
+        .flatten()
+        .collect::<Vec<_>>()
+        .join(", ")
+    }
+}
+
+/// The masses a robust optimum holds over.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PayloadDoc {
+    /// The masses (`sprung_mass`, `unsprung_mass`).
+    #[serde(flatten)]
+    pub masses: MassesDoc,
     /// The optimum's worst case.
     pub worst_case: WorstCaseDoc,
     /// The spec's design as given: its own worst case (`null` when it
@@ -333,10 +365,8 @@ pub fn optimise(r: &StudyResult) -> OptimiseDoc {
                     None
                 }
             };
-            let interval = |i: Option<isd_opt::Interval>| i.map(|i| [i.min, i.max]);
             PayloadDoc {
-                sprung_mass: interval(robust.payload.sprung),
-                unsprung_mass: interval(robust.payload.unsprung),
+                masses: MassesDoc::of(&robust.payload),
                 worst_case: worst(&robust.worst_case),
                 nominal_worst_case: nominal,
             }
@@ -394,10 +424,6 @@ impl OptimiseDoc {
             );
         }
         if let Some(p) = &self.payload {
-            let range = |name: &str, i: Option<[f64; 2]>| {
-                i.map(|[a, b]| format!("{name} {a}–{b} kg"))
-                    .unwrap_or_default()
-            };
             let at = |w: &WorstCaseDoc| {
                 format!(
                     "{:.6} at sprung mass {:.3} kg, unsprung mass {:.3} kg",
@@ -406,14 +432,7 @@ impl OptimiseDoc {
             };
             s += &format!(
                 "payload      {}\nworst case   {} (the value above: certified over the whole payload)\n",
-                [
-                    range("sprung mass", p.sprung_mass),
-                    range("unsprung mass", p.unsprung_mass)
-                ]
-                .into_iter()
-                .filter(|t| !t.is_empty())
-                .collect::<Vec<_>>()
-                .join(", "),
+                p.masses.describe(),
                 at(&p.worst_case)
             );
             if let Some(n) = &p.nominal_worst_case {
@@ -462,24 +481,39 @@ pub struct ParetoDoc {
     pub feasible: bool,
     /// Non-dominated designs, the second objective ascending.
     pub points: Vec<ParetoPointDoc>,
+    /// The payload every point is robust to (its measures are then
+    /// certified worst cases over it); `null` without one.
+    pub payload: Option<MassesDoc>,
     /// What could not be done.
     pub warnings: Vec<String>,
 }
 
 /// The `pareto --json` document when no design within the bounds meets
 /// the constraints: no points, and why.
-pub fn pareto_infeasible(first: Measure, second: Measure, why: String) -> ParetoDoc {
+pub fn pareto_infeasible(
+    first: Measure,
+    second: Measure,
+    why: String,
+    payload: Option<&isd_opt::Payload>,
+) -> ParetoDoc {
     ParetoDoc {
         objectives: [first.name(), second.name()],
         units: [first.unit(), second.unit()],
         feasible: false,
         points: Vec::new(),
+        payload: payload.map(MassesDoc::of),
         warnings: vec![why],
     }
 }
 
-/// The `pareto` document.
-pub fn pareto(first: Measure, second: Measure, front: &[ParetoPoint], asked: usize) -> ParetoDoc {
+/// The `pareto` document (robust to `payload`, when given).
+pub fn pareto(
+    first: Measure,
+    second: Measure,
+    front: &[ParetoPoint],
+    asked: usize,
+    payload: Option<&isd_opt::Payload>,
+) -> ParetoDoc {
     let points: Vec<ParetoPointDoc> = front
         .iter()
         .map(|p| {
@@ -523,6 +557,7 @@ pub fn pareto(first: Measure, second: Measure, front: &[ParetoPoint], asked: usi
         units: [first.unit(), second.unit()],
         feasible: true,
         points,
+        payload: payload.map(MassesDoc::of),
         warnings,
     }
 }
@@ -557,6 +592,12 @@ impl ParetoDoc {
         } else {
             format!("{a:>14} {b:>14}  design\n{ua:>14} {ub:>14}\n")
         };
+        if let Some(m) = &self.payload {
+            s = format!(
+                "payload {} (each point's measures: certified worst cases over it)\n{s}",
+                m.describe()
+            );
+        }
         for p in &self.points {
             let d = &p.design;
             s += &match (d.spring, d.damper, d.inertance) {

@@ -747,7 +747,8 @@ fn optimise_robust_to_payload() {
     let c = &doc["constraints"][0];
     assert!(c["value"].as_f64().unwrap() <= c["limit"].as_f64().unwrap());
     // travel no larger than the passive design's at the nominal masses
-    // cannot be had at 450 kg: refused, saying so
+    // holds over the whole payload at a design the search finds (the box's
+    // centre breaks it: the search once stopped there, reporting none)
     let mut passive = base.to_vec();
     passive.extend([
         "--sprung-mass",
@@ -755,10 +756,19 @@ fn optimise_robust_to_payload() {
         "--constraint",
         "travel<=passive",
     ]);
-    let out = isd(&passive);
+    let doc = json(&passive);
+    let c = &doc["constraints"][0];
+    assert!(
+        c["value"].as_f64().unwrap() <= c["limit"].as_f64().unwrap(),
+        "{doc}"
+    );
+    // 4 mm cannot be had over it: refused, saying so
+    let mut tight = base.to_vec();
+    tight.extend(["--sprung-mass", "200:450", "--constraint", "travel<=0.004"]);
+    let out = isd(&tight);
     assert_eq!(out.status.code(), Some(2));
     assert!(
-        String::from_utf8_lossy(&out.stderr).contains("meeting the constraints"),
+        String::from_utf8_lossy(&out.stderr).contains("meets the constraints"),
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );

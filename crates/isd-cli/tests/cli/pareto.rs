@@ -122,3 +122,77 @@ fn pareto_over_a_pitch_catalogue_in_csv_json_and_text() {
         assert!(units.contains(unit), "{text}");
     }
 }
+
+/// `--sprung-mass` makes every point robust: the JSON says over which
+/// masses, each point's comfort is the robust optimum's worst case at its
+/// tyre-load level, the last point is `isd optimise --sprung-mass`'s
+/// optimum, and the text says so; a bad interval exits 2.
+#[test]
+fn a_pareto_front_robust_to_payload() {
+    let sw = spec("smith-wang-2004.json");
+    let args = |extra: &[&'static str]| {
+        let mut a = vec![
+            "--design",
+            "passive",
+            "--damper",
+            "500:5000",
+            "--inertance",
+            "0:300",
+            "--sprung-mass",
+            "200:350",
+        ];
+        a.extend_from_slice(extra);
+        a
+    };
+    let mut p = vec![
+        "pareto",
+        sw.as_str(),
+        "--json",
+        "--objectives",
+        "comfort,tyre_load",
+        "--points",
+        "4",
+    ];
+    p.extend(args(&[]));
+    let doc = json(&p);
+    assert_eq!(
+        doc["payload"]["sprung_mass"],
+        serde_json::json!([200.0, 350.0])
+    );
+    assert_eq!(doc["payload"]["unsprung_mass"], Value::Null);
+    let points = doc["points"].as_array().unwrap();
+    assert!(points.len() >= 2, "{doc}");
+    let mut o = vec!["optimise", sw.as_str(), "--json"];
+    o.extend(args(&[]));
+    let alone = json(&o);
+    assert_eq!(points.last().unwrap()["comfort"], alone["value"]);
+    let mut text = vec![
+        "pareto",
+        sw.as_str(),
+        "--objectives",
+        "comfort,tyre_load",
+        "--points",
+        "2",
+    ];
+    text.extend(args(&[]));
+    let out = isd(&text);
+    assert!(String::from_utf8_lossy(&out.stdout).starts_with("payload sprung mass 200–350 kg"));
+    let bad = isd(&[
+        "pareto",
+        &sw,
+        "--design",
+        "passive",
+        "--objectives",
+        "comfort,tyre_load",
+        "--damper",
+        "500:5000",
+        "--sprung-mass",
+        "350:200",
+    ]);
+    assert_eq!(
+        bad.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&bad.stderr)
+    );
+}

@@ -327,8 +327,10 @@ def optimise(spec, design: str, **options) -> dict:
 def pareto(spec, design: str, objectives: Sequence[str], **options) -> dict:
     """The certified front of ``isd pareto SPEC --design DESIGN
     --objectives A,B`` (``points=11`` and the bounds as in
-    :func:`optimise`): its JSON document as a dict (``points``: value,
-    bound and design of each)."""
+    :func:`optimise`; robust to payload with ``sprung_mass=(200, 450)``
+    and/or ``unsprung_mass=(30, 40)``, every point's measures then its
+    worst cases): its JSON document as a dict (``points``: value, bound and
+    design of each; ``payload``)."""
     return _command("pareto", spec, {"design": design, "objectives": list(objectives), **options})
 
 

@@ -725,14 +725,6 @@ fn optimum_markdown(opt: &super::ReportOptimum) -> String {
         s += &format!("\nThe optimum: {}.\n", md(&o.design.describe()));
     }
     if let Some(p) = &o.payload {
-        let range = |name: &str, i: Option<[f64; 2]>| i.map(|[a, b]| format!("{name} {a}–{b} kg"));
-        let over: Vec<String> = [
-            range("sprung mass", p.sprung_mass),
-            range("unsprung mass", p.unsprung_mass),
-        ]
-        .into_iter()
-        .flatten()
-        .collect();
         let at = |w: &crate::WorstCaseDoc| {
             format!(
                 "{} at sprung mass {} kg, unsprung mass {} kg",
@@ -744,7 +736,7 @@ fn optimum_markdown(opt: &super::ReportOptimum) -> String {
         s += &format!(
             "\nRobust to payload ({}): the value is a certified upper bound of the optimum's worst case over it, {}; \
              the lower bound is the min–max's, the constraints' values their worst cases{}.\n",
-            over.join(", "),
+            p.masses.describe(),
             at(&p.worst_case),
             p.nominal_worst_case
                 .as_ref()
