@@ -667,13 +667,16 @@ const DISAGREE: f64 = 1e-6;
 
 /// What one part of a split box says: its lower bound (infinite where it
 /// is certified infeasible, or on a face where a measure is infinite) and
-/// its result, when it has a design; its box count and whether its bound
-/// is certified.
+/// its result, when it has a design; its box count, whether its bound is
+/// certified, and where it is weakest.
 struct Part<T> {
     lower_bound: Option<f64>,
     result: Option<T>,
     boxes: usize,
     certified: bool,
+    /// Where its bound is weakest (free elements and values), when its
+    /// search did not converge.
+    weakest: Vec<(String, f64)>,
 }
 
 impl<T> Part<T> {
@@ -687,6 +690,7 @@ impl<T> Part<T> {
             result: None,
             boxes: 0,
             certified: true,
+            weakest: Vec::new(),
         };
         match result {
             Ok(mut r) => {
@@ -695,6 +699,7 @@ impl<T> Part<T> {
                     lower_bound: o.lower_bound,
                     boxes: o.boxes,
                     certified: o.certified,
+                    weakest: o.weakest.clone(),
                     result: Some(r),
                 })
             }
@@ -726,6 +731,12 @@ fn better_of<T>(
     };
     if let Some(r) = closure.result.as_mut() {
         if on_face(r) {
+            // (its best is the face's limit: there, if anywhere, its bound
+            // is weakest)
+            if closure.weakest.is_empty() {
+                let paths = optimum(r).design.leaf_paths();
+                closure.weakest = vec![(paths.get(leaf).cloned().unwrap_or_default(), 0.0)];
+            }
             closure.result = None;
         }
     }
@@ -763,6 +774,14 @@ fn better_of<T>(
         }
     });
     o.converged = o.gap.is_some_and(|g| g <= tolerance);
+    // Not converged: where the part that holds the bound down is weakest.
+    o.weakest = if o.converged {
+        Vec::new()
+    } else if closure.lower_bound <= face.lower_bound {
+        closure.weakest
+    } else {
+        face.weakest
+    };
     (o.boxes, o.certified) = (boxes, certified);
     Ok(r)
 }

@@ -836,7 +836,10 @@ fn an_iso_comfort_pareto_front_is_non_dominated() {
     // nearly tangent to its constraint: there the box budget may run out
     // before the gap closes, its bound still holding.)
     for (k, p) in front.iter().enumerate() {
-        assert!(p.optimum.certified && (k == 0 || p.optimum.converged), "point {k}: {p:?}");
+        assert!(
+            p.optimum.certified && (k == 0 || p.optimum.converged),
+            "point {k}: {p:?}"
+        );
         assert!(p.optimum.lower_bound.unwrap() <= p.first * (1.0 + 1e-12));
     }
 }

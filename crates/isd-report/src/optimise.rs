@@ -286,12 +286,16 @@ pub fn optimise(r: &StudyResult) -> OptimiseDoc {
             .iter()
             .map(|(p, v)| format!("{p} = {v:.6e}"))
             .collect();
+        let near = if at.is_empty() {
+            String::new()
+        } else {
+            format!("; it is weakest near {}", at.join(", "))
+        };
         warnings.push(format!(
-            "the box budget ran out after {} boxes, before the gap reached the tolerance: the lower bound \
-             holds, but is looser than asked; it is weakest near {} (raise --max-boxes, or narrow the bounds \
-             there)",
-            o.boxes,
-            at.join(", ")
+            "the gap did not reach the tolerance after {} boxes (the box budget ran out, or the best designs \
+             approach a face where an element in series is 0 without reaching it): the lower bound holds, \
+             but is looser than asked{near} (raise --max-boxes, or narrow the bounds there)",
+            o.boxes
         ));
     }
     let passive = match &r.passive {
