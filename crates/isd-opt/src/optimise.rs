@@ -17,7 +17,9 @@ use crate::branch::{Incumbent, Search};
 mod robust;
 use faer::Mat;
 use faer::prelude::Solve;
-use isd_tf::{Measure, MultiPoly, Network, QuarterCar, Rational, Ring, Road, Unbounded, Vehicle};
+use isd_tf::{
+    Element, Measure, MultiPoly, Network, QuarterCar, Rational, Ring, Road, Unbounded, Vehicle,
+};
 pub use robust::{Payload, RobustOptimum, WorstCase};
 
 /// A free element: `value = min + width·u` for `u ∈ [0, 1]`.
@@ -334,7 +336,49 @@ impl Problem {
     /// rational functions are continuous to the face: their limit), and the
     /// better design is taken with the lesser of the two bounds.
     pub fn solve(&self, options: &Options) -> Result<Optimum, OptError> {
+        self.check_faces()?;
         self.split_faces(0, options.tolerance, &|p| p.solve_closure(options), |o| o)
+    }
+
+    /// `Err` when a spring and an inerter of one series chain are both free
+    /// from 0: at their common corner the measures have no limit (it
+    /// depends on the ratio of the two, which places the branch's undamped
+    /// resonance √(k/b) anywhere), so no bound near it holds anything. (A
+    /// damper in the chain bounds its admittance by its value: those
+    /// corners have the branchless design as their limit.)
+    pub(crate) fn check_faces(&self) -> Result<(), OptError> {
+        let (paths, kinds) = (self.base.leaf_paths(), self.base.elements());
+        let from_zero: Vec<(usize, usize)> = self
+            .variables
+            .iter()
+            .filter(|v| v.min == 0.0 && v.max > 0.0)
+            .filter_map(|v| self.base.series_chain(v.leaf).map(|c| (c, v.leaf)))
+            .collect();
+        let kind = |l: usize| kinds.get(l).map(|e| e.0);
+        let resonant = |a: usize, b: usize| {
+            matches!(
+                (kind(a), kind(b)),
+                (Some(Element::Spring), Some(Element::Inerter))
+                    | (Some(Element::Inerter), Some(Element::Spring))
+            )
+        };
+        for (k, &(chain, a)) in from_zero.iter().enumerate() {
+            if let Some(&(_, b)) = from_zero[k + 1..]
+                .iter()
+                .find(|&&(c, b)| c == chain && resonant(a, b))
+            {
+                let name = |l: usize| paths.get(l).cloned().unwrap_or_default();
+                return Err(OptError::Variables(format!(
+                    "{} and {} (a spring and an inerter of one series chain) are both free from 0: where \
+                     both are 0 the measures have no limit (it depends on how the corner is approached, which \
+                     places the branch's undamped resonance), so nothing near it can be certified; start one \
+                     of them above 0",
+                    name(a),
+                    name(b)
+                )));
+            }
+        }
+        Ok(())
     }
 
     /// Solves with `solve` the box split at the faces of the variables from

@@ -613,6 +613,55 @@ fn series_elements_from_zero(car: Vehicle) {
     }
 }
 
+/// A spring and an inerter of one series chain both free from 0 are
+/// refused, naming both: at their common corner the measures have no limit.
+/// A damper and an inerter of one chain both from 0 are answered (the
+/// damper bounds the branch's admittance), against a grid.
+#[test]
+fn two_elements_of_one_chain_from_zero() {
+    let series = |a: Network, b: Network| {
+        Network::Parallel(vec![Network::Spring(50e3), Network::Series(vec![a, b])])
+    };
+    let free = |leaf: usize, max: f64| Variable {
+        leaf,
+        min: 0.0,
+        max,
+    };
+    let problem = |base: Network| Problem {
+        vehicle: SMITH_WANG,
+        base,
+        road: Road::SMITH_WANG,
+        variables: vec![free(1, 5000.0), free(2, 400.0)],
+        objective: Objective::Measure(Measure::Comfort),
+        constraints: vec![],
+    };
+    let resonant = problem(series(Network::Spring(2e4), Network::Inerter(100.0)));
+    match resonant.solve(&Options::default()) {
+        Err(OptError::Variables(m)) => assert!(
+            m.contains("parallel[1].series[0].spring and parallel[1].series[1].inerter"),
+            "{m}"
+        ),
+        r => panic!("{r:?}"),
+    }
+    let damped = problem(series(Network::Damper(2000.0), Network::Inerter(100.0)));
+    let o = damped.solve(&Options::default()).unwrap();
+    let at = |c: f64, b: f64| {
+        rms_of(
+            &SMITH_WANG,
+            &series(Network::Damper(c), Network::Inerter(b)),
+            Measure::Comfort,
+        )
+    };
+    let best = (1..=40)
+        .flat_map(|i| (1..=40).map(move |j| (5000.0 * i as f64 / 40.0, 400.0 * j as f64 / 40.0)))
+        .map(|(c, b)| at(c, b))
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        o.converged && o.lower_bound.unwrap() <= best && o.value <= best * (1.0 + 1e-9),
+        "{o:?} vs {best}"
+    );
+}
+
 #[test]
 fn a_network_study_compares_with_its_passive_limit() {
     let study = Study {

@@ -313,17 +313,34 @@ impl Network {
     /// tends to 0 or infinity as the element does), so that a measure's
     /// value at 0 may differ from its limit there.
     pub fn in_series(&self, index: usize) -> bool {
-        fn go(n: &Network, index: usize, next: &mut usize, series: bool) -> Option<bool> {
+        self.series_chain(index).is_some()
+    }
+
+    /// The innermost series chain leaf `index` lies in, as the chain's
+    /// number among the nodes depth-first; `None` outside any chain. Two
+    /// leaves of one chain both at 0 leave a corner whose limit depends on
+    /// how it is approached (the branch's resonance √(k/b) anywhere).
+    pub fn series_chain(&self, index: usize) -> Option<usize> {
+        // (leaves counted in `next`, nodes in `node`; the found leaf's chain)
+        fn go(
+            n: &Network,
+            index: usize,
+            next: &mut usize,
+            node: &mut usize,
+            chain: Option<usize>,
+        ) -> Option<Option<usize>> {
+            let here = *node;
+            *node += 1;
             match n {
                 Network::Spring(_) | Network::Damper(_) | Network::Inerter(_) => {
                     *next += 1;
-                    (*next - 1 == index).then_some(series)
+                    (*next - 1 == index).then_some(chain)
                 }
-                Network::Parallel(b) => b.iter().find_map(|c| go(c, index, next, series)),
-                Network::Series(b) => b.iter().find_map(|c| go(c, index, next, true)),
+                Network::Parallel(b) => b.iter().find_map(|c| go(c, index, next, node, chain)),
+                Network::Series(b) => b.iter().find_map(|c| go(c, index, next, node, Some(here))),
             }
         }
-        go(self, index, &mut 0, false).unwrap_or(false)
+        go(self, index, &mut 0, &mut 0, None).flatten()
     }
 
     /// Sets leaf `index`'s (depth-first) value; `false` when there is no such leaf.

@@ -167,6 +167,7 @@ impl Problem {
         options: &Options,
     ) -> Result<RobustOptimum, OptError> {
         payload.check()?;
+        self.check_faces()?;
         // An element in series free from 0: its face apart, as in `solve`.
         self.split_faces(
             0,
