@@ -130,8 +130,11 @@ fn pareto_over_a_pitch_catalogue_in_csv_json_and_text() {
 #[test]
 fn a_pareto_front_robust_to_payload() {
     let sw = spec("smith-wang-2004.json");
-    let args = |extra: &[&'static str]| {
+    // `command` with the bounds, the payload `masses` and `extra`
+    let run = |command: &'static str, masses: &'static str, extra: &[&'static str]| {
         let mut a = vec![
+            command,
+            sw.as_str(),
             "--design",
             "passive",
             "--damper",
@@ -139,22 +142,17 @@ fn a_pareto_front_robust_to_payload() {
             "--inertance",
             "0:300",
             "--sprung-mass",
-            "200:350",
+            masses,
         ];
+        if command == "pareto" {
+            a.extend(["--objectives", "comfort,tyre_load"]);
+        }
         a.extend_from_slice(extra);
-        a
+        isd(&a)
     };
-    let mut p = vec![
-        "pareto",
-        sw.as_str(),
-        "--json",
-        "--objectives",
-        "comfort,tyre_load",
-        "--points",
-        "4",
-    ];
-    p.extend(args(&[]));
-    let doc = json(&p);
+    let doc: Value =
+        serde_json::from_slice(&run("pareto", "200:350", &["--json", "--points", "4"]).stdout)
+            .unwrap();
     assert_eq!(
         doc["payload"]["sprung_mass"],
         serde_json::json!([200.0, 350.0])
@@ -162,33 +160,12 @@ fn a_pareto_front_robust_to_payload() {
     assert_eq!(doc["payload"]["unsprung_mass"], Value::Null);
     let points = doc["points"].as_array().unwrap();
     assert!(points.len() >= 2, "{doc}");
-    let mut o = vec!["optimise", sw.as_str(), "--json"];
-    o.extend(args(&[]));
-    let alone = json(&o);
+    let alone: Value =
+        serde_json::from_slice(&run("optimise", "200:350", &["--json"]).stdout).unwrap();
     assert_eq!(points.last().unwrap()["comfort"], alone["value"]);
-    let mut text = vec![
-        "pareto",
-        sw.as_str(),
-        "--objectives",
-        "comfort,tyre_load",
-        "--points",
-        "2",
-    ];
-    text.extend(args(&[]));
-    let out = isd(&text);
-    assert!(String::from_utf8_lossy(&out.stdout).starts_with("payload sprung mass 200–350 kg"));
-    let bad = isd(&[
-        "pareto",
-        &sw,
-        "--design",
-        "passive",
-        "--objectives",
-        "comfort,tyre_load",
-        "--damper",
-        "500:5000",
-        "--sprung-mass",
-        "350:200",
-    ]);
+    let text = run("pareto", "200:350", &["--points", "2"]);
+    assert!(String::from_utf8_lossy(&text.stdout).starts_with("payload sprung mass 200–350 kg"));
+    let bad = run("pareto", "350:200", &[]);
     assert_eq!(
         bad.status.code(),
         Some(2),
