@@ -1101,8 +1101,14 @@ proptest! {
             if bound > ILL_CONDITIONED {
                 continue;
             }
+            // The Wk-weighted rational (degree 11–13 in each element),
+            // expanded in floating point, keeps fewer digits on a network
+            // with no damper: 7.2e-7 seen (against 1.5e-13 for the numeric
+            // closed form, checked in exact arithmetic) — within the 1e-6
+            // the optimiser holds its designs' values to.
+            let tol = if m == Measure::ComfortIso2631 { 1e-6 } else { 1e-7 };
             let got = r.eval(&point[..vars.len()]).sqrt();
-            prop_assert!((got / exact - 1.0).abs() < 1e-7, "{m:?}: {got} vs {exact} for {net} with {vars:?}");
+            prop_assert!((got / exact - 1.0).abs() < tol, "{m:?}: {got} vs {exact} for {net} with {vars:?}");
         }
     }
 }
@@ -1656,4 +1662,58 @@ proptest! {
         let scale: f64 = m.iter().map(|r| r.iter().map(|x| x * x).sum::<f64>().sqrt()).product();
         prop_assert!((ours - lu).abs() <= 1e-12 * scale.max(1.0), "{ours} vs {lu}");
     }
+}
+
+/// The case that set the ISO comfort tolerance above (found by the proptest
+/// in CI): a network of springs and inerters alone under a tyre damper. The
+/// numeric closed form is exact to 1e-12; the Wk-weighted rational
+/// function 7.2e-7 off, within 1e-6.
+#[test]
+fn an_undamped_network_iso_rational_against_exact() {
+    use num_rational::BigRational as Q;
+    let v = Vehicle {
+        sprung_mass: 342.1580475113756,
+        unsprung_mass: 10.0,
+        tyre_stiffness: 899738.2216768524,
+        tyre_damping: 2083.4635842404678,
+    };
+    let net = Network::Series(vec![
+        Network::Spring(31412.602868164093),
+        Network::Parallel(vec![
+            Network::Spring(167831.32566993483),
+            Network::Inerter(302.9676666652148),
+            Network::Series(vec![
+                Network::Inerter(330.2962343925181),
+                Network::Spring(216237.23242495087),
+            ]),
+        ]),
+    ]);
+    let vars = [
+        (4, 216237.23242495087, 0.3 * 216237.23242495087),
+        (0, 31412.602868164093, 0.3 * 31412.602868164093),
+    ];
+    let sym = QuarterCar::with_ring(&v, &net.symbolic_admittance(&vars));
+    let t = [-0.5783804049961375, 0.0];
+    let numeric = with_leaf(&net, 4, vars[0].1 + vars[0].2 * t[0]);
+    let car = QuarterCar::new(&v, &numeric.admittance());
+    let m = Measure::ComfortIso2631;
+    let rational = sym
+        .squared_rms_rational(m, &Road::SMITH_WANG)
+        .unwrap()
+        .eval(&t)
+        .sqrt();
+    let closed = car.rms(m, &Road::SMITH_WANG).unwrap();
+    let tf = car.measure_tf(m);
+    let exact = |p: &Poly| {
+        p.coeffs()
+            .iter()
+            .map(|&c| Q::from_float(c).unwrap())
+            .collect::<Vec<_>>()
+    };
+    let y = exact_h2_of(&exact(&tf.den), &exact(&tf.num))
+        .unwrap()
+        .sqrt()
+        * Road::SMITH_WANG.rms_factor();
+    assert!((closed / y - 1.0).abs() < 1e-12, "{closed} vs exact {y}");
+    assert!((rational / y - 1.0).abs() < 1e-6, "{rational} vs exact {y}");
 }
