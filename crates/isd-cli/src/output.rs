@@ -172,10 +172,17 @@ fn io_failure(path: &Path, e: io::Error) -> Failure {
     }
 }
 
-/// `Err` when `out` is the same file as one of `inputs` (by identity, not spelling).
+/// `Err` when `out` is the same file as one of `inputs` (by identity, not
+/// spelling: device and inode, links followed). Nothing is opened: opening
+/// a named pipe to compare it would wait for a writer that never comes.
 pub fn refuse_input(out: &Path, inputs: &[&Path], flag: &str) -> Result<(), Failure> {
+    use std::os::unix::fs::MetadataExt;
+    let identity = |p: &Path| std::fs::metadata(p).ok().map(|m| (m.dev(), m.ino()));
+    let Some(target) = identity(out) else {
+        return Ok(());
+    };
     for input in inputs {
-        if same_file::is_same_file(out, input).unwrap_or(false) {
+        if identity(input) == Some(target) {
             return Err(Failure {
                 status: 2,
                 message: format!(

@@ -71,6 +71,42 @@ fn a_device_as_output_is_written_into_never_replaced() {
     assert!(is_char_device("/dev/full"));
 }
 
+/// A named pipe as output is written into, its reader gets the whole
+/// file, and it is still a pipe. (Comparing it with the inputs used to open
+/// it for reading, which waits for a writer: the command hung forever.)
+#[test]
+#[cfg(unix)]
+fn a_named_pipe_as_output_is_written_into() {
+    use std::io::Read;
+    use std::os::unix::fs::FileTypeExt;
+    let dir = tempfile::tempdir().unwrap();
+    let fifo = dir.path().join("out.csv");
+    let made = std::process::Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap();
+    assert!(made.success());
+    let reader = {
+        let fifo = fifo.clone();
+        std::thread::spawn(move || {
+            let mut text = String::new();
+            std::fs::File::open(&fifo)
+                .unwrap()
+                .read_to_string(&mut text)
+                .unwrap();
+            text
+        })
+    };
+    let seed = spec("paper-2022.json");
+    let path = fifo.display().to_string();
+    let out = isd(&sweep_args(&seed, "0.01:0.04:5", &path));
+    assert!(out.status.success(), "{}", stderr(&out));
+    let text = reader.join().unwrap();
+    assert!(text.starts_with("pitch,flywheel_mass,inertance,"), "{text}");
+    assert_eq!(text.lines().count(), 1 + 5 * 5);
+    assert!(std::fs::metadata(&fifo).unwrap().file_type().is_fifo());
+}
+
 #[test]
 #[cfg(unix)]
 fn an_output_that_is_an_input_is_refused_whatever_its_spelling() {
