@@ -43,6 +43,8 @@ enum Command {
     Pareto(ParetoArgs),
     /// Every layout of the spec optimised at the same static stiffness, against the best spring–damper with it.
     Layouts(LayoutsArgs),
+    /// The passive limit: the best any spring–damper–inerter network in parallel with the static spring could do (a convex programme solved by Clarabel, its answer rebuilt as an admittance and verified), against the best spring–damper and the spec's designs.
+    Limit(LimitArgs),
     /// Print the JSON Schema of spec files.
     Schema,
     /// Write a starting spec for your own car (the example car: edit its vehicle and designs).
@@ -131,6 +133,106 @@ struct LayoutsArgs {
     /// Most boxes each branch and bound may bound.
     #[arg(long, default_value_t = isd_opt::Options::default().max_boxes)]
     max_boxes: usize,
+}
+
+#[derive(Args)]
+struct LimitArgs {
+    /// The spec file (JSON): its vehicle and road; its designs are set against the limit.
+    spec: PathBuf,
+    /// Print one JSON document on stdout.
+    #[arg(long)]
+    json: bool,
+    /// Print CSV: a row per static stiffness and entry (the limit, the best spring–damper, each design).
+    #[arg(long, conflicts_with = "json")]
+    csv: bool,
+    /// MEASURE or MEASURE:WEIGHT,… (a weighted sum of squares, each normalised by the best spring–damper's value of that measure).
+    #[arg(long, default_value_t = ObjectiveTerms(vec![(isd_tf::Measure::Comfort, 1.0)]), value_parser = parse_objective)]
+    objective: ObjectiveTerms,
+    /// The static stiffness K, or MIN:MAX:N (N/m); default: each distinct static stiffness of the spec's designs.
+    #[arg(long, value_parser = parse_levels)]
+    static_stiffness: Option<Levels>,
+    /// MEASURE<=LIMIT (SI units, or `passive`: the best spring–damper's value); repeatable.
+    #[arg(long = "constraint", value_parser = isd_spec::parse_constraint)]
+    constraints: Vec<(isd_tf::Measure, isd_opt::Limit)>,
+    /// Bounds MIN:MAX of the best spring–damper's damper (N·s/m).
+    #[arg(long, default_value_t = isd_spec::LAYOUT_BOUNDS[1].into())]
+    dampers: isd_opt::Interval,
+    /// The most real poles of the basis of the admittance (16 to 256): it doubles from 16 while the value improves.
+    #[arg(long, default_value_t = isd_opt::limit::BASIS)]
+    basis: usize,
+}
+
+/// The static stiffnesses of `isd limit` (N/m).
+#[derive(Clone, Debug)]
+struct Levels(Vec<f64>);
+
+/// `K` or `MIN:MAX:N` (N/m).
+fn parse_levels(s: &str) -> Result<Levels, String> {
+    if s.contains(':') {
+        let r: isd_opt::Range = s.parse().map_err(|e: isd_opt::RangeError| e.to_string())?;
+        if r.points > MAX_PARETO_POINTS {
+            return Err(format!(
+                "at most {MAX_PARETO_POINTS} levels (got {})",
+                r.points
+            ));
+        }
+        return Ok(Levels((0..r.points).map(|i| r.value(i)).collect()));
+    }
+    match s.trim().parse::<f64>() {
+        Ok(k) if k.is_finite() && k > 0.0 => Ok(Levels(vec![k])),
+        _ => Err(format!("{s:?} is not a positive stiffness K or MIN:MAX:N")),
+    }
+}
+
+/// `isd limit`: the limit at each static stiffness, against the spec's designs.
+fn limit(a: &LimitArgs) -> Result<isd_report::PassiveLimitDoc, Failure> {
+    let model = isd_spec::load(&a.spec).map_err(|e| usage(e.to_string()))?;
+    if !(16..=256).contains(&a.basis) {
+        return Err(usage(format!("--basis: from 16 to 256 (got {})", a.basis)));
+    }
+    let d = a.dampers;
+    if !(d.min.is_finite() && d.max.is_finite() && d.min > 0.0 && d.max > d.min) {
+        return Err(usage(format!(
+            "--dampers: need 0 < MIN < MAX (got {}:{})",
+            d.min, d.max
+        )));
+    }
+    if let Some(m) = repeated(&a.objective.0.iter().map(|t| t.0).collect::<Vec<_>>()) {
+        return Err(usage(format!("--objective: {m} is named twice")));
+    }
+    let designs: Vec<(String, isd_tf::Vehicle, isd_tf::Network)> = model
+        .designs
+        .iter()
+        .map(|d| (d.name.clone(), model.vehicle_for(d), d.network()))
+        .collect();
+    let levels = match &a.static_stiffness {
+        Some(levels) => levels.0.clone(),
+        None => {
+            let mut levels: Vec<f64> = Vec::new();
+            for (_, _, n) in &designs {
+                let k = n.static_stiffness();
+                if k.is_finite() && k > 0.0 && !levels.contains(&k) {
+                    levels.push(k);
+                }
+            }
+            if levels.is_empty() {
+                return Err(usage(format!(
+                    "{}: no design has a positive static stiffness; give --static-stiffness K",
+                    a.spec.display()
+                )));
+            }
+            levels
+        }
+    };
+    let study = isd_opt::limit::LimitStudy {
+        constraints: a.constraints.clone(),
+        levels,
+        designs,
+        damper: d,
+        basis: a.basis,
+        ..isd_opt::limit::LimitStudy::new(model.vehicle, model.road, a.objective.0.clone())
+    };
+    Ok(isd_report::limit(&model.name, &study.run()))
 }
 
 /// The design, its variables and constraints: what `optimise` and `pareto` share.
@@ -727,6 +829,17 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
         }
         Command::Layouts(a) => {
             let doc = layouts(&a)?;
+            tabular(
+                &doc,
+                a.json,
+                a.csv,
+                &doc.warnings,
+                |d| d.to_csv(),
+                |d| d.to_text(),
+            )
+        }
+        Command::Limit(a) => {
+            let doc = limit(&a)?;
             tabular(
                 &doc,
                 a.json,

@@ -34,6 +34,7 @@ use std::str::FromStr;
 mod bernstein;
 mod branch;
 mod layouts;
+pub mod limit;
 mod optimise;
 pub mod paper;
 mod study;

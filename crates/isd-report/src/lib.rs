@@ -9,6 +9,7 @@
 
 mod bode;
 mod layouts;
+mod limit;
 mod norms;
 pub mod number;
 mod optimise;
@@ -24,6 +25,10 @@ mod tf;
 
 pub use bode::{Bode, BodeOptions, FrequencyGrid, bode_csv_header};
 pub use layouts::{BoundsDoc, LayoutDoc, LayoutsDoc, LevelDoc, layouts};
+pub use limit::{
+    AdmittanceDoc, CertificateDoc, ConvergenceDoc, LimitDesignDoc, LimitPointDoc, MeasuresDoc,
+    PassiveDoc, PassiveLimitDoc, limit,
+};
 pub use norms::{HinfDoc, NormsDesign, NormsDoc, norms};
 pub use optimise::{
     CatalogueDoc, ConstraintDoc, InfeasibleDoc, LimitDoc, MassesDoc, OptimalDesign, OptimiseDoc,

@@ -27,6 +27,16 @@ use std::f64::consts::{FRAC_1_SQRT_2, PI};
 /// assert!((gain_1hz - 0.482).abs() < 1e-3); // ISO 2631-1, Table 3
 /// ```
 pub fn wk() -> Tf {
+    let [high, low, transition, step] = wk_sections();
+    [low, transition, step]
+        .into_iter()
+        .fold(high, |acc, h| acc.series(&h))
+}
+
+/// The four sections of [`wk`], each of degree 2: high pass, low pass,
+/// transition and step, whose product is `wk()` (a cascade of them is a
+/// well-conditioned realisation).
+pub fn wk_sections() -> [Tf; 4] {
     let w = |f: f64| 2.0 * PI * f;
     let (w1, w2, w3, w4, w5, w6) = (w(0.4), w(100.0), w(12.5), w(12.5), w(2.37), w(3.35));
     let (q1, q4, q5, q6) = (FRAC_1_SQRT_2, 0.63, 0.91, 0.91);
@@ -39,9 +49,7 @@ pub fn wk() -> Tf {
         Poly::new([1.0, 1.0 / (q4 * w4), 1.0 / (w4 * w4)]),
     );
     let step = Tf::new(quadratic(w5, q5), quadratic(w6, q6));
-    [low, transition, step]
-        .into_iter()
-        .fold(high, |acc, h| acc.series(&h))
+    [high, low, transition, step]
 }
 
 impl Tf {

@@ -44,7 +44,7 @@ pub use h2::{
     H2Solver, ILL_CONDITIONED, MAX_ORDER, Road, Unbounded, determinant, h2_squared,
     h2_squared_rational, is_hurwitz,
 };
-pub use iso::{ISO8608_N0, RoadClass, wk};
+pub use iso::{ISO8608_N0, RoadClass, wk, wk_sections};
 pub use measures::{Measure, MeasureValues, RmsMeasures, UnknownMeasure};
 pub use modes::{Mode, Modes};
 pub use multipoly::{Monomial, MultiPoly, Rational};

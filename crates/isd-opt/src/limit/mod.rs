@@ -1,0 +1,518 @@
+//! The passive limit: the least value of an objective over every
+//! positive-real admittance `Y₂` in parallel with the static spring — no
+//! network of any layout or size does better.
+//!
+//! Convex in `Q = Y₂/(1 + G·Y₂)` ([`plant`]): the measures are exact
+//! quadratics in `Q`'s coefficients ([`programme::gram`]) and `Re Y₂ ≥ 0` a
+//! cone at each sampled frequency. The sampled programme is solved by
+//! Clarabel, the samples refined where a dense check finds `Q` outside its
+//! cone, and the basis grown until the value stops improving. The answer is
+//! then rebuilt as an admittance, proven positive-real (Hamiltonian test:
+//! no crossing of `Re Y₂ = 0`), and its measures computed afresh from the
+//! closed loop: what is reported is an achievable design, not the solver's
+//! estimate.
+
+mod admittance;
+mod basis;
+mod plant;
+mod programme;
+mod study;
+mod system;
+
+pub use admittance::Realisation;
+pub use study::{DesignValue, LimitLevel, LimitStudy};
+
+use crate::optimise::{Constraint, Objective};
+use basis::Basis;
+use faer::Mat;
+use isd_tf::{Measure, Road, Vehicle};
+use num_complex::Complex64;
+use plant::Plant;
+use programme::{Failure, Programme, Sample, Solution, gram, value};
+
+/// What the limit is asked for.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LimitProblem {
+    /// The vehicle.
+    pub vehicle: Vehicle,
+    /// The random road.
+    pub road: Road,
+    /// The static spring `k_s` in parallel with `Y₂` (N/m).
+    pub static_stiffness: f64,
+    /// What is minimised (a weighted sum is normalised by its terms'
+    /// references, as `optimise` does).
+    pub objective: Objective,
+    /// `measure ≤ limit` held.
+    pub constraints: Vec<Constraint>,
+    /// The most real poles of the basis: it doubles from 16 up to this
+    /// while the value improves by more than 10⁻⁴ of itself.
+    pub basis: usize,
+}
+
+/// The default [`LimitProblem::basis`].
+pub const BASIS: usize = 64;
+
+/// The positive-real certificate of the reported admittance.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Certificate {
+    /// Largest real part of a pole (1/s; < 0: stable).
+    pub largest_pole_real: f64,
+    /// `Re Y₂(j∞)` (N·s/m; > 0, the Hamiltonian test needs it).
+    pub direct: f64,
+    /// Crossings of `Re Y₂(jω) = 0` found by the Hamiltonian test (0: none,
+    /// so `Re Y₂ > 0` at every frequency).
+    pub crossings: usize,
+    /// Least `Re Y₂(jω)` on a dense grid refined at its minima (N·s/m).
+    pub least_real_part: f64,
+    /// The damper added in parallel so that the test holds strictly
+    /// (N·s/m; 0 when none was needed).
+    pub added_damper: f64,
+}
+
+/// The passive limit at one static stiffness.
+#[derive(Clone, Debug)]
+pub struct PassiveLimit {
+    /// The objective of [`PassiveLimit::admittance`] on the car, from the
+    /// closed loop (what a network realising it achieves).
+    pub value: f64,
+    /// The programme's own value at its solution (before the check).
+    pub programme_value: f64,
+    /// The admittance `Y₂`, positive-real.
+    pub admittance: Realisation,
+    /// Its poles (1/s) and residues (N/m), conjugate pairs both listed:
+    /// `Y₂(s) = D + Σ r/(s − p)`.
+    pub poles: Vec<Complex64>,
+    /// Residues matching [`PassiveLimit::poles`].
+    pub residues: Vec<Complex64>,
+    /// The certificate.
+    pub certificate: Certificate,
+    /// The car's four measures with `k_s ∥ Y₂` (SI units), in
+    /// [`Measure::EVERY`] order; `None` where not finite.
+    pub measures: [Option<f64>; 4],
+    /// The programme's value for each basis tried (its number of
+    /// functions): how it converged.
+    pub convergence: Vec<(usize, f64)>,
+    /// Cutting-plane rounds of the final basis.
+    pub rounds: usize,
+}
+
+/// Why there is no limit.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum LimitError {
+    /// No passive suspension meets the constraints (the programme is
+    /// infeasible; a relaxation of its sampled cones is too).
+    #[error("no passive suspension with this static stiffness meets the constraints")]
+    Infeasible,
+    /// The measure is infinite for every passive suspension of this car
+    /// (e.g. body acceleration on a damped tyre through a suspension with
+    /// direct feedthrough is not; this says the closed forms disagree).
+    #[error("{0} is not finite for this car's passive suspensions")]
+    Unbounded(Measure),
+    /// The infimum is 0 and not attained: travel alone falls without end
+    /// as the suspension stiffens towards a rigid link.
+    #[error(
+        "travel alone has no passive limit above 0 (an ever stiffer damper keeps lowering it); constrain another measure, e.g. --constraint comfort<=2"
+    )]
+    Rigid,
+    /// The solver failed.
+    #[error("the convex programme could not be solved ({0})")]
+    Solver(String),
+    /// The solution could not be verified as a positive-real admittance.
+    #[error("the solution is not a verified positive-real admittance: {0}")]
+    Unverified(String),
+}
+
+/// Relative improvement below which the basis stops doubling.
+const CONVERGED: f64 = 1e-4;
+/// Most cutting-plane rounds per basis.
+const ROUNDS: usize = 12;
+
+impl LimitProblem {
+    /// The limit: solved, rebuilt as an admittance, verified.
+    pub fn solve(&self) -> Result<PassiveLimit, LimitError> {
+        if self.objective == Objective::Measure(Measure::Travel) && self.constraints.is_empty() {
+            return Err(LimitError::Rigid);
+        }
+        let plant = Plant::new(&self.vehicle, self.static_stiffness);
+        let (w1, w2) = plant.modes();
+        let ws = plant.scale;
+        let mut measures: Vec<Measure> = self.objective.measures();
+        measures.extend(self.constraints.iter().map(|c| c.measure));
+        measures.sort();
+        measures.dedup();
+        let mut convergence = Vec::new();
+        let mut best: Option<(Basis, Solution, f64, usize)> = None;
+        let sizes = std::iter::successors(Some(16), |n| Some(n * 2))
+            .take_while(|&n| n <= self.basis.max(16));
+        for n in sizes {
+            let basis = Basis::for_modes(n, w1 / ws, w2 / ws);
+            let grams = measures
+                .iter()
+                .map(|&m| {
+                    gram(&plant, m, &basis)
+                        .ok_or(LimitError::Unbounded(m))
+                        .map(|g| (m, g))
+                })
+                .collect::<Result<Vec<_>, _>>()?;
+            let of = |m: Measure| {
+                &grams
+                    .iter()
+                    .find(|(g, _)| *g == m)
+                    .expect("every measure")
+                    .1
+            };
+            let (solution, rounds) = self.cutting_planes(&plant, &basis, &of, w1, w2)?;
+            let v = self.objective_of(&|m| value(of(m), &solution.x));
+            convergence.push((basis.len(), v));
+            let previous = best.as_ref().map(|b| b.2);
+            if previous.is_none_or(|p| v < p) {
+                best = Some((basis, solution, v, rounds));
+            }
+            if previous.is_some_and(|p| p - v <= CONVERGED * p) {
+                break;
+            }
+        }
+        let (basis, solution, programme_value, rounds) = best.expect("one basis solved");
+        let raw = Realisation::of_solution(&plant, &basis, &solution.x);
+        let (admittance, certificate) = certify(&raw, w1, w2)?;
+        let (poles, residues) = admittance
+            .poles_residues()
+            .ok_or_else(|| LimitError::Unverified("no eigendecomposition".into()))?;
+        let measures = Measure::EVERY.map(|m| {
+            admittance::closed_loop_rms(
+                &self.vehicle,
+                self.static_stiffness,
+                &admittance,
+                m,
+                &self.road,
+                plant.scale,
+            )
+        });
+        let rms = |m: Measure| measures[m.index()];
+        let value = match &self.objective {
+            Objective::Measure(m) => rms(*m),
+            Objective::Weighted(terms) => terms.iter().try_fold(0.0, |acc, t| {
+                rms(t.measure).map(|v| acc + t.weight * (v / t.reference).powi(2))
+            }),
+        }
+        .ok_or_else(|| LimitError::Unverified("the closed loop is not stable".into()))?;
+        Ok(PassiveLimit {
+            value,
+            programme_value,
+            admittance,
+            poles,
+            residues,
+            certificate,
+            measures,
+            convergence,
+            rounds,
+        })
+    }
+
+    /// The objective from squared H2 norms (no road factor) by measure.
+    fn objective_of(&self, h2: &dyn Fn(Measure) -> f64) -> f64 {
+        let rf = self.road.rms_factor();
+        match &self.objective {
+            Objective::Measure(m) => rf * h2(*m).max(0.0).sqrt(),
+            Objective::Weighted(terms) => terms
+                .iter()
+                .map(|t| t.weight * rf * rf * h2(t.measure) / (t.reference * t.reference))
+                .sum(),
+        }
+    }
+
+    /// Solves on a grid of samples, adding the frequencies where a dense
+    /// check finds `Q` outside its cone, until none is.
+    fn cutting_planes<'a>(
+        &self,
+        plant: &Plant,
+        basis: &Basis,
+        of: &dyn Fn(Measure) -> &'a Mat<f64>,
+        w1: f64,
+        w2: f64,
+    ) -> Result<(Solution, usize), LimitError> {
+        let rf = self.road.rms_factor();
+        let objective = match &self.objective {
+            Objective::Measure(m) => vec![(of(*m), 1.0)],
+            Objective::Weighted(terms) => terms
+                .iter()
+                .map(|t| (of(t.measure), t.weight / (t.reference * t.reference)))
+                .collect(),
+        };
+        let constraints = self
+            .constraints
+            .iter()
+            .map(|c| (of(c.measure), (c.limit / rf).powi(2)))
+            .collect();
+        let programme = Programme {
+            objective,
+            constraints,
+        };
+        let mut omegas = vec![0.0, f64::INFINITY];
+        omegas.extend(logspace(w1 * 1e-2, w2 * 1e2, 40));
+        let mut samples: Vec<Sample> = omegas
+            .iter()
+            .map(|&w| Sample::new(plant, basis, w))
+            .collect();
+        let dense = logspace(w1 * 1e-3, w2 * 1e3, 160);
+        for round in 1..=ROUNDS {
+            let solution = programme.solve(&samples).map_err(|f| match f {
+                Failure::Infeasible => LimitError::Infeasible,
+                Failure::Solver(s) => LimitError::Solver(s),
+            })?;
+            let margin = |w: f64| Sample::new(plant, basis, w).margin(&solution.x);
+            let worst = local_minima(&dense, &margin);
+            let violated: Vec<f64> = worst
+                .into_iter()
+                .filter(|&(_, m)| m < -1e-9)
+                .map(|(w, _)| w)
+                .collect();
+            if violated.is_empty() || round == ROUNDS {
+                return Ok((solution, round));
+            }
+            samples.extend(violated.iter().map(|&w| Sample::new(plant, basis, w)));
+        }
+        unreachable!("the last round returns")
+    }
+}
+
+/// `per_decade` points per decade from `lo` to `hi`, both included.
+fn logspace(lo: f64, hi: f64, per_decade: usize) -> Vec<f64> {
+    let decades = (hi / lo).log10();
+    let n = (decades * per_decade as f64).ceil() as usize + 1;
+    (0..n)
+        .map(|k| lo * (hi / lo).powf(k as f64 / (n - 1) as f64))
+        .collect()
+}
+
+/// The local minima of `f` over the grid, each refined by golden-section
+/// search between its neighbours (in the logarithm of the frequency).
+fn local_minima(grid: &[f64], f: &dyn Fn(f64) -> f64) -> Vec<(f64, f64)> {
+    let values: Vec<f64> = grid.iter().map(|&w| f(w)).collect();
+    let n = grid.len();
+    let mut minima = Vec::new();
+    for i in 0..n {
+        let left = if i > 0 { values[i - 1] } else { f64::INFINITY };
+        let right = if i + 1 < n {
+            values[i + 1]
+        } else {
+            f64::INFINITY
+        };
+        if values[i] <= left && values[i] <= right {
+            let (a, b) = (
+                grid[i.saturating_sub(1)].ln(),
+                grid[(i + 1).min(n - 1)].ln(),
+            );
+            minima.push(golden(a, b, &|t| f(t.exp())));
+        }
+    }
+    minima
+}
+
+/// The minimum of `f` on `[a, b]` (log-frequency) by golden section:
+/// `(frequency, value)`.
+fn golden(mut a: f64, mut b: f64, f: &dyn Fn(f64) -> f64) -> (f64, f64) {
+    let r = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut c, mut d) = (b - r * (b - a), a + r * (b - a));
+    let (mut fc, mut fd) = (f(c), f(d));
+    for _ in 0..40 {
+        if fc < fd {
+            b = d;
+            d = c;
+            fd = fc;
+            c = b - r * (b - a);
+            fc = f(c);
+        } else {
+            a = c;
+            c = d;
+            fc = fd;
+            d = a + r * (b - a);
+            fd = f(d);
+        }
+    }
+    let t = 0.5 * (a + b);
+    (t.exp(), f(t))
+}
+
+/// Proves `y` positive-real, adding the least damper that makes the
+/// Hamiltonian test strict: poles in the open left half-plane, `D > 0`,
+/// and no frequency where `Re Y₂ = 0`.
+fn certify(y: &Realisation, w1: f64, w2: f64) -> Result<(Realisation, Certificate), LimitError> {
+    let (poles, residues) = y
+        .poles_residues()
+        .ok_or_else(|| LimitError::Unverified("no eigendecomposition".into()))?;
+    let largest_pole_real = poles.iter().map(|p| p.re).fold(f64::NEG_INFINITY, f64::max);
+    if largest_pole_real >= 0.0 {
+        return Err(LimitError::Unverified(format!(
+            "a pole with real part {largest_pole_real:e} 1/s"
+        )));
+    }
+    let at = |w: f64| -> Complex64 {
+        let s = Complex64::new(0.0, w);
+        poles
+            .iter()
+            .zip(&residues)
+            .map(|(p, r)| r / (s - p))
+            .sum::<Complex64>()
+            + y.d
+    };
+    let grid = logspace(w1 * 1e-3, w2 * 1e3, 160);
+    let real = |w: f64| at(w).re;
+    let mut least = local_minima(&grid, &real)
+        .into_iter()
+        .map(|(_, v)| v)
+        .fold(y.d, f64::min);
+    let size = grid.iter().map(|&w| at(w).norm()).fold(y.d.abs(), f64::max);
+    // The least damper that keeps Re Y₂ + δ ≥ 10⁻⁹·max|Y₂| everywhere.
+    let mut delta = (1e-9 * size - least).max(0.0);
+    for _ in 0..8 {
+        let candidate = y.with_damper(delta);
+        let Some(crossings) = candidate.crossings(1e-8) else {
+            delta = delta.max(1e-9 * size);
+            continue;
+        };
+        if crossings.is_empty() {
+            return Ok((
+                candidate.clone(),
+                Certificate {
+                    largest_pole_real,
+                    direct: candidate.d,
+                    crossings: 0,
+                    least_real_part: least,
+                    added_damper: delta,
+                },
+            ));
+        }
+        // Re Y₂ + δ touches 0 at the crossings: lower the floor there.
+        for w in crossings {
+            let (_, v) = golden((w * 0.9).max(1e-300).ln(), (w * 1.1).ln(), &|t| {
+                real(t.exp())
+            });
+            least = least.min(v).min(real(w));
+        }
+        delta = (2.0 * (1e-9 * size - least)).max(delta * 2.0);
+    }
+    Err(LimitError::Unverified(
+        "the Hamiltonian test still finds frequencies where Re Y₂ = 0".into(),
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use isd_tf::{ParallelIsd, QuarterCar};
+
+    fn cars() -> [(Vehicle, f64); 2] {
+        [
+            (
+                Vehicle {
+                    sprung_mass: 118.0,
+                    unsprung_mass: 30.0,
+                    tyre_stiffness: 2e5,
+                    tyre_damping: 2000.0,
+                },
+                1e5,
+            ),
+            (Vehicle::SMITH_WANG, 5e4),
+        ]
+    }
+
+    /// At `R = 0` the programme's quadratic and the closed loop are the
+    /// spring–damper `k_s ∥ c₀`, whose r.m.s. isd's closed form gives.
+    #[test]
+    fn at_zero_every_route_is_the_spring_damper() {
+        let road = Road::SMITH_WANG;
+        for (v, ks) in cars() {
+            let plant = Plant::new(&v, ks);
+            let basis = Basis::logarithmic(6, 0.1, 10.0);
+            let x = vec![0.0; 7];
+            let y = Realisation::of_solution(&plant, &basis, &x);
+            let car = QuarterCar::new(
+                &v,
+                &ParallelIsd {
+                    spring: ks,
+                    damper: plant.damper,
+                    inertance: 0.0,
+                }
+                .admittance(),
+            );
+            for m in Measure::EVERY {
+                let exact = car.rms(m, &road).unwrap();
+                let g = gram(&plant, m, &basis).unwrap();
+                let quad = road.rms_factor() * value(&g, &x).sqrt();
+                let cl = admittance::closed_loop_rms(&v, ks, &y, m, &road, plant.scale).unwrap();
+                assert!(
+                    (quad / exact - 1.0).abs() < 1e-9,
+                    "{m}: gram {quad} vs {exact}"
+                );
+                assert!(
+                    (cl / exact - 1.0).abs() < 1e-9,
+                    "{m}: closed loop {cl} vs {exact}"
+                );
+            }
+        }
+    }
+
+    /// r.m.s. by quadrature of the car's frequency response with `Y₂(jω)`
+    /// (a 2×2 solve per frequency), on a fine logarithmic grid.
+    pub(super) fn quadrature_rms(
+        v: &Vehicle,
+        ks: f64,
+        y: &Realisation,
+        m: Measure,
+        road: &Road,
+    ) -> f64 {
+        let (lo, hi, n) = (1e-3f64.ln(), 1e5f64.ln(), 400_000);
+        let h = (hi - lo) / n as f64;
+        let wk = isd_tf::wk();
+        let mut sum = 0.0;
+        for k in 0..=n {
+            let w = (lo + h * k as f64).exp();
+            let s = Complex64::new(0.0, w);
+            let k2 = s * y.at(w) + ks;
+            let t = Complex64::new(v.tyre_stiffness, v.tyre_damping * w);
+            let a11 = s * s * v.sprung_mass + k2;
+            let a22 = s * s * v.unsprung_mass + k2 + t;
+            let zr = 1.0 / s;
+            let det = a11 * a22 - k2 * k2;
+            let zs = k2 * t * zr / det;
+            let zu = a11 * t * zr / det;
+            let out = match m {
+                Measure::Comfort => s * s * zs,
+                Measure::ComfortIso2631 => s * s * zs * wk.eval_jw(w),
+                Measure::TyreLoad => (zu - zr) * v.tyre_stiffness,
+                Measure::Travel => zs - zu,
+            };
+            let weight = if k == 0 || k == n { 0.5 } else { 1.0 };
+            sum += weight * out.norm_sqr() * w * h;
+        }
+        road.rms_factor() * (sum / std::f64::consts::PI).sqrt()
+    }
+
+    /// At a random `R` the quadratic and the closed loop of `Y₂` agree.
+    #[test]
+    fn the_quadratic_is_the_closed_loop() {
+        let road = Road::SMITH_WANG;
+        for (v, ks) in cars() {
+            let plant = Plant::new(&v, ks);
+            let basis = Basis::logarithmic(6, 0.1, 10.0);
+            let x = vec![0.3, 0.2, -0.1, 0.05, 0.1, -0.2, 0.15];
+            let y = Realisation::of_solution(&plant, &basis, &x);
+            for m in Measure::EVERY {
+                let g = gram(&plant, m, &basis).unwrap();
+                let quad = road.rms_factor() * value(&g, &x).sqrt();
+                let cl = admittance::closed_loop_rms(&v, ks, &y, m, &road, plant.scale).unwrap();
+                let q = quadrature_rms(&v, ks, &y, m, &road);
+                eprintln!(
+                    "{m} ct={} gram {quad} closed loop {cl} quadrature {q}",
+                    v.tyre_damping
+                );
+                assert!(
+                    (cl / quad - 1.0).abs() < 1e-10,
+                    "{m} ct={}: closed loop {cl} vs gram {quad}",
+                    v.tyre_damping
+                );
+            }
+        }
+    }
+}

@@ -1,0 +1,200 @@
+//! What `isd limit` asks: the passive limit at each static stiffness, the
+//! best spring–damper there (certified, the share's reference) and each of
+//! the spec's designs with that static stiffness set against both.
+
+use super::{BASIS, LimitError, LimitProblem, PassiveLimit};
+use crate::optimise::{
+    Constraint, Objective, OptError, Optimum, Options, Problem, Variable, WeightedTerm,
+};
+use crate::study::{Interval, Limit};
+use isd_tf::{Measure, Network, ParallelIsd, QuarterCar, Road, Unbounded, Vehicle};
+use rayon::prelude::*;
+
+/// The request.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LimitStudy {
+    /// The bare vehicle.
+    pub vehicle: Vehicle,
+    /// The random road.
+    pub road: Road,
+    /// Measures and weights: one measure of weight 1 is minimised in its
+    /// unit; otherwise `Σ w (J/J_ref)²`, each `J_ref` the best
+    /// spring–damper's value of that measure alone.
+    pub objective: Vec<(Measure, f64)>,
+    /// `measure ≤ limit`; `passive` is the best spring–damper's value.
+    pub constraints: Vec<(Measure, Limit)>,
+    /// The static stiffnesses (N/m).
+    pub levels: Vec<f64>,
+    /// The designs compared, by name, each on its own vehicle (a flywheel's
+    /// mass carried where it is).
+    pub designs: Vec<(String, Vehicle, Network)>,
+    /// The spring–damper reference's damper bounds (N·s/m).
+    pub damper: Interval,
+    /// The most real poles of the basis ([`LimitProblem::basis`]).
+    pub basis: usize,
+}
+
+impl LimitStudy {
+    /// A study of `vehicle` on `road` with the defaults: no constraint, the
+    /// default basis, dampers from 1 to 10⁶ N·s/m.
+    pub fn new(vehicle: Vehicle, road: Road, objective: Vec<(Measure, f64)>) -> LimitStudy {
+        LimitStudy {
+            vehicle,
+            road,
+            objective,
+            constraints: Vec::new(),
+            levels: Vec::new(),
+            designs: Vec::new(),
+            damper: Interval { min: 1.0, max: 1e6 },
+            basis: BASIS,
+        }
+    }
+}
+
+/// A design's objective.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DesignValue {
+    /// Its name.
+    pub name: String,
+    /// Its objective (numeric closed form), or why it has none.
+    pub value: Result<f64, Unbounded>,
+}
+
+/// One static stiffness.
+#[derive(Clone, Debug)]
+pub struct LimitLevel {
+    /// The static stiffness (N/m).
+    pub static_stiffness: f64,
+    /// The objective as minimised (a weighted sum's references included).
+    pub objective: Objective,
+    /// The best spring–damper with this static stiffness, certified, under
+    /// the same constraints.
+    pub passive: Result<Optimum, OptError>,
+    /// The passive limit.
+    pub limit: Result<PassiveLimit, LimitError>,
+    /// The spec's designs with this static stiffness.
+    pub designs: Vec<DesignValue>,
+}
+
+impl LimitStudy {
+    /// Every level, in parallel.
+    pub fn run(&self) -> Vec<LimitLevel> {
+        self.levels.par_iter().map(|&k| self.level(k)).collect()
+    }
+
+    fn level(&self, ks: f64) -> LimitLevel {
+        let spring_damper = |objective: Objective, constraints: Vec<Constraint>| {
+            Problem {
+                vehicle: self.vehicle,
+                base: ParallelIsd {
+                    spring: ks,
+                    damper: self.damper.min,
+                    inertance: 0.0,
+                }
+                .network(),
+                road: self.road,
+                variables: vec![Variable {
+                    leaf: ParallelIsd::DAMPER,
+                    min: self.damper.min,
+                    max: self.damper.max,
+                }],
+                objective,
+                constraints,
+            }
+            .solve(&Options::default())
+        };
+        let objective = match self.objective.as_slice() {
+            [(m, w)] if *w == 1.0 => Ok(Objective::Measure(*m)),
+            terms => terms
+                .iter()
+                .map(|&(measure, weight)| {
+                    spring_damper(Objective::Measure(measure), Vec::new()).map(|o| WeightedTerm {
+                        measure,
+                        weight,
+                        reference: o.value,
+                    })
+                })
+                .collect::<Result<Vec<_>, _>>()
+                .map(Objective::Weighted),
+        };
+        let objective = match objective {
+            Ok(o) => o,
+            Err(e) => {
+                return LimitLevel {
+                    static_stiffness: ks,
+                    objective: Objective::Weighted(Vec::new()),
+                    passive: Err(e.clone()),
+                    limit: Err(LimitError::Unverified(format!(
+                        "no reference for the weighted sum: {e}"
+                    ))),
+                    designs: Vec::new(),
+                };
+            }
+        };
+        // `passive` limits: the best unconstrained spring–damper's measures.
+        let free = spring_damper(objective.clone(), Vec::new());
+        let constraints: Result<Vec<Constraint>, OptError> = self
+            .constraints
+            .iter()
+            .map(|&(measure, limit)| match limit {
+                Limit::Value(limit) => Ok(Constraint { measure, limit }),
+                Limit::Passive => {
+                    let o = free.as_ref().map_err(|e| e.clone())?;
+                    let car = QuarterCar::new(&self.vehicle, &o.design.admittance());
+                    car.rms(measure, &self.road)
+                        .map(|limit| Constraint { measure, limit })
+                        .map_err(|reason| OptError::PassiveUnbounded { measure, reason })
+                }
+            })
+            .collect();
+        let (passive, limit) = match constraints {
+            Ok(constraints) => {
+                let passive = if constraints.is_empty() {
+                    free
+                } else {
+                    spring_damper(objective.clone(), constraints.clone())
+                };
+                let limit = LimitProblem {
+                    vehicle: self.vehicle,
+                    road: self.road,
+                    static_stiffness: ks,
+                    objective: objective.clone(),
+                    constraints,
+                    basis: self.basis,
+                }
+                .solve();
+                (passive, limit)
+            }
+            Err(e) => (
+                Err(e.clone()),
+                Err(LimitError::Unverified(format!(
+                    "a `passive` constraint has no reference: {e}"
+                ))),
+            ),
+        };
+        let designs = self
+            .designs
+            .iter()
+            .filter(|(_, _, n)| same(n.static_stiffness(), ks))
+            .map(|(name, vehicle, network)| {
+                let car = QuarterCar::new(vehicle, &network.admittance());
+                DesignValue {
+                    name: name.clone(),
+                    value: objective.value(&|m| car.rms(m, &self.road)),
+                }
+            })
+            .collect();
+        LimitLevel {
+            static_stiffness: ks,
+            objective,
+            passive,
+            limit,
+            designs,
+        }
+    }
+}
+
+/// Two static stiffnesses equal to rounding.
+fn same(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-12 * a.abs().max(b.abs())
+}

@@ -1,0 +1,371 @@
+//! `isd limit`: the passive limit at each static stiffness, its admittance
+//! and certificate, against the best spring–damper and the spec's designs.
+
+use crate::number;
+use isd_opt::Objective;
+use isd_opt::limit::{LimitLevel, PassiveLimit};
+use isd_tf::Measure;
+use serde::Serialize;
+
+/// A rational admittance in pole–residue form:
+/// `Y(s) = direct + inerter·s + Σ residue/(s − pole)`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AdmittanceDoc {
+    /// Its degree: the order of the realisation.
+    pub degree: usize,
+    /// `Y(∞)` without the inerter (N·s/m).
+    pub direct: f64,
+    /// The coefficient of `s` (kg): 0, the limit's admittance is proper.
+    pub inerter: f64,
+    /// Poles `[re, im]` (1/s), conjugate pairs both listed.
+    pub poles: Vec<[f64; 2]>,
+    /// Residues `[re, im]` (N/m), matching `poles`.
+    pub residues: Vec<[f64; 2]>,
+    /// Numerator in descending powers of `s` where the degree is at most 8.
+    pub num: Option<Vec<f64>>,
+    /// Denominator likewise.
+    pub den: Option<Vec<f64>>,
+}
+
+/// Why the admittance is positive-real.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CertificateDoc {
+    /// The largest real part of a pole (1/s): negative, stable.
+    pub largest_pole_real: f64,
+    /// Frequencies where `Re Y(jω) = 0` by the Hamiltonian test: 0.
+    pub crossings: usize,
+    /// The least `Re Y(jω)` of the programme's solution before the added
+    /// damper (N·s/m).
+    pub least_real_part: f64,
+    /// The damper added in parallel so that the test holds strictly (N·s/m).
+    pub added_damper: f64,
+}
+
+/// The four measures of the car with the limit's admittance.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MeasuresDoc {
+    /// r.m.s. body acceleration (m/s²).
+    pub comfort: Option<f64>,
+    /// r.m.s. dynamic tyre load (N).
+    pub tyre_load: Option<f64>,
+    /// r.m.s. suspension travel (m).
+    pub travel: Option<f64>,
+    /// r.m.s. ISO 2631-1 weighted body acceleration (m/s²).
+    pub comfort_iso2631: Option<f64>,
+}
+
+/// A design set against the limit.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LimitDesignDoc {
+    /// Its name.
+    pub name: String,
+    /// Its objective.
+    pub value: Option<f64>,
+    /// `100·(spring–damper − value)/(spring–damper − limit)`: the share of
+    /// the possible improvement it captures.
+    pub captured_percent: Option<f64>,
+}
+
+/// The best spring–damper at a static stiffness.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PassiveDoc {
+    /// Its certified value.
+    pub value: f64,
+    /// Its damper (N·s/m).
+    pub damper: f64,
+}
+
+/// How the value fell as the basis grew.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ConvergenceDoc {
+    /// Functions in the basis.
+    pub basis: usize,
+    /// The programme's value with it.
+    pub value: f64,
+}
+
+/// One static stiffness.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LimitPointDoc {
+    /// The static stiffness (N/m).
+    pub static_stiffness: f64,
+    /// The limit: the objective of the admittance below on the car
+    /// (closed loop), an achievable value.
+    pub value: Option<f64>,
+    /// What no passive suspension beats; `null` while no bound is computed.
+    pub lower_bound: Option<f64>,
+    /// `(value − lower_bound)/value`.
+    pub gap: Option<f64>,
+    /// The admittance in parallel with the static spring.
+    pub admittance: Option<AdmittanceDoc>,
+    /// The admittance reduced to a low degree; `null` while not computed.
+    pub reduced: Option<AdmittanceDoc>,
+    /// The car's measures with it.
+    pub measures: Option<MeasuresDoc>,
+    /// The proof that it is positive-real.
+    pub certificate: Option<CertificateDoc>,
+    /// The programme's value per basis size.
+    pub convergence: Vec<ConvergenceDoc>,
+    /// The best spring–damper.
+    pub passive: Option<PassiveDoc>,
+    /// `100·(spring–damper − limit)/spring–damper`.
+    pub improvement_percent: Option<f64>,
+    /// The spec's designs with this static stiffness.
+    pub designs: Vec<LimitDesignDoc>,
+    /// Why there is no limit.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub error: Option<String>,
+}
+
+/// The `isd limit --json` document.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PassiveLimitDoc {
+    /// The spec's name.
+    pub spec: String,
+    /// The objective: a measure, or `w*measure+…`.
+    pub objective: String,
+    /// Its unit (`1` for a weighted sum: dimensionless).
+    pub unit: &'static str,
+    /// One per static stiffness.
+    pub points: Vec<LimitPointDoc>,
+    /// What the numbers rest on, and what is missing.
+    pub warnings: Vec<String>,
+}
+
+fn admittance(l: &PassiveLimit) -> AdmittanceDoc {
+    let pair = |z: &num_complex::Complex64| [z.re, z.im];
+    AdmittanceDoc {
+        degree: l.admittance.order(),
+        direct: l.admittance.d,
+        inerter: 0.0,
+        poles: l.poles.iter().map(pair).collect(),
+        residues: l.residues.iter().map(pair).collect(),
+        num: None,
+        den: None,
+    }
+}
+
+fn point(level: &LimitLevel, warnings: &mut Vec<String>) -> LimitPointDoc {
+    let ks = level.static_stiffness;
+    let passive = level.passive.as_ref().ok().map(|o| PassiveDoc {
+        value: o.value,
+        damper: o.design.elements()[isd_tf::ParallelIsd::DAMPER].1,
+    });
+    if let Err(e) = &level.passive {
+        warnings.push(format!(
+            "no spring–damper reference at {} N/m: {e}",
+            crate::num(ks)
+        ));
+    }
+    let limit = level.limit.as_ref().ok();
+    let value = limit.map(|l| l.value);
+    let share = |v: f64| match (passive.as_ref(), value) {
+        (Some(p), Some(l)) if p.value > l => Some(100.0 * (p.value - v) / (p.value - l)),
+        _ => None,
+    };
+    if let Some(l) = limit {
+        if l.certificate.added_damper > 0.0 {
+            warnings.push(format!(
+                "at {} N/m the programme's solution had Re Y₂ down to {:.3e} N·s/m between its samples: a damper \
+                 of {:.3e} N·s/m is added in parallel so that it is positive-real (its value includes it)",
+                crate::num(ks),
+                l.certificate.least_real_part,
+                l.certificate.added_damper
+            ));
+        }
+        if let [.., (_, a), (n, b)] = l.convergence.as_slice()
+            && a - b > 1e-4 * a.abs()
+        {
+            warnings.push(format!(
+                "at {} N/m the value still fell by {:.2} % at the last doubling of the basis (to {n} functions): \
+                 the limit is lower than this value by about as much again; raise --basis",
+                crate::num(ks),
+                100.0 * (a - b) / a
+            ));
+        }
+    }
+    let designs = level
+        .designs
+        .iter()
+        .map(|d| LimitDesignDoc {
+            name: d.name.clone(),
+            value: d.value.ok(),
+            captured_percent: d.value.ok().and_then(share),
+        })
+        .collect();
+    LimitPointDoc {
+        static_stiffness: ks,
+        value,
+        lower_bound: None,
+        gap: None,
+        admittance: limit.map(admittance),
+        reduced: None,
+        measures: limit.map(|l| MeasuresDoc {
+            comfort: l.measures[Measure::Comfort.index()],
+            tyre_load: l.measures[Measure::TyreLoad.index()],
+            travel: l.measures[Measure::Travel.index()],
+            comfort_iso2631: l.measures[Measure::ComfortIso2631.index()],
+        }),
+        certificate: limit.map(|l| CertificateDoc {
+            largest_pole_real: l.certificate.largest_pole_real,
+            crossings: l.certificate.crossings,
+            least_real_part: l.certificate.least_real_part,
+            added_damper: l.certificate.added_damper,
+        }),
+        convergence: limit
+            .map(|l| {
+                l.convergence
+                    .iter()
+                    .map(|&(basis, value)| ConvergenceDoc { basis, value })
+                    .collect()
+            })
+            .unwrap_or_default(),
+        improvement_percent: match (passive.as_ref(), value) {
+            (Some(p), Some(l)) if p.value > 0.0 => Some(100.0 * (p.value - l) / p.value),
+            _ => None,
+        },
+        passive,
+        designs,
+        error: level.limit.as_ref().err().map(|e| e.to_string()),
+    }
+}
+
+/// The document of `levels`.
+pub fn limit(spec: &str, levels: &[LimitLevel]) -> PassiveLimitDoc {
+    let mut warnings = Vec::new();
+    let points = levels.iter().map(|l| point(l, &mut warnings)).collect();
+    let objective = levels.first().map(|l| &l.objective);
+    let (name, unit) = match objective {
+        Some(Objective::Measure(m)) => (m.name().to_string(), m.unit()),
+        Some(o) => (o.name(), "1"),
+        None => (String::new(), "1"),
+    };
+    warnings.push(
+        "lower_bound is null: no bound from below is computed yet; `value` is achieved by the admittance given, \
+         so the true limit lies at or below it (see `convergence`)"
+            .into(),
+    );
+    PassiveLimitDoc {
+        spec: spec.to_string(),
+        objective: name,
+        unit,
+        points,
+        warnings,
+    }
+}
+
+impl PassiveLimitDoc {
+    /// A table per static stiffness, then the warnings.
+    pub fn to_text(&self) -> String {
+        let mut s = format!(
+            "{}: passive limit of {} ({}): the best of any spring–damper–inerter network in parallel with the \
+             static spring\n",
+            self.spec, self.objective, self.unit
+        );
+        for p in &self.points {
+            s += &format!(
+                "\nstatic stiffness {} N/m\n",
+                crate::num(p.static_stiffness)
+            );
+            if let Some(e) = &p.error {
+                s += &format!("  no limit: {e}\n");
+            }
+            s += &format!("{:<28} {:>12} {:>10}\n", "", self.objective, "captured");
+            if let Some(b) = &p.passive {
+                s += &format!(
+                    "{:<28} {:>12.6} {:>10}  damper {:.3} N·s/m\n",
+                    "best spring–damper", b.value, "0 %", b.damper
+                );
+            }
+            for d in &p.designs {
+                let v = d.value.map_or("-".into(), |v| format!("{v:.6}"));
+                let c = d
+                    .captured_percent
+                    .map_or("-".into(), |c| format!("{c:.1} %"));
+                s += &format!("{:<28} {v:>12} {c:>10}\n", d.name);
+            }
+            if let (Some(v), Some(a)) = (p.value, &p.admittance) {
+                let better = p.improvement_percent.map_or(String::new(), |i| {
+                    format!("  {i:.2} % below the spring–damper")
+                });
+                s += &format!(
+                    "{:<28} {v:>12.6} {:>10}{better}\n",
+                    "passive limit", "100 %"
+                );
+                s += &format!(
+                    "  admittance of degree {} (direct {:.3} N·s/m), positive-real: poles to {:.3e} 1/s, no crossing of Re Y = 0\n",
+                    a.degree,
+                    a.direct,
+                    p.certificate
+                        .as_ref()
+                        .map_or(f64::NAN, |c| c.largest_pole_real)
+                );
+                if let Some(m) = &p.measures {
+                    let f = |v: Option<f64>| v.map_or("-".into(), |v| format!("{v:.6}"));
+                    s += &format!(
+                        "  its measures: comfort {} m/s², tyre_load {} N, travel {} m, comfort_iso2631 {} m/s²\n",
+                        f(m.comfort),
+                        f(m.tyre_load),
+                        f(m.travel),
+                        f(m.comfort_iso2631)
+                    );
+                }
+                let conv: Vec<String> = p
+                    .convergence
+                    .iter()
+                    .map(|c| format!("{}: {:.6}", c.basis, c.value))
+                    .collect();
+                s += &format!("  by basis size: {}\n", conv.join(", "));
+            }
+        }
+        for w in &self.warnings {
+            s += &format!("\nwarning: {w}\n");
+        }
+        s
+    }
+
+    /// One row per static stiffness and entry (the limit, the best
+    /// spring–damper, each design):
+    /// `static_stiffness,entry,value,lower_bound,captured_percent`.
+    pub fn to_csv(&self) -> String {
+        let mut s = String::from("static_stiffness,entry,value,lower_bound,captured_percent\n");
+        let mut row = |ks: f64, entry: &str, v: Option<f64>, lb: Option<f64>, c: Option<f64>| {
+            number::csv(&mut s, Some(ks));
+            s.push(',');
+            number::csv_text(&mut s, entry);
+            for x in [v, lb, c] {
+                s.push(',');
+                number::csv(&mut s, x);
+            }
+            s.push('\n');
+        };
+        for p in &self.points {
+            row(
+                p.static_stiffness,
+                "passive limit",
+                p.value,
+                p.lower_bound,
+                p.value.map(|_| 100.0),
+            );
+            if let Some(b) = &p.passive {
+                row(
+                    p.static_stiffness,
+                    "best spring-damper",
+                    Some(b.value),
+                    None,
+                    Some(0.0),
+                );
+            }
+            for d in &p.designs {
+                row(
+                    p.static_stiffness,
+                    &d.name,
+                    d.value,
+                    None,
+                    d.captured_percent,
+                );
+            }
+        }
+        s
+    }
+}
