@@ -160,6 +160,9 @@ struct LimitArgs {
     /// The most real poles of the basis of the admittance (16 to 256): it doubles from 16 while the value improves.
     #[arg(long, default_value_t = isd_opt::limit::BASIS)]
     basis: usize,
+    /// The degree of the reduced admittance (1 to 8): balanced truncation of the limit's, proven positive-real.
+    #[arg(long, default_value_t = isd_opt::limit::DEGREE)]
+    degree: usize,
 }
 
 /// The static stiffnesses of `isd limit` (N/m).
@@ -189,6 +192,9 @@ fn limit(a: &LimitArgs) -> Result<isd_report::PassiveLimitDoc, Failure> {
     let model = isd_spec::load(&a.spec).map_err(|e| usage(e.to_string()))?;
     if !(16..=256).contains(&a.basis) {
         return Err(usage(format!("--basis: from 16 to 256 (got {})", a.basis)));
+    }
+    if !(1..=8).contains(&a.degree) {
+        return Err(usage(format!("--degree: from 1 to 8 (got {})", a.degree)));
     }
     let d = a.dampers;
     if !(d.min.is_finite() && d.max.is_finite() && d.min > 0.0 && d.max > d.min) {
@@ -230,6 +236,7 @@ fn limit(a: &LimitArgs) -> Result<isd_report::PassiveLimitDoc, Failure> {
         designs,
         damper: d,
         basis: a.basis,
+        degree: a.degree,
         ..isd_opt::limit::LimitStudy::new(model.vehicle, model.road, a.objective.0.clone())
     };
     Ok(isd_report::limit(&model.name, &study.run()))

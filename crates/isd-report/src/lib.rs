@@ -27,7 +27,7 @@ pub use bode::{Bode, BodeOptions, FrequencyGrid, bode_csv_header};
 pub use layouts::{BoundsDoc, LayoutDoc, LayoutsDoc, LevelDoc, layouts};
 pub use limit::{
     AdmittanceDoc, CertificateDoc, ConvergenceDoc, LimitDesignDoc, LimitPointDoc, MeasuresDoc,
-    PassiveDoc, PassiveLimitDoc, limit,
+    PassiveDoc, PassiveLimitDoc, ReducedDoc, limit,
 };
 pub use norms::{HinfDoc, NormsDesign, NormsDoc, norms};
 pub use optimise::{

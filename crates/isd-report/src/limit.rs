@@ -3,7 +3,7 @@
 
 use crate::number;
 use isd_opt::Objective;
-use isd_opt::limit::{LimitLevel, PassiveLimit};
+use isd_opt::limit::{LimitLevel, Verified};
 use isd_tf::Measure;
 use serde::Serialize;
 
@@ -25,6 +25,22 @@ pub struct AdmittanceDoc {
     pub num: Option<Vec<f64>>,
     /// Denominator likewise.
     pub den: Option<Vec<f64>>,
+}
+
+/// The reduced admittance and what it achieves.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ReducedDoc {
+    /// The admittance.
+    #[serde(flatten)]
+    pub admittance: AdmittanceDoc,
+    /// Its objective on the car (closed loop).
+    pub value: f64,
+    /// `100·(spring–damper − value)/(spring–damper − limit)`.
+    pub captured_percent: Option<f64>,
+    /// Its measures.
+    pub measures: MeasuresDoc,
+    /// Its certificate.
+    pub certificate: CertificateDoc,
 }
 
 /// Why the admittance is positive-real.
@@ -98,8 +114,12 @@ pub struct LimitPointDoc {
     pub gap: Option<f64>,
     /// The admittance in parallel with the static spring.
     pub admittance: Option<AdmittanceDoc>,
-    /// The admittance reduced to a low degree; `null` while not computed.
-    pub reduced: Option<AdmittanceDoc>,
+    /// The admittance reduced to a low degree (`--degree`) by balanced
+    /// truncation, proven positive-real in turn.
+    pub reduced: Option<ReducedDoc>,
+    /// The admittance's Hankel singular values, largest first: how many
+    /// states matter.
+    pub hankel: Vec<f64>,
     /// The car's measures with it.
     pub measures: Option<MeasuresDoc>,
     /// The proof that it is positive-real.
@@ -132,16 +152,78 @@ pub struct PassiveLimitDoc {
     pub warnings: Vec<String>,
 }
 
-fn admittance(l: &PassiveLimit) -> AdmittanceDoc {
+fn admittance(v: &Verified) -> AdmittanceDoc {
     let pair = |z: &num_complex::Complex64| [z.re, z.im];
+    let degree = v.admittance.order();
+    let (num, den) = if degree <= 8 {
+        let (n, d) = polynomials(v);
+        (Some(n), Some(d))
+    } else {
+        (None, None)
+    };
     AdmittanceDoc {
-        degree: l.admittance.order(),
-        direct: l.admittance.d,
+        degree,
+        direct: v.admittance.d,
         inerter: 0.0,
-        poles: l.poles.iter().map(pair).collect(),
-        residues: l.residues.iter().map(pair).collect(),
-        num: None,
-        den: None,
+        poles: v.poles.iter().map(pair).collect(),
+        residues: v.residues.iter().map(pair).collect(),
+        num,
+        den,
+    }
+}
+
+/// `Y = D + Σ r/(s − p)` as `num/den` in descending powers of `s`, `den`
+/// monic (real parts: conjugate pairs make the imaginary ones vanish).
+fn polynomials(v: &Verified) -> (Vec<f64>, Vec<f64>) {
+    use num_complex::Complex64 as C;
+    // ascending coefficients of Π (s − p) over `poles`
+    let product = |poles: &mut dyn Iterator<Item = C>| {
+        let mut c = vec![C::new(1.0, 0.0)];
+        for p in poles {
+            let mut next = vec![C::new(0.0, 0.0); c.len() + 1];
+            for (i, x) in c.iter().enumerate() {
+                next[i + 1] += x;
+                next[i] -= x * p;
+            }
+            c = next;
+        }
+        c
+    };
+    let den = product(&mut v.poles.iter().copied());
+    let mut num: Vec<C> = den.iter().map(|x| x * v.admittance.d).collect();
+    for (i, r) in v.residues.iter().enumerate() {
+        let others = product(
+            &mut v
+                .poles
+                .iter()
+                .enumerate()
+                .filter(|(j, _)| *j != i)
+                .map(|(_, p)| *p),
+        );
+        for (k, x) in others.iter().enumerate() {
+            num[k] += x * r;
+        }
+    }
+    let real = |c: Vec<C>| c.iter().rev().map(|x| x.re).collect();
+    (real(num), real(den))
+}
+
+fn measures(v: &Verified) -> MeasuresDoc {
+    MeasuresDoc {
+        comfort: v.measures[Measure::Comfort.index()],
+        tyre_load: v.measures[Measure::TyreLoad.index()],
+        travel: v.measures[Measure::Travel.index()],
+        comfort_iso2631: v.measures[Measure::ComfortIso2631.index()],
+    }
+}
+
+fn certificate(v: &Verified) -> CertificateDoc {
+    let c = &v.certificate;
+    CertificateDoc {
+        largest_pole_real: c.largest_pole_real,
+        crossings: c.crossings,
+        least_real_part: c.least_real_part,
+        added_damper: c.added_damper,
     }
 }
 
@@ -164,13 +246,19 @@ fn point(level: &LimitLevel, warnings: &mut Vec<String>) -> LimitPointDoc {
         _ => None,
     };
     if let Some(l) = limit {
-        if l.certificate.added_damper > 0.0 {
+        if let Err(e) = &l.reduced {
+            warnings.push(format!(
+                "at {} N/m no reduced admittance: {e}",
+                crate::num(ks)
+            ));
+        }
+        if l.design.certificate.added_damper > 0.0 {
             warnings.push(format!(
                 "at {} N/m the programme's solution had Re Y₂ down to {:.3e} N·s/m between its samples: a damper \
                  of {:.3e} N·s/m is added in parallel so that it is positive-real (its value includes it)",
                 crate::num(ks),
-                l.certificate.least_real_part,
-                l.certificate.added_damper
+                l.design.certificate.least_real_part,
+                l.design.certificate.added_damper
             ));
         }
         if let [.., (_, a), (n, b)] = l.convergence.as_slice()
@@ -198,20 +286,19 @@ fn point(level: &LimitLevel, warnings: &mut Vec<String>) -> LimitPointDoc {
         value,
         lower_bound: None,
         gap: None,
-        admittance: limit.map(admittance),
-        reduced: None,
-        measures: limit.map(|l| MeasuresDoc {
-            comfort: l.measures[Measure::Comfort.index()],
-            tyre_load: l.measures[Measure::TyreLoad.index()],
-            travel: l.measures[Measure::Travel.index()],
-            comfort_iso2631: l.measures[Measure::ComfortIso2631.index()],
-        }),
-        certificate: limit.map(|l| CertificateDoc {
-            largest_pole_real: l.certificate.largest_pole_real,
-            crossings: l.certificate.crossings,
-            least_real_part: l.certificate.least_real_part,
-            added_damper: l.certificate.added_damper,
-        }),
+        admittance: limit.map(|l| admittance(&l.design)),
+        reduced: limit
+            .and_then(|l| l.reduced.as_ref().ok())
+            .map(|r| ReducedDoc {
+                admittance: admittance(r),
+                value: r.value,
+                captured_percent: share(r.value),
+                measures: measures(r),
+                certificate: certificate(r),
+            }),
+        hankel: limit.map(|l| l.hankel.clone()).unwrap_or_default(),
+        measures: limit.map(|l| measures(&l.design)),
+        certificate: limit.map(|l| certificate(&l.design)),
         convergence: limit
             .map(|l| {
                 l.convergence
@@ -316,6 +403,16 @@ impl PassiveLimitDoc {
                     .map(|c| format!("{}: {:.6}", c.basis, c.value))
                     .collect();
                 s += &format!("  by basis size: {}\n", conv.join(", "));
+                if let Some(r) = &p.reduced {
+                    let c = r
+                        .captured_percent
+                        .map_or("-".into(), |c| format!("{c:.1} %"));
+                    s += &format!(
+                        "{:<28} {:>12.6} {c:>10}  balanced truncation, positive-real\n",
+                        format!("reduced to degree {}", r.admittance.degree),
+                        r.value
+                    );
+                }
             }
         }
         for w in &self.warnings {
@@ -347,6 +444,16 @@ impl PassiveLimitDoc {
                 p.lower_bound,
                 p.value.map(|_| 100.0),
             );
+            if let Some(r) = &p.reduced {
+                let entry = format!("reduced to degree {}", r.admittance.degree);
+                row(
+                    p.static_stiffness,
+                    &entry,
+                    Some(r.value),
+                    None,
+                    r.captured_percent,
+                );
+            }
             if let Some(b) = &p.passive {
                 row(
                     p.static_stiffness,

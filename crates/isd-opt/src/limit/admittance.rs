@@ -236,13 +236,22 @@ pub(crate) fn closed_loop_rms(
     smith_h2_squared(&sys.a(), sys.b(), &out.c, scale).map(|h2| road.rms_factor() * h2.sqrt())
 }
 
-/// `‖c (sI − A)⁻¹ b‖₂²` by the squared Smith iteration: the Cayley
-/// transform `A_d = (A − μI)⁻¹(A + μI)` turns the Lyapunov equation into
-/// `X = A_d X A_dᵀ + b_d b_dᵀ`, whose solution `Σ A_dᵏ b_d b_dᵀ A_dᵀᵏ` is
-/// summed two powers at a time — a sum of positive semidefinite terms, so no
-/// digits cancel however non-normal `A` is. `None` when it does not
-/// converge (`A` not asymptotically stable).
+/// `‖c (sI − A)⁻¹ b‖₂²` from the controllability Gramian ([`gramian`]).
 fn smith_h2_squared(a: &Mat<f64>, b: &[f64], c: &[f64], mu: f64) -> Option<f64> {
+    let n = a.nrows();
+    let x = gramian(a, b, mu)?;
+    let cm = Mat::<f64>::from_fn(n, 1, |i, _| c.get(i).copied().unwrap_or(0.0));
+    let h2 = (cm.transpose() * &x * &cm)[(0, 0)];
+    (h2.is_finite() && h2 >= 0.0).then_some(h2)
+}
+
+/// The controllability Gramian `X`, `A X + X Aᵀ + b bᵀ = 0`, by the
+/// squared Smith iteration: the Cayley transform `A_d = (A − μI)⁻¹(A + μI)`
+/// turns it into `X = A_d X A_dᵀ + b_d b_dᵀ`, whose solution
+/// `Σ A_dᵏ b_d b_dᵀ A_dᵀᵏ` is summed two powers at a time — a sum of positive
+/// semidefinite terms, so no digits cancel however non-normal `A` is.
+/// `None` when it does not converge (`A` not asymptotically stable).
+fn gramian(a: &Mat<f64>, b: &[f64], mu: f64) -> Option<Mat<f64>> {
     let n = a.nrows();
     let shifted = Mat::<f64>::from_fn(n, n, |i, j| a[(i, j)] - if i == j { mu } else { 0.0 });
     let lu = shifted.partial_piv_lu();
@@ -260,10 +269,62 @@ fn smith_h2_squared(a: &Mat<f64>, b: &[f64], c: &[f64], mu: f64) -> Option<f64> 
             return None;
         }
         if size < 1e-17 {
-            let cm = Mat::<f64>::from_fn(n, 1, |i, _| c.get(i).copied().unwrap_or(0.0));
-            let h2 = (cm.transpose() * &x * &cm)[(0, 0)];
-            return (h2.is_finite() && h2 >= 0.0).then_some(h2);
+            return Some(x);
         }
     }
     None
+}
+
+/// A symmetric positive semidefinite `X` as `L Lᵀ` (eigenvalues below 0
+/// taken as 0).
+fn square_root(x: &Mat<f64>) -> Option<Mat<f64>> {
+    let n = x.nrows();
+    let eig = x.self_adjoint_eigen(faer::Side::Lower).ok()?;
+    let (u, s) = (eig.U(), eig.S().column_vector());
+    Some(Mat::<f64>::from_fn(n, n, |i, j| {
+        u[(i, j)] * s[j].max(0.0).sqrt()
+    }))
+}
+
+impl Realisation {
+    /// Balanced truncation to `order` states (square-root method, both
+    /// Gramians by the Smith iteration with shift `mu`): the states that
+    /// are hardest to reach and to see are dropped. Not positive-real by
+    /// construction: the caller proves it. Also the Hankel singular values.
+    pub fn truncated(&self, order: usize, mu: f64) -> Option<(Realisation, Vec<f64>)> {
+        let n = self.order();
+        let a = Mat::<f64>::from_fn(n, n, |i, j| self.a[i][j]);
+        let at = a.transpose().to_owned();
+        let lp = square_root(&gramian(&a, &self.b, mu)?)?;
+        let lq = square_root(&gramian(&at, &self.c, mu)?)?;
+        let svd = (lq.transpose() * &lp).svd().ok()?;
+        let (u, sigma, v) = (svd.U(), svd.S().column_vector(), svd.V());
+        let hankel: Vec<f64> = (0..n).map(|i| sigma[i]).collect();
+        let r = order.min(hankel.iter().filter(|&&h| h > 1e-14 * hankel[0]).count());
+        if r == 0 {
+            return None;
+        }
+        let tr = Mat::<f64>::from_fn(n, r, |i, j| {
+            (0..n).map(|k| lp[(i, k)] * v[(k, j)]).sum::<f64>() / sigma[j].sqrt()
+        });
+        let tl = Mat::<f64>::from_fn(r, n, |i, j| {
+            (0..n).map(|k| u[(k, i)] * lq[(j, k)]).sum::<f64>() / sigma[i].sqrt()
+        });
+        let ar = &tl * &a * &tr;
+        let b = Mat::<f64>::from_fn(n, 1, |i, _| self.b[i]);
+        let br = &tl * &b;
+        let c = Mat::<f64>::from_fn(1, n, |_, j| self.c[j]);
+        let cr = &c * &tr;
+        Some((
+            Realisation {
+                a: (0..r)
+                    .map(|i| (0..r).map(|j| ar[(i, j)]).collect())
+                    .collect(),
+                b: (0..r).map(|i| br[(i, 0)]).collect(),
+                c: (0..r).map(|j| cr[(0, j)]).collect(),
+                d: self.d,
+            },
+            hankel,
+        ))
+    }
 }

@@ -47,10 +47,15 @@ pub struct LimitProblem {
     /// The most real poles of the basis: it doubles from 16 up to this
     /// while the value improves by more than 10⁻⁴ of itself.
     pub basis: usize,
+    /// The degree of the reduced admittance.
+    pub degree: usize,
 }
 
 /// The default [`LimitProblem::basis`].
 pub const BASIS: usize = 64;
+
+/// The default [`LimitProblem::degree`].
+pub const DEGREE: usize = 4;
 
 /// The positive-real certificate of the reported admittance.
 #[derive(Clone, Debug, PartialEq)]
@@ -69,26 +74,42 @@ pub struct Certificate {
     pub added_damper: f64,
 }
 
-/// The passive limit at one static stiffness.
+/// An admittance proven positive-real, with what it does on the car.
 #[derive(Clone, Debug)]
-pub struct PassiveLimit {
-    /// The objective of [`PassiveLimit::admittance`] on the car, from the
-    /// closed loop (what a network realising it achieves).
-    pub value: f64,
-    /// The programme's own value at its solution (before the check).
-    pub programme_value: f64,
-    /// The admittance `Y₂`, positive-real.
+pub struct Verified {
+    /// The admittance `Y₂`.
     pub admittance: Realisation,
-    /// Its poles (1/s) and residues (N/m), conjugate pairs both listed:
-    /// `Y₂(s) = D + Σ r/(s − p)`.
+    /// Its poles (1/s), conjugate pairs both listed: `Y₂(s) = D + Σ r/(s − p)`.
     pub poles: Vec<Complex64>,
-    /// Residues matching [`PassiveLimit::poles`].
+    /// Residues matching [`Verified::poles`] (N/m).
     pub residues: Vec<Complex64>,
     /// The certificate.
     pub certificate: Certificate,
     /// The car's four measures with `k_s ∥ Y₂` (SI units), in
     /// [`Measure::EVERY`] order; `None` where not finite.
     pub measures: [Option<f64>; 4],
+    /// The objective, from the closed loop.
+    pub value: f64,
+    /// Whether every constraint holds (to 10⁻⁹ of its limit).
+    pub holds: bool,
+}
+
+/// The passive limit at one static stiffness.
+#[derive(Clone, Debug)]
+pub struct PassiveLimit {
+    /// The objective of [`PassiveLimit::design`] on the car, from the
+    /// closed loop (what a network realising it achieves).
+    pub value: f64,
+    /// The programme's own value at its solution (before the check).
+    pub programme_value: f64,
+    /// The admittance and its certificate.
+    pub design: Verified,
+    /// The admittance reduced to [`LimitProblem::degree`] by balanced
+    /// truncation, proven positive-real in turn (a damper added where
+    /// needed): what a low-degree network keeps of the limit.
+    pub reduced: Result<Verified, LimitError>,
+    /// The Hankel singular values of the admittance, largest first.
+    pub hankel: Vec<f64>,
     /// The programme's value for each basis tried (its number of
     /// functions): how it converged.
     pub convergence: Vec<(usize, f64)>,
@@ -174,7 +195,33 @@ impl LimitProblem {
         }
         let (basis, solution, programme_value, rounds) = best.expect("one basis solved");
         let raw = Realisation::of_solution(&plant, &basis, &solution.x);
-        let (admittance, certificate) = certify(&raw, w1, w2)?;
+        let design = self.verify(&plant, &raw)?;
+        let (reduced, hankel) = match raw.truncated(self.degree, plant.scale) {
+            Some((r, hankel)) => (self.verify(&plant, &r), hankel),
+            None => (
+                Err(LimitError::Unverified(
+                    "no balanced truncation (a Gramian did not converge)".into(),
+                )),
+                Vec::new(),
+            ),
+        };
+        Ok(PassiveLimit {
+            value: design.value,
+            programme_value,
+            design,
+            reduced,
+            hankel,
+            convergence,
+            rounds,
+        })
+    }
+
+    /// `y` proven positive-real (a damper added where needed), its poles
+    /// and residues, and the car's measures and objective with it, from the
+    /// closed loop.
+    fn verify(&self, plant: &Plant, y: &Realisation) -> Result<Verified, LimitError> {
+        let (w1, w2) = plant.modes();
+        let (admittance, certificate) = certify(y, w1, w2)?;
         let (poles, residues) = admittance
             .poles_residues()
             .ok_or_else(|| LimitError::Unverified("no eigendecomposition".into()))?;
@@ -196,16 +243,18 @@ impl LimitProblem {
             }),
         }
         .ok_or_else(|| LimitError::Unverified("the closed loop is not stable".into()))?;
-        Ok(PassiveLimit {
-            value,
-            programme_value,
+        let holds = self
+            .constraints
+            .iter()
+            .all(|c| rms(c.measure).is_some_and(|v| v <= c.limit * (1.0 + 1e-9)));
+        Ok(Verified {
             admittance,
             poles,
             residues,
             certificate,
             measures,
-            convergence,
-            rounds,
+            value,
+            holds,
         })
     }
 

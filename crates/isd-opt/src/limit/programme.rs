@@ -116,9 +116,6 @@ pub(crate) enum Failure {
 pub(crate) struct Solution {
     /// `(d, c)`.
     pub x: Vec<f64>,
-    /// The duals of the sampled cones, one per sample (the first entry of
-    /// each cone's multiplier: the weight the bound puts there).
-    pub duals: Vec<f64>,
 }
 
 impl Programme<'_> {
@@ -196,25 +193,7 @@ impl Programme<'_> {
             }
             other => return Err(Failure::Solver(format!("{other:?}"))),
         }
-        let mut duals = vec![0.0; linear.len()];
-        duals.copy_from_slice(&sol.z[..linear.len()]);
-        let cone_duals = (0..conic.len()).map(|k| sol.z[linear.len() + 3 * k]);
-        // back to the order of `samples`
-        let (mut li, mut ci) = (duals.into_iter(), cone_duals);
-        let duals = samples
-            .iter()
-            .map(|s| {
-                if s.gamma == 0.0 {
-                    li.next().unwrap_or(0.0)
-                } else {
-                    ci.next().unwrap_or(0.0)
-                }
-            })
-            .collect();
-        Ok(Solution {
-            x: sol.x.clone(),
-            duals,
-        })
+        Ok(Solution { x: sol.x.clone() })
     }
 }
 

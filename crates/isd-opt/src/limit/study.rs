@@ -2,7 +2,7 @@
 //! best spring–damper there (certified, the share's reference) and each of
 //! the spec's designs with that static stiffness set against both.
 
-use super::{BASIS, LimitError, LimitProblem, PassiveLimit};
+use super::{BASIS, DEGREE, LimitError, LimitProblem, PassiveLimit};
 use crate::optimise::{
     Constraint, Objective, OptError, Optimum, Options, Problem, Variable, WeightedTerm,
 };
@@ -32,6 +32,8 @@ pub struct LimitStudy {
     pub damper: Interval,
     /// The most real poles of the basis ([`LimitProblem::basis`]).
     pub basis: usize,
+    /// The degree of the reduced admittance ([`LimitProblem::degree`]).
+    pub degree: usize,
 }
 
 impl LimitStudy {
@@ -47,6 +49,7 @@ impl LimitStudy {
             designs: Vec::new(),
             damper: Interval { min: 1.0, max: 1e6 },
             basis: BASIS,
+            degree: DEGREE,
         }
     }
 }
@@ -161,6 +164,7 @@ impl LimitStudy {
                     objective: objective.clone(),
                     constraints,
                     basis: self.basis,
+                    degree: self.degree,
                 }
                 .solve();
                 (passive, limit)
