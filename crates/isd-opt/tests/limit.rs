@@ -1,117 +1,231 @@
-//! The passive limit against independent references.
+//! The passive limit against what any passive network achieves: the best
+//! spring–damper and every Smith & Wang layout (certified optima) on random
+//! cars, tyre damping zero or not; the certificate and the reduced
+//! admittance; an independent reference computed by another method.
 
-use isd_opt::limit::LimitProblem;
-use isd_opt::{Objective, Options, Problem, Variable};
-use isd_tf::{Measure, ParallelIsd, Road, Vehicle};
+use isd_opt::limit::{BASIS, DEGREE, LimitError, LimitProblem, PassiveLimit};
+use isd_opt::{
+    Comparison, Constraint, Interval, KindBounds, Layout, Objective, Options, Problem, Variable,
+};
+use isd_tf::{Measure, Network, ParallelIsd, QuarterCar, Road, Vehicle};
+use proptest::prelude::*;
 
-fn spring_damper(v: &Vehicle, ks: f64, m: Measure, road: &Road) -> f64 {
+fn limit(
+    v: Vehicle,
+    ks: f64,
+    objective: Objective,
+    constraints: Vec<Constraint>,
+) -> Result<PassiveLimit, LimitError> {
+    LimitProblem {
+        vehicle: v,
+        road: Road::SMITH_WANG,
+        static_stiffness: ks,
+        objective,
+        constraints,
+        basis: BASIS,
+        degree: DEGREE,
+    }
+    .solve()
+}
+
+/// The certified best spring–damper with static stiffness `ks`.
+fn spring_damper(v: &Vehicle, ks: f64, m: Measure, constraints: Vec<Constraint>) -> f64 {
     Problem {
         vehicle: *v,
         base: ParallelIsd {
             spring: ks,
-            damper: 1000.0,
+            damper: 1.0,
             inertance: 0.0,
         }
         .network(),
-        road: *road,
+        road: Road::SMITH_WANG,
         variables: vec![Variable {
             leaf: ParallelIsd::DAMPER,
             min: 1.0,
             max: 1e6,
         }],
         objective: Objective::Measure(m),
-        constraints: vec![],
+        constraints,
     }
     .solve(&Options::default())
     .unwrap()
     .value
 }
 
-#[test]
-fn one() {
-    let v = if std::env::var("ISD_CT0").is_ok() {
-        Vehicle::SMITH_WANG
-    } else {
-        Vehicle {
-            sprung_mass: 118.0,
-            unsprung_mass: 30.0,
-            tyre_stiffness: 2e5,
-            tyre_damping: 2000.0,
-        }
-    };
-    let m: Measure = std::env::var("ISD_M")
-        .unwrap_or("tyre_load".into())
-        .parse()
-        .unwrap();
-    let ks = if v.tyre_damping == 0.0 { 5e4 } else { 1e5 };
-    let lim = LimitProblem {
-        vehicle: v,
-        road: Road::SMITH_WANG,
-        static_stiffness: ks,
-        objective: Objective::Measure(m),
-        constraints: vec![],
-    }
-    .solve();
-    println!("{:?}", lim.map(|l| (l.value, l.convergence)));
+/// The limit's own checks: stable, no crossing, finite measures that the
+/// value is one of, the reduced admittance no better than the limit.
+fn consistent(l: &PassiveLimit, m: Measure) {
+    let c = &l.design.certificate;
+    assert!(
+        c.largest_pole_real < 0.0 && c.crossings == 0 && c.direct > 0.0,
+        "{c:?}"
+    );
+    let v = l.design.measures[m.index()].unwrap();
+    assert_eq!(v, l.value);
+    assert!(
+        l.design
+            .measures
+            .iter()
+            .all(|x| x.is_some_and(|x| x.is_finite() && x > 0.0))
+    );
+    // the programme's value is the closed loop's, up to the added damper
+    assert!(
+        (l.value / l.programme_value - 1.0).abs() < 1e-3,
+        "{} vs {}",
+        l.value,
+        l.programme_value
+    );
+    let r = l.reduced.as_ref().unwrap();
+    assert!(
+        r.value >= l.value * (1.0 - 1e-9),
+        "reduced {} below the limit {}",
+        r.value,
+        l.value
+    );
+    assert!(r.certificate.crossings == 0 && r.certificate.largest_pole_real < 0.0);
+    assert_eq!(r.admittance.order(), DEGREE);
+    // convergence is monotone: each basis contains the last
+    assert!(
+        l.convergence
+            .windows(2)
+            .all(|w| w[1].1 <= w[0].1 * (1.0 + 1e-6)),
+        "{:?}",
+        l.convergence
+    );
 }
 
+/// Smith & Wang's six layouts at their spec's static stiffness, each
+/// optimised (certified) over wide bounds: the limit is below every one.
 #[test]
-fn explore() {
-    let cars = [
-        (
-            Vehicle {
-                sprung_mass: 118.0,
-                unsprung_mass: 30.0,
-                tyre_stiffness: 2e5,
-                tyre_damping: 2000.0,
-            },
-            1e5,
-        ),
-        (
-            Vehicle {
-                sprung_mass: 250.0,
-                unsprung_mass: 35.0,
-                tyre_stiffness: 1.5e5,
-                tyre_damping: 1500.0,
-            },
-            5e4,
-        ),
-        (Vehicle::SMITH_WANG, 5e4),
-    ];
-    let road = Road::SMITH_WANG;
-    for (v, ks) in cars {
-        for m in [
-            Measure::Comfort,
-            Measure::TyreLoad,
-            Measure::Travel,
-            Measure::ComfortIso2631,
-        ] {
-            if m == Measure::Comfort && v.tyre_damping > 0.0 {}
-            let t = std::time::Instant::now();
-            let lim = LimitProblem {
+fn the_limit_is_below_every_layout() {
+    let spec = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../specs/layouts-smith-wang.json"
+    );
+    let model = isd_spec::load(std::path::Path::new(spec)).unwrap();
+    let bounds = KindBounds {
+        spring: Interval { min: 2e3, max: 2e5 },
+        damper: Interval {
+            min: 300.0,
+            max: 12e3,
+        },
+        inerter: Interval {
+            min: 5.0,
+            max: 600.0,
+        },
+    };
+    let (layouts, _) = Layout::of_model(&model, &bounds);
+    for tyre_damping in [0.0, 1500.0] {
+        let v = Vehicle {
+            tyre_damping,
+            ..model.vehicle
+        };
+        for m in [Measure::Comfort, Measure::TyreLoad, Measure::ComfortIso2631] {
+            let levels = Comparison {
                 vehicle: v,
-                road,
-                static_stiffness: ks,
-                objective: Objective::Measure(m),
+                road: Road::SMITH_WANG,
+                measure: m,
                 constraints: vec![],
+                damper: bounds.damper,
+                levels: vec![5e4],
+                options: Options::default(),
             }
-            .solve();
-            let el = t.elapsed();
-            let sd = spring_damper(&v, ks, m, &road);
-            match lim {
-                Ok(l) => println!(
-                    "{m} ct={} sd={sd:.6} limit={:.6} prog={:.6} ({:.1}%) conv={:?} rounds={} cert={:?} order={} {:?}",
-                    v.tyre_damping,
-                    l.value,
-                    l.programme_value,
-                    100.0 * (1.0 - l.value / sd),
-                    l.convergence,
-                    l.rounds,
-                    l.certificate,
-                    l.admittance.order(),
-                    el
-                ),
-                Err(e) => println!("{m} ct={} sd={sd:.6} error {e} {:?}", v.tyre_damping, el),
+            .run(&layouts);
+            let l = limit(v, 5e4, Objective::Measure(m), vec![]).unwrap();
+            consistent(&l, m);
+            let level = &levels[0];
+            let passive = level.passive.as_ref().unwrap().value;
+            assert!(
+                l.value < passive,
+                "{m} c_t={tyre_damping}: limit {} not below the spring–damper {passive}",
+                l.value
+            );
+            for r in &level.layouts {
+                if let Ok(o) = &r.optimum {
+                    assert!(
+                        l.value <= o.value * (1.0 + 1e-9),
+                        "{m} c_t={tyre_damping}: {} ({}) beats the limit {}",
+                        layouts[r.layout].name,
+                        o.value,
+                        l.value
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// Travel alone has no limit above 0: refused, not answered.
+#[test]
+fn travel_alone_is_refused() {
+    let e = limit(
+        Vehicle::SMITH_WANG,
+        5e4,
+        Objective::Measure(Measure::Travel),
+        vec![],
+    )
+    .unwrap_err();
+    assert_eq!(e, LimitError::Rigid);
+}
+
+/// A constraint the spring–damper meets with room: the limit meets it
+/// too, is below the constrained spring–damper, and a constraint below any
+/// passive suspension's reach is infeasible, said so.
+#[test]
+fn constraints_hold_and_impossible_ones_are_said() {
+    let v = Vehicle {
+        tyre_damping: 1000.0,
+        ..Vehicle::SMITH_WANG
+    };
+    let ks = 5e4;
+    let travel = Constraint {
+        measure: Measure::Travel,
+        limit: 0.005,
+    };
+    let l = limit(v, ks, Objective::Measure(Measure::Comfort), vec![travel]).unwrap();
+    consistent(&l, Measure::Comfort);
+    assert!(l.design.holds);
+    assert!(l.design.measures[Measure::Travel.index()].unwrap() <= 0.005 * (1.0 + 1e-9));
+    let sd = spring_damper(&v, ks, Measure::Comfort, vec![travel]);
+    assert!(l.value < sd, "{} vs {sd}", l.value);
+    let tight = Constraint {
+        measure: Measure::TyreLoad,
+        limit: 1.0,
+    };
+    let e = limit(v, ks, Objective::Measure(Measure::Comfort), vec![tight]).unwrap_err();
+    assert_eq!(e, LimitError::Infeasible);
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(6))]
+
+    /// Random cars and static springs, tyre damping zero or not: the limit
+    /// is below the best spring–damper and below a few other passive
+    /// networks drawn at random (a brute-force sample of low-degree
+    /// positive-real admittances), and its own checks hold.
+    #[test]
+    fn the_limit_is_below_random_passive_networks(
+        sprung in 150.0..500.0f64, unsprung in 20.0..60.0f64, tyre in 1e5..3e5f64,
+        damped in prop::bool::ANY, ct in 200.0..3000.0f64, ks in 2e4..1.2e5f64,
+        m in prop::sample::select(vec![Measure::Comfort, Measure::TyreLoad, Measure::ComfortIso2631]),
+        draws in prop::collection::vec((0.1..3.0f64, 0.0..2.0f64, 0.0..3.0f64, 0.1..1.0f64), 6),
+    ) {
+        let v = Vehicle { sprung_mass: sprung, unsprung_mass: unsprung, tyre_stiffness: tyre, tyre_damping: if damped { ct } else { 0.0 } };
+        let l = limit(v, ks, Objective::Measure(m), vec![]).unwrap();
+        consistent(&l, m);
+        let sd = spring_damper(&v, ks, m, vec![]);
+        prop_assert!(l.value < sd, "limit {} vs spring–damper {sd}", l.value);
+        let c0 = 2.0 * (ks * sprung).sqrt();
+        for (c, b, k2, split) in draws {
+            // k_s ∥ c ∥ (k₂ — b) ∥ (c' — b'): passive by construction
+            let network = Network::Parallel(vec![
+                Network::Spring(ks),
+                Network::Damper(c * c0 * split),
+                Network::Series(vec![Network::Spring(k2 * ks + 1.0), Network::Inerter(b * sprung + 1e-3)]),
+                Network::Series(vec![Network::Damper(c * c0 * (1.0 - split) + 1.0), Network::Inerter(b * sprung * 0.5 + 1e-3)]),
+            ]);
+            if let Ok(value) = QuarterCar::new(&v, &network.admittance()).rms(m, &Road::SMITH_WANG) {
+                prop_assert!(l.value <= value * (1.0 + 1e-9), "{network} gives {value} below the limit {}", l.value);
             }
         }
     }

@@ -511,7 +511,7 @@ mod tests {
         m: Measure,
         road: &Road,
     ) -> f64 {
-        let (lo, hi, n) = (1e-3f64.ln(), 1e5f64.ln(), 400_000);
+        let (lo, hi, n) = (1e-3f64.ln(), 1e5f64.ln(), 100_000);
         let h = (hi - lo) / n as f64;
         let wk = isd_tf::wk();
         let mut sum = 0.0;
@@ -551,17 +551,44 @@ mod tests {
                 let g = gram(&plant, m, &basis).unwrap();
                 let quad = road.rms_factor() * value(&g, &x).sqrt();
                 let cl = admittance::closed_loop_rms(&v, ks, &y, m, &road, plant.scale).unwrap();
-                let q = quadrature_rms(&v, ks, &y, m, &road);
-                eprintln!(
-                    "{m} ct={} gram {quad} closed loop {cl} quadrature {q}",
-                    v.tyre_damping
-                );
                 assert!(
                     (cl / quad - 1.0).abs() < 1e-10,
-                    "{m} ct={}: closed loop {cl} vs gram {quad}",
+                    "{m} c_t={}: closed loop {cl} vs gram {quad}",
                     v.tyre_damping
                 );
+                // the measures that fall fast enough for the quadrature's span
+                if matches!(m, Measure::Travel | Measure::ComfortIso2631) {
+                    let q = quadrature_rms(&v, ks, &y, m, &road);
+                    assert!(
+                        (q / quad - 1.0).abs() < 1e-9,
+                        "{m}: quadrature {q} vs gram {quad}"
+                    );
+                }
             }
         }
+    }
+
+    /// The Hamiltonian test finds where `Re Y = 0`: `(s − 1)/(s + 1)` at
+    /// `ω = 1`, and nothing for the positive-real `(s + 1)/(s + 2)`.
+    #[test]
+    fn the_hamiltonian_finds_the_crossings() {
+        let all_pass = Realisation {
+            a: vec![vec![-1.0]],
+            b: vec![1.0],
+            c: vec![-2.0],
+            d: 1.0,
+        };
+        let w = all_pass.crossings(1e-8).unwrap();
+        assert_eq!(w.len(), 1);
+        assert!((w[0] - 1.0).abs() < 1e-12, "{w:?}");
+        let pr = Realisation {
+            a: vec![vec![-2.0]],
+            b: vec![1.0],
+            c: vec![-1.0],
+            d: 1.0,
+        };
+        assert_eq!(pr.crossings(1e-8).unwrap(), Vec::<f64>::new());
+        // D = 0 is outside the test
+        assert!(Realisation { d: 0.0, ..pr }.crossings(1e-8).is_none());
     }
 }
