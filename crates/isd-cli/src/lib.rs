@@ -179,6 +179,11 @@ fn parse_levels(s: &str) -> Result<Levels, String> {
                 r.points
             ));
         }
+        if r.points == 1 && r.min != r.max {
+            return Err(format!(
+                "{s:?}: one level from MIN ≠ MAX; give K alone, or N ≥ 2"
+            ));
+        }
         return Ok(Levels((0..r.points).map(|i| r.value(i)).collect()));
     }
     match s.trim().parse::<f64>() {
@@ -206,21 +211,34 @@ fn limit(a: &LimitArgs) -> Result<isd_report::PassiveLimitDoc, Failure> {
     if let Some(m) = repeated(&a.objective.0.iter().map(|t| t.0).collect::<Vec<_>>()) {
         return Err(usage(format!("--objective: {m} is named twice")));
     }
+    let travel = |m: &isd_tf::Measure| *m == isd_tf::Measure::Travel;
+    if a.objective.0.iter().all(|t| travel(&t.0)) && a.constraints.iter().all(|c| travel(&c.0)) {
+        return Err(usage(format!(
+            "--objective: {}",
+            isd_opt::limit::LimitError::Rigid
+        )));
+    }
     let designs: Vec<(String, isd_tf::Vehicle, isd_tf::Network)> = model
         .designs
         .iter()
         .map(|d| (d.name.clone(), model.vehicle_for(d), d.network()))
         .collect();
-    let levels = match &a.static_stiffness {
-        Some(levels) => levels.0.clone(),
-        None => {
-            let mut levels: Vec<f64> = Vec::new();
-            for (_, _, n) in &designs {
-                let k = n.static_stiffness();
-                if k.is_finite() && k > 0.0 && !levels.contains(&k) {
-                    levels.push(k);
-                }
+    let distinct = |ks: &mut dyn Iterator<Item = f64>| {
+        let mut levels: Vec<f64> = Vec::new();
+        for k in ks {
+            if k.is_finite()
+                && k > 0.0
+                && !levels.iter().any(|&l| isd_opt::limit::same_stiffness(l, k))
+            {
+                levels.push(k);
             }
+        }
+        levels
+    };
+    let levels = match &a.static_stiffness {
+        Some(levels) => distinct(&mut levels.0.iter().copied()),
+        None => {
+            let levels = distinct(&mut designs.iter().map(|(_, _, n)| n.static_stiffness()));
             if levels.is_empty() {
                 return Err(usage(format!(
                     "{}: no design has a positive static stiffness; give --static-stiffness K",

@@ -16,6 +16,19 @@ fn limit(
     objective: Objective,
     constraints: Vec<Constraint>,
 ) -> Result<PassiveLimit, LimitError> {
+    let m = objective.measures()[0];
+    let damper = best_damper(&v, ks, m, constraints.clone());
+    from(v, ks, objective, constraints, damper)
+}
+
+/// The limit starting from the spring–damper with `damper`.
+fn from(
+    v: Vehicle,
+    ks: f64,
+    objective: Objective,
+    constraints: Vec<Constraint>,
+    damper: f64,
+) -> Result<PassiveLimit, LimitError> {
     LimitProblem {
         vehicle: v,
         road: Road::SMITH_WANG,
@@ -24,12 +37,25 @@ fn limit(
         constraints,
         basis: BASIS,
         degree: DEGREE,
+        damper,
     }
     .solve()
 }
 
 /// The certified best spring–damper with static stiffness `ks`.
 fn spring_damper(v: &Vehicle, ks: f64, m: Measure, constraints: Vec<Constraint>) -> f64 {
+    best(v, ks, m, constraints).value
+}
+
+/// Its damper (or a stiff one where travel alone leaves it unbounded).
+fn best_damper(v: &Vehicle, ks: f64, m: Measure, constraints: Vec<Constraint>) -> f64 {
+    match m {
+        Measure::Travel => 1e4,
+        _ => best(v, ks, m, constraints).design.elements()[ParallelIsd::DAMPER].1,
+    }
+}
+
+fn best(v: &Vehicle, ks: f64, m: Measure, constraints: Vec<Constraint>) -> isd_opt::Optimum {
     Problem {
         vehicle: *v,
         base: ParallelIsd {
@@ -49,7 +75,6 @@ fn spring_damper(v: &Vehicle, ks: f64, m: Measure, constraints: Vec<Constraint>)
     }
     .solve(&Options::default())
     .unwrap()
-    .value
 }
 
 /// The limit's own checks: stable, no crossing, finite measures that the
@@ -192,7 +217,14 @@ fn constraints_hold_and_impossible_ones_are_said() {
         measure: Measure::TyreLoad,
         limit: 1.0,
     };
-    let e = limit(v, ks, Objective::Measure(Measure::Comfort), vec![tight]).unwrap_err();
+    let e = from(
+        v,
+        ks,
+        Objective::Measure(Measure::Comfort),
+        vec![tight],
+        3000.0,
+    )
+    .unwrap_err();
     assert_eq!(e, LimitError::Infeasible);
 }
 

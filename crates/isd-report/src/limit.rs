@@ -80,6 +80,8 @@ pub struct LimitDesignDoc {
     /// `100·(spring–damper − value)/(spring–damper − limit)`: the share of
     /// the possible improvement it captures.
     pub captured_percent: Option<f64>,
+    /// The constrained measures it exceeds.
+    pub breaks: Vec<&'static str>,
 }
 
 /// The best spring–damper at a static stiffness.
@@ -279,6 +281,7 @@ fn point(level: &LimitLevel, warnings: &mut Vec<String>) -> LimitPointDoc {
             name: d.name.clone(),
             value: d.value.ok(),
             captured_percent: d.value.ok().and_then(share),
+            breaks: d.breaks.iter().map(|m| m.name()).collect(),
         })
         .collect();
     LimitPointDoc {

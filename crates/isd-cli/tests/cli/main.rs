@@ -6,6 +6,7 @@ mod hostile;
 mod init;
 mod large;
 mod layouts;
+mod limit;
 mod network;
 mod norms;
 mod optimise;

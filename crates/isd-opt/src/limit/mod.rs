@@ -20,7 +20,7 @@ mod study;
 mod system;
 
 pub use admittance::Realisation;
-pub use study::{DesignValue, LimitLevel, LimitStudy};
+pub use study::{DesignValue, LimitLevel, LimitStudy, same_stiffness};
 
 use crate::optimise::{Constraint, Objective};
 use basis::Basis;
@@ -49,6 +49,10 @@ pub struct LimitProblem {
     pub basis: usize,
     /// The degree of the reduced admittance.
     pub degree: usize,
+    /// The damper (N·s/m) of the spring–damper the programme starts from
+    /// (`R = 0`): the best spring–damper's, so that the limit is never
+    /// above it; it is also a candidate of its own.
+    pub damper: f64,
 }
 
 /// The default [`LimitProblem::basis`].
@@ -124,15 +128,17 @@ pub enum LimitError {
     /// infeasible; a relaxation of its sampled cones is too).
     #[error("no passive suspension with this static stiffness meets the constraints")]
     Infeasible,
-    /// The measure is infinite for every passive suspension of this car
-    /// (e.g. body acceleration on a damped tyre through a suspension with
-    /// direct feedthrough is not; this says the closed forms disagree).
-    #[error("{0} is not finite for this car's passive suspensions")]
-    Unbounded(Measure),
-    /// The infimum is 0 and not attained: travel alone falls without end
-    /// as the suspension stiffens towards a rigid link.
+    /// A measure's Gramian cannot be computed in double precision: the
+    /// car's modes, the static spring and the road's scales too far apart.
     #[error(
-        "travel alone has no passive limit above 0 (an ever stiffer damper keeps lowering it); constrain another measure, e.g. --constraint comfort<=2"
+        "{0} cannot be computed in double precision for this car and static stiffness (its modes and scales too far apart)"
+    )]
+    Numerical(Measure),
+    /// The infimum is 0 and not attained: travel alone (or constrained
+    /// only in travel) falls without end as the suspension stiffens
+    /// towards a rigid link.
+    #[error(
+        "travel alone has no passive limit above 0 (an ever stiffer damper keeps lowering it); minimise another measure, or constrain one, e.g. --constraint comfort<=2"
     )]
     Rigid,
     /// The solver failed.
@@ -151,10 +157,13 @@ const ROUNDS: usize = 12;
 impl LimitProblem {
     /// The limit: solved, rebuilt as an admittance, verified.
     pub fn solve(&self) -> Result<PassiveLimit, LimitError> {
-        if self.objective == Objective::Measure(Measure::Travel) && self.constraints.is_empty() {
+        let travel = |m: Measure| m == Measure::Travel;
+        if self.objective.measures().into_iter().all(travel)
+            && self.constraints.iter().all(|c| travel(c.measure))
+        {
             return Err(LimitError::Rigid);
         }
-        let plant = Plant::new(&self.vehicle, self.static_stiffness);
+        let plant = Plant::new(&self.vehicle, self.static_stiffness, self.damper);
         let (w1, w2) = plant.modes();
         let ws = plant.scale;
         let mut measures: Vec<Measure> = self.objective.measures();
@@ -171,7 +180,7 @@ impl LimitProblem {
                 .iter()
                 .map(|&m| {
                     gram(&plant, m, &basis)
-                        .ok_or(LimitError::Unbounded(m))
+                        .ok_or(LimitError::Numerical(m))
                         .map(|g| (m, g))
                 })
                 .collect::<Result<Vec<_>, _>>()?;
@@ -196,6 +205,18 @@ impl LimitProblem {
         let (basis, solution, programme_value, rounds) = best.expect("one basis solved");
         let raw = Realisation::of_solution(&plant, &basis, &solution.x);
         let design = self.verify(&plant, &raw)?;
+        // R = 0 is the spring–damper the programme starts from: nothing
+        // verified may be worse than it.
+        let start = self.verify(
+            &plant,
+            &Realisation::of_solution(&plant, &basis, &vec![0.0; solution.x.len()]),
+        )?;
+        if design.value > start.value * (1.0 + 1e-9) {
+            return Err(LimitError::Unverified(format!(
+                "the programme's answer ({:.9e}) is not below the spring–damper it starts from ({:.9e})",
+                design.value, start.value
+            )));
+        }
         let (reduced, hankel) = match raw.truncated(self.degree, plant.scale) {
             Some((r, hankel)) => (self.verify(&plant, &r), hankel),
             None => (
@@ -472,7 +493,7 @@ mod tests {
     fn at_zero_every_route_is_the_spring_damper() {
         let road = Road::SMITH_WANG;
         for (v, ks) in cars() {
-            let plant = Plant::new(&v, ks);
+            let plant = Plant::new(&v, ks, (ks * v.sprung_mass).sqrt());
             let basis = Basis::logarithmic(6, 0.1, 10.0);
             let x = vec![0.0; 7];
             let y = Realisation::of_solution(&plant, &basis, &x);
@@ -543,7 +564,7 @@ mod tests {
     fn the_quadratic_is_the_closed_loop() {
         let road = Road::SMITH_WANG;
         for (v, ks) in cars() {
-            let plant = Plant::new(&v, ks);
+            let plant = Plant::new(&v, ks, (ks * v.sprung_mass).sqrt());
             let basis = Basis::logarithmic(6, 0.1, 10.0);
             let x = vec![0.3, 0.2, -0.1, 0.05, 0.1, -0.2, 0.15];
             let y = Realisation::of_solution(&plant, &basis, &x);

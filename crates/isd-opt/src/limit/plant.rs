@@ -12,10 +12,11 @@
 //!
 //! `Q` is parametrised as `Q₀ + N·R`, `R` any stable proper function:
 //! `Q₀` is a damper `c₀`'s (`c₀ Δ₀/Δ_c`, `Δ_c = Δ₀ + c₀ s((m_s + m_u) s² + T)`,
-//! the spring–damper car's characteristic polynomial); `N = 1` with a
-//! damped tyre, and without one `N = (Δ₀/(m_s m_u B))²` with `B` a stable
-//! quartic: `Q − Q₀` then vanishes to second order at the car's undamped
-//! modes, which is exactly what internal stability asks of a lossless `G`
+//! the spring–damper car's characteristic polynomial; `c₀` the best
+//! spring–damper's, so that `R = 0` is it); `N = 1` with a damped tyre,
+//! and without one `N = (Δ₀/(m_s m_u B))²` with `B` a stable quartic:
+//! `Q − Q₀` then vanishes to second order at the car's undamped modes,
+//! which is exactly what internal stability asks of a lossless `G`
 //! (`Q(s_p) = 0`, `Q′(s_p) = 1/Res(G, s_p)`, met by `Q₀`).
 
 use super::system::Section;
@@ -36,15 +37,18 @@ pub(crate) struct Plant {
     delta: Poly,
     damped: Poly,
     mobility: Poly,
-    /// `m_s m_u B` (no tyre damping) or `Δ₀`: the denominators of `N`'s
-    /// factors.
+    /// `m_s m_u B` (pinned) or `Δ₀`: the denominators of `N`'s factors.
     factor: Poly,
+    /// No tyre damping: `Re G = 0` exactly.
     lossless: bool,
+    /// `N ≠ 1`: `Q − Q₀` vanishes at the modes.
+    pinned: bool,
 }
 
 impl Plant {
-    /// The plant of `vehicle` on the static spring `k_s`.
-    pub(crate) fn new(vehicle: &Vehicle, static_stiffness: f64) -> Plant {
+    /// The plant of `vehicle` on the static spring `k_s`, `R = 0` being the
+    /// damper `damper` (N·s/m, > 0).
+    pub(crate) fn new(vehicle: &Vehicle, static_stiffness: f64, damper: f64) -> Plant {
         let Vehicle {
             sprung_mass: ms,
             unsprung_mass: mu,
@@ -58,11 +62,10 @@ impl Plant {
             + &(&tyre * &Poly::new([ks, 0.0, ms]));
         let mobility = (&Poly::new([0.0, 0.0, ms + mu]) + &tyre).shift(1);
         let scale = (kt * ks / (ms * mu)).powf(0.25);
-        // c₀: the damping ratio 0.5 on the body mode of the static spring
-        let damper = (ks * ms).sqrt();
         let damped = &delta + &mobility.scale(&damper);
         let lossless = ct == 0.0;
-        let factor = if lossless {
+        let pinned = lossless || lightly_damped(&delta);
+        let factor = if pinned {
             let (w1, w2) = modes(vehicle, ks);
             let z = std::f64::consts::FRAC_1_SQRT_2;
             let quad = |w: f64| Poly::new([w * w, 2.0 * z * w, 1.0]);
@@ -80,6 +83,7 @@ impl Plant {
             mobility,
             factor,
             lossless,
+            pinned,
         }
     }
 
@@ -145,12 +149,12 @@ impl Plant {
 
     /// The sections giving `K₁ = N Δ_c/Δ₀` and `K₂ = G K₁` from `R`'s output:
     /// `K₁ = F·S₁`, `K₂ = F·S₂` with `F = Δ_c/D` first (`Y₂ = (c₀ + K₁ R)/(1 − K₂ R)`).
-    /// `S₁` is `None` where it is 1 (a damped tyre).
+    /// `S₁` is `None` where it is 1 (not pinned).
     pub(crate) fn admittance_sections(&self) -> (Section, Option<Section>, Section) {
         let s = self.scale;
         let first = Section::new(&self.damped, &self.factor, s);
         let one = self
-            .lossless
+            .pinned
             .then(|| Section::new(&self.delta, &self.factor, s));
         (first, one, Section::new(&self.mobility, &self.factor, s))
     }
@@ -168,7 +172,7 @@ impl Plant {
         let delta = self.delta.eval_jw(omega);
         let damped = self.damped.eval_jw(omega);
         let q0 = delta * self.damper / damped;
-        let n = if self.lossless {
+        let n = if self.pinned {
             let r = delta / self.factor.eval_jw(omega);
             r * r
         } else {
@@ -187,6 +191,17 @@ impl Plant {
     pub(crate) fn modes(&self) -> (f64, f64) {
         modes(&self.vehicle, self.static_stiffness)
     }
+}
+
+/// Whether a mode of `Δ₀` has a damping ratio below 10⁻³: the tyre's
+/// damping alone, too light for `Q` to be left free at the modes (the
+/// programme cannot tell its cones from the interpolation the modes all but
+/// ask). `Q − Q₀` is then made to vanish there as without tyre damping: a
+/// restriction, so what is found is still achievable.
+fn lightly_damped(delta: &Poly) -> bool {
+    delta
+        .roots()
+        .is_none_or(|roots| roots.iter().any(|r| -r.re < 1e-3 * r.norm()))
 }
 
 /// The undamped natural frequencies (rad/s) of `vehicle` on the spring

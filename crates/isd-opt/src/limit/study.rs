@@ -61,6 +61,9 @@ pub struct DesignValue {
     pub name: String,
     /// Its objective (numeric closed form), or why it has none.
     pub value: Result<f64, Unbounded>,
+    /// The constrained measures it exceeds (its share is then not a fair
+    /// comparison).
+    pub breaks: Vec<Measure>,
 }
 
 /// One static stiffness.
@@ -77,6 +80,11 @@ pub struct LimitLevel {
     pub limit: Result<PassiveLimit, LimitError>,
     /// The spec's designs with this static stiffness.
     pub designs: Vec<DesignValue>,
+}
+
+/// Two static stiffnesses equal to rounding (10⁻¹² relative): one level.
+pub fn same_stiffness(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-12 * a.abs().max(b.abs())
 }
 
 impl LimitStudy {
@@ -144,29 +152,49 @@ impl LimitStudy {
                 Limit::Passive => {
                     let o = free.as_ref().map_err(|e| e.clone())?;
                     let car = QuarterCar::new(&self.vehicle, &o.design.admittance());
+                    // the spring–damper itself meets it, to rounding
                     car.rms(measure, &self.road)
-                        .map(|limit| Constraint { measure, limit })
+                        .map(|v| Constraint {
+                            measure,
+                            limit: v * (1.0 + 1e-9),
+                        })
                         .map_err(|reason| OptError::PassiveUnbounded { measure, reason })
                 }
             })
             .collect();
+        let held = constraints.clone().unwrap_or_default();
         let (passive, limit) = match constraints {
             Ok(constraints) => {
-                let passive = if constraints.is_empty() {
-                    free
-                } else {
-                    spring_damper(objective.clone(), constraints.clone())
+                // The free optimum, where it meets the constraints, is the
+                // constrained one (and a search of a feasible set that is a
+                // point, as under `M<=passive` of the objective, need not
+                // find it).
+                let meets = |o: &Optimum| {
+                    let car = QuarterCar::new(&self.vehicle, &o.design.admittance());
+                    constraints
+                        .iter()
+                        .all(|c| car.rms(c.measure, &self.road).is_ok_and(|v| v <= c.limit))
                 };
-                let limit = LimitProblem {
-                    vehicle: self.vehicle,
-                    road: self.road,
-                    static_stiffness: ks,
-                    objective: objective.clone(),
-                    constraints,
-                    basis: self.basis,
-                    degree: self.degree,
-                }
-                .solve();
+                let passive = match free {
+                    Ok(o) if meets(&o) => Ok(o),
+                    _ => spring_damper(objective.clone(), constraints.clone()),
+                };
+                let limit = match &passive {
+                    Ok(o) => LimitProblem {
+                        vehicle: self.vehicle,
+                        road: self.road,
+                        static_stiffness: ks,
+                        objective: objective.clone(),
+                        constraints,
+                        basis: self.basis,
+                        degree: self.degree,
+                        damper: o.design.elements()[ParallelIsd::DAMPER].1,
+                    }
+                    .solve(),
+                    Err(e) => Err(LimitError::Unverified(format!(
+                        "no spring–damper to start from (within --dampers): {e}"
+                    ))),
+                };
                 (passive, limit)
             }
             Err(e) => (
@@ -179,12 +207,17 @@ impl LimitStudy {
         let designs = self
             .designs
             .iter()
-            .filter(|(_, _, n)| same(n.static_stiffness(), ks))
+            .filter(|(_, _, n)| same_stiffness(n.static_stiffness(), ks))
             .map(|(name, vehicle, network)| {
                 let car = QuarterCar::new(vehicle, &network.admittance());
                 DesignValue {
                     name: name.clone(),
                     value: objective.value(&|m| car.rms(m, &self.road)),
+                    breaks: held
+                        .iter()
+                        .filter(|c| car.rms(c.measure, &self.road).is_ok_and(|v| v > c.limit))
+                        .map(|c| c.measure)
+                        .collect(),
                 }
             })
             .collect();
@@ -196,9 +229,4 @@ impl LimitStudy {
             designs,
         }
     }
-}
-
-/// Two static stiffnesses equal to rounding.
-fn same(a: f64, b: f64) -> bool {
-    (a - b).abs() <= 1e-12 * a.abs().max(b.abs())
 }

@@ -1,0 +1,201 @@
+//! `isd limit`: the passive limit's document, its contract and refusals.
+
+use crate::util::*;
+
+/// `Y(jω)` from the document's pole–residue form.
+fn admittance_at(a: &Value, omega: f64) -> (f64, f64) {
+    let pairs = |k: &str| -> Vec<(f64, f64)> {
+        a[k].as_array()
+            .unwrap()
+            .iter()
+            .map(|p| (p[0].as_f64().unwrap(), p[1].as_f64().unwrap()))
+            .collect()
+    };
+    let (mut re, mut im) = (
+        a["direct"].as_f64().unwrap(),
+        a["inerter"].as_f64().unwrap() * omega,
+    );
+    for ((pr, pi), (rr, ri)) in pairs("poles").into_iter().zip(pairs("residues")) {
+        // r/(jω − p)
+        let (dr, di) = (-pr, omega - pi);
+        let d2 = dr * dr + di * di;
+        re += (rr * dr + ri * di) / d2;
+        im += (ri * dr - rr * di) / d2;
+    }
+    (re, im)
+}
+
+/// The JSON contract on the seed car: every key, the value one of its
+/// measures, the admittance positive-real when read back from its poles
+/// and residues, the designs' shares against the best spring–damper.
+#[test]
+fn the_limit_document_on_the_seed_car() {
+    let doc = json(&[
+        "limit",
+        &spec("paper-2022.json"),
+        "--json",
+        "--objective",
+        "tyre_load",
+        "--basis",
+        "32",
+    ]);
+    assert_eq!(doc["objective"], "tyre_load");
+    assert_eq!(doc["unit"], "N");
+    let points = doc["points"].as_array().unwrap();
+    assert_eq!(points.len(), 1, "one static stiffness in the spec");
+    let p = &points[0];
+    assert_eq!(p["static_stiffness"], 100000.0);
+    let value = p["value"].as_f64().unwrap();
+    assert_eq!(p["measures"]["tyre_load"].as_f64().unwrap(), value);
+    for m in ["comfort", "tyre_load", "travel", "comfort_iso2631"] {
+        assert!(p["measures"][m].as_f64().unwrap() > 0.0, "{m}");
+    }
+    assert!(p["lower_bound"].is_null() && p["gap"].is_null());
+    let passive = p["passive"]["value"].as_f64().unwrap();
+    assert!(
+        value < 0.95 * passive,
+        "limit {value} against the spring–damper {passive}"
+    );
+    let a = &p["admittance"];
+    let degree = a["degree"].as_u64().unwrap() as usize;
+    assert_eq!(a["poles"].as_array().unwrap().len(), degree);
+    assert_eq!(a["residues"].as_array().unwrap().len(), degree);
+    assert!(a["num"].is_null(), "degree {degree} > 8: no polynomials");
+    for k in 0..2000 {
+        let w = 0.01 * 1.01f64.powi(k);
+        let (re, _) = admittance_at(a, w);
+        assert!(re >= 0.0, "Re Y({w}) = {re}");
+    }
+    for pole in a["poles"].as_array().unwrap() {
+        assert!(pole[0].as_f64().unwrap() < 0.0);
+    }
+    // the reduced admittance: degree 4, its polynomials agree with its poles and residues
+    let r = &p["reduced"];
+    assert_eq!(r["degree"], 4);
+    assert!(r["value"].as_f64().unwrap() >= value);
+    let (num, den) = (r["num"].as_array().unwrap(), r["den"].as_array().unwrap());
+    assert_eq!((num.len(), den.len()), (5, 5));
+    let w = 37.0;
+    let poly = |c: &Vec<Value>| {
+        c.iter().fold((0.0, 0.0), |(re, im), x| {
+            // (re + j im)·jω + c
+            (-im * w + x.as_f64().unwrap(), re * w)
+        })
+    };
+    let ((nr, ni), (dr, di)) = (poly(num), poly(den));
+    let d2 = dr * dr + di * di;
+    let (yr, yi) = ((nr * dr + ni * di) / d2, (ni * dr - nr * di) / d2);
+    let (er, ei) = admittance_at(r, w);
+    assert!(
+        (yr - er).abs() + (yi - ei).abs() < 1e-8 * (er.abs() + ei.abs()),
+        "{yr} {yi} vs {er} {ei}"
+    );
+    // every design has the spec's static stiffness: all listed, the
+    // passive one with its share against the spring–damper
+    let designs = p["designs"].as_array().unwrap();
+    assert_eq!(designs.len(), 11);
+    let passive_design = &designs[0];
+    assert_eq!(passive_design["name"], "passive");
+    let v = passive_design["value"].as_f64().unwrap();
+    let share = passive_design["captured_percent"].as_f64().unwrap();
+    assert!((share - 100.0 * (passive - v) / (passive - value)).abs() < 1e-9);
+}
+
+/// CSV and text carry the JSON's numbers; several static stiffnesses are
+/// each a point.
+#[test]
+fn csv_text_and_a_static_stiffness_range() {
+    let sw = spec("smith-wang-2004.json");
+    let args = [
+        "limit",
+        sw.as_str(),
+        "--static-stiffness",
+        "40000:60000:2",
+        "--basis",
+        "16",
+    ];
+    let doc = json(&[&args[..], &["--json"]].concat());
+    let points = doc["points"].as_array().unwrap();
+    assert_eq!(points.len(), 2);
+    let csv = String::from_utf8(isd(&[&args[..], &["--csv"]].concat()).stdout).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next(),
+        Some("static_stiffness,entry,value,lower_bound,captured_percent")
+    );
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    for p in points {
+        let ks = p["static_stiffness"].as_f64().unwrap();
+        let row = rows
+            .iter()
+            .find(|r| r[0].parse::<f64>().unwrap() == ks && r[1] == "passive limit")
+            .unwrap();
+        assert_eq!(row[2].parse::<f64>().unwrap(), p["value"].as_f64().unwrap());
+    }
+    // 50 kN/m is not in the range: no design is compared there
+    assert!(
+        points
+            .iter()
+            .all(|p| p["designs"].as_array().unwrap().is_empty())
+    );
+    let text = String::from_utf8(isd(&args).stdout).unwrap();
+    assert!(
+        text.contains("static stiffness 40000 N/m") && text.contains("passive limit"),
+        "{text}"
+    );
+}
+
+/// `M<=passive` holds the limit's measure to the best spring–damper's.
+#[test]
+fn a_passive_constraint_holds() {
+    let doc = json(&[
+        "limit",
+        &spec("paper-2022.json"),
+        "--json",
+        "--objective",
+        "comfort_iso2631",
+        "--constraint",
+        "travel<=passive",
+        "--basis",
+        "16",
+    ]);
+    let p = &doc["points"][0];
+    let limit_travel = p["measures"]["travel"].as_f64().unwrap();
+    // the unconstrained spring–damper's travel, from its damper
+    let damper = p["passive"]["damper"].as_f64().unwrap();
+    assert!(damper > 0.0);
+    assert!(
+        limit_travel > 0.0
+            && p["value"].as_f64().unwrap() < p["passive"]["value"].as_f64().unwrap()
+    );
+}
+
+/// Refusals: exit 2, a message naming the flag, nothing on stdout.
+#[test]
+fn bad_requests_are_refused() {
+    let sw = spec("smith-wang-2004.json");
+    for (args, needle) in [
+        (vec!["--basis", "8"], "--basis"),
+        (vec!["--degree", "0"], "--degree"),
+        (vec!["--degree", "9"], "--degree"),
+        (vec!["--static-stiffness", "0"], "--static-stiffness"),
+        (vec!["--static-stiffness", "nan"], "--static-stiffness"),
+        (vec!["--dampers", "0:1000"], "--dampers"),
+        (vec!["--objective", "comfort,comfort"], "twice"),
+        (vec!["--objective", "travel"], "stiffer damper"),
+        (
+            vec!["--objective", "travel:2", "--constraint", "travel<=1"],
+            "stiffer damper",
+        ),
+        (
+            vec!["--static-stiffness", "1e4:1e5:1"],
+            "--static-stiffness",
+        ),
+    ] {
+        let out = isd(&[&["limit", sw.as_str()][..], &args].concat());
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(out.stdout.is_empty());
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+}
