@@ -383,9 +383,9 @@ impl PassiveLimitDoc {
                     "passive limit", "100 %"
                 );
                 s += &format!(
-                    "  admittance of degree {} (direct {:.3} N·s/m), positive-real: poles to {:.3e} 1/s, no crossing of Re Y = 0\n",
+                    "  admittance of degree {} (direct {} N·s/m), positive-real: poles to {:.3e} 1/s, no crossing of Re Y = 0\n",
                     a.degree,
-                    a.direct,
+                    crate::fixed(a.direct, 3),
                     p.certificate
                         .as_ref()
                         .map_or(f64::NAN, |c| c.largest_pole_real)

@@ -119,6 +119,28 @@ fn every_readme_example_prints_what_the_readme_shows() {
     let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
     let examples = examples(&readme);
     assert!(examples.len() >= 20, "found {} examples", examples.len());
+    run_examples("README", &examples);
+}
+
+/// Every `$ isd …` example of every page in `docs/`, as the README's.
+#[test]
+fn every_docs_example_prints_what_the_page_shows() {
+    let mut pages: Vec<PathBuf> = std::fs::read_dir(root().join("docs"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "md"))
+        .collect();
+    pages.sort();
+    assert!(!pages.is_empty());
+    for page in pages {
+        let text = std::fs::read_to_string(&page).unwrap();
+        let name = page.file_name().unwrap().to_string_lossy().into_owned();
+        run_examples(&format!("docs/{name}"), &examples(&text));
+    }
+}
+
+/// Runs `examples` of the page `page`; fails listing every one that differs.
+fn run_examples(page: &str, examples: &[Example]) {
     let scratch = tempfile::tempdir().unwrap();
     std::os::unix::fs::symlink(root().join("specs"), scratch.path().join("specs")).unwrap();
     let fixtures = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures");
@@ -127,7 +149,7 @@ fn every_readme_example_prints_what_the_readme_shows() {
         std::fs::copy(entry.path(), scratch.path().join(entry.file_name())).unwrap();
     }
     let mut failures = Vec::new();
-    for e in &examples {
+    for e in examples {
         let text = match e.words[0].as_str() {
             "isd" => {
                 let out = Command::new(env!("CARGO_BIN_EXE_isd"))
@@ -146,14 +168,14 @@ fn every_readme_example_prints_what_the_readme_shows() {
                 file.lines().take(n).map(|l| format!("{l}\n")).collect()
             }
             other => panic!(
-                "README line {}: {other} is not a command the examples may use",
+                "{page} line {}: {other} is not a command the examples may use",
                 e.line
             ),
         };
         let actual: Vec<&str> = text.lines().collect();
         if !output_matches(&e.shown, &actual) {
             failures.push(format!(
-                "README line {}: `{}` printed:\n{}\n--- the README shows:\n{}\n",
+                "{page} line {}: `{}` printed:\n{}\n--- the page shows:\n{}\n",
                 e.line,
                 e.words.join(" "),
                 text.trim_end(),
