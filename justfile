@@ -13,6 +13,7 @@ bench:
     cargo bench -p isd-tf --bench core
     cargo bench -p isd-report --bench output
     cargo bench -p isd-opt --bench optimise
+    cargo bench -p isd-opt --bench limit
     cargo bench -p isd-report --bench report
 
 # The certified optimum of the Smith & Wang parallel layout (damper and inertance)

@@ -262,3 +262,75 @@ proptest! {
         }
     }
 }
+
+/// An independent programme (`bench/limit/reference.py`: Q in a Laguerre
+/// basis of 80 terms, the objective by frequency quadrature, 3 000 sampled
+/// cones, cvxpy with Clarabel, its answer rebuilt and checked by its own
+/// closed loop): the best spring–damper agrees to 10⁻⁸ (the measures are
+/// the same), and the limit to 0.1 % at the default basis — and to 0.02 %
+/// at twice it, from either side.
+#[test]
+fn agrees_with_an_independent_programme() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../bench/limit/reference.jsonl"
+    );
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut checked = 0;
+    for line in text.lines() {
+        let r: serde_json::Value = serde_json::from_str(line).unwrap();
+        let m: Measure = r["measure"].as_str().unwrap().parse().unwrap();
+        if m == Measure::Travel {
+            continue; // no limit above 0
+        }
+        let f = |k: &str| r[k].as_f64().unwrap();
+        let v = Vehicle {
+            sprung_mass: f("ms"),
+            unsprung_mass: f("mu"),
+            tyre_stiffness: f("kt"),
+            tyre_damping: f("ct"),
+        };
+        let road = Road {
+            roughness: f("kappa"),
+            speed: f("V"),
+        };
+        let ks = f("ks");
+        let sd = r["spring_damper"]["rms"].as_f64().unwrap();
+        let damper = r["spring_damper"]["c"].as_f64().unwrap();
+        let ours = ParallelIsd {
+            spring: ks,
+            damper,
+            inertance: 0.0,
+        };
+        let value = QuarterCar::new(&v, &ours.admittance())
+            .rms(m, &road)
+            .unwrap();
+        assert!(
+            (value / sd - 1.0).abs() < 1e-8,
+            "{m}: spring–damper {value} vs {sd}"
+        );
+        let reference = f("limit_rms");
+        for (basis, tolerance) in [(BASIS, 1e-3), (2 * BASIS, 2e-4)] {
+            let l = LimitProblem {
+                vehicle: v,
+                road,
+                static_stiffness: ks,
+                objective: Objective::Measure(m),
+                constraints: vec![],
+                basis,
+                degree: DEGREE,
+                damper,
+            }
+            .solve()
+            .unwrap();
+            assert!(
+                (l.value / reference - 1.0).abs() < tolerance,
+                "{} {m} basis {basis}: {} vs the reference {reference}",
+                r["case"],
+                l.value
+            );
+        }
+        checked += 1;
+    }
+    assert!(checked >= 4, "{checked} cases");
+}

@@ -390,3 +390,78 @@ def test_optimise_robust_to_payload():
     assert payload["nominal_worst_case"]["value"] >= doc["value"]
     with pytest.raises(isd.CommandError):
         isd.optimise(path, "passive", damper=(500, 5000), sprung_mass=(0, 400))
+
+
+def _admittance(a, w):
+    """Y(jw) from a document's pole-residue admittance."""
+    poles = np.array([complex(*p) for p in a["poles"]])
+    residues = np.array([complex(*r) for r in a["residues"]])
+    s = 1j * w
+    return a["direct"] + a["inerter"] * s + np.sum(residues[:, None] / (s - poles[:, None]), axis=0)
+
+
+def test_limit_against_an_independent_quadrature():
+    """isd.limit's value is the r.m.s. of the car with k_s || Y2, Y2 read
+    back from the document's poles and residues and the car solved by numpy
+    frequency by frequency (scipy's quad over the spectrum): an independent
+    route to the number. The admittance is positive-real on a dense grid."""
+    from scipy import integrate
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", isd.IsdWarning)
+        doc = isd.limit(os.path.join(SPECS, "paper-2022.json"), objective="comfort_iso2631", basis=16)
+    p = doc["points"][0]
+    assert p["value"] < p["passive"]["value"]
+    a = p["admittance"]
+    grid = np.logspace(-3, 5, 20000)
+    assert np.all(_admittance(a, grid).real >= 0)
+    with open(os.path.join(SPECS, "paper-2022.json"), encoding="utf-8") as f:
+        spec = json.load(f)
+    v, road = spec["vehicle"], spec["road"]
+    ms, mu, kt, ct = v["sprung_mass"], v["unsprung_mass"], v["tyre_stiffness"], v["tyre_damping"]
+    ks = p["static_stiffness"]
+
+    def wk(w):
+        f = lambda x: 2 * math.pi * x  # noqa: E731
+        s = 1j * w
+        quad = lambda wn, q: s**2 + s * wn / q + wn**2  # noqa: E731
+        w1, w2, w3, w4, w5, w6 = f(0.4), f(100.0), f(12.5), f(12.5), f(2.37), f(3.35)
+        q1, q4, q5, q6 = 1 / math.sqrt(2), 0.63, 0.91, 0.91
+        return (s**2 / quad(w1, q1)) * (w2**2 / quad(w2, q1)) \
+            * ((1 + s / w3) / (1 + s / (q4 * w4) + s**2 / w4**2)) * (quad(w5, q5) / quad(w6, q6))
+
+    def density(w):
+        s = 1j * w
+        k = ks + s * _admittance(a, np.atleast_1d(w))[0]
+        t = kt + ct * s
+        a11, a22 = ms * s**2 + k, mu * s**2 + k + t
+        zr = 1 / s  # per unit road velocity
+        zs = k * t * zr / (a11 * a22 - k * k)
+        return abs(s**2 * zs * wk(w)) ** 2
+
+    h2 = 0.0
+    edges = np.logspace(-3, 5, 41)
+    for lo, hi in zip(edges[:-1], edges[1:]):
+        h2 += integrate.quad(density, lo, hi, limit=200, epsrel=1e-11)[0]
+    rms = 2 * math.pi * math.sqrt(road["roughness"] * road["speed"]) * math.sqrt(h2 / math.pi)
+    assert abs(rms / p["value"] - 1) < 1e-7, (rms, p["value"])
+
+
+def test_limit_keywords():
+    """static_stiffness as a tuple, constraints as a list, bad keywords
+    refused with the CLI's message."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", isd.IsdWarning)
+        doc = isd.limit(
+            os.path.join(SPECS, "smith-wang-2004.json"),
+            objective="tyre_load",
+            static_stiffness=(40000, 60000, 2),
+            constraint=["travel<=0.01"],
+            basis=16,
+        )
+    assert [p["static_stiffness"] for p in doc["points"]] == [40000, 60000]
+    for p in doc["points"]:
+        assert p["measures"]["travel"] <= 0.01 * (1 + 1e-9)
+    with pytest.raises(isd.CommandError) as e:
+        isd.limit(os.path.join(SPECS, "smith-wang-2004.json"), objective="travel")
+    assert e.value.status == 2 and "stiffer damper" in str(e.value)

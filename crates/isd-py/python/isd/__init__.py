@@ -39,6 +39,7 @@ __all__ = [
     "optimise",
     "pareto",
     "layouts",
+    "limit",
 ]
 
 SpecError = _isd.SpecError
@@ -341,3 +342,18 @@ def layouts(spec, **options) -> dict:
         lo, hi, n = options["static_stiffness"]
         options = {**options, "static_stiffness": f"{lo}:{hi}:{int(n)}"}
     return _command("layouts", spec, options)
+
+
+def limit(spec, **options) -> dict:
+    """The passive limit of ``isd limit SPEC`` (``objective="tyre_load"`` or
+    ``{"comfort": 1, "tyre_load": 1}``, ``static_stiffness=50000`` or
+    ``(min, max, n)``, ``constraint=["travel<=0.005"]``, ``dampers``,
+    ``basis``, ``degree``): its JSON document as a dict — per static
+    stiffness (``points``) the limit's ``value``, its verified admittance in
+    pole–residue form (``admittance``: ``direct``, ``poles``, ``residues``),
+    its ``measures``, the ``reduced`` admittance, the best spring–damper
+    (``passive``) and each design's ``captured_percent``."""
+    if isinstance(options.get("static_stiffness"), tuple):
+        lo, hi, n = options["static_stiffness"]
+        options = {**options, "static_stiffness": f"{lo}:{hi}:{int(n)}"}
+    return _command("limit", spec, options)
