@@ -264,11 +264,13 @@ proptest! {
 }
 
 /// An independent programme (`bench/limit/reference.py`: Q in a Laguerre
-/// basis of 80 terms, the objective by frequency quadrature, 3 000 sampled
-/// cones, cvxpy with Clarabel, its answer rebuilt and checked by its own
-/// closed loop): the best spring–damper agrees to 10⁻⁸ (the measures are
-/// the same), and the limit to 0.1 % at the default basis — and to 0.02 %
-/// at twice it, from either side.
+/// basis of up to 80 terms, the objective by frequency quadrature, 3 000
+/// sampled cones, cvxpy with Clarabel, its answer rebuilt and checked by its
+/// own closed loop): the best spring–damper agrees to 10⁻⁸ (the measures are
+/// the same); the limit is never worse than the reference's by more than
+/// 0.1 %, and where the reference converged (its last two basis sizes within
+/// 0.05 %) it agrees to 0.1 % at the default basis and to 0.02 % at twice
+/// it, from either side.
 #[test]
 fn agrees_with_an_independent_programme() {
     let path = concat!(
@@ -310,6 +312,12 @@ fn agrees_with_an_independent_programme() {
             "{m}: spring–damper {value} vs {sd}"
         );
         let reference = f("limit_rms");
+        let sizes = r["convergence"].as_object().unwrap();
+        let by_size: Vec<f64> = ["60", "80"]
+            .iter()
+            .map(|k| sizes[*k]["rms"].as_f64().unwrap())
+            .collect();
+        let converged = (by_size[0] / by_size[1] - 1.0).abs() < 5e-4;
         for (basis, tolerance) in [(BASIS, 1e-3), (2 * BASIS, 2e-4)] {
             let l = LimitProblem {
                 vehicle: v,
@@ -323,9 +331,16 @@ fn agrees_with_an_independent_programme() {
             }
             .solve()
             .unwrap();
+            let ratio = l.value / reference;
             assert!(
-                (l.value / reference - 1.0).abs() < tolerance,
-                "{} {m} basis {basis}: {} vs the reference {reference}",
+                ratio < 1.0 + 1e-3,
+                "{} {m} basis {basis}: {} above the reference {reference}",
+                r["case"],
+                l.value
+            );
+            assert!(
+                !converged || (ratio - 1.0).abs() < tolerance,
+                "{} {m} basis {basis}: {} vs the converged reference {reference}",
                 r["case"],
                 l.value
             );

@@ -37,6 +37,8 @@ pub struct ReducedDoc {
     pub value: f64,
     /// `100·(spring–damper − value)/(spring–damper − limit)`.
     pub captured_percent: Option<f64>,
+    /// Whether it meets every constraint.
+    pub meets_constraints: bool,
     /// Its measures.
     pub measures: MeasuresDoc,
     /// Its certificate.
@@ -237,9 +239,49 @@ fn point(level: &LimitLevel, warnings: &mut Vec<String>) -> LimitPointDoc {
     });
     if let Err(e) = &level.passive {
         warnings.push(format!(
-            "no spring–damper reference at {} N/m: {e}",
+            "no spring–damper reference at {} N/m within --dampers: {e}",
             crate::num(ks)
         ));
+    }
+    if let Err(e) = &level.limit {
+        warnings.push(format!("no limit at {} N/m: {e}", crate::num(ks)));
+    }
+    if level.passive_at_bound {
+        warnings.push(format!(
+            "at {} N/m the best spring–damper's damper is at an end of --dampers: the limit starts from it, \
+             and a wider interval may give a better start and a lower limit",
+            crate::num(ks)
+        ));
+    }
+    let limit_value = level.limit.as_ref().ok().map(|l| l.value);
+    for d in &level.designs {
+        match &d.value {
+            Err(e) => warnings.push(format!("{} has no value at {} N/m: {e}", d.name, crate::num(ks))),
+            Ok(v) if d.same_vehicle && d.breaks.is_empty() && limit_value.is_some_and(|l| *v < l) => {
+                warnings.push(format!(
+                    "{} ({v:.6}) is below the limit's value at {} N/m: the programme did not converge here, \
+                     and the limit is at most {v:.6}",
+                    d.name,
+                    crate::num(ks)
+                ))
+            }
+            Ok(_) => {}
+        }
+        if !d.same_vehicle {
+            warnings.push(format!(
+                "{} is on another car (its flywheel's mass carried by the body or the wheel): no share of this \
+                 car's limit",
+                d.name
+            ));
+        }
+        if !d.breaks.is_empty() {
+            let names: Vec<&str> = d.breaks.iter().map(|m| m.name()).collect();
+            warnings.push(format!(
+                "{} breaks the constraint on {}: no share of a limit that meets it",
+                d.name,
+                names.join(", ")
+            ));
+        }
     }
     let limit = level.limit.as_ref().ok();
     let value = limit.map(|l| l.value);
@@ -248,6 +290,29 @@ fn point(level: &LimitLevel, warnings: &mut Vec<String>) -> LimitPointDoc {
         _ => None,
     };
     if let Some(l) = limit {
+        if l.reduced_is_better {
+            warnings.push(format!(
+                "at {} N/m the reduced admittance did better than the programme's (which had not converged): \
+                 the limit given is the reduced one's",
+                crate::num(ks)
+            ));
+        }
+        if let Ok(r) = &l.reduced {
+            if !r.holds {
+                warnings.push(format!(
+                    "at {} N/m the reduced admittance breaks a constraint: no share",
+                    crate::num(ks)
+                ));
+            }
+            if r.certificate.added_damper > 0.0 {
+                warnings.push(format!(
+                    "at {} N/m the reduced admittance needed a damper of {:.3e} N·s/m in parallel to be \
+                     positive-real (its value includes it)",
+                    crate::num(ks),
+                    r.certificate.added_damper
+                ));
+            }
+        }
         if let Err(e) = &l.reduced {
             warnings.push(format!(
                 "at {} N/m no reduced admittance: {e}",
@@ -280,7 +345,11 @@ fn point(level: &LimitLevel, warnings: &mut Vec<String>) -> LimitPointDoc {
         .map(|d| LimitDesignDoc {
             name: d.name.clone(),
             value: d.value.ok(),
-            captured_percent: d.value.ok().and_then(share),
+            captured_percent: d
+                .value
+                .ok()
+                .filter(|_| d.same_vehicle && d.breaks.is_empty())
+                .and_then(share),
             breaks: d.breaks.iter().map(|m| m.name()).collect(),
         })
         .collect();
@@ -295,7 +364,8 @@ fn point(level: &LimitLevel, warnings: &mut Vec<String>) -> LimitPointDoc {
             .map(|r| ReducedDoc {
                 admittance: admittance(r),
                 value: r.value,
-                captured_percent: share(r.value),
+                captured_percent: Some(r.value).filter(|_| r.holds).and_then(share),
+                meets_constraints: r.holds,
                 measures: measures(r),
                 certificate: certificate(r),
             }),

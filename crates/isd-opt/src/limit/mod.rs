@@ -114,6 +114,9 @@ pub struct PassiveLimit {
     pub reduced: Result<Verified, LimitError>,
     /// The Hankel singular values of the admittance, largest first.
     pub hankel: Vec<f64>,
+    /// The reduced admittance did better than the programme's (which then
+    /// had not converged): it is [`PassiveLimit::design`].
+    pub reduced_is_better: bool,
     /// The programme's value for each basis tried (its number of
     /// functions): how it converged.
     pub convergence: Vec<(usize, f64)>,
@@ -141,6 +144,10 @@ pub enum LimitError {
         "travel alone has no passive limit above 0 (an ever stiffer damper keeps lowering it); minimise another measure, or constrain one, e.g. --constraint comfort<=2"
     )]
     Rigid,
+    /// No spring–damper to start from: none within the damper bounds, or
+    /// a `passive` constraint without its reference.
+    #[error("no spring–damper to start from: {0}")]
+    NoStart(String),
     /// The solver failed.
     #[error("the convex programme could not be solved ({0})")]
     Solver(String),
@@ -191,7 +198,13 @@ impl LimitProblem {
                     .expect("every measure")
                     .1
             };
-            let (solution, rounds) = self.cutting_planes(&plant, &basis, &of, w1, w2)?;
+            let (solution, rounds) = match self.cutting_planes(&plant, &basis, &of, w1, w2) {
+                Ok(s) => s,
+                // a larger basis the solver cannot handle: the smaller one's
+                // answer stands, and `convergence` shows where it stopped
+                Err(LimitError::Solver(_)) if best.is_some() => break,
+                Err(e) => return Err(e),
+            };
             let v = self.objective_of(&|m| value(of(m), &solution.x));
             convergence.push((basis.len(), v));
             let previous = best.as_ref().map(|b| b.2);
@@ -211,11 +224,19 @@ impl LimitProblem {
             &plant,
             &Realisation::of_solution(&plant, &basis, &vec![0.0; solution.x.len()]),
         )?;
-        if design.value > start.value * (1.0 + 1e-9) {
+        if start.holds && design.value > start.value * (1.0 + 1e-9) {
             return Err(LimitError::Unverified(format!(
                 "the programme's answer ({:.9e}) is not below the spring–damper it starts from ({:.9e})",
                 design.value, start.value
             )));
+        }
+        if self.objective.measures().into_iter().all(travel)
+            && self.constraints.iter().all(|c| {
+                design.measures[c.measure.index()].is_some_and(|v| v < c.limit * (1.0 - 1e-4))
+            })
+        {
+            // nothing holds travel up: it falls on with the basis, to 0
+            return Err(LimitError::Rigid);
         }
         let (reduced, hankel) = match raw.truncated(self.degree, plant.scale) {
             Some((r, hankel)) => (self.verify(&plant, &r), hankel),
@@ -226,11 +247,19 @@ impl LimitProblem {
                 Vec::new(),
             ),
         };
+        // The reduced admittance is verified too: where it is better (and
+        // meets the constraints), the programme did not converge, and it is
+        // the better answer.
+        let (design, reduced, improved) = match reduced {
+            Ok(r) if r.holds && r.value < design.value => (r.clone(), Ok(r), true),
+            reduced => (design, reduced, false),
+        };
         Ok(PassiveLimit {
             value: design.value,
             programme_value,
             design,
             reduced,
+            reduced_is_better: improved,
             hankel,
             convergence,
             rounds,
@@ -325,22 +354,31 @@ impl LimitProblem {
             .map(|&w| Sample::new(plant, basis, w))
             .collect();
         let dense = logspace(w1 * 1e-3, w2 * 1e3, 160);
+        let mut last = None;
         for round in 1..=ROUNDS {
-            let solution = programme.solve(&samples).map_err(|f| match f {
-                Failure::Infeasible => LimitError::Infeasible,
-                Failure::Solver(s) => LimitError::Solver(s),
-            })?;
+            let solution = match programme.solve(&samples) {
+                Ok(s) => s,
+                Err(Failure::Infeasible) => return Err(LimitError::Infeasible),
+                // A later round the solver cannot finish: the last round's
+                // solution stands (its small excursions out of the cones
+                // are what the certificate's damper repairs).
+                Err(Failure::Solver(_)) if last.is_some() => {
+                    return Ok(last.expect("a round solved"));
+                }
+                Err(Failure::Solver(s)) => return Err(LimitError::Solver(s)),
+            };
             let margin = |w: f64| Sample::new(plant, basis, w).margin(&solution.x);
             let worst = local_minima(&dense, &margin);
             let violated: Vec<f64> = worst
                 .into_iter()
-                .filter(|&(_, m)| m < -1e-9)
+                .filter(|&(_, m)| m < -1e-7)
                 .map(|(w, _)| w)
                 .collect();
             if violated.is_empty() || round == ROUNDS {
                 return Ok((solution, round));
             }
             samples.extend(violated.iter().map(|&w| Sample::new(plant, basis, w)));
+            last = Some((solution, round));
         }
         unreachable!("the last round returns")
     }

@@ -163,7 +163,9 @@ impl Programme<'_> {
         }
         for (m, bound) in &self.constraints {
             let f = factor(m);
-            let scale = 1.0 / bound.sqrt();
+            // held 10⁻⁶ inside, so that the solver's tolerance leaves the
+            // verified design within the limit
+            let scale = 1.0 / (bound.sqrt() * (1.0 - 1e-6));
             rows.push(1.0, &vec![0.0; n]);
             for r in &f {
                 let a: Vec<f64> = r[1..].iter().map(|v| -v * scale).collect();

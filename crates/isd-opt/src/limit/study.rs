@@ -61,9 +61,12 @@ pub struct DesignValue {
     pub name: String,
     /// Its objective (numeric closed form), or why it has none.
     pub value: Result<f64, Unbounded>,
-    /// The constrained measures it exceeds (its share is then not a fair
-    /// comparison).
+    /// The constrained measures it exceeds or has no value of (its share
+    /// is then not a fair comparison).
     pub breaks: Vec<Measure>,
+    /// Whether it is on the limit's vehicle (a flywheel's mass carried by
+    /// the body or the wheel makes another car, whose limit differs).
+    pub same_vehicle: bool,
 }
 
 /// One static stiffness.
@@ -80,6 +83,9 @@ pub struct LimitLevel {
     pub limit: Result<PassiveLimit, LimitError>,
     /// The spec's designs with this static stiffness.
     pub designs: Vec<DesignValue>,
+    /// The best spring–damper's damper is at an end of its bounds: the
+    /// limit starts from it, and a wider interval may start it better.
+    pub passive_at_bound: bool,
 }
 
 /// Two static stiffnesses equal to rounding (10⁻¹² relative): one level.
@@ -135,10 +141,11 @@ impl LimitStudy {
                     static_stiffness: ks,
                     objective: Objective::Weighted(Vec::new()),
                     passive: Err(e.clone()),
-                    limit: Err(LimitError::Unverified(format!(
+                    limit: Err(LimitError::NoStart(format!(
                         "no reference for the weighted sum: {e}"
                     ))),
                     designs: Vec::new(),
+                    passive_at_bound: false,
                 };
             }
         };
@@ -175,12 +182,24 @@ impl LimitStudy {
                         .iter()
                         .all(|c| car.rms(c.measure, &self.road).is_ok_and(|v| v <= c.limit))
                 };
+                let free_damper = free
+                    .as_ref()
+                    .ok()
+                    .map(|o| o.design.elements()[ParallelIsd::DAMPER].1);
                 let passive = match free {
                     Ok(o) if meets(&o) => Ok(o),
                     _ => spring_damper(objective.clone(), constraints.clone()),
                 };
-                let limit = match &passive {
-                    Ok(o) => LimitProblem {
+                // Start from the constrained spring–damper, or where none
+                // meets the constraints (passive networks still may), from
+                // the free one.
+                let start = passive
+                    .as_ref()
+                    .ok()
+                    .map(|o| o.design.elements()[ParallelIsd::DAMPER].1)
+                    .or(free_damper);
+                let limit = match start {
+                    Some(damper) => LimitProblem {
                         vehicle: self.vehicle,
                         road: self.road,
                         static_stiffness: ks,
@@ -188,21 +207,20 @@ impl LimitStudy {
                         constraints,
                         basis: self.basis,
                         degree: self.degree,
-                        damper: o.design.elements()[ParallelIsd::DAMPER].1,
+                        damper,
                     }
                     .solve(),
-                    Err(e) => Err(LimitError::Unverified(format!(
-                        "no spring–damper to start from (within --dampers): {e}"
-                    ))),
+                    None => Err(LimitError::NoStart(
+                        passive
+                            .as_ref()
+                            .err()
+                            .map(|e| e.to_string())
+                            .unwrap_or_default(),
+                    )),
                 };
                 (passive, limit)
             }
-            Err(e) => (
-                Err(e.clone()),
-                Err(LimitError::Unverified(format!(
-                    "a `passive` constraint has no reference: {e}"
-                ))),
-            ),
+            Err(e) => (Err(e.clone()), Err(LimitError::NoStart(e.to_string()))),
         };
         let designs = self
             .designs
@@ -210,23 +228,35 @@ impl LimitStudy {
             .filter(|(_, _, n)| same_stiffness(n.static_stiffness(), ks))
             .map(|(name, vehicle, network)| {
                 let car = QuarterCar::new(vehicle, &network.admittance());
+                let mut breaks: Vec<Measure> = held
+                    .iter()
+                    .filter(|c| {
+                        car.rms(c.measure, &self.road)
+                            .ok()
+                            .is_none_or(|v| v > c.limit)
+                    })
+                    .map(|c| c.measure)
+                    .collect();
+                breaks.dedup();
                 DesignValue {
                     name: name.clone(),
                     value: objective.value(&|m| car.rms(m, &self.road)),
-                    breaks: held
-                        .iter()
-                        .filter(|c| car.rms(c.measure, &self.road).is_ok_and(|v| v > c.limit))
-                        .map(|c| c.measure)
-                        .collect(),
+                    breaks,
+                    same_vehicle: *vehicle == self.vehicle,
                 }
             })
             .collect();
+        let passive_at_bound = passive.as_ref().is_ok_and(|o| {
+            let c = o.design.elements()[ParallelIsd::DAMPER].1;
+            c <= self.damper.min * (1.0 + 1e-6) || c >= self.damper.max * (1.0 - 1e-6)
+        });
         LimitLevel {
             static_stiffness: ks,
             objective,
             passive,
             limit,
             designs,
+            passive_at_bound,
         }
     }
 }
