@@ -30,6 +30,10 @@ impl Pole {
     }
 }
 
+/// A basis's realisation: `A` (rows), `b`, and the state and weight each
+/// function reads.
+pub(crate) type Chain = (Vec<Vec<f64>>, Vec<f64>, Vec<(usize, f64)>);
+
 /// The poles of the basis, in chain order.
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct Basis {
@@ -136,7 +140,7 @@ impl Basis {
 
     /// The chain as `(A, b, reads)`: `ẋ = A x + b u`, function `k` is
     /// `w·x_i` with `(i, w) = reads[k]`.
-    pub(crate) fn realisation(&self) -> (Vec<Vec<f64>>, Vec<f64>, Vec<(usize, f64)>) {
+    pub(crate) fn realisation(&self) -> Chain {
         let mut sys = System::default();
         let taps = self.push(&mut sys, &Tap::input());
         let n = sys.order();

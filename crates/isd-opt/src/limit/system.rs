@@ -165,7 +165,7 @@ impl System {
         let n = b.len();
         self.rows = a;
         self.b = b;
-        self.blocks = vec![0..n];
+        self.blocks = std::iter::once(0..n).collect();
     }
 
     /// `A` as a dense matrix.
