@@ -78,8 +78,15 @@ fn best(v: &Vehicle, ks: f64, m: Measure, constraints: Vec<Constraint>) -> isd_o
 }
 
 /// The limit's own checks: stable, no crossing, finite measures that the
-/// value is one of, the reduced admittance no better than the limit.
+/// value is one of, the reduced admittance no better than the limit, a
+/// lower bound below the value and not vacuous (within 40 % of it).
 fn consistent(l: &PassiveLimit, m: Measure) {
+    let b = l.lower_bound.expect("a lower bound");
+    assert!(
+        b.value <= l.value && b.value > 0.6 * l.value && b.error < 1e-3 * b.value,
+        "{m}: bound {b:?} against the value {}",
+        l.value
+    );
     let c = &l.design.certificate;
     assert!(
         c.largest_pole_real < 0.0 && c.crossings == 0 && c.direct > 0.0,
@@ -165,8 +172,16 @@ fn the_limit_is_below_every_layout() {
                 "{m} c_t={tyre_damping}: limit {} not below the spring–damper {passive}",
                 l.value
             );
+            let bound = l.lower_bound.unwrap().value;
+            assert!(bound < passive);
             for r in &level.layouts {
                 if let Ok(o) = &r.optimum {
+                    assert!(
+                        bound <= o.value,
+                        "{m} c_t={tyre_damping}: {} ({}) below the lower bound {bound}",
+                        layouts[r.layout].name,
+                        o.value
+                    );
                     assert!(
                         l.value <= o.value * (1.0 + 1e-9),
                         "{m} c_t={tyre_damping}: {} ({}) beats the limit {}",
@@ -258,6 +273,7 @@ proptest! {
             ]);
             if let Ok(value) = QuarterCar::new(&v, &network.admittance()).rms(m, &Road::SMITH_WANG) {
                 prop_assert!(l.value <= value * (1.0 + 1e-9), "{network} gives {value} below the limit {}", l.value);
+                prop_assert!(l.lower_bound.unwrap().value <= value, "{network} gives {value} below the lower bound");
             }
         }
     }
@@ -331,6 +347,12 @@ fn agrees_with_an_independent_programme() {
             }
             .solve()
             .unwrap();
+            let bound = l.lower_bound.unwrap().value;
+            assert!(
+                bound <= reference,
+                "{} {m}: the lower bound {bound} above the independent programme's value {reference}",
+                r["case"]
+            );
             let ratio = l.value / reference;
             assert!(
                 ratio < 1.0 + 1e-3,

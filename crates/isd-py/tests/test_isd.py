@@ -412,6 +412,7 @@ def test_limit_against_an_independent_quadrature():
         doc = isd.limit(os.path.join(SPECS, "paper-2022.json"), objective="comfort_iso2631", basis=16)
     p = doc["points"][0]
     assert p["value"] < p["passive"]["value"]
+    assert 0 < p["lower_bound"] <= p["value"] and p["gap"] == pytest.approx(1 - p["lower_bound"] / p["value"])
     a = p["admittance"]
     grid = np.logspace(-3, 5, 20000)
     assert np.all(_admittance(a, grid).real >= 0)

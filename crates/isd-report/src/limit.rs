@@ -112,10 +112,14 @@ pub struct LimitPointDoc {
     /// The limit: the objective of the admittance below on the car
     /// (closed loop), an achievable value.
     pub value: Option<f64>,
-    /// What no passive suspension beats; `null` while no bound is computed.
+    /// What no passive suspension beats (the dual bound); `null` where it
+    /// could not be formed, with a warning.
     pub lower_bound: Option<f64>,
     /// `(value − lower_bound)/value`.
     pub gap: Option<f64>,
+    /// The estimated discretisation error of the dual bound, already
+    /// subtracted from `lower_bound` (same unit).
+    pub lower_bound_error: Option<f64>,
     /// The admittance in parallel with the static spring.
     pub admittance: Option<AdmittanceDoc>,
     /// The admittance reduced to a low degree (`--degree`) by balanced
@@ -339,6 +343,14 @@ fn point(level: &LimitLevel, warnings: &mut Vec<String>) -> LimitPointDoc {
             ));
         }
     }
+    let bound = limit.and_then(|l| l.lower_bound);
+    if limit.is_some() && bound.is_none() {
+        warnings.push(format!(
+            "at {} N/m lower_bound is null: the dual bound could not be formed (its spectral factor or \
+             multipliers failed); `value` is achieved by the admittance given, so the limit lies at or below it",
+            crate::num(ks)
+        ));
+    }
     let designs = level
         .designs
         .iter()
@@ -356,8 +368,12 @@ fn point(level: &LimitLevel, warnings: &mut Vec<String>) -> LimitPointDoc {
     LimitPointDoc {
         static_stiffness: ks,
         value,
-        lower_bound: None,
-        gap: None,
+        lower_bound: bound.map(|b| b.value),
+        gap: bound
+            .zip(value)
+            .filter(|(_, v)| *v > 0.0)
+            .map(|(b, v)| (v - b.value) / v),
+        lower_bound_error: bound.map(|b| b.error),
         admittance: limit.map(|l| admittance(&l.design)),
         reduced: limit
             .and_then(|l| l.reduced.as_ref().ok())
@@ -400,11 +416,6 @@ pub fn limit(spec: &str, levels: &[LimitLevel]) -> PassiveLimitDoc {
         Some(o) => (o.name(), "1"),
         None => (String::new(), "1"),
     };
-    warnings.push(
-        "lower_bound is null: no bound from below is computed yet; `value` is achieved by the admittance given, \
-         so the true limit lies at or below it (see `convergence`)"
-            .into(),
-    );
     PassiveLimitDoc {
         spec: spec.to_string(),
         objective: name,
@@ -452,6 +463,14 @@ impl PassiveLimitDoc {
                     "{:<28} {v:>12.6} {:>10}{better}\n",
                     "passive limit", "100 %"
                 );
+                if let (Some(b), Some(g)) = (p.lower_bound, p.gap) {
+                    s += &format!(
+                        "{:<28} {b:>12.6} {:>10}  gap {:.2} %: no passive suspension does better (the dual bound)\n",
+                        "lower bound",
+                        "",
+                        100.0 * g
+                    );
+                }
                 s += &format!(
                     "  admittance of degree {} (direct {} N·s/m), positive-real: poles to {:.3e} 1/s, no crossing of Re Y = 0\n",
                     a.degree,

@@ -123,7 +123,7 @@ impl Realisation {
     /// eigenvalues of the Hamiltonian
     /// `[[A − BR⁻¹C, −BR⁻¹Bᵀ], [CᵀR⁻¹C, −Aᵀ + CᵀR⁻¹Bᵀ]]`, `R = 2D` — the
     /// zeros of `Y₂(s) + Y₂(−s)`. An eigenvalue within `tol·|λ|` of the
-    /// axis counts as on it. `None` when `D ≤ 0` (the test needs `R > 0`).
+    /// axis (`|λ|` at least 10⁻⁶ of the largest) counts as on it. `None` when `D ≤ 0` (the test needs `R > 0`).
     pub fn crossings(&self, tol: f64) -> Option<Vec<f64>> {
         if self.d <= 0.0 {
             return None;
@@ -137,9 +137,11 @@ impl Realisation {
             (false, false) => -self.a[j - n][i - n] + self.c[i - n] * r * self.b[j - n],
         });
         let eig = h.eigenvalues().ok()?;
+        // the rounding of a small eigenvalue scales with the largest
+        let top = eig.iter().map(|z| z.norm()).fold(0.0, f64::max);
         let mut w: Vec<f64> = eig
             .iter()
-            .filter(|z| z.re.abs() <= tol * z.norm().max(1e-300) && z.im >= 0.0)
+            .filter(|z| z.re.abs() <= tol * z.norm().max(1e-6 * top).max(1e-300) && z.im >= 0.0)
             .map(|z| z.im)
             .collect();
         w.sort_by(f64::total_cmp);

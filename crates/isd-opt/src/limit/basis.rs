@@ -114,11 +114,15 @@ impl Basis {
 
     /// The functions at `jν` (`ν` in scaled units; `ν = ∞` gives zeros).
     pub(crate) fn at(&self, nu: f64) -> Vec<Complex64> {
-        let zero = Complex64::new(0.0, 0.0);
         if nu.is_infinite() {
-            return vec![zero; self.len()];
+            return vec![Complex64::new(0.0, 0.0); self.len()];
         }
-        let s = Complex64::new(0.0, nu);
+        self.at_point(Complex64::new(0.0, nu))
+    }
+
+    /// The functions at the point `s` (scaled units) of the closed right
+    /// half-plane.
+    pub(crate) fn at_point(&self, s: Complex64) -> Vec<Complex64> {
         let mut allpass = Complex64::new(1.0, 0.0);
         let mut out = Vec::with_capacity(self.len());
         for &pole in &self.poles {

@@ -14,6 +14,7 @@
 
 mod admittance;
 mod basis;
+mod dual;
 mod plant;
 mod programme;
 mod study;
@@ -122,6 +123,23 @@ pub struct PassiveLimit {
     pub convergence: Vec<(usize, f64)>,
     /// Cutting-plane rounds of the final basis.
     pub rounds: usize,
+    /// What no passive suspension can beat: `None` where the dual could not
+    /// be formed (said by the caller).
+    pub lower_bound: Option<LowerBound>,
+}
+
+/// A lower bound on the objective over every passive suspension with the
+/// static stiffness (not only those of the programme's basis): the
+/// Lagrangian dual of the programme at multipliers chosen from its
+/// solution, its inner problem solved by spectral factorisation. Sound up
+/// to the discretisation of that factorisation, whose estimated error is
+/// already subtracted.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LowerBound {
+    /// The bound, in the objective's unit.
+    pub value: f64,
+    /// The discretisation's estimated error (subtracted from `value`).
+    pub error: f64,
 }
 
 /// Why there is no limit.
@@ -216,6 +234,7 @@ impl LimitProblem {
             }
         }
         let (basis, solution, programme_value, rounds) = best.expect("one basis solved");
+        let lower_bound = self.lower_bound(&plant);
         let raw = Realisation::of_solution(&plant, &basis, &solution.x);
         let design = self.verify(&plant, &raw)?;
         // R = 0 is the spring–damper the programme starts from: nothing
@@ -254,6 +273,20 @@ impl LimitProblem {
             Ok(r) if r.holds && r.value < design.value => (r.clone(), Ok(r), true),
             reduced => (design, reduced, false),
         };
+        // the two come from independent computations: a value below the
+        // bound means one of them is numerically wrong, and neither is given
+        if let Some(b) = lower_bound
+            && b.value > design.value * (1.0 + 1e-6)
+        {
+            return Err(LimitError::Unverified(format!(
+                "its value {:.9e} is below the dual lower bound {:.9e}, so one of the two is numerically wrong",
+                design.value, b.value
+            )));
+        }
+        let lower_bound = lower_bound.map(|b| LowerBound {
+            value: b.value.min(design.value),
+            ..b
+        });
         Ok(PassiveLimit {
             value: design.value,
             programme_value,
@@ -263,6 +296,41 @@ impl LimitProblem {
             hankel,
             convergence,
             rounds,
+            lower_bound,
+        })
+    }
+
+    /// The dual bound in the objective's unit ([`dual::Lagrangian`]).
+    fn lower_bound(&self, plant: &Plant) -> Option<LowerBound> {
+        let rf = self.road.rms_factor();
+        let (objective, to_value): (Vec<(Measure, f64)>, Box<dyn Fn(f64) -> f64>) =
+            match &self.objective {
+                Objective::Measure(m) => (
+                    vec![(*m, 1.0)],
+                    Box::new(move |j: f64| rf * j.max(0.0).sqrt()),
+                ),
+                Objective::Weighted(terms) => (
+                    terms
+                        .iter()
+                        .map(|t| (t.measure, t.weight / (t.reference * t.reference)))
+                        .collect(),
+                    Box::new(move |j: f64| rf * rf * j.max(0.0)),
+                ),
+            };
+        let lagrangian = dual::Lagrangian {
+            plant,
+            objective,
+            constraints: self
+                .constraints
+                .iter()
+                .map(|c| (c.measure, (c.limit / rf).powi(2)))
+                .collect(),
+        };
+        let bound = lagrangian.bound()?;
+        let value = to_value(bound.value);
+        Some(LowerBound {
+            value,
+            error: to_value(bound.value + bound.error) - value,
         })
     }
 
@@ -348,12 +416,12 @@ impl LimitProblem {
             constraints,
         };
         let mut omegas = vec![0.0, f64::INFINITY];
-        omegas.extend(logspace(w1 * 1e-2, w2 * 1e2, 40));
+        omegas.extend(logspace(w1 * 1e-4, w2 * 1e2, 40));
         let mut samples: Vec<Sample> = omegas
             .iter()
             .map(|&w| Sample::new(plant, basis, w))
             .collect();
-        let dense = logspace(w1 * 1e-3, w2 * 1e3, 160);
+        let dense = logspace(w1 * 1e-5, w2 * 1e3, 160);
         let mut last = None;
         for round in 1..=ROUNDS {
             let solution = match programme.solve(&samples) {
@@ -464,7 +532,15 @@ fn certify(y: &Realisation, w1: f64, w2: f64) -> Result<(Realisation, Certificat
             .sum::<Complex64>()
             + y.d
     };
-    let grid = logspace(w1 * 1e-3, w2 * 1e3, 160);
+    // dense over the car's band and every pole's, with each pole's own
+    // frequency besides: a pair far below the band can hide a negative
+    // real part from a grid of the band alone
+    let (lo, hi) = poles.iter().fold((w1 * 1e-3, w2 * 1e3), |(lo, hi), p| {
+        (lo.min(p.norm() * 1e-2), hi.max(p.norm() * 1e2))
+    });
+    let mut grid = logspace(lo.max(1e-300), hi, 160);
+    grid.extend(poles.iter().map(|p| p.im.abs()).filter(|&w| w > 0.0));
+    grid.sort_by(f64::total_cmp);
     let real = |w: f64| at(w).re;
     let mut least = local_minima(&grid, &real)
         .into_iter()

@@ -186,6 +186,56 @@ impl Plant {
         (q0, n, g)
     }
 
+    /// `Q₀(s)`, `N(s)` and `G(s)` at a point `s` of the open right
+    /// half-plane.
+    pub(crate) fn at_point(&self, s: Complex64) -> (Complex64, Complex64, Complex64) {
+        let delta = self.delta.eval_complex(s);
+        let q0 = delta * self.damper / self.damped.eval_complex(s);
+        let n = if self.pinned {
+            let r = delta / self.factor.eval_complex(s);
+            r * r
+        } else {
+            Complex64::new(1.0, 0.0)
+        };
+        (q0, n, self.mobility.eval_complex(s) / delta)
+    }
+
+    /// `measure`'s output as `A + B·R` at `ω` (rad/s, either sign): `A` the
+    /// spring–damper's, `B = P_zu·P_yw·N`, both weighted (Wk for ISO 2631
+    /// comfort), unscaled.
+    pub(crate) fn affine(&self, measure: Measure, omega: f64) -> (Complex64, Complex64) {
+        let weight = match measure {
+            Measure::ComfortIso2631 => wk_sections().iter().map(|t| t.eval_jw(omega)).product(),
+            _ => Complex64::new(1.0, 0.0),
+        };
+        let factor = self.factor.eval_jw(omega);
+        let b = self.force_numerator(measure).eval_jw(omega) * self.road_numerator().eval_jw(omega)
+            / (factor * factor);
+        (
+            weight * self.reference_tf(measure).eval_jw(omega),
+            weight * b,
+        )
+    }
+
+    /// The factor of `B` (of [`Plant::affine`]) with zeros off `s = 0` on or
+    /// near the imaginary axis when the tyre is undamped or all but: the
+    /// wheel's `m_u s² + c_t s + k_t` in body acceleration, the car's
+    /// `(m_s + m_u) s² + c_t s + k_t` in travel; 1 otherwise.
+    pub(crate) fn axis_factor(&self, measure: Measure) -> Poly {
+        let v = &self.vehicle;
+        match (self.pinned, measure) {
+            (false, _) | (true, Measure::TyreLoad) => Poly::new([1.0]),
+            (true, Measure::Comfort | Measure::ComfortIso2631) => {
+                Poly::new([v.tyre_stiffness, v.tyre_damping, v.unsprung_mass])
+            }
+            (true, Measure::Travel) => Poly::new([
+                v.tyre_stiffness,
+                v.tyre_damping,
+                v.sprung_mass + v.unsprung_mass,
+            ]),
+        }
+    }
+
     /// The undamped natural frequencies of the car on its static spring
     /// (rad/s), low and high.
     pub(crate) fn modes(&self) -> (f64, f64) {

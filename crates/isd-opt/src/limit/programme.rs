@@ -256,7 +256,7 @@ impl Rows {
 }
 
 /// The upper triangle of a dense symmetric matrix in CSC.
-fn upper_csc(p: &[Vec<f64>]) -> CscMatrix<f64> {
+pub(crate) fn upper_csc(p: &[Vec<f64>]) -> CscMatrix<f64> {
     let n = p.len();
     let (mut colptr, mut rowval, mut nzval) = (vec![0], Vec::new(), Vec::new());
     for j in 0..n {

@@ -1,0 +1,491 @@
+//! A lower bound on the passive limit: the Lagrangian dual of the
+//! programme over *every* stable `R`, not a basis.
+//!
+//! Every passive suspension has `1/Q − G = 1/Y₂` positive-real, so at every
+//! point `s` of the open right half-plane `Q(s)` lies in the disc
+//! `Re Q ≥ Re G(s)·|Q|²`, and so in any half-plane supporting that disc.
+//! At points `s_i` (near the axis, where the programme's cones bind, and on
+//! the real axis, where a negative static spring would hide from cones on
+//! the axis) one supporting half-plane each — the one facing the
+//! programme's solution — is a linear constraint on `R(s_i)`, a bounded
+//! functional. With multipliers `ν_i ≥ 0` on them and `μ_k ≥ 0` on the
+//! measures' constraints the Lagrangian is a quadratic in `R` whose
+//! infimum over every causal `R` is closed-form: `c − ‖P₊u + Kν‖²`
+//! (Wiener–Hopf, `K` built from the reproducing kernels at the points). It
+//! is a concave quadratic in `ν`, maximised over `ν ≥ 0` by Clarabel; by
+//! weak duality no passive suspension beats it.
+//!
+//! It is computed on the circle `z = (s − ω₀)/(s + ω₀)` by FFT: the outer
+//! factor of the objective's spectral density from its cepstrum, the
+//! causal part by dropping the negative Fourier modes. The bound rests on
+//! that discretisation; its error is estimated by doubling the grid and
+//! subtracted.
+
+use super::plant::Plant;
+use super::programme::upper_csc;
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{
+    DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
+};
+use isd_tf::{Measure, Poly};
+use num_complex::Complex64;
+use rustfft::FftPlanner;
+use std::f64::consts::PI;
+
+type C = Complex64;
+
+/// The quadratic bounded: `Σ w_i h2_i` (squared H2 norms from road
+/// velocity, no road factor) over passive suspensions with `h2_k ≤ X_k`.
+pub(crate) struct Lagrangian<'a> {
+    pub plant: &'a Plant,
+    /// `(measure, w_i)`.
+    pub objective: Vec<(Measure, f64)>,
+    /// `(measure, X_k)`.
+    pub constraints: Vec<(Measure, f64)>,
+}
+
+/// A lower bound on the quadratic.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Bound {
+    /// The dual value on the finer grid, less its estimated error.
+    pub value: f64,
+    /// The estimated error: the change from the coarser grid to the finer.
+    pub error: f64,
+}
+
+/// Grid sizes: the constraints' multipliers are chosen on the first, the
+/// bound evaluated on the other two.
+const CHOICE: usize = 1 << 14;
+const COARSE: usize = 1 << 15;
+const FINE: usize = 1 << 16;
+/// Points per decade near the axis, over `[ω₁/100, 100 ω₂]`.
+const PER_DECADE: f64 = 12.0;
+/// Their distances from the axis, as fractions of their frequency.
+const DEPTHS: [f64; 3] = [0.03, 0.15, 0.6];
+/// Golden-section steps per constraint multiplier, and sweeps over them.
+const STEPS: usize = 24;
+const SWEEPS: usize = 2;
+
+/// A point `s` of the right half-plane, where every passive suspension
+/// has `|2g Q(s) − 1| ≤ 1`, `g = Re G(s) > 0`.
+struct Point {
+    /// `z = (s − ω₀)/(s + ω₀)`.
+    z: C,
+    s: C,
+    g: f64,
+    /// `Q₀(s)` and `N(s)`.
+    q0: C,
+    n: C,
+}
+
+/// Everything on the `M` points `θ = 2π(k + ½)/M`, `ω = ω₀ cot(θ/2)`, that
+/// does not depend on the multipliers.
+struct Grid {
+    /// `dω/dθ`.
+    jac: Vec<f64>,
+    /// Per measure of [`Lagrangian::measures`]: `(A, B)` at each point.
+    affine: Vec<Vec<(C, C)>>,
+    /// `F(jω)`, the factor of every `B` with zeros on or near the axis.
+    axis: Vec<C>,
+    axis_factor: Option<Poly>,
+    /// `|1 − z|²` and `|1 + z|²`.
+    ends: Vec<(f64, f64)>,
+}
+
+impl Lagrangian<'_> {
+    /// Every measure of the objective and the constraints, once.
+    fn measures(&self) -> Vec<Measure> {
+        let mut m: Vec<Measure> = self
+            .objective
+            .iter()
+            .chain(&self.constraints)
+            .map(|t| t.0)
+            .collect();
+        m.sort();
+        m.dedup();
+        m
+    }
+
+    /// The weight of each of [`Lagrangian::measures`] at the constraints'
+    /// multipliers `mu`.
+    fn weights(&self, mu: &[f64]) -> Vec<f64> {
+        let measures = self.measures();
+        let at = |m: Measure| measures.iter().position(|&x| x == m).expect("listed");
+        let mut w = vec![0.0; measures.len()];
+        for &(m, v) in &self.objective {
+            w[at(m)] += v;
+        }
+        for (&(m, _), &u) in self.constraints.iter().zip(mu) {
+            w[at(m)] += u;
+        }
+        w
+    }
+
+    /// The lower bound, with the half-planes facing the programme's
+    /// solution `x` in `basis`; `None` where the spectral factor cannot be
+    /// formed or the quadratic programme fails.
+    pub(crate) fn bound(&self) -> Option<Bound> {
+        let points = self.points();
+        let mut planner = FftPlanner::new();
+        let mu = self.constraint_multipliers(&points, &mut planner)?;
+        let coarse = self.dual(&self.grid(COARSE), &points, &mu, &mut planner)?;
+        let fine = self.dual(&self.grid(FINE), &points, &mu, &mut planner)?;
+        let error = (fine - coarse).abs();
+        Some(Bound {
+            value: fine - error,
+            error,
+        })
+    }
+
+    /// `μ` by golden section on each constraint's in turn (the dual is
+    /// concave in them), on the coarsest grid.
+    fn constraint_multipliers(
+        &self,
+        points: &[Point],
+        planner: &mut FftPlanner<f64>,
+    ) -> Option<Vec<f64>> {
+        let n = self.constraints.len();
+        let mut mu = vec![0.0; n];
+        if n == 0 {
+            return Some(mu);
+        }
+        let grid = self.grid(CHOICE);
+        let total: f64 = self.objective.iter().map(|t| t.1).sum();
+        for _ in 0..SWEEPS {
+            for k in 0..n {
+                // μ_k = w (e^t − 1), t ∈ [0, ln 10⁴]
+                let mut at = |t: f64, mu: &mut Vec<f64>| {
+                    mu[k] = total * (t.exp() - 1.0);
+                    self.dual(&grid, points, mu, planner)
+                        .unwrap_or(f64::NEG_INFINITY)
+                };
+                let (mut a, mut b) = (0.0, 1e4f64.ln());
+                let r = 0.5 * (5f64.sqrt() - 1.0);
+                for _ in 0..STEPS {
+                    let (c, d) = (b - r * (b - a), a + r * (b - a));
+                    if at(c, &mut mu) >= at(d, &mut mu) {
+                        b = d;
+                    } else {
+                        a = c;
+                    }
+                }
+                let best = [0.0, 0.5 * (a + b)]
+                    .into_iter()
+                    .map(|t| (t, at(t, &mut mu)))
+                    .fold(
+                        (0.0, f64::NEG_INFINITY),
+                        |x, y| if y.1 > x.1 { y } else { x },
+                    );
+                mu[k] = total * (best.0.exp() - 1.0);
+            }
+        }
+        Some(mu)
+    }
+
+    /// The points: near the axis at several depths, and on the real axis.
+    fn points(&self) -> Vec<Point> {
+        let plant = self.plant;
+        let w0 = plant.scale;
+        let (w1, w2) = plant.modes();
+        let log_grid = |lo: f64, hi: f64, per_decade: f64| {
+            let n = ((hi / lo).log10() * per_decade).ceil() as usize;
+            (0..=n).map(move |k| lo * (hi / lo).powf(k as f64 / n as f64))
+        };
+        let near = log_grid(w1 / 100.0, w2 * 100.0, PER_DECADE)
+            .flat_map(|w| DEPTHS.map(|e| C::new(e * w, w)));
+        let real = log_grid(w1 / 1000.0, w2 * 100.0, 4.0).map(|w| C::new(w, 0.0));
+        near.chain(real)
+            .filter_map(|s| {
+                let (q0, n, g) = plant.at_point(s);
+                (g.re > 0.0 && g.re.is_finite()).then(|| Point {
+                    z: (s - w0) / (s + w0),
+                    s,
+                    g: g.re,
+                    q0,
+                    n,
+                })
+            })
+            .collect()
+    }
+
+    /// The samples at `m` points.
+    fn grid(&self, m: usize) -> Grid {
+        let plant = self.plant;
+        let w0 = plant.scale;
+        let measures = self.measures();
+        let factors: Vec<Poly> = measures.iter().map(|&m| plant.axis_factor(m)).collect();
+        let axis_factor = factors
+            .windows(2)
+            .all(|p| p[0] == p[1])
+            .then(|| factors[0].clone())
+            .filter(|f| f.degree().is_some_and(|d| d > 0));
+        let mut g = Grid {
+            jac: Vec::with_capacity(m),
+            affine: vec![Vec::with_capacity(m); measures.len()],
+            axis: Vec::with_capacity(m),
+            axis_factor,
+            ends: Vec::with_capacity(m),
+        };
+        for k in 0..m {
+            let theta = 2.0 * PI * (k as f64 + 0.5) / m as f64;
+            let omega = w0 / (theta / 2.0).tan();
+            g.jac.push((w0 * w0 + omega * omega) / (2.0 * w0));
+            for (i, &measure) in measures.iter().enumerate() {
+                g.affine[i].push(plant.affine(measure, omega));
+            }
+            g.axis.push(
+                g.axis_factor
+                    .as_ref()
+                    .map_or(C::new(1.0, 0.0), |f| f.eval_jw(omega)),
+            );
+            let z = C::from_polar(1.0, theta);
+            g.ends.push(((1.0 - z).norm_sqr(), (1.0 + z).norm_sqr()));
+        }
+        g
+    }
+
+    /// The dual function at the constraints' multipliers `mu`, maximised
+    /// over the points' multipliers.
+    fn dual(
+        &self,
+        grid: &Grid,
+        points: &[Point],
+        mu: &[f64],
+        planner: &mut FftPlanner<f64>,
+    ) -> Option<f64> {
+        let w = self.weights(mu);
+        let m = grid.jac.len();
+        let (mut phi, mut eta, mut c) = (Vec::with_capacity(m), Vec::with_capacity(m), 0.0);
+        for k in 0..m {
+            let (mut p, mut e, mut ck) = (0.0, C::new(0.0, 0.0), 0.0);
+            for (i, wi) in w.iter().enumerate() {
+                let (a, b) = grid.affine[i][k];
+                p += wi * b.norm_sqr();
+                e += a * b.conj() * *wi;
+                ck += wi * a.norm_sqr();
+            }
+            let j = grid.jac[k];
+            phi.push(p * j);
+            eta.push(e * j);
+            c += ck * j;
+        }
+        let c = c / m as f64;
+        let outer = Outer::new(grid, &phi, planner)?;
+        let u: Vec<C> = eta
+            .iter()
+            .zip(&outer.values)
+            .map(|(e, f)| e / f.conj())
+            .collect();
+        let causal = coefficients(&u, planner);
+        let energy: f64 = causal.iter().map(|v| v.norm_sqr()).sum();
+        // each point's multiplier (t, λ), |λ| ≤ t, adds
+        // −t + Re λ − Re(λ̄ (2g Q(s))) to the Lagrangian; through
+        // R(s) = ⟨ρ, k⟩/φ(z), with β = −2g N/φ(z), it shifts P₊u by
+        // Σ λ β̄ k/2
+        let terms: Vec<(C, C)> = points
+            .iter()
+            .map(|p| {
+                (
+                    -2.0 * p.g * p.n / outer.at(grid, p.z, p.s),
+                    horner(&causal, p.z),
+                )
+            })
+            .collect();
+        let n = points.len();
+        let gram = |i: usize, j: usize| {
+            terms[i].0.conj() * terms[j].0 / (1.0 - points[i].z.conj() * points[j].z)
+        };
+        let linear: Vec<(f64, f64)> = points
+            .iter()
+            .zip(&terms)
+            .map(|(p, (beta, pu))| {
+                let bp = beta * pu;
+                (
+                    -1.0 + 2.0 * p.g * p.q0.re + bp.re,
+                    2.0 * p.g * p.q0.im + bp.im,
+                )
+            })
+            .collect();
+        let qp = conic_qp(n, &gram, &linear, c)?;
+        let held: f64 = self
+            .constraints
+            .iter()
+            .zip(mu)
+            .map(|(&(_, x), &u)| u * x)
+            .sum();
+        let value = c - energy - qp - held;
+        value.is_finite().then_some(value)
+    }
+}
+
+/// `min Σ t_i + Σ (a_i f_i + b_i e_i) + ¼ μᴴ G μ` over `|a_i + j b_i| ≤ t_i`,
+/// `μ = a − j b` (≤ 0, zero being feasible), by Clarabel, each point's
+/// variables scaled by `G`'s diagonal and the objective's scale `c`.
+fn conic_qp(
+    n: usize,
+    gram: &dyn Fn(usize, usize) -> C,
+    linear: &[(f64, f64)],
+    c: f64,
+) -> Option<f64> {
+    if n == 0 {
+        return Some(0.0);
+    }
+    let scale: Vec<f64> = (0..n)
+        .map(|i| (0.5 * gram(i, i).re).max(1e-300).sqrt())
+        .collect();
+    let root = c.abs().max(1e-300).sqrt();
+    // x = (t_i, a_i, b_i) per point, each √c·(scaled)/scale_i
+    let m = 3 * n;
+    let mut p = vec![vec![0.0; m]; m];
+    for i in 0..n {
+        for j in 0..n {
+            let g = gram(i, j) * (0.5 / (scale[i] * scale[j]));
+            p[3 * i + 1][3 * j + 1] = g.re;
+            p[3 * i + 2][3 * j + 2] = g.re;
+            p[3 * i + 1][3 * j + 2] = g.im;
+            p[3 * i + 2][3 * j + 1] = -g.im;
+        }
+        for k in 0..3 {
+            p[3 * i + k][3 * i + k] += 1e-12;
+        }
+    }
+    let mut q = vec![0.0; m];
+    for i in 0..n {
+        let f = 1.0 / (scale[i] * root);
+        q[3 * i] = f;
+        q[3 * i + 1] = linear[i].0 * f;
+        q[3 * i + 2] = linear[i].1 * f;
+    }
+    let pm = upper_csc(&p);
+    let a = CscMatrix::new(m, m, (0..=m).collect(), (0..m).collect(), vec![-1.0; m]);
+    let b = vec![0.0; m];
+    let cones = vec![SupportedConeT::SecondOrderConeT(3); n];
+    let settings = DefaultSettingsBuilder::default()
+        .verbose(false)
+        .max_iter(200)
+        .build()
+        .ok()?;
+    let mut solver = DefaultSolver::new(&pm, &q, &a, &b, &cones, settings).ok()?;
+    solver.solve();
+    match solver.solution.status {
+        SolverStatus::Solved | SolverStatus::AlmostSolved => {}
+        _ => return None,
+    }
+    // the value at the solver's point, pulled into the cones, from the
+    // unscaled terms
+    let x = &solver.solution.x;
+    let lam: Vec<(f64, f64, f64)> = (0..n)
+        .map(|i| {
+            let k = root / scale[i];
+            let (a, b) = (x[3 * i + 1] * k, x[3 * i + 2] * k);
+            ((x[3 * i] * k).max(a.hypot(b)), a, b)
+        })
+        .collect();
+    let mu: Vec<C> = lam.iter().map(|&(_, a, b)| C::new(a, -b)).collect();
+    let mut quad = 0.0;
+    for i in 0..n {
+        for j in 0..n {
+            quad += (mu[i].conj() * gram(i, j) * mu[j]).re;
+        }
+    }
+    let value = 0.25 * quad
+        + lam
+            .iter()
+            .zip(linear)
+            .map(|(&(t, a, b), &(f, e))| t + a * f + b * e)
+            .sum::<f64>();
+    Some(value.min(0.0))
+}
+
+/// The Fourier coefficients `f_k`, `0 ≤ k < M/2`, of samples on the grid
+/// (`f(θ) = Σ f_k e^{ikθ}`).
+fn coefficients(f: &[C], planner: &mut FftPlanner<f64>) -> Vec<C> {
+    let m = f.len();
+    let mut buf = f.to_vec();
+    planner.plan_fft_forward(m).process(&mut buf);
+    buf.truncate(m / 2);
+    // the grid's half-step offset
+    buf.iter_mut()
+        .enumerate()
+        .for_each(|(k, v)| *v *= C::from_polar(1.0 / m as f64, -PI * k as f64 / m as f64));
+    buf
+}
+
+/// `Σ c_k z^k`.
+fn horner(c: &[C], z: C) -> C {
+    c.iter().rev().fold(C::new(0.0, 0.0), |acc, v| acc * z + v)
+}
+
+/// The outer function `φ` with `|φ|² = Φ` on the circle: the zeros of `Φ`
+/// at `z = ±1` (`ω = ∞`, `0`) and on the axis (the grid's `F`) factored
+/// exactly, the rest from the cepstrum.
+struct Outer {
+    values: Vec<C>,
+    /// `log` of the rest: `Σ c_k z^k`.
+    cepstrum: Vec<C>,
+    ends: (i32, i32),
+}
+
+impl Outer {
+    /// `None` where the orders of the zeros at the ends are not whole.
+    fn new(grid: &Grid, phi: &[f64], planner: &mut FftPlanner<f64>) -> Option<Outer> {
+        let m = phi.len();
+        let rest: Vec<f64> = phi
+            .iter()
+            .zip(&grid.axis)
+            .map(|(p, a)| p / a.norm_sqr())
+            .collect();
+        // orders at ω = ∞ (k = 0, 1) and ω = 0 (k = m/2 − 1, m/2 − 2), in
+        // powers of |1 ∓ z|²
+        let order = |i: usize, j: usize, e: fn(&(f64, f64)) -> f64| -> Option<i32> {
+            let slope = (rest[i] / rest[j]).ln() / (e(&grid.ends[i]) / e(&grid.ends[j])).ln();
+            let r = slope.round();
+            ((slope - r).abs() < 0.25 && r.is_finite()).then_some(r as i32)
+        };
+        let p = order(0, 1, |e| e.0)?;
+        let q = order(m / 2 - 1, m / 2 - 2, |e| e.1)?;
+        let log: Vec<C> = (0..m)
+            .map(|k| {
+                let (a, b) = grid.ends[k];
+                C::new(rest[k].ln() - p as f64 * a.ln() - q as f64 * b.ln(), 0.0)
+            })
+            .collect();
+        if log.iter().any(|v| !v.re.is_finite()) {
+            return None;
+        }
+        let mut cepstrum = coefficients(&log, planner);
+        cepstrum[0] *= 0.5;
+        let mut outer = Outer {
+            values: Vec::new(),
+            cepstrum,
+            ends: (p, q),
+        };
+        // on the grid, from the same series (the offset undone)
+        let mut buf = vec![C::new(0.0, 0.0); m];
+        for (k, c) in outer.cepstrum.iter().enumerate() {
+            buf[k] = c * C::from_polar(1.0, PI * k as f64 / m as f64);
+        }
+        planner.plan_fft_inverse(m).process(&mut buf);
+        outer.values = (0..m)
+            .map(|k| {
+                let z = C::from_polar(1.0, 2.0 * PI * (k as f64 + 0.5) / m as f64);
+                outer.ends_at(z) * buf[k].exp() * grid.axis[k]
+            })
+            .collect();
+        Some(outer)
+    }
+
+    /// `(1 − z)^p (1 + z)^q`.
+    fn ends_at(&self, z: C) -> C {
+        (1.0 - z).powi(self.ends.0) * (1.0 + z).powi(self.ends.1)
+    }
+
+    /// `φ(z)` inside the disc (`s` its point of the half-plane).
+    fn at(&self, grid: &Grid, z: C, s: C) -> C {
+        let axis = grid
+            .axis_factor
+            .as_ref()
+            .map_or(C::new(1.0, 0.0), |f| f.eval_complex(s));
+        self.ends_at(z) * horner(&self.cepstrum, z).exp() * axis
+    }
+}
