@@ -163,6 +163,12 @@ struct LimitArgs {
     /// The degree of the reduced admittance (1 to 8): balanced truncation of the limit's, proven positive-real.
     #[arg(long, default_value_t = isd_opt::limit::DEGREE)]
     degree: usize,
+    /// The passive frontier A,B: the limit of A with B held to each of --points levels, from B's own limit to A's.
+    #[arg(long, value_delimiter = ',', value_parser = isd_spec::parse_measure, num_args = 1.., conflicts_with = "objective")]
+    objectives: Vec<isd_tf::Measure>,
+    /// Points of the frontier, both ends included.
+    #[arg(long, default_value_t = 10, requires = "objectives")]
+    points: usize,
 }
 
 /// The static stiffnesses of `isd limit` (N/m).
@@ -212,7 +218,30 @@ fn limit(a: &LimitArgs) -> Result<isd_report::PassiveLimitDoc, Failure> {
         return Err(usage(format!("--objective: {m} is named twice")));
     }
     let travel = |m: &isd_tf::Measure| *m == isd_tf::Measure::Travel;
-    if a.objective.0.iter().all(|t| travel(&t.0)) && a.constraints.iter().all(|c| travel(&c.0)) {
+    let (objective, frontier) = match a.objectives.as_slice() {
+        [] => (a.objective.0.clone(), None),
+        [first, second] if first != second => {
+            if travel(first) {
+                return Err(usage(
+                    "--objectives: travel first has no limit at the end where the second is free; give it second, e.g. comfort,travel".into(),
+                ));
+            }
+            if !(3..=MAX_PARETO_POINTS).contains(&a.points) {
+                return Err(usage(format!(
+                    "--points: from 3 to {MAX_PARETO_POINTS} (got {})",
+                    a.points
+                )));
+            }
+            (vec![(*first, 1.0)], Some((*second, a.points)))
+        }
+        other => {
+            return Err(usage(format!(
+                "--objectives: two different measures A,B (got {})",
+                other.iter().map(|m| m.name()).collect::<Vec<_>>().join(",")
+            )));
+        }
+    };
+    if objective.iter().all(|t| travel(&t.0)) && a.constraints.iter().all(|c| travel(&c.0)) {
         return Err(usage(format!(
             "--objective: {}",
             isd_opt::limit::LimitError::Rigid
@@ -248,14 +277,21 @@ fn limit(a: &LimitArgs) -> Result<isd_report::PassiveLimitDoc, Failure> {
             levels
         }
     };
+    if frontier.is_some() && levels.len() != 1 {
+        return Err(usage(format!(
+            "--objectives: a frontier is at one static stiffness ({} here); give --static-stiffness K",
+            levels.len()
+        )));
+    }
     let study = isd_opt::limit::LimitStudy {
         constraints: a.constraints.clone(),
+        frontier,
         levels,
         designs,
         damper: d,
         basis: a.basis,
         degree: a.degree,
-        ..isd_opt::limit::LimitStudy::new(model.vehicle, model.road, a.objective.0.clone())
+        ..isd_opt::limit::LimitStudy::new(model.vehicle, model.road, objective)
     };
     Ok(isd_report::limit(&model.name, &study.run()))
 }

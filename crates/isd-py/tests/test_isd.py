@@ -463,6 +463,18 @@ def test_limit_keywords():
     assert [p["static_stiffness"] for p in doc["points"]] == [40000, 60000]
     for p in doc["points"]:
         assert p["measures"]["travel"] <= 0.01 * (1 + 1e-9)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", isd.IsdWarning)
+        front = isd.limit(
+            os.path.join(SPECS, "smith-wang-2004.json"),
+            objectives=["comfort", "tyre_load"],
+            points=3,
+            basis=16,
+        )
+    assert front["objectives"] == ["comfort", "tyre_load"] and len(front["points"]) == 3
+    assert front["points"][-1]["frontier"]["bound"] is None
+    for p in front["points"]:
+        assert p["lower_bound"] <= p["value"]
     with pytest.raises(isd.CommandError) as e:
         isd.limit(os.path.join(SPECS, "smith-wang-2004.json"), objective="travel")
     assert e.value.status == 2 and "stiffer damper" in str(e.value)

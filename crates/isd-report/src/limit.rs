@@ -120,6 +120,8 @@ pub struct LimitPointDoc {
     /// The estimated discretisation error of the dual bound, already
     /// subtracted from `lower_bound` (same unit).
     pub lower_bound_error: Option<f64>,
+    /// On a frontier: the second measure, its level and its value.
+    pub frontier: Option<FrontierDoc>,
     /// The admittance in parallel with the static spring.
     pub admittance: Option<AdmittanceDoc>,
     /// The admittance reduced to a low degree (`--degree`) by balanced
@@ -154,10 +156,24 @@ pub struct PassiveLimitDoc {
     pub objective: String,
     /// Its unit (`1` for a weighted sum: dimensionless).
     pub unit: &'static str,
-    /// One per static stiffness.
+    /// One per static stiffness, or per point of the frontier.
     pub points: Vec<LimitPointDoc>,
+    /// The frontier's two measures (`--objectives`): the first minimised
+    /// with the second held; `null` otherwise.
+    pub objectives: Option<[&'static str; 2]>,
     /// What the numbers rest on, and what is missing.
     pub warnings: Vec<String>,
+}
+
+/// Where a point of the frontier is.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FrontierDoc {
+    /// The second measure.
+    pub measure: &'static str,
+    /// The level it is held to (`null` at the end where it is free).
+    pub bound: Option<f64>,
+    /// Its value at the point (the limit's admittance, closed loop).
+    pub value: Option<f64>,
 }
 
 fn admittance(v: &Verified) -> AdmittanceDoc {
@@ -374,6 +390,11 @@ fn point(level: &LimitLevel, warnings: &mut Vec<String>) -> LimitPointDoc {
             .filter(|(_, v)| *v > 0.0)
             .map(|(b, v)| (v - b.value) / v),
         lower_bound_error: bound.map(|b| b.error),
+        frontier: level.frontier.map(|(m, bound)| FrontierDoc {
+            measure: m.name(),
+            bound,
+            value: limit.and_then(|l| l.design.measures[m.index()]),
+        }),
         admittance: limit.map(|l| admittance(&l.design)),
         reduced: limit
             .and_then(|l| l.reduced.as_ref().ok())
@@ -410,6 +431,9 @@ fn point(level: &LimitLevel, warnings: &mut Vec<String>) -> LimitPointDoc {
 pub fn limit(spec: &str, levels: &[LimitLevel]) -> PassiveLimitDoc {
     let mut warnings = Vec::new();
     let points = levels.iter().map(|l| point(l, &mut warnings)).collect();
+    // a frontier repeats a design's warnings at every point: once each
+    let mut seen = std::collections::HashSet::new();
+    warnings.retain(|w| seen.insert(w.clone()));
     let objective = levels.first().map(|l| &l.objective);
     let (name, unit) = match objective {
         Some(Objective::Measure(m)) => (m.name().to_string(), m.unit()),
@@ -421,6 +445,13 @@ pub fn limit(spec: &str, levels: &[LimitLevel]) -> PassiveLimitDoc {
         objective: name,
         unit,
         points,
+        objectives: levels.first().and_then(|l| {
+            let second = l.frontier?.0;
+            match &l.objective {
+                Objective::Measure(m) => Some([m.name(), second.name()]),
+                _ => None,
+            }
+        }),
         warnings,
     }
 }
@@ -433,10 +464,37 @@ impl PassiveLimitDoc {
              static spring\n",
             self.spec, self.objective, self.unit
         );
+        if let Some([first, second]) = self.objectives {
+            let f = |v: Option<f64>| v.map_or("-".into(), |v| format!("{v:.6}"));
+            s += &format!(
+                "\npassive frontier: {first} with {second} held\n{:>14} {:>12} {:>12} {:>12}\n",
+                format!("{second} <="),
+                first,
+                "lower bound",
+                second
+            );
+            for p in &self.points {
+                let fr = p.frontier.as_ref();
+                s += &format!(
+                    "{:>14} {:>12} {:>12} {:>12}\n",
+                    fr.and_then(|f| f.bound)
+                        .map_or("free".into(), |b| format!("{b:.6}")),
+                    f(p.value),
+                    f(p.lower_bound),
+                    f(fr.and_then(|f| f.value))
+                );
+            }
+        }
         for p in &self.points {
             s += &format!(
-                "\nstatic stiffness {} N/m\n",
-                crate::num(p.static_stiffness)
+                "\nstatic stiffness {} N/m{}\n",
+                crate::num(p.static_stiffness),
+                p.frontier
+                    .as_ref()
+                    .map_or(String::new(), |f| match f.bound {
+                        Some(b) => format!(", {} <= {}", f.measure, crate::num(b)),
+                        None => format!(", {} free", f.measure),
+                    })
             );
             if let Some(e) = &p.error {
                 s += &format!("  no limit: {e}\n");

@@ -197,6 +197,25 @@ fn bad_requests_are_refused() {
             vec!["--static-stiffness", "1e4:1e5:1"],
             "--static-stiffness",
         ),
+        (vec!["--objectives", "comfort"], "two different measures"),
+        (
+            vec!["--objectives", "comfort,comfort"],
+            "two different measures",
+        ),
+        (vec!["--objectives", "travel,comfort"], "give it second"),
+        (
+            vec!["--objectives", "comfort,tyre_load", "--points", "2"],
+            "--points",
+        ),
+        (
+            vec![
+                "--objectives",
+                "comfort,tyre_load",
+                "--static-stiffness",
+                "4e4:6e4:2",
+            ],
+            "one static stiffness",
+        ),
     ] {
         let out = isd(&[&["limit", sw.as_str()][..], &args].concat());
         let err = String::from_utf8_lossy(&out.stderr);
@@ -204,4 +223,68 @@ fn bad_requests_are_refused() {
         assert!(out.stdout.is_empty());
         assert!(err.contains(needle), "{args:?}: {err}");
     }
+}
+
+/// The passive frontier: `--points` points from just above the second
+/// measure's own limit to the first's (the free end, equal to the plain
+/// limit), the first measure falling as the second is let go, each point
+/// holding its level, each bound below its value and the bound's
+/// constraint multiplier making it tighter than the free end's.
+#[test]
+fn the_passive_frontier() {
+    let sw = spec("smith-wang-2004.json");
+    let common = ["--basis", "16", "--json"];
+    let doc = json(
+        &[
+            &[
+                "limit",
+                sw.as_str(),
+                "--objectives",
+                "comfort,tyre_load",
+                "--points",
+                "3",
+            ][..],
+            &common,
+        ]
+        .concat(),
+    );
+    assert_eq!(
+        doc["objectives"],
+        serde_json::json!(["comfort", "tyre_load"])
+    );
+    let points = doc["points"].as_array().unwrap();
+    assert_eq!(points.len(), 3);
+    let values: Vec<f64> = points
+        .iter()
+        .map(|p| p["value"].as_f64().unwrap())
+        .collect();
+    assert!(values.windows(2).all(|w| w[1] <= w[0]), "{values:?}");
+    for p in &points[..2] {
+        let f = &p["frontier"];
+        assert_eq!(f["measure"], "tyre_load");
+        assert!(f["value"].as_f64().unwrap() <= f["bound"].as_f64().unwrap() * (1.0 + 1e-9));
+        assert!(p["lower_bound"].as_f64().unwrap() <= p["value"].as_f64().unwrap());
+    }
+    let free = &points[2];
+    assert!(free["frontier"]["bound"].is_null());
+    let alone = json(
+        &[
+            &["limit", sw.as_str(), "--objective", "comfort"][..],
+            &common,
+        ]
+        .concat(),
+    );
+    assert_eq!(free["value"], alone["points"][0]["value"]);
+    assert!(points[0]["lower_bound"].as_f64() > free["lower_bound"].as_f64());
+    // the tight end is within 10⁻³ of tyre load's own limit
+    let tyre = json(
+        &[
+            &["limit", sw.as_str(), "--objective", "tyre_load"][..],
+            &common,
+        ]
+        .concat(),
+    );
+    let low = tyre["points"][0]["value"].as_f64().unwrap();
+    let held = points[0]["frontier"]["bound"].as_f64().unwrap();
+    assert!((held / low - 1.0 - 1e-3).abs() < 1e-9, "{held} vs {low}");
 }

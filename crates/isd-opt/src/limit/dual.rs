@@ -55,15 +55,16 @@ pub(crate) struct Bound {
 
 /// Grid sizes: the constraints' multipliers are chosen on the first, the
 /// bound evaluated on the other two.
-const CHOICE: usize = 1 << 14;
+const CHOICE: usize = 1 << 13;
 const COARSE: usize = 1 << 15;
 const FINE: usize = 1 << 16;
 /// Points per decade near the axis, over `[ω₁/100, 100 ω₂]`.
 const PER_DECADE: f64 = 12.0;
 /// Their distances from the axis, as fractions of their frequency.
 const DEPTHS: [f64; 3] = [0.03, 0.15, 0.6];
-/// Golden-section steps per constraint multiplier, and sweeps over them.
-const STEPS: usize = 24;
+/// Golden-section steps per constraint multiplier, and sweeps over them
+/// (with fewer points and a coarser grid than the bound's).
+const STEPS: usize = 14;
 const SWEEPS: usize = 2;
 
 /// A point `s` of the right half-plane, where every passive suspension
@@ -125,9 +126,9 @@ impl Lagrangian<'_> {
     /// solution `x` in `basis`; `None` where the spectral factor cannot be
     /// formed or the quadratic programme fails.
     pub(crate) fn bound(&self) -> Option<Bound> {
-        let points = self.points();
+        let points = self.points(&DEPTHS, PER_DECADE);
         let mut planner = FftPlanner::new();
-        let mu = self.constraint_multipliers(&points, &mut planner)?;
+        let mu = self.constraint_multipliers(&self.points(&[0.15], 4.0), &mut planner)?;
         let coarse = self.dual(&self.grid(COARSE), &points, &mu, &mut planner)?;
         let fine = self.dual(&self.grid(FINE), &points, &mu, &mut planner)?;
         let error = (fine - coarse).abs();
@@ -138,7 +139,9 @@ impl Lagrangian<'_> {
     }
 
     /// `μ` by golden section on each constraint's in turn (the dual is
-    /// concave in them), on the coarsest grid.
+    /// concave in them), on the coarsest grid: in decades of the
+    /// objective's value at `R = 0` per unit of the constraint's level, from
+    /// 10⁻⁶ to 10³ of it, or 0.
     fn constraint_multipliers(
         &self,
         points: &[Point],
@@ -150,40 +153,54 @@ impl Lagrangian<'_> {
             return Some(mu);
         }
         let grid = self.grid(CHOICE);
-        let total: f64 = self.objective.iter().map(|t| t.1).sum();
-        for _ in 0..SWEEPS {
+        let measures = self.measures();
+        let objective: f64 = self
+            .objective
+            .iter()
+            .map(|&(m, w)| {
+                let i = measures.iter().position(|&x| x == m).expect("listed");
+                let sum: f64 = grid.affine[i]
+                    .iter()
+                    .zip(&grid.jac)
+                    .map(|((a, _), j)| a.norm_sqr() * j)
+                    .sum();
+                w * sum / grid.jac.len() as f64
+            })
+            .sum();
+        for _ in 0..if n == 1 { 1 } else { SWEEPS } {
             for k in 0..n {
-                // μ_k = w (e^t − 1), t ∈ [0, ln 10⁴]
-                let mut at = |t: f64, mu: &mut Vec<f64>| {
-                    mu[k] = total * (t.exp() - 1.0);
+                let scale = objective / self.constraints[k].1;
+                let mut at = |u: Option<f64>, mu: &mut Vec<f64>| {
+                    mu[k] = u.map_or(0.0, |u| scale * 10f64.powf(u));
                     self.dual(&grid, points, mu, planner)
                         .unwrap_or(f64::NEG_INFINITY)
                 };
-                let (mut a, mut b) = (0.0, 1e4f64.ln());
+                let (mut a, mut b) = (-6.0, 3.0);
                 let r = 0.5 * (5f64.sqrt() - 1.0);
                 for _ in 0..STEPS {
                     let (c, d) = (b - r * (b - a), a + r * (b - a));
-                    if at(c, &mut mu) >= at(d, &mut mu) {
+                    if at(Some(c), &mut mu) >= at(Some(d), &mut mu) {
                         b = d;
                     } else {
                         a = c;
                     }
                 }
-                let best = [0.0, 0.5 * (a + b)]
+                let best = [None, Some(0.5 * (a + b))]
                     .into_iter()
-                    .map(|t| (t, at(t, &mut mu)))
+                    .map(|u| (u, at(u, &mut mu)))
                     .fold(
-                        (0.0, f64::NEG_INFINITY),
+                        (None, f64::NEG_INFINITY),
                         |x, y| if y.1 > x.1 { y } else { x },
                     );
-                mu[k] = total * (best.0.exp() - 1.0);
+                mu[k] = best.0.map_or(0.0, |u| scale * 10f64.powf(u));
             }
         }
         Some(mu)
     }
 
-    /// The points: near the axis at several depths, and on the real axis.
-    fn points(&self) -> Vec<Point> {
+    /// The points: near the axis at `depths`, `per_decade`, and on the
+    /// real axis.
+    fn points(&self, depths: &[f64], per_decade: f64) -> Vec<Point> {
         let plant = self.plant;
         let w0 = plant.scale;
         let (w1, w2) = plant.modes();
@@ -191,8 +208,8 @@ impl Lagrangian<'_> {
             let n = ((hi / lo).log10() * per_decade).ceil() as usize;
             (0..=n).map(move |k| lo * (hi / lo).powf(k as f64 / n as f64))
         };
-        let near = log_grid(w1 / 100.0, w2 * 100.0, PER_DECADE)
-            .flat_map(|w| DEPTHS.map(|e| C::new(e * w, w)));
+        let near = log_grid(w1 / 100.0, w2 * 100.0, per_decade)
+            .flat_map(|w| depths.iter().map(move |e| C::new(e * w, w)));
         let real = log_grid(w1 / 1000.0, w2 * 100.0, 4.0).map(|w| C::new(w, 0.0));
         near.chain(real)
             .filter_map(|s| {

@@ -216,8 +216,11 @@ impl LimitProblem {
                     .expect("every measure")
                     .1
             };
+            let last = n * 2 > self.basis.max(16);
             let (solution, rounds) = match self.cutting_planes(&plant, &basis, &of, w1, w2) {
                 Ok(s) => s,
+                // constraints a smaller basis cannot meet: a larger may
+                Err(LimitError::Infeasible) if !last && best.is_none() => continue,
                 // a larger basis the solver cannot handle: the smaller one's
                 // answer stands, and `convergence` shows where it stopped
                 Err(LimitError::Solver(_)) if best.is_some() => break,

@@ -34,6 +34,9 @@ pub struct LimitStudy {
     pub basis: usize,
     /// The degree of the reduced admittance ([`LimitProblem::degree`]).
     pub degree: usize,
+    /// The passive frontier: this second measure and the number of points,
+    /// at the one static stiffness of `levels` ([`LimitStudy::run`]).
+    pub frontier: Option<(Measure, usize)>,
 }
 
 impl LimitStudy {
@@ -50,6 +53,7 @@ impl LimitStudy {
             damper: Interval { min: 1.0, max: 1e6 },
             basis: BASIS,
             degree: DEGREE,
+            frontier: None,
         }
     }
 }
@@ -86,6 +90,9 @@ pub struct LimitLevel {
     /// The best spring–damper's damper is at an end of its bounds: the
     /// limit starts from it, and a wider interval may start it better.
     pub passive_at_bound: bool,
+    /// On a frontier: the second measure and the level it is held to
+    /// (`None` at the end where it is free).
+    pub frontier: Option<(Measure, Option<f64>)>,
 }
 
 /// Two static stiffnesses equal to rounding (10⁻¹² relative): one level.
@@ -94,12 +101,63 @@ pub fn same_stiffness(a: f64, b: f64) -> bool {
 }
 
 impl LimitStudy {
-    /// Every level, in parallel.
+    /// Every level, in parallel; with [`LimitStudy::frontier`], the points
+    /// of the frontier at the first level instead.
     pub fn run(&self) -> Vec<LimitLevel> {
-        self.levels.par_iter().map(|&k| self.level(k)).collect()
+        match (self.frontier, self.levels.first()) {
+            (Some((second, points)), Some(&ks)) => self.frontier(ks, second, points),
+            _ => self
+                .levels
+                .par_iter()
+                .map(|&k| self.level(k, &[]))
+                .collect(),
+        }
     }
 
-    fn level(&self, ks: f64) -> LimitLevel {
+    /// The passive frontier between the objective and `second`: the limit
+    /// of the objective with `second` held to `points − 1` levels from
+    /// just above (10⁻³) its own limit to its value at the objective's
+    /// limit, then that limit itself (the free end). Each point is one
+    /// programme, in parallel.
+    fn frontier(&self, ks: f64, second: Measure, points: usize) -> Vec<LimitLevel> {
+        let free = {
+            let mut l = self.level(ks, &[]);
+            l.frontier = Some((second, None));
+            l
+        };
+        let alone = LimitStudy {
+            objective: vec![(second, 1.0)],
+            frontier: None,
+            ..self.clone()
+        }
+        .level(ks, &[]);
+        let ends = free
+            .limit
+            .as_ref()
+            .ok()
+            .and_then(|l| l.design.measures[second.index()])
+            .zip(alone.limit.as_ref().ok().map(|l| l.value));
+        let Some((high, low)) = ends.filter(|(h, l)| l * (1.0 + 1e-3) < *h) else {
+            // the second measure's limit is no lower than where the
+            // objective's leaves it (or one of them failed): one point
+            return vec![free];
+        };
+        let low = low * (1.0 + 1e-3);
+        let mut out: Vec<LimitLevel> = (0..points.saturating_sub(1))
+            .into_par_iter()
+            .map(|k| {
+                let bound = low + (high - low) * k as f64 / (points - 1) as f64;
+                let mut l = self.level(ks, &[(second, Limit::Value(bound))]);
+                l.frontier = Some((second, Some(bound)));
+                l
+            })
+            .collect();
+        out.push(free);
+        out
+    }
+
+    /// The level at `ks`, with `extra` constraints beside the study's.
+    fn level(&self, ks: f64, extra: &[(Measure, Limit)]) -> LimitLevel {
         let spring_damper = |objective: Objective, constraints: Vec<Constraint>| {
             Problem {
                 vehicle: self.vehicle,
@@ -146,6 +204,7 @@ impl LimitStudy {
                     ))),
                     designs: Vec::new(),
                     passive_at_bound: false,
+                    frontier: None,
                 };
             }
         };
@@ -154,6 +213,7 @@ impl LimitStudy {
         let constraints: Result<Vec<Constraint>, OptError> = self
             .constraints
             .iter()
+            .chain(extra)
             .map(|&(measure, limit)| match limit {
                 Limit::Value(limit) => Ok(Constraint { measure, limit }),
                 Limit::Passive => {
@@ -257,6 +317,7 @@ impl LimitStudy {
             limit,
             designs,
             passive_at_bound,
+            frontier: None,
         }
     }
 }

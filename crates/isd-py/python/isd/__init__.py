@@ -348,8 +348,11 @@ def limit(spec, **options) -> dict:
     """The passive limit of ``isd limit SPEC`` (``objective="tyre_load"`` or
     ``{"comfort": 1, "tyre_load": 1}``, ``static_stiffness=50000`` or
     ``(min, max, n)``, ``constraint=["travel<=0.005"]``, ``dampers``,
-    ``basis``, ``degree``): its JSON document as a dict — per static
-    stiffness (``points``) the limit's ``value``, its verified admittance in
+    ``basis``, ``degree``; the passive frontier with
+    ``objectives=["comfort", "tyre_load"], points=10``): its JSON document
+    as a dict — per static stiffness or frontier point (``points``) the
+    limit's ``value``, the dual ``lower_bound`` no passive suspension beats
+    and the ``gap``, its verified admittance in
     pole–residue form (``admittance``: ``direct``, ``poles``, ``residues``),
     its ``measures``, the ``reduced`` admittance, the best spring–damper
     (``passive``) and each design's ``captured_percent``."""
