@@ -226,11 +226,16 @@ fn limit(a: &LimitArgs) -> Result<isd_report::PassiveLimitDoc, Failure> {
                     "--objectives: travel first has no limit at the end where the second is free; give it second, e.g. comfort,travel".into(),
                 ));
             }
-            if !(3..=MAX_PARETO_POINTS).contains(&a.points) {
+            if !(3..=MAX_FRONTIER_POINTS).contains(&a.points) {
                 return Err(usage(format!(
-                    "--points: from 3 to {MAX_PARETO_POINTS} (got {})",
+                    "--points: from 3 to {MAX_FRONTIER_POINTS} (got {}): each point is one programme of a few seconds",
                     a.points
                 )));
+            }
+            if a.constraints.iter().any(|c| c.1 == isd_opt::Limit::Passive) {
+                return Err(usage(
+                    "--constraint M<=passive with --objectives: `passive` would be read against each end's objective differently; give the value".into(),
+                ));
             }
             (vec![(*first, 1.0)], Some((*second, a.points)))
         }
@@ -634,6 +639,8 @@ fn road_profile(a: &SimulateArgs, speed: f64) -> Result<isd_spec::Profile, Failu
 /// Most levels of a Pareto front or a layout comparison (each is a
 /// certified optimisation).
 const MAX_PARETO_POINTS: usize = 1_000;
+/// Most points of a passive frontier (`isd limit --objectives`).
+const MAX_FRONTIER_POINTS: usize = 50;
 
 /// A failure and the exit status it gets.
 pub struct Failure {

@@ -79,11 +79,11 @@ fn best(v: &Vehicle, ks: f64, m: Measure, constraints: Vec<Constraint>) -> isd_o
 
 /// The limit's own checks: stable, no crossing, finite measures that the
 /// value is one of, the reduced admittance no better than the limit, a
-/// lower bound below the value and not vacuous (within 40 % of it).
+/// lower bound below the value and within 10 % of it.
 fn consistent(l: &PassiveLimit, m: Measure) {
     let b = l.lower_bound.expect("a lower bound");
     assert!(
-        b.value <= l.value && b.value > 0.6 * l.value && b.error < 1e-3 * b.value,
+        b.value <= l.value && b.value > 0.9 * l.value && b.error < 1e-3 * b.value,
         "{m}: bound {b:?} against the value {}",
         l.value
     );
@@ -349,8 +349,8 @@ fn agrees_with_an_independent_programme() {
             .unwrap();
             let bound = l.lower_bound.unwrap().value;
             assert!(
-                bound <= reference,
-                "{} {m}: the lower bound {bound} above the independent programme's value {reference}",
+                bound <= reference && bound > 0.95 * reference,
+                "{} {m}: the lower bound {bound} against the independent programme's value {reference}",
                 r["case"]
             );
             let ratio = l.value / reference;

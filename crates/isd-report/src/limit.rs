@@ -309,7 +309,23 @@ fn point(level: &LimitLevel, warnings: &mut Vec<String>) -> LimitPointDoc {
         (Some(p), Some(l)) if p.value > l => Some(100.0 * (p.value - v) / (p.value - l)),
         _ => None,
     };
+    // where the level is, on a frontier
+    let at = match level.frontier {
+        Some((m, Some(b))) => format!(
+            "at {} N/m, {} <= {}",
+            crate::num(ks),
+            m.name(),
+            crate::num(b)
+        ),
+        _ => format!("at {} N/m", crate::num(ks)),
+    };
     if let Some(l) = limit {
+        if !l.design.holds {
+            warnings.push(format!(
+                "{at} the limit's admittance, as verified (with its added damper), exceeds a constraint by more \
+                 than 10⁻⁹ of it: the programme holds them on its own quadratic, and the verified measure differs"
+            ));
+        }
         if l.reduced_is_better {
             warnings.push(format!(
                 "at {} N/m the reduced admittance did better than the programme's (which had not converged): \
@@ -362,9 +378,9 @@ fn point(level: &LimitLevel, warnings: &mut Vec<String>) -> LimitPointDoc {
     let bound = limit.and_then(|l| l.lower_bound);
     if limit.is_some() && bound.is_none() {
         warnings.push(format!(
-            "at {} N/m lower_bound is null: the dual bound could not be formed (its spectral factor or \
-             multipliers failed); `value` is achieved by the admittance given, so the limit lies at or below it",
-            crate::num(ks)
+            "{at} lower_bound is null: the dual bound could not be formed to a useful accuracy (its spectral \
+             factor, its multipliers, or a discretisation error above 1 % of it); `value` is achieved by the \
+             admittance given, so the limit lies at or below it"
         ));
     }
     let designs = level
@@ -440,18 +456,26 @@ pub fn limit(spec: &str, levels: &[LimitLevel]) -> PassiveLimitDoc {
         Some(o) => (o.name(), "1"),
         None => (String::new(), "1"),
     };
+    let objectives = levels.first().and_then(|l| {
+        let second = l.frontier?.0;
+        match &l.objective {
+            Objective::Measure(m) => Some([m.name(), second.name()]),
+            _ => None,
+        }
+    });
+    if let (Some([first, second]), 1) = (objectives, levels.len()) {
+        warnings.push(format!(
+            "the frontier has one point, {first}'s own limit: {second}'s limit could not be found (travel alone has \
+             none: it falls towards 0 with an ever stiffer damper), or is no lower than its value there, or \
+             {first}'s limit failed"
+        ));
+    }
     PassiveLimitDoc {
         spec: spec.to_string(),
         objective: name,
         unit,
         points,
-        objectives: levels.first().and_then(|l| {
-            let second = l.frontier?.0;
-            match &l.objective {
-                Objective::Measure(m) => Some([m.name(), second.name()]),
-                _ => None,
-            }
-        }),
+        objectives,
         warnings,
     }
 }

@@ -54,7 +54,7 @@ fn the_limit_document_on_the_seed_car() {
     // committed cars, its discretisation error small and subtracted
     let bound = p["lower_bound"].as_f64().unwrap();
     let gap = p["gap"].as_f64().unwrap();
-    assert!(bound <= value && gap > 0.0 && gap < 0.25, "{bound} {gap}");
+    assert!(bound <= value && gap > 0.0 && gap < 0.05, "{bound} {gap}");
     assert!((gap - (value - bound) / value).abs() < 1e-12);
     assert!(p["lower_bound_error"].as_f64().unwrap() < 1e-4 * bound);
     let passive = p["passive"]["value"].as_f64().unwrap();

@@ -309,8 +309,14 @@ impl Lagrangian<'_> {
             })
             .collect();
         let n = points.len();
+        // ⟨k_i, k_j⟩ and, for the mirror points conj(s_j) (a real Y₂ meets
+        // the disc there too, with the conjugate multiplier: what keeps R
+        // real), ⟨k_i, k̄_j⟩
         let gram = |i: usize, j: usize| {
             terms[i].0.conj() * terms[j].0 / (1.0 - points[i].z.conj() * points[j].z)
+        };
+        let mirror = |i: usize, j: usize| {
+            (terms[i].0 * terms[j].0).conj() / (1.0 - (points[i].z * points[j].z).conj())
         };
         let linear: Vec<(f64, f64)> = points
             .iter()
@@ -323,7 +329,7 @@ impl Lagrangian<'_> {
                 )
             })
             .collect();
-        let qp = conic_qp(n, &gram, &linear, c)?;
+        let qp = conic_qp(n, &gram, &mirror, &linear, c)?;
         let held: f64 = self
             .constraints
             .iter()
@@ -335,12 +341,15 @@ impl Lagrangian<'_> {
     }
 }
 
-/// `min Σ t_i + Σ (a_i f_i + b_i e_i) + ¼ μᴴ G μ` over `|a_i + j b_i| ≤ t_i`,
-/// `μ = a − j b` (≤ 0, zero being feasible), by Clarabel, each point's
-/// variables scaled by `G`'s diagonal and the objective's scale `c`.
+/// Twice `min Σ t_i + Σ (a_i f_i + b_i e_i) + ¼ (μᴴ G μ + Re λᵀ W λ)` over
+/// `|λ_i| ≤ t_i`, `λ = a + j b`, `μ = λ̄` (≤ 0, zero being feasible): each
+/// point and its mirror with the conjugate multiplier. By Clarabel, each
+/// point's variables scaled by `G`'s diagonal and the objective's scale
+/// `c`.
 fn conic_qp(
     n: usize,
     gram: &dyn Fn(usize, usize) -> C,
+    mirror: &dyn Fn(usize, usize) -> C,
     linear: &[(f64, f64)],
     c: f64,
 ) -> Option<f64> {
@@ -361,6 +370,12 @@ fn conic_qp(
             p[3 * i + 2][3 * j + 2] = g.re;
             p[3 * i + 1][3 * j + 2] = g.im;
             p[3 * i + 2][3 * j + 1] = -g.im;
+            // Re(λ_i λ_j W_ij)/2 over ½xᵀPx
+            let w = mirror(i, j) * (0.5 / (scale[i] * scale[j]));
+            p[3 * i + 1][3 * j + 1] += w.re;
+            p[3 * i + 2][3 * j + 2] -= w.re;
+            p[3 * i + 1][3 * j + 2] -= w.im;
+            p[3 * i + 2][3 * j + 1] -= w.im;
         }
         for k in 0..3 {
             p[3 * i + k][3 * i + k] += 1e-12;
@@ -402,7 +417,8 @@ fn conic_qp(
     let mut quad = 0.0;
     for i in 0..n {
         for j in 0..n {
-            quad += (mu[i].conj() * gram(i, j) * mu[j]).re;
+            quad += (mu[i].conj() * gram(i, j) * mu[j]).re
+                + (mu[i].conj() * mu[j].conj() * mirror(i, j)).re;
         }
     }
     let value = 0.25 * quad
@@ -411,7 +427,7 @@ fn conic_qp(
             .zip(linear)
             .map(|(&(t, a, b), &(f, e))| t + a * f + b * e)
             .sum::<f64>();
-    Some(value.min(0.0))
+    Some(2.0 * value.min(0.0))
 }
 
 /// The Fourier coefficients `f_k`, `0 ≤ k < M/2`, of samples on the grid

@@ -147,7 +147,9 @@ pub struct LowerBound {
 pub enum LimitError {
     /// No passive suspension meets the constraints (the programme is
     /// infeasible; a relaxation of its sampled cones is too).
-    #[error("no passive suspension with this static stiffness meets the constraints")]
+    #[error(
+        "the programme found no admittance of its basis meeting the constraints (not a proof that no passive suspension does: loosen them, or raise --basis)"
+    )]
     Infeasible,
     /// A measure's Gramian cannot be computed in double precision: the
     /// car's modes, the static spring and the road's scales too far apart.
@@ -331,6 +333,11 @@ impl LimitProblem {
         };
         let bound = lagrangian.bound()?;
         let value = to_value(bound.value);
+        // a bound of 0, or one its own discretisation error is 1 % of, says
+        // nothing: none (and a warning) rather than a number
+        if !(bound.value > 0.0 && bound.error <= 1e-2 * bound.value) {
+            return None;
+        }
         Some(LowerBound {
             value,
             error: to_value(bound.value + bound.error) - value,
