@@ -3,17 +3,17 @@
 //!
 //! Every passive suspension has `1/Q − G = 1/Y₂` positive-real, so at every
 //! point `s` of the open right half-plane `Q(s)` lies in the disc
-//! `Re Q ≥ Re G(s)·|Q|²`, and so in any half-plane supporting that disc.
-//! At points `s_i` (near the axis, where the programme's cones bind, and on
-//! the real axis, where a negative static spring would hide from cones on
-//! the axis) one supporting half-plane each — the one facing the
-//! programme's solution — is a linear constraint on `R(s_i)`, a bounded
-//! functional. With multipliers `ν_i ≥ 0` on them and `μ_k ≥ 0` on the
-//! measures' constraints the Lagrangian is a quadratic in `R` whose
-//! infimum over every causal `R` is closed-form: `c − ‖P₊u + Kν‖²`
-//! (Wiener–Hopf, `K` built from the reproducing kernels at the points). It
-//! is a concave quadratic in `ν`, maximised over `ν ≥ 0` by Clarabel; by
-//! weak duality no passive suspension beats it.
+//! `|2g Q(s) − 1| ≤ 1`, `g = Re G(s)`, and (`Y₂` real) at `s̄` with the
+//! conjugate value. At points `s_i` — near the axis, where the programme's
+//! cones bind, and on the real axis, where a negative static spring would
+//! hide from cones on the axis — and their mirrors, a second-order-cone
+//! multiplier `(t_i, λ_i)` on each disc (the mirror's `λ̄_i`: what keeps
+//! `R` real) and `μ_k ≥ 0` on the measures' constraints make the
+//! Lagrangian a quadratic in `R` plus terms linear in the bounded
+//! functionals `R(s_i)`. Its infimum over every causal `R` is closed-form
+//! (Wiener–Hopf, with the reproducing kernels at the points), a concave
+//! quadratic in the multipliers, maximised by Clarabel; by weak duality no
+//! passive suspension beats it.
 //!
 //! It is computed on the circle `z = (s − ω₀)/(s + ω₀)` by FFT: the outer
 //! factor of the objective's spectral density from its cepstrum, the
