@@ -597,20 +597,35 @@ impl PassiveLimitDoc {
 
     /// One row per static stiffness and entry (the limit, the best
     /// spring–damper, each design):
-    /// `static_stiffness,entry,value,lower_bound,captured_percent`.
+    /// `static_stiffness,entry,value,lower_bound,captured_percent`, and on a
+    /// frontier `frontier_measure,frontier_bound`.
     pub fn to_csv(&self) -> String {
-        let mut s = String::from("static_stiffness,entry,value,lower_bound,captured_percent\n");
-        let mut row = |ks: f64, entry: &str, v: Option<f64>, lb: Option<f64>, c: Option<f64>| {
-            number::csv(&mut s, Some(ks));
-            s.push(',');
-            number::csv_text(&mut s, entry);
-            for x in [v, lb, c] {
-                s.push(',');
-                number::csv(&mut s, x);
-            }
-            s.push('\n');
+        // a frontier's rows say its point: the measure held and its level
+        let frontier = self.objectives.is_some();
+        let mut s = String::from("static_stiffness,entry,value,lower_bound,captured_percent");
+        s += if frontier {
+            ",frontier_measure,frontier_bound\n"
+        } else {
+            "\n"
         };
         for p in &self.points {
+            let mut row =
+                |ks: f64, entry: &str, v: Option<f64>, lb: Option<f64>, c: Option<f64>| {
+                    number::csv(&mut s, Some(ks));
+                    s.push(',');
+                    number::csv_text(&mut s, entry);
+                    for x in [v, lb, c] {
+                        s.push(',');
+                        number::csv(&mut s, x);
+                    }
+                    if let (true, Some(f)) = (frontier, &p.frontier) {
+                        s.push(',');
+                        number::csv_text(&mut s, f.measure);
+                        s.push(',');
+                        number::csv(&mut s, f.bound);
+                    }
+                    s.push('\n');
+                };
             row(
                 p.static_stiffness,
                 "passive limit",

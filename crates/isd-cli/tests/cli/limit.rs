@@ -276,6 +276,33 @@ fn the_passive_frontier() {
     );
     assert_eq!(free["value"], alone["points"][0]["value"]);
     assert!(points[0]["lower_bound"].as_f64() > free["lower_bound"].as_f64());
+    // the CSV says each row's point: the measure held and its level
+    let out = isd(&[
+        "limit",
+        sw.as_str(),
+        "--objectives",
+        "comfort,tyre_load",
+        "--points",
+        "3",
+        "--basis",
+        "16",
+        "--csv",
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    let text = String::from_utf8(out.stdout).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next(),
+        Some(
+            "static_stiffness,entry,value,lower_bound,captured_percent,frontier_measure,frontier_bound"
+        )
+    );
+    let limits: Vec<&str> = lines.filter(|l| l.contains(",passive limit,")).collect();
+    assert_eq!(limits.len(), 3);
+    assert!(
+        limits[0].contains(",tyre_load,4") && limits[2].ends_with(",tyre_load,"),
+        "{limits:?}"
+    );
     // the tight end is within 10⁻³ of tyre load's own limit
     let tyre = json(
         &[
