@@ -234,20 +234,23 @@ fn bad_requests_are_refused() {
 fn the_passive_frontier() {
     let sw = spec("smith-wang-2004.json");
     let common = ["--basis", "16", "--json"];
-    let doc = json(
-        &[
-            &[
-                "limit",
-                sw.as_str(),
-                "--objectives",
-                "comfort,tyre_load",
-                "--points",
-                "3",
-            ][..],
-            &common,
+    let front = |format: &str| -> Vec<String> {
+        [
+            "limit",
+            sw.as_str(),
+            "--objectives",
+            "comfort,tyre_load",
+            "--points",
+            "3",
+            "--basis",
+            "16",
+            format,
         ]
-        .concat(),
-    );
+        .map(String::from)
+        .to_vec()
+    };
+    let args = front("--json");
+    let doc = json(&args.iter().map(String::as_str).collect::<Vec<_>>());
     assert_eq!(
         doc["objectives"],
         serde_json::json!(["comfort", "tyre_load"])
@@ -277,17 +280,8 @@ fn the_passive_frontier() {
     assert_eq!(free["value"], alone["points"][0]["value"]);
     assert!(points[0]["lower_bound"].as_f64() > free["lower_bound"].as_f64());
     // the CSV says each row's point: the measure held and its level
-    let out = isd(&[
-        "limit",
-        sw.as_str(),
-        "--objectives",
-        "comfort,tyre_load",
-        "--points",
-        "3",
-        "--basis",
-        "16",
-        "--csv",
-    ]);
+    let args = front("--csv");
+    let out = isd(&args.iter().map(String::as_str).collect::<Vec<_>>());
     assert_eq!(out.status.code(), Some(0));
     let text = String::from_utf8(out.stdout).unwrap();
     let mut lines = text.lines();

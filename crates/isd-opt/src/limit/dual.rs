@@ -243,12 +243,13 @@ impl Lagrangian<'_> {
             axis_factor,
             ends: Vec::with_capacity(m),
         };
+        let affine: Vec<_> = measures.iter().map(|&m| plant.affine(m)).collect();
         for k in 0..m {
             let theta = 2.0 * PI * (k as f64 + 0.5) / m as f64;
             let omega = w0 / (theta / 2.0).tan();
             g.jac.push((w0 * w0 + omega * omega) / (2.0 * w0));
-            for (i, &measure) in measures.iter().enumerate() {
-                g.affine[i].push(plant.affine(measure, omega));
+            for (i, f) in affine.iter().enumerate() {
+                g.affine[i].push(f(omega));
             }
             g.axis.push(
                 g.axis_factor

@@ -202,19 +202,20 @@ impl Plant {
 
     /// `measure`'s output as `A + B·R` at `ω` (rad/s, either sign): `A` the
     /// spring–damper's, `B = P_zu·P_yw·N`, both weighted (Wk for ISO 2631
-    /// comfort), unscaled.
-    pub(crate) fn affine(&self, measure: Measure, omega: f64) -> (Complex64, Complex64) {
-        let weight = match measure {
-            Measure::ComfortIso2631 => wk_sections().iter().map(|t| t.eval_jw(omega)).product(),
-            _ => Complex64::new(1.0, 0.0),
+    /// comfort), unscaled. Its polynomials are built once, here.
+    pub(crate) fn affine(&self, measure: Measure) -> impl Fn(f64) -> (Complex64, Complex64) + '_ {
+        let weight: Vec<Tf> = match measure {
+            Measure::ComfortIso2631 => wk_sections().to_vec(),
+            _ => Vec::new(),
         };
-        let factor = self.factor.eval_jw(omega);
-        let b = self.force_numerator(measure).eval_jw(omega) * self.road_numerator().eval_jw(omega)
-            / (factor * factor);
-        (
-            weight * self.reference_tf(measure).eval_jw(omega),
-            weight * b,
-        )
+        let reference = self.reference_tf(measure);
+        let (force, road) = (self.force_numerator(measure), self.road_numerator());
+        move |omega| {
+            let w: Complex64 = weight.iter().map(|t| t.eval_jw(omega)).product();
+            let factor = self.factor.eval_jw(omega);
+            let b = force.eval_jw(omega) * road.eval_jw(omega) / (factor * factor);
+            (w * reference.eval_jw(omega), w * b)
+        }
     }
 
     /// The factor of `B` (of [`Plant::affine`]) with zeros off `s = 0` on or
