@@ -169,6 +169,11 @@ struct LimitArgs {
     /// Points of the frontier, both ends included.
     #[arg(long, default_value_t = 10, requires = "objectives")]
     points: usize,
+    /// Write a copy of the spec with each point's reduced admittance (and the limit's own, where
+    /// its degree is at most 12) added as designs beside the static spring, for norms, bode,
+    /// step, psd, simulate and report to take as they are.
+    #[arg(long, value_name = "FILE")]
+    save_spec: Option<PathBuf>,
 }
 
 /// The static stiffnesses of `isd limit` (N/m).
@@ -198,9 +203,18 @@ fn parse_levels(s: &str) -> Result<Levels, String> {
     }
 }
 
-/// `isd limit`: the limit at each static stiffness, against the spec's designs.
-fn limit(a: &LimitArgs) -> Result<isd_report::PassiveLimitDoc, Failure> {
-    let model = isd_spec::load(&a.spec).map_err(|e| usage(e.to_string()))?;
+/// `isd limit`: the limit at each static stiffness, against the spec's
+/// designs; and the line saying what `--save-spec` wrote.
+fn limit(a: &LimitArgs) -> Result<(isd_report::PassiveLimitDoc, String), Failure> {
+    let file = a.spec.display().to_string();
+    // read once: the spec saved is the one the limit was computed for
+    let text = isd_spec::read(&a.spec).map_err(|e| usage(e.to_string()))?;
+    let model = isd_spec::parse(&file, &text).map_err(|e| usage(e.to_string()))?;
+    let save = a
+        .save_spec
+        .as_deref()
+        .map(|p| output::OutputFile::new(p, &[&a.spec], "--save-spec"))
+        .transpose()?;
     if !(16..=256).contains(&a.basis) {
         return Err(usage(format!("--basis: from 16 to 256 (got {})", a.basis)));
     }
@@ -252,11 +266,7 @@ fn limit(a: &LimitArgs) -> Result<isd_report::PassiveLimitDoc, Failure> {
             isd_opt::limit::LimitError::Rigid
         )));
     }
-    let designs: Vec<(String, isd_tf::Vehicle, isd_tf::Network)> = model
-        .designs
-        .iter()
-        .map(|d| (d.name.clone(), model.vehicle_for(d), d.network()))
-        .collect();
+    let designs = isd_opt::limit::Compared::of_model(&model);
     let distinct = |ks: &mut dyn Iterator<Item = f64>| {
         let mut levels: Vec<f64> = Vec::new();
         for k in ks {
@@ -272,7 +282,7 @@ fn limit(a: &LimitArgs) -> Result<isd_report::PassiveLimitDoc, Failure> {
     let levels = match &a.static_stiffness {
         Some(levels) => distinct(&mut levels.0.iter().copied()),
         None => {
-            let levels = distinct(&mut designs.iter().map(|(_, _, n)| n.static_stiffness()));
+            let levels = distinct(&mut designs.iter().map(|d| d.static_stiffness));
             if levels.is_empty() {
                 return Err(usage(format!(
                     "{}: no design has a positive static stiffness; give --static-stiffness K",
@@ -298,7 +308,88 @@ fn limit(a: &LimitArgs) -> Result<isd_report::PassiveLimitDoc, Failure> {
         degree: a.degree,
         ..isd_opt::limit::LimitStudy::new(model.vehicle, model.road, objective)
     };
-    Ok(isd_report::limit(&model.name, &study.run()))
+    let doc = isd_report::limit(&model.name, &study.run());
+    let saved = match (&save, &a.save_spec) {
+        (Some(target), Some(path)) => {
+            let designs = limit_designs(&doc);
+            for p in &doc.points {
+                if let Some(r) = p
+                    .reduced
+                    .as_ref()
+                    .filter(|r| r.captured_percent.is_some_and(|c| c < 0.0))
+                {
+                    warn(&format!(
+                        "--save-spec: at {} N/m the reduced admittance of degree {} is worse than the best \
+                         spring–damper ({:.1} % of the possible gain): saved as computed; a higher --degree keeps more",
+                        p.static_stiffness,
+                        r.admittance.degree,
+                        r.captured_percent.unwrap_or(0.0)
+                    ));
+                }
+            }
+            if designs.is_empty() {
+                return Err(usage(
+                    "--save-spec: no point has an admittance to save (see the warnings)".into(),
+                ));
+            }
+            let (spec, names) = isd_spec::append(&file, &text, designs)
+                .map_err(|e| usage(format!("--save-spec: {e}")))?;
+            target.write(|w| w.write_all(spec.as_bytes()))?;
+            let quoted: Vec<String> = names.iter().map(|n| format!("{n:?}")).collect();
+            format!(
+                "wrote designs {} to {}\n",
+                quoted.join(", "),
+                path.display()
+            )
+        }
+        _ => String::new(),
+    };
+    Ok((doc, saved))
+}
+
+/// The designs `isd limit --save-spec` writes: at each point, the reduced
+/// admittance, and the limit's own where the spec takes its degree, each
+/// beside the static spring.
+fn limit_designs(
+    doc: &isd_report::PassiveLimitDoc,
+) -> Vec<(String, serde_json::Map<String, serde_json::Value>)> {
+    // five significant digits: a name, not a value
+    let short = |x: f64| format!("{x:.4e}").parse::<f64>().unwrap_or(x).to_string();
+    let mut designs = Vec::new();
+    for p in &doc.points {
+        let at = match &p.frontier {
+            Some(f) => match f.bound {
+                Some(b) => format!(", {}<={}", f.measure, short(b)),
+                None => format!(", {} free", f.measure),
+            },
+            None if doc.points.len() > 1 => format!(" at {} N/m", short(p.static_stiffness)),
+            None => String::new(),
+        };
+        let full = p
+            .admittance
+            .as_ref()
+            .filter(|y| y.degree <= isd_spec::MAX_ADMITTANCE_DEGREE);
+        let reduced = p.reduced.as_ref().map(|r| &r.admittance);
+        for y in [full, reduced].into_iter().flatten() {
+            let mut form = serde_json::to_value(y).expect("a document serialises");
+            let keys = form.as_object_mut().expect("an object");
+            // the pole–residue form is the exact one; polynomials are printed for reading
+            keys.remove("num");
+            keys.remove("den");
+            let name = format!("{} limit{at}, degree {}", doc.objective, y.degree);
+            designs.push((
+                name,
+                serde_json::Map::from_iter([
+                    (
+                        "spring".to_string(),
+                        serde_json::Value::from(p.static_stiffness),
+                    ),
+                    ("admittance".to_string(), form),
+                ]),
+            ));
+        }
+    }
+    designs
 }
 
 /// The design, its variables and constraints: what `optimise` and `pareto` share.
@@ -907,15 +998,16 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
             )
         }
         Command::Limit(a) => {
-            let doc = limit(&a)?;
-            tabular(
+            let (doc, saved) = limit(&a)?;
+            let printed = tabular(
                 &doc,
                 a.json,
                 a.csv,
                 &doc.warnings,
                 |d| d.to_csv(),
                 |d| d.to_text(),
-            )
+            );
+            with_saved(printed, &saved, !(a.json || a.csv))
         }
         Command::Schema => json(&isd_spec::schema()),
         Command::Init(a) => {
@@ -991,6 +1083,23 @@ fn print(
     }
 }
 
+/// The network of `design`, whose elements `flag` varies: a rational
+/// admittance has none.
+fn elements_of(
+    design: &isd_spec::Design,
+    index: usize,
+    spec: &std::path::Path,
+    flag: &str,
+) -> Result<isd_tf::Network, Failure> {
+    design.network().ok_or_else(|| {
+        usage(format!(
+            "{flag}: {}: designs[{index}] ({:?}) is a rational admittance: it has no elements to vary",
+            spec.display(),
+            design.name
+        ))
+    })
+}
+
 /// The leaf of `design` with a role (`--spring`, `--damper`, `--inertance`,
 /// `--pitch`), or a message saying how to name one with `--element`.
 fn role(
@@ -1000,8 +1109,8 @@ fn role(
     (flag, kind): (&str, isd_tf::Element),
     leaf: Option<usize>,
 ) -> Result<usize, Failure> {
-    leaf.ok_or_else(|| {
-        let network = design.network();
+    let Some(leaf) = leaf else {
+        let network = elements_of(design, index, spec, flag)?;
         let paths: Vec<String> = network
             .leaf_paths()
             .into_iter()
@@ -1009,15 +1118,16 @@ fn role(
             .filter(|(_, e)| e.0 == kind)
             .map(|(p, _)| p)
             .collect();
-        usage(format!(
+        return Err(usage(format!(
             "{flag}: {}: designs[{index}] ({:?}) has {} {}s in its network ({paths:?}); bound one with \
              --element PATH=MIN:MAX",
             spec.display(),
             design.name,
             paths.len(),
             kind.name()
-        ))
-    })
+        )));
+    };
+    Ok(leaf)
 }
 
 /// The ball screw of the inerter `--pitch`/`--mass` vary, and its leaf.
@@ -1037,6 +1147,7 @@ fn ball_screw(
     let file = spec.display();
     let at = match design.suspension {
         isd_spec::Suspension::Parallel(_) => format!("designs[{index}].inerter"),
+        isd_spec::Suspension::Rational(_) => format!("designs[{index}].admittance"),
         isd_spec::Suspension::Network(ref n) => {
             format!("designs[{index}].network.{}", n.leaf_paths()[leaf])
         }
@@ -1194,7 +1305,7 @@ impl SearchArgs {
                 elements.push((role(design, index, spec, (flag, kind), leaf)?, b));
             }
         }
-        let network = design.network();
+        let network = elements_of(design, index, spec, "--design")?;
         let paths = network.leaf_paths();
         for (path, bounds) in &self.elements {
             let Some(leaf) = paths.iter().position(|p| p == path) else {
@@ -1268,7 +1379,7 @@ impl SearchArgs {
         let reference = match &self.reference {
             Some(name) => {
                 let (_, r) = find_design(&model, &self.spec, name)?;
-                Some((model.vehicle_for(r), r.network()))
+                Some((model.vehicle_for(r), r.suspension.admittance()))
             }
             None => None,
         };
@@ -1311,7 +1422,7 @@ fn sweep(a: &SweepArgs) -> Result<String, Failure> {
     let out = output::OutputFile::new(&a.out, &[&a.spec], "--out")?;
     let sweep = isd_opt::Sweep::new(
         &model.vehicle_for(design),
-        &design.network(),
+        &elements_of(design, index, &a.spec, "--design")?,
         leaf,
         (screw.radius, screw.shape),
         &model.road,

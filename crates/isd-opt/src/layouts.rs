@@ -32,7 +32,13 @@ impl Layout {
         let mut left_out = Vec::new();
         let mut layouts = Vec::new();
         for d in &model.designs {
-            let network = d.network();
+            let Some(network) = d.network() else {
+                left_out.push(format!(
+                    "{:?} is left out: a rational admittance has no elements to vary",
+                    d.name
+                ));
+                continue;
+            };
             let Some(static_spring) = Layout::static_spring(&network) else {
                 left_out.push(format!(
                     "{:?} is left out: no single spring in parallel sets its static stiffness",

@@ -8,7 +8,7 @@ use crate::optimise::{
     Constraint, Objective, OptError, Optimum, Options, Payload, Problem, Variable, WeightedTerm,
     WorstCase,
 };
-use isd_tf::{FlywheelShape, Measure, Network, QuarterCar, Road, Vehicle};
+use isd_tf::{Admittance, FlywheelShape, Measure, Network, QuarterCar, Road, Vehicle};
 use rayon::prelude::*;
 use std::f64::consts::PI;
 use std::str::FromStr;
@@ -181,7 +181,7 @@ pub struct Study {
     /// The design whose measures normalise a weighted objective and give
     /// `passive` limits, on its vehicle; `None`: this design without its
     /// inerters.
-    pub reference: Option<(Vehicle, Network)>,
+    pub reference: Option<(Vehicle, Admittance)>,
     /// Solver options.
     pub options: Options,
     /// A payload: the worst case of the objective over these masses is
@@ -304,7 +304,9 @@ impl Study {
         });
         Self {
             vehicle: model.vehicle_for(design),
-            base: design.network(),
+            base: design
+                .network()
+                .expect("validated: report.optimise's design has elements"),
             road: model.road,
             objective: o.objective.clone(),
             elements: o
@@ -316,7 +318,7 @@ impl Study {
             constraints: o.constraints.clone(),
             reference: o.reference.map(|r| {
                 let r = &model.designs[r];
-                (model.vehicle_for(r), r.network())
+                (model.vehicle_for(r), r.suspension.admittance())
             }),
             options: Options::default(),
             payload: match o.payload {
@@ -376,11 +378,11 @@ impl Study {
 
     /// `m` of the reference: [`Study::reference`], or the passive design.
     fn passive_rms(&self, m: Measure) -> Result<f64, OptError> {
-        let (vehicle, network) = match &self.reference {
-            Some((v, n)) => (*v, n.clone()),
-            None => (self.vehicle, self.passive_design()?.0),
+        let (vehicle, admittance) = match &self.reference {
+            Some((v, y)) => (*v, y.clone()),
+            None => (self.vehicle, self.passive_design()?.0.admittance()),
         };
-        QuarterCar::new(&vehicle, &network.admittance())
+        QuarterCar::new(&vehicle, &admittance)
             .rms(m, &self.road)
             .map_err(|reason| OptError::PassiveUnbounded { measure: m, reason })
     }

@@ -448,6 +448,46 @@ def test_limit_against_an_independent_quadrature():
     assert abs(rms / p["value"] - 1) < 1e-7, (rms, p["value"])
 
 
+def test_limit_saves_its_admittance_as_a_design(tmp_path):
+    """isd.limit(save_spec=...) writes the reduced admittance as a design:
+    Model.norms gives the limit's measures for it to 1e-9, and
+    Model.to_control's transfer function is the car with k_s || Y2 solved by
+    numpy from the document's poles and residues, frequency by frequency."""
+    control = pytest.importorskip("control")
+    saved = tmp_path / "saved.json"
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", isd.IsdWarning)
+        doc = isd.limit(
+            os.path.join(SPECS, "smith-wang-2004.json"), objective="tyre_load", basis=16, save_spec=str(saved)
+        )
+    p = doc["points"][0]
+    r = p["reduced"]
+    name = "tyre_load limit, degree 4"
+    model = isd.load(str(saved))
+    assert name in model.designs
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", isd.IsdWarning)
+        norms = model.norms()[name]
+    for m in isd.MEASURES:
+        assert norms[m] == pytest.approx(r["measures"][m], rel=1e-9), m
+    with open(os.path.join(SPECS, "smith-wang-2004.json"), encoding="utf-8") as f:
+        v = json.load(f)["vehicle"]
+    ms, mu, kt, ct = v["sprung_mass"], v["unsprung_mass"], v["tyre_stiffness"], v.get("tyre_damping", 0.0)
+    ks = p["static_stiffness"]
+    sys = model.to_control(name, "suspension_travel")
+    for w in (0.5, 3.0, 12.0, 70.0, 400.0):
+        s = 1j * w
+        k = ks + s * _admittance(r, np.atleast_1d(w))[0]
+        t = kt + ct * s
+        a11, a22 = ms * s**2 + k, mu * s**2 + k + t
+        det = a11 * a22 - k * k
+        travel = (k * t - a11 * t) / det  # z_s − z_u per unit road displacement
+        assert complex(sys(s)) == pytest.approx(travel, rel=1e-9), w
+    # save_spec is the limit's alone
+    with pytest.raises(ValueError):
+        isd.optimise(os.path.join(SPECS, "smith-wang-2004.json"), "passive", damper=(500, 5000), save_spec="x.json")
+
+
 def test_limit_keywords():
     """static_stiffness as a tuple, constraints as a list, bad keywords
     refused with the CLI's message."""

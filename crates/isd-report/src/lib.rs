@@ -182,11 +182,12 @@ impl DesignInfo {
             inertance: d.suspension.inertance(),
             network: match &d.suspension {
                 Suspension::Network(n) => Some(n.to_string()),
+                Suspension::Rational(r) => Some(r.to_string()),
                 Suspension::Parallel(_) => None,
             },
             static_stiffness: match &d.suspension {
-                Suspension::Network(n) => Some(n.static_stiffness()),
                 Suspension::Parallel(_) => None,
+                s => Some(s.static_stiffness()),
             },
             added_sprung_mass: Some(d.added_mass.sprung).filter(|m| *m > 0.0),
             added_unsprung_mass: Some(d.added_mass.unsprung).filter(|m| *m > 0.0),

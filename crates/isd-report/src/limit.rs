@@ -178,58 +178,26 @@ pub struct FrontierDoc {
 
 fn admittance(v: &Verified) -> AdmittanceDoc {
     let pair = |z: &num_complex::Complex64| [z.re, z.im];
-    let degree = v.admittance.order();
-    let (num, den) = if degree <= 8 {
-        let (n, d) = polynomials(v);
-        (Some(n), Some(d))
-    } else {
-        (None, None)
+    let y = &v.pole_residue;
+    let descending = |p: &isd_tf::Poly| p.coeffs().iter().rev().copied().collect::<Vec<f64>>();
+    // monic denominator
+    let (num, den) = match y.admittance() {
+        Ok(a) if y.degree() <= 8 => {
+            let lead = a.den.coeff(a.den.degree().unwrap_or(0));
+            let unit = |p: &isd_tf::Poly| descending(&p.scale(&(1.0 / lead)));
+            (Some(unit(&a.num)), Some(unit(&a.den)))
+        }
+        _ => (None, None),
     };
     AdmittanceDoc {
-        degree,
-        direct: v.admittance.d,
-        inerter: 0.0,
-        poles: v.poles.iter().map(pair).collect(),
-        residues: v.residues.iter().map(pair).collect(),
+        degree: y.degree(),
+        direct: y.direct,
+        inerter: y.inerter,
+        poles: y.poles.iter().map(pair).collect(),
+        residues: y.residues.iter().map(pair).collect(),
         num,
         den,
     }
-}
-
-/// `Y = D + Σ r/(s − p)` as `num/den` in descending powers of `s`, `den`
-/// monic (real parts: conjugate pairs make the imaginary ones vanish).
-fn polynomials(v: &Verified) -> (Vec<f64>, Vec<f64>) {
-    use num_complex::Complex64 as C;
-    // ascending coefficients of Π (s − p) over `poles`
-    let product = |poles: &mut dyn Iterator<Item = C>| {
-        let mut c = vec![C::new(1.0, 0.0)];
-        for p in poles {
-            let mut next = vec![C::new(0.0, 0.0); c.len() + 1];
-            for (i, x) in c.iter().enumerate() {
-                next[i + 1] += x;
-                next[i] -= x * p;
-            }
-            c = next;
-        }
-        c
-    };
-    let den = product(&mut v.poles.iter().copied());
-    let mut num: Vec<C> = den.iter().map(|x| x * v.admittance.d).collect();
-    for (i, r) in v.residues.iter().enumerate() {
-        let others = product(
-            &mut v
-                .poles
-                .iter()
-                .enumerate()
-                .filter(|(j, _)| *j != i)
-                .map(|(_, p)| *p),
-        );
-        for (k, x) in others.iter().enumerate() {
-            num[k] += x * r;
-        }
-    }
-    let real = |c: Vec<C>| c.iter().rev().map(|x| x.re).collect();
-    (real(num), real(den))
 }
 
 fn measures(v: &Verified) -> MeasuresDoc {

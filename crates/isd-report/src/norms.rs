@@ -182,8 +182,14 @@ impl NormsDoc {
                 crate::num(hi)
             ))
         );
+        // the name column as wide as the longest name
+        let width = self
+            .designs
+            .iter()
+            .map(|d| d.design.name.chars().count())
+            .fold(20, usize::max);
         s += &format!(
-            "{:<20} {:>14} {:>16} {:>14} {:>12} {:>18}\n",
+            "{:<width$} {:>14} {:>16} {:>14} {:>12} {:>18}\n",
             "design",
             "inertance kg",
             "comfort m/s²",
@@ -197,7 +203,7 @@ impl NormsDoc {
         };
         for d in &self.designs {
             s += &format!(
-                "{:<20} {:>14} {:>16} {:>14} {:>12} {:>18}\n",
+                "{:<width$} {:>14} {:>16} {:>14} {:>12} {:>18}\n",
                 d.design.name,
                 crate::fixed(d.design.inertance, 3),
                 f(d.comfort, 1.0, 5),

@@ -57,16 +57,7 @@ pub fn derive(
     let mut given = Vec::new();
     for d in derived {
         let mut copy = spec["designs"][index].clone();
-        let name = (1..)
-            .map(|k| {
-                if k == 1 {
-                    d.name.clone()
-                } else {
-                    format!("{}-{k}", d.name)
-                }
-            })
-            .find(|n| !names.contains(n))
-            .expect("a free name");
+        let name = free_name(&names, &d.name);
         copy["name"] = Value::from(name.clone());
         let at = |leaf: usize| format!("designs[{index}].{}", design.sources[leaf]);
         for &(leaf, v) in &d.values {
@@ -117,9 +108,55 @@ pub fn derive(
         names.push(name.clone());
         given.push(name);
     }
-    let out = serde_json::to_string_pretty(&spec).expect("a spec serialises") + "\n";
+    Ok((finish(file, &spec)?, given))
+}
+
+/// The spec `text` (from `file`) with new designs appended to `designs`,
+/// each a name wanted (made unique as [`derive`] does) and the design's
+/// other keys; the rest of the file is kept. The result is validated
+/// before it is returned. Also returns the names given.
+pub fn append(
+    file: &str,
+    text: &str,
+    designs: Vec<(String, Map<String, Value>)>,
+) -> Result<(String, Vec<String>), SpecError> {
+    let model = parse(file, text)?;
+    let mut spec: Value = serde_json::from_str(text).expect("parsed above");
+    let mut names: Vec<String> = model.designs.iter().map(|d| d.name.clone()).collect();
+    let mut given = Vec::new();
+    for (wanted, keys) in designs {
+        let name = free_name(&names, &wanted);
+        let mut design = Map::from_iter([("name".to_string(), Value::from(name.clone()))]);
+        design.extend(keys);
+        spec["designs"]
+            .as_array_mut()
+            .expect("designs")
+            .push(Value::Object(design));
+        names.push(name.clone());
+        given.push(name);
+    }
+    Ok((finish(file, &spec)?, given))
+}
+
+/// `wanted`, or `wanted-2`, `wanted-3`, … : the first not in `names`.
+fn free_name(names: &[String], wanted: &str) -> String {
+    (1..)
+        .map(|k| {
+            if k == 1 {
+                wanted.to_string()
+            } else {
+                format!("{wanted}-{k}")
+            }
+        })
+        .find(|n| !names.contains(n))
+        .expect("a free name")
+}
+
+/// The spec as text, validated.
+fn finish(file: &str, spec: &Value) -> Result<String, SpecError> {
+    let out = serde_json::to_string_pretty(spec).expect("a spec serialises") + "\n";
     parse(file, &out)?;
-    Ok((out, given))
+    Ok(out)
 }
 
 /// The value at a source path (`network.parallel[1].series[0].damper`),
@@ -215,10 +252,13 @@ mod tests {
         let m = parse("t.json", &out).unwrap();
         let g = m.design("s").unwrap().geometry.unwrap();
         assert_eq!(g.pitch, 0.01);
-        let elements = m.design("s").unwrap().network().elements();
+        let elements = m.design("s").unwrap().network().unwrap().elements();
         assert_eq!(elements.len(), 4, "the parallel damping stays");
         assert!(m.design("b").unwrap().geometry.is_none());
-        assert_eq!(m.design("b").unwrap().network().elements()[2].1, 77.0);
+        assert_eq!(
+            m.design("b").unwrap().network().unwrap().elements()[2].1,
+            77.0
+        );
         // a network leaf
         let (out, _) = derive(
             "t.json",
@@ -236,6 +276,7 @@ mod tests {
             .design("n")
             .unwrap()
             .network()
+            .unwrap()
             .elements();
         assert_eq!(n[2].1, 90.0);
     }

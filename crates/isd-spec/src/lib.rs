@@ -19,23 +19,26 @@
 
 #![deny(missing_docs)]
 
+mod admittance;
 mod derive;
 mod model;
 mod profile;
 mod raw;
 mod request;
 
-pub use derive::{Derived, derive};
+pub use admittance::MAX_ADMITTANCE_DEGREE;
+pub use derive::{Derived, append, derive};
 pub use model::{
     AddedMass, Claim, Defaults, Design, Flywheel, InerterGeometry, Invalid, LAYOUT_BOUNDS,
-    MAX_NETWORK_ELEMENTS, Model, Nominal, OptimiseBounds, Paper, PitchPenalty, Report,
-    ReportLayouts, ReportOptimise, Roles, Suspension,
+    MAX_NETWORK_ELEMENTS, Model, Nominal, OptimiseBounds, Paper, PitchPenalty, RationalSuspension,
+    Report, ReportLayouts, ReportLimit, ReportOptimise, Roles, Suspension,
 };
 pub use profile::{Profile, ProfileError, RoadPoint};
 pub use raw::{
-    ClaimSpec, DesignSpec, FlywheelShapeSpec, InerterLeaf, InerterSpec, NetworkSpec, NominalSpec,
-    PaperSpec, PitchPenaltySpec, QuantitySpec, ReportLayoutsSpec, ReportOptimiseSpec, ReportSpec,
-    RoadClassSpec, RoadSpec, Spec, StepSpec, VehicleSpec,
+    AdmittanceSpec, ClaimSpec, DesignSpec, FlywheelShapeSpec, InerterLeaf, InerterSpec,
+    NetworkSpec, NominalSpec, PaperSpec, PitchPenaltySpec, QuantitySpec, ReportLayoutsSpec,
+    ReportLimitSpec, ReportOptimiseSpec, ReportSpec, RoadClassSpec, RoadSpec, Spec, StepSpec,
+    VehicleSpec,
 };
 pub use request::{Limit, parse_constraint, parse_measure, parse_objective};
 

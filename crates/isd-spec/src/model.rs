@@ -5,8 +5,8 @@ use crate::raw::{
     Spec, TerminalSpec,
 };
 use isd_tf::{
-    Admittance, Element, FlywheelShape, Measure, Network, Output, ParallelIsd, QuarterCar, Road,
-    StepInput, Vehicle, ball_screw_inertance,
+    Admittance, Element, FlywheelShape, Measure, Network, Output, ParallelIsd, PoleResidue,
+    QuarterCar, Road, StepInput, Vehicle, ball_screw_inertance,
 };
 
 /// A validated spec.
@@ -58,6 +58,21 @@ pub struct Report {
     pub optimise: Option<ReportOptimise>,
     /// The layouts compared at equal static stiffness.
     pub layouts: Option<ReportLayouts>,
+    /// The passive limit over static stiffness.
+    pub limit: Option<ReportLimit>,
+}
+
+/// The passive limit for the report, at each level.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReportLimit {
+    /// The measure minimised.
+    pub objective: Measure,
+    /// The static stiffnesses (N/m), ascending.
+    pub levels: Vec<f64>,
+    /// The best spring–damper's damper bounds (N·s/m): the layouts' when given.
+    pub dampers: (f64, f64),
+    /// The most real poles of the basis.
+    pub basis: usize,
 }
 
 /// Smith & Wang's layout comparison for the report.
@@ -234,11 +249,13 @@ pub struct Roles {
 
 impl Design {
     /// The suspension as a network: what the optimiser and sweeps vary
-    /// (a parallel layout as [`ParallelIsd::network`]).
-    pub fn network(&self) -> Network {
+    /// (a parallel layout as [`ParallelIsd::network`]); `None` for a
+    /// rational admittance, which has no elements.
+    pub fn network(&self) -> Option<Network> {
         match &self.suspension {
-            Suspension::Parallel(p) => p.network(),
-            Suspension::Network(n) => n.clone(),
+            Suspension::Parallel(p) => Some(p.network()),
+            Suspension::Network(n) => Some(n.clone()),
+            Suspension::Rational(_) => None,
         }
     }
 }
@@ -277,6 +294,37 @@ pub enum Suspension {
     Parallel(ParallelIsd),
     /// Any series–parallel network.
     Network(Network),
+    /// A positive-real admittance beside a spring (`isd limit --save-spec`).
+    Rational(Box<RationalSuspension>),
+}
+
+impl std::fmt::Display for RationalSuspension {
+    /// `spring 50000 N/m ∥ admittance of degree 4 (direct 21.5 N·s/m, 4 poles)`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let y = &self.admittance;
+        write!(
+            f,
+            "spring {} N/m ∥ admittance of degree {} (direct {} N·s/m, inerter {} kg, {} pole{})",
+            self.spring,
+            y.degree(),
+            y.direct,
+            y.inerter,
+            y.poles.len(),
+            if y.poles.len() == 1 { "" } else { "s" }
+        )
+    }
+}
+
+/// A validated `"admittance"` design: a static spring in parallel with a
+/// positive-real admittance of at most [`crate::MAX_ADMITTANCE_DEGREE`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct RationalSuspension {
+    /// The static spring (N/m).
+    pub spring: f64,
+    /// The admittance beside it, as written (conjugates paired exactly).
+    pub admittance: PoleResidue,
+    /// `spring/s + admittance` as polynomials.
+    pub polynomial: Admittance,
 }
 
 impl Suspension {
@@ -285,6 +333,16 @@ impl Suspension {
         match self {
             Suspension::Parallel(p) => p.admittance(),
             Suspension::Network(n) => n.admittance(),
+            Suspension::Rational(r) => r.polynomial.clone(),
+        }
+    }
+
+    /// The stiffness at rest (N/m): what carries the static load.
+    pub fn static_stiffness(&self) -> f64 {
+        match self {
+            Suspension::Parallel(p) => p.spring,
+            Suspension::Network(n) => n.static_stiffness(),
+            Suspension::Rational(r) => r.spring,
         }
     }
 
@@ -292,15 +350,17 @@ impl Suspension {
     pub fn parallel(&self) -> Option<ParallelIsd> {
         match self {
             Suspension::Parallel(p) => Some(*p),
-            Suspension::Network(_) => None,
+            Suspension::Network(_) | Suspension::Rational(_) => None,
         }
     }
 
-    /// Inertance (kg): the parallel inerter's, or a network's total.
+    /// Inertance (kg): the parallel inerter's, a network's total, or a
+    /// rational admittance's coefficient of s.
     pub fn inertance(&self) -> f64 {
         match self {
             Suspension::Parallel(p) => p.inertance,
             Suspension::Network(n) => n.total_inertance(),
+            Suspension::Rational(r) => r.admittance.inerter,
         }
     }
 }
@@ -352,7 +412,7 @@ pub struct Invalid {
 }
 
 impl Invalid {
-    fn new(path: String, message: String) -> Self {
+    pub(crate) fn new(path: String, message: String) -> Self {
         Self { path, message }
     }
 }
@@ -368,7 +428,7 @@ fn positive(path: &str, v: f64) -> Result<f64, Invalid> {
     }
 }
 
-fn non_negative(path: &str, v: f64) -> Result<f64, Invalid> {
+pub(crate) fn non_negative(path: &str, v: f64) -> Result<f64, Invalid> {
     if v.is_finite() && v >= 0.0 {
         Ok(v)
     } else {
@@ -488,6 +548,35 @@ impl DesignSpec {
                 "must not be empty".into(),
             ));
         }
+        if let Some(admittance) = &self.admittance {
+            for (key, given) in [
+                ("damper", self.damper.is_some()),
+                ("inerter", self.inerter.is_some()),
+                ("network", self.network.is_some()),
+            ] {
+                if given {
+                    return Err(Invalid::new(
+                        format!("{at}.{key}"),
+                        "cannot be given together with admittance: put it in the admittance".into(),
+                    ));
+                }
+            }
+            let Some(spring) = self.spring else {
+                return Err(Invalid::new(
+                    format!("{at}.spring"),
+                    "is required beside admittance: the static stiffness, which the admittance has none of".into(),
+                ));
+            };
+            let spring = positive(&format!("{at}.spring"), spring)?;
+            return Ok(Design {
+                name: self.name.clone(),
+                suspension: Suspension::Rational(Box::new(admittance.validate(at, spring)?)),
+                geometry: None,
+                added_mass: AddedMass::default(),
+                roles: Roles::default(),
+                sources: vec!["spring".into()],
+            });
+        }
         if let Some(network) = &self.network {
             for (key, given) in [
                 ("spring", self.spring.is_some()),
@@ -592,13 +681,13 @@ impl DesignSpec {
             }),
         };
         let inerter = match &suspension {
-            Suspension::Parallel(_) => ParallelIsd::INERTER,
             // spring, damper, then the inerter's branch, whose only inerter it is
             Suspension::Network(n) => n
                 .elements()
                 .iter()
                 .position(|e| e.0 == Element::Inerter)
                 .expect("the branch holds the inerter"),
+            _ => ParallelIsd::INERTER,
         };
         Ok(Design {
             name: self.name.clone(),
@@ -1017,7 +1106,18 @@ impl ReportSpec {
             Some(o) => {
                 let design = find("report.optimise.design", &o.design)?;
                 let roles = designs[design].roles;
-                let paths = designs[design].network().leaf_paths();
+                let paths = designs[design]
+                    .network()
+                    .ok_or_else(|| {
+                        Invalid::new(
+                            "report.optimise.design".to_string(),
+                            format!(
+                                "{:?} is a rational admittance: it has no elements to optimise",
+                                designs[design].name
+                            ),
+                        )
+                    })?
+                    .leaf_paths();
                 let objective = crate::parse_objective(&o.objective)
                     .map_err(|e| Invalid::new("report.optimise.objective".to_string(), e))?;
                 let interval = |field: &str, [lo, hi]: [f64; 2], least: f64| {
@@ -1262,11 +1362,77 @@ impl ReportSpec {
                 })
             }
         };
+        let limit = match &self.limit {
+            None => None,
+            Some(l) => {
+                let at = |key: &str| format!("report.limit.{key}");
+                let objective: Measure = match &l.objective {
+                    Some(o) => o.parse().map_err(|e: isd_tf::UnknownMeasure| {
+                        Invalid::new(at("objective"), e.to_string())
+                    })?,
+                    None => layouts.as_ref().map_or(Measure::Comfort, |l| l.objective),
+                };
+                if objective == Measure::Travel {
+                    return Err(Invalid::new(
+                        at("objective"),
+                        "travel alone has no passive limit above 0: choose another measure".into(),
+                    ));
+                }
+                let levels = match (l.static_stiffness, &layouts) {
+                    (Some([lo, hi]), _) => {
+                        if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && hi > lo) {
+                            return Err(Invalid::new(
+                                at("static_stiffness"),
+                                format!("must be [min, max] with 0 < min < max (got [{lo}, {hi}])"),
+                            ));
+                        }
+                        let n = l.points.unwrap_or(12);
+                        if !(2..=50).contains(&n) {
+                            return Err(Invalid::new(
+                                at("points"),
+                                format!("must be from 2 to 50 (got {n})"),
+                            ));
+                        }
+                        (0..n)
+                            .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
+                            .collect()
+                    }
+                    (None, Some(layouts)) if l.points.is_none() => layouts.levels.clone(),
+                    (None, Some(_)) => {
+                        return Err(Invalid::new(
+                            at("points"),
+                            "needs static_stiffness beside it (without, the layouts' levels are taken)".into(),
+                        ));
+                    }
+                    (None, None) => {
+                        return Err(Invalid::new(
+                            at("static_stiffness"),
+                            "is required without report.layouts, whose levels it takes otherwise"
+                                .into(),
+                        ));
+                    }
+                };
+                let basis = l.basis.unwrap_or(64);
+                if !(16..=256).contains(&basis) {
+                    return Err(Invalid::new(
+                        at("basis"),
+                        format!("must be from 16 to 256 (got {basis})"),
+                    ));
+                }
+                Some(ReportLimit {
+                    objective,
+                    levels,
+                    dampers: layouts.as_ref().map_or(LAYOUT_BOUNDS[1], |l| l.dampers),
+                    basis,
+                })
+            }
+        };
         Ok(Report {
             reference,
             paper,
             optimise,
             layouts,
+            limit,
         })
     }
 }

@@ -44,6 +44,30 @@ pub struct ReportSpec {
     /// Smith & Wang's comparison of the spec's layouts over static stiffness (`isd layouts`).
     #[serde(default)]
     pub layouts: Option<ReportLayoutsSpec>,
+    /// The passive limit over static stiffness (`isd limit`), beneath the layouts' optima.
+    #[serde(default)]
+    pub limit: Option<ReportLimitSpec>,
+}
+
+/// The passive limit at each static stiffness, as `isd limit
+/// --static-stiffness MIN:MAX:N` gives it; by default at the layouts'
+/// levels, for their objective.
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(remote = "Self", deny_unknown_fields)]
+pub struct ReportLimitSpec {
+    /// `comfort`, `tyre_load`, `travel` (not alone) or `comfort_iso2631`;
+    /// default: `report.layouts`' objective, else `comfort`.
+    #[serde(default)]
+    pub objective: Option<String>,
+    /// Static stiffness `[min, max]` (N/m), > 0; default: `report.layouts`' (required without it).
+    #[serde(default)]
+    pub static_stiffness: Option<[f64; 2]>,
+    /// Levels from min to max, both included (2 to 50; default: `report.layouts`', else 12).
+    #[serde(default)]
+    pub points: Option<usize>,
+    /// The most real poles of the basis (16 to 256; default 64, as `isd limit --basis`).
+    #[serde(default)]
+    pub basis: Option<usize>,
 }
 
 /// The layouts compared at equal static stiffness, as `isd layouts
@@ -234,6 +258,41 @@ pub struct DesignSpec {
     /// A network of springs, dampers and inerters instead of spring, damper and inerter.
     #[serde(default)]
     pub network: Option<NetworkSpec>,
+    /// Any positive-real admittance in parallel with `spring` (not with
+    /// `damper`, `inerter` or `network`): what `isd limit --save-spec` writes.
+    #[serde(default)]
+    pub admittance: Option<AdmittanceSpec>,
+}
+
+/// A rational admittance `Y(s)` (force per relative velocity): poles and
+/// residues, `Y(s) = direct + inerter·s + Σ residue/(s − pole)`, or `num`
+/// and `den` in descending powers of s. Both forms may be given (as `isd
+/// limit --json` prints them): they must then agree.
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(remote = "Self", deny_unknown_fields)]
+pub struct AdmittanceSpec {
+    /// The number of poles, plus one for an inerter; checked when given.
+    #[serde(default)]
+    pub degree: Option<usize>,
+    /// `Y(∞)` less the inerter (N·s/m), ≥ 0; default 0.
+    #[serde(default)]
+    pub direct: Option<f64>,
+    /// The coefficient of s (kg), ≥ 0; default 0.
+    #[serde(default)]
+    pub inerter: Option<f64>,
+    /// Poles `[re, im]` (1/s): in the left half-plane, or simple on the
+    /// imaginary axis; complex ones in conjugate pairs, both listed.
+    #[serde(default)]
+    pub poles: Option<Vec<[f64; 2]>>,
+    /// Residues `[re, im]` (N/m), one per pole, conjugate for conjugate poles.
+    #[serde(default)]
+    pub residues: Option<Vec<[f64; 2]>>,
+    /// Numerator coefficients, highest power of s first.
+    #[serde(default)]
+    pub num: Option<Vec<f64>>,
+    /// Denominator coefficients, highest power of s first.
+    #[serde(default)]
+    pub den: Option<Vec<f64>>,
 }
 
 /// A network node: `{"parallel": [...]}`, `{"series": [...]}`, or a leaf
@@ -402,8 +461,10 @@ objects_only!(
     ClaimSpec,
     ReportOptimiseSpec,
     ReportLayoutsSpec,
+    ReportLimitSpec,
     VehicleSpec,
     DesignSpec,
+    AdmittanceSpec,
     InerterSpec,
     RoadSpec,
     StepSpec

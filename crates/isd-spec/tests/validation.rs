@@ -238,7 +238,7 @@ fn every_leaf_has_its_source_in_the_spec() {
     let model = parse("t.json", text).unwrap();
     let raw: serde_json::Value = serde_json::from_str(text).unwrap();
     for (i, d) in model.designs.iter().enumerate() {
-        let elements = d.network().elements();
+        let elements = d.network().unwrap().elements();
         assert_eq!(d.sources.len(), elements.len(), "{}", d.name);
         for (source, (_, value)) in d.sources.iter().zip(elements) {
             let mut at = &raw["designs"][i];

@@ -1030,6 +1030,46 @@ proptest! {
     }
 }
 
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    /// Any passive network, its static spring taken out (`Y − k/s`) and the
+    /// rest written as poles and residues: proven positive-real (no passive
+    /// network refused), and beside the spring again the same car to 1e-9
+    /// — frequency response and every r.m.s. measure.
+    #[test]
+    fn a_network_as_poles_and_residues_is_the_network((v, _) in physical(), net in network()) {
+        let y = net.admittance();
+        // Y = N/(s D′), k = N(0)/D′(0): the rest is (N − k D′)/s over D′
+        // (its constant term 0 but for rounding)
+        let dp = y.den.unshift(1);
+        let k = y.num.coeff(0) / dp.coeff(0);
+        prop_assert!((k / net.static_stiffness() - 1.0).abs() < 1e-12);
+        let rest = &y.num - &dp.scale(&k);
+        let (num, den) = (Poly::new(rest.coeffs().iter().skip(1).copied()), dp);
+        let pr = PoleResidue::from_polynomials(&num, &den).unwrap();
+        let repeated = pr.poles.iter().enumerate().any(|(i, p)| {
+            pr.poles[..i].iter().any(|q| (p - q).norm() <= 1e-6 * p.norm())
+        });
+        prop_assume!(!repeated && pr.degree() <= 12);
+        prop_assert_eq!(pr.check(), Ok(()), "{}: {:?}", net, pr);
+        let car = QuarterCar::new(&v, &pr.beside_spring(k).unwrap());
+        let reference = QuarterCar::new(&v, &y);
+        for o in Output::ALL {
+            for w in [0.3, 4.0, 25.0, 160.0] {
+                let (a, b) = (car.tf(o).eval_jw(w), reference.tf(o).eval_jw(w));
+                prop_assert!((a - b).norm() <= 1e-9 * b.norm().max(1e-300), "{o:?} at {w}: {a} vs {b} for {net}");
+            }
+        }
+        for m in Measure::EVERY {
+            if let Ok(r) = reference.rms(m, &Road::SMITH_WANG) {
+                let c = car.rms(m, &Road::SMITH_WANG).unwrap();
+                prop_assert!((c / r - 1.0).abs() < 1e-9, "{m:?}: {c} vs {r} for {net}");
+            }
+        }
+    }
+}
+
 /// The network with leaf `index` (depth-first) set to `value`.
 fn with_leaf(n: &Network, index: usize, value: f64) -> Network {
     fn go(n: &Network, index: usize, value: f64, next: &mut usize) -> Network {

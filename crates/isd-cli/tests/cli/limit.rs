@@ -309,3 +309,107 @@ fn the_passive_frontier() {
     let held = points[0]["frontier"]["bound"].as_f64().unwrap();
     assert!((held / low - 1.0 - 1e-3).abs() < 1e-9, "{held} vs {low}");
 }
+
+/// `--save-spec` writes the reduced admittance beside the static spring as
+/// a design of a copy of the spec (the rest kept); every command takes it,
+/// and `norms` gives the limit's own numbers for it to 1e-9. Re-run on the
+/// saved spec, the design is set against the limit like any other.
+#[test]
+fn the_saved_admittance_is_a_design() {
+    let dir = tempfile::tempdir().unwrap();
+    let saved = dir.path().join("saved.json");
+    let saved = saved.to_str().unwrap();
+    let sw = spec("smith-wang-2004.json");
+    let out = isd(&[
+        "limit",
+        &sw,
+        "--objective",
+        "tyre_load",
+        "--degree",
+        "4",
+        "--basis",
+        "32",
+        "--json",
+        "--save-spec",
+        saved,
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let name = "tyre_load limit, degree 4";
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains(&format!("isd: wrote designs \"{name}\" to {saved}")),
+        "{stderr}"
+    );
+    let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let reduced = &doc["points"][0]["reduced"];
+    let text = std::fs::read_to_string(saved).unwrap();
+    let written: Value = serde_json::from_str(&text).unwrap();
+    let original: Value = serde_json::from_str(&std::fs::read_to_string(&sw).unwrap()).unwrap();
+    let designs = written["designs"].as_array().unwrap();
+    assert_eq!(
+        designs.len(),
+        original["designs"].as_array().unwrap().len() + 1
+    );
+    assert_eq!(written["vehicle"], original["vehicle"]);
+    let design = designs.last().unwrap();
+    assert_eq!(design["name"], name);
+    assert_eq!(design["spring"], 50000.0);
+    assert_eq!(design["admittance"]["poles"], reduced["poles"]);
+    let norms = json(&["norms", saved, "--json"]);
+    let row = norms["designs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|d| d["name"] == name)
+        .unwrap();
+    for m in ["comfort", "tyre_load", "travel", "comfort_iso2631"] {
+        let (a, b) = (
+            row[m].as_f64().unwrap(),
+            reduced["measures"][m].as_f64().unwrap(),
+        );
+        assert!((a / b - 1.0).abs() < 1e-9, "{m}: norms {a} vs limit {b}");
+    }
+    for command in [
+        &["tf"][..],
+        &["bode", "--points", "5"],
+        &["step"],
+        &["psd", "--points", "5"],
+    ] {
+        let out = isd(&[command, &[saved, "--json"]].concat());
+        assert!(
+            out.status.success(),
+            "{command:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    let again = json(&[
+        "limit",
+        saved,
+        "--objective",
+        "tyre_load",
+        "--basis",
+        "32",
+        "--json",
+    ]);
+    let compared = again["points"][0]["designs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|d| d["name"] == name)
+        .unwrap()
+        .clone();
+    let v = compared["value"].as_f64().unwrap();
+    assert!((v / reduced["value"].as_f64().unwrap() - 1.0).abs() < 1e-9);
+    assert!(compared["captured_percent"].as_f64().unwrap() > 90.0);
+    // optimise has no elements to vary in it
+    let out = isd(&["optimise", saved, "--design", name, "--damper", "100:9000"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("rational admittance"));
+    // the spec itself is never the target
+    let out = isd(&["limit", &sw, "--save-spec", &sw]);
+    assert_eq!(out.status.code(), Some(2));
+}

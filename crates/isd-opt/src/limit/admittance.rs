@@ -119,33 +119,19 @@ impl Realisation {
         (poles.iter().chain(&residues).all(|z| z.is_finite())).then_some((poles, residues))
     }
 
-    /// The frequencies (rad/s) where `Re Y₂(jω) = 0`: the imaginary
-    /// eigenvalues of the Hamiltonian
-    /// `[[A − BR⁻¹C, −BR⁻¹Bᵀ], [CᵀR⁻¹C, −Aᵀ + CᵀR⁻¹Bᵀ]]`, `R = 2D` — the
-    /// zeros of `Y₂(s) + Y₂(−s)`. An eigenvalue within `tol·|λ|` of the
-    /// axis (`|λ|` at least 10⁻⁶ of the largest) counts as on it. `None` when `D ≤ 0` (the test needs `R > 0`).
+    /// The frequencies (rad/s) where `Re Y₂(jω) = 0`
+    /// ([`isd_tf::hamiltonian_crossings`]). `None` when `D ≤ 0`.
     pub fn crossings(&self, tol: f64) -> Option<Vec<f64>> {
-        if self.d <= 0.0 {
-            return None;
-        }
         let n = self.order();
-        let r = 1.0 / (2.0 * self.d);
-        let h = Mat::<f64>::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
-            (true, true) => self.a[i][j] - self.b[i] * r * self.c[j],
-            (true, false) => -self.b[i] * r * self.b[j - n],
-            (false, true) => self.c[i - n] * r * self.c[j],
-            (false, false) => -self.a[j - n][i - n] + self.c[i - n] * r * self.b[j - n],
-        });
-        let eig = h.eigenvalues().ok()?;
-        // the rounding of a small eigenvalue scales with the largest
-        let top = eig.iter().map(|z| z.norm()).fold(0.0, f64::max);
-        let mut w: Vec<f64> = eig
-            .iter()
-            .filter(|z| z.re.abs() <= tol * z.norm().max(1e-6 * top).max(1e-300) && z.im >= 0.0)
-            .map(|z| z.im)
-            .collect();
-        w.sort_by(f64::total_cmp);
-        Some(w)
+        isd_tf::hamiltonian_crossings(
+            &isd_tf::StateSpace {
+                a: Mat::<f64>::from_fn(n, n, |i, j| self.a[i][j]),
+                b: self.b.clone(),
+                c: self.c.clone(),
+                d: self.d,
+            },
+            tol,
+        )
     }
 
     /// `Y₂ + δ`: a damper `δ` in parallel.

@@ -21,12 +21,12 @@ mod study;
 mod system;
 
 pub use admittance::Realisation;
-pub use study::{DesignValue, LimitLevel, LimitStudy, same_stiffness};
+pub use study::{Compared, DesignValue, LimitLevel, LimitStudy, same_stiffness};
 
 use crate::optimise::{Constraint, Objective};
 use basis::Basis;
 use faer::Mat;
-use isd_tf::{Measure, Road, Vehicle};
+use isd_tf::{Measure, PoleResidue, Road, Vehicle};
 use num_complex::Complex64;
 use plant::Plant;
 use programme::{Failure, Programme, Sample, Solution, gram, value};
@@ -84,10 +84,9 @@ pub struct Certificate {
 pub struct Verified {
     /// The admittance `Y₂`.
     pub admittance: Realisation,
-    /// Its poles (1/s), conjugate pairs both listed: `Y₂(s) = D + Σ r/(s − p)`.
-    pub poles: Vec<Complex64>,
-    /// Residues matching [`Verified::poles`] (N/m).
-    pub residues: Vec<Complex64>,
+    /// The same in pole–residue form, `Y₂(s) = D + Σ r/(s − p)`,
+    /// conjugate pairs both listed and exactly conjugate.
+    pub pole_residue: PoleResidue,
     /// The certificate.
     pub certificate: Certificate,
     /// The car's four measures with `k_s ∥ Y₂` (SI units), in
@@ -353,6 +352,13 @@ impl LimitProblem {
         let (poles, residues) = admittance
             .poles_residues()
             .ok_or_else(|| LimitError::Unverified("no eigendecomposition".into()))?;
+        let pole_residue = PoleResidue {
+            direct: admittance.d,
+            inerter: 0.0,
+            poles,
+            residues,
+        }
+        .paired(1e-9);
         let measures = Measure::EVERY.map(|m| {
             admittance::closed_loop_rms(
                 &self.vehicle,
@@ -377,8 +383,7 @@ impl LimitProblem {
             .all(|c| rms(c.measure).is_some_and(|v| v <= c.limit * (1.0 + 1e-9)));
         Ok(Verified {
             admittance,
-            poles,
-            residues,
+            pole_residue,
             certificate,
             measures,
             value,

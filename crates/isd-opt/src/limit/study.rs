@@ -7,7 +7,7 @@ use crate::optimise::{
     Constraint, Objective, OptError, Optimum, Options, Problem, Variable, WeightedTerm,
 };
 use crate::study::{Interval, Limit};
-use isd_tf::{Measure, Network, ParallelIsd, QuarterCar, Road, Unbounded, Vehicle};
+use isd_tf::{Admittance, Measure, ParallelIsd, QuarterCar, Road, Unbounded, Vehicle};
 use rayon::prelude::*;
 
 /// The request.
@@ -25,9 +25,8 @@ pub struct LimitStudy {
     pub constraints: Vec<(Measure, Limit)>,
     /// The static stiffnesses (N/m).
     pub levels: Vec<f64>,
-    /// The designs compared, by name, each on its own vehicle (a flywheel's
-    /// mass carried where it is).
-    pub designs: Vec<(String, Vehicle, Network)>,
+    /// The designs compared.
+    pub designs: Vec<Compared>,
     /// The spring–damper reference's damper bounds (N·s/m).
     pub damper: Interval,
     /// The most real poles of the basis ([`LimitProblem::basis`]).
@@ -37,6 +36,35 @@ pub struct LimitStudy {
     /// The passive frontier: this second measure and the number of points,
     /// at the one static stiffness of `levels` ([`LimitStudy::run`]).
     pub frontier: Option<(Measure, usize)>,
+}
+
+/// A design set against the limit.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Compared {
+    /// Its name.
+    pub name: String,
+    /// The vehicle it sees (a flywheel's mass carried where it is).
+    pub vehicle: Vehicle,
+    /// Its static stiffness (N/m): it is compared at the level it has.
+    pub static_stiffness: f64,
+    /// Its admittance.
+    pub admittance: Admittance,
+}
+
+impl Compared {
+    /// Each design of `model`, on the vehicle it sees.
+    pub fn of_model(model: &isd_spec::Model) -> Vec<Compared> {
+        model
+            .designs
+            .iter()
+            .map(|d| Compared {
+                name: d.name.clone(),
+                vehicle: model.vehicle_for(d),
+                static_stiffness: d.suspension.static_stiffness(),
+                admittance: d.suspension.admittance(),
+            })
+            .collect()
+    }
 }
 
 impl LimitStudy {
@@ -285,9 +313,9 @@ impl LimitStudy {
         let designs = self
             .designs
             .iter()
-            .filter(|(_, _, n)| same_stiffness(n.static_stiffness(), ks))
-            .map(|(name, vehicle, network)| {
-                let car = QuarterCar::new(vehicle, &network.admittance());
+            .filter(|d| same_stiffness(d.static_stiffness, ks))
+            .map(|d| {
+                let car = QuarterCar::new(&d.vehicle, &d.admittance);
                 let mut breaks: Vec<Measure> = held
                     .iter()
                     .filter(|c| {
@@ -299,10 +327,10 @@ impl LimitStudy {
                     .collect();
                 breaks.dedup();
                 DesignValue {
-                    name: name.clone(),
+                    name: d.name.clone(),
                     value: objective.value(&|m| car.rms(m, &self.road)),
                     breaks,
-                    same_vehicle: *vehicle == self.vehicle,
+                    same_vehicle: d.vehicle == self.vehicle,
                 }
             })
             .collect();

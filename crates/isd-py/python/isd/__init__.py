@@ -272,7 +272,7 @@ def _argv(command: str, spec, options: Mapping[str, Any], extra: Sequence[str] =
         if value is None or value is False:
             continue
         flag = "--" + key.replace("_", "-")
-        if key == "save_spec":
+        if key.replace("-", "_") == "save_spec" and command != "limit":
             raise ValueError("save_spec writes a file: use the isd command for it")
         if value is True:
             argv.append(flag)
@@ -355,7 +355,10 @@ def limit(spec, **options) -> dict:
     and the ``gap``, its verified admittance in
     pole–residue form (``admittance``: ``direct``, ``poles``, ``residues``),
     its ``measures``, the ``reduced`` admittance, the best spring–damper
-    (``passive``) and each design's ``captured_percent``."""
+    (``passive``) and each design's ``captured_percent``. ``save_spec=PATH``
+    writes a copy of the spec with each point's reduced admittance as a
+    design, which :func:`load` and every :class:`Model` method take
+    (``to_control`` too)."""
     if isinstance(options.get("static_stiffness"), tuple):
         lo, hi, n = options["static_stiffness"]
         options = {**options, "static_stiffness": f"{lo}:{hi}:{int(n)}"}

@@ -364,6 +364,84 @@ pub(super) fn layouts_figure(doc: &crate::LayoutsDoc) -> Result<plots::Figure, S
     )
 }
 
+/// The limit, its lower bound and the best spring–damper against static
+/// stiffness, with each layout's certified optimum above them where the
+/// layouts were compared for the same objective: Smith & Wang's comparison
+/// with its floor drawn in.
+pub(super) fn limit_figure(
+    doc: &crate::PassiveLimitDoc,
+    layouts: Option<&crate::LayoutsDoc>,
+) -> Result<plots::Figure, String> {
+    let along = |f: &dyn Fn(&crate::LimitPointDoc) -> Option<f64>| -> Vec<(f64, f64)> {
+        doc.points
+            .iter()
+            .filter_map(|p| f(p).map(|v| (p.static_stiffness / 1e3, v)))
+            .collect()
+    };
+    let passive = along(&|p| p.passive.as_ref().map(|x| x.value));
+    let limit = along(&|p| p.value);
+    let bound = along(&|p| p.lower_bound);
+    let same = layouts.filter(|l| l.objective == doc.objective);
+    let names: Vec<&str> = same
+        .and_then(|l| l.levels.first())
+        .map(|l| l.layouts.iter().map(|d| d.design.as_str()).collect())
+        .unwrap_or_default();
+    let curves: Vec<Vec<(f64, f64)>> = (0..names.len())
+        .map(|k| {
+            same.map(|l| {
+                l.levels
+                    .iter()
+                    .filter_map(|x| x.layouts[k].value.map(|v| (x.static_stiffness / 1e3, v)))
+                    .collect()
+            })
+            .unwrap_or_default()
+        })
+        .collect();
+    let mut series: Vec<plots::Series> = names
+        .iter()
+        .zip(&curves)
+        .enumerate()
+        .map(|(k, (name, points))| plots::Series {
+            label: name,
+            color: plots::palette(k + 3),
+            points,
+        })
+        .collect();
+    series.extend([
+        plots::Series {
+            label: "best spring–damper",
+            color: plots::palette(0),
+            points: &passive,
+        },
+        plots::Series {
+            label: "passive limit (achieved)",
+            color: plots::palette(1),
+            points: &limit,
+        },
+        plots::Series {
+            label: "lower bound (no passive suspension below)",
+            color: plots::palette(2),
+            points: &bound,
+        },
+    ]);
+    let y_label = format!("{} ({})", doc.objective, doc.unit);
+    let panel = plots::Panel {
+        title: "the passive limit",
+        x_label: "static stiffness (kN/m)",
+        y_label: &y_label,
+        log_x: false,
+        series,
+        markers: Vec::new(),
+        points: None,
+    };
+    plots::figure(
+        &format!("{}: the passive limit of {}", doc.spec, doc.objective),
+        1,
+        1,
+        &[panel],
+    )
+}
+
 pub(super) fn pitch_figure(
     model: &Model,
     paper: &Paper,

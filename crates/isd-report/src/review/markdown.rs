@@ -313,6 +313,62 @@ pub(super) fn layouts_markdown(l: &crate::LayoutsDoc) -> String {
     s
 }
 
+pub(super) fn limit_markdown(
+    l: &crate::PassiveLimitDoc,
+    layouts: Option<&crate::LayoutsDoc>,
+) -> String {
+    // the layouts' best certified optimum at the same static stiffness, for the same objective
+    let best_layout = |ks: f64| -> Option<(String, f64)> {
+        let doc = layouts.filter(|d| d.objective == l.objective)?;
+        let level = doc
+            .levels
+            .iter()
+            .find(|x| isd_opt::limit::same_stiffness(x.static_stiffness, ks))?;
+        level
+            .layouts
+            .iter()
+            .filter_map(|d| d.value.map(|v| (d.design.clone(), v)))
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+    };
+    let mut s = format!(
+        "\n## The passive limit\n\nThe least {} ({}) any passive suspension — any network of springs, dampers and \
+         inerters, of any layout and size — in parallel with the static spring could give this car on this road \
+         (`isd limit`: a convex programme solved by Clarabel, its answer rebuilt as an admittance, proven \
+         positive-real and its value computed from the closed loop), and the lower bound no passive suspension \
+         beats (the Lagrangian dual); the share is how much of the possible gain over the best spring–damper the \
+         best layout captures. The admittances, their poles and certificates are in report.json.\n\n",
+        l.objective, l.unit
+    );
+    s += "| static stiffness kN/m | best spring–damper | best layout | layout's value | passive limit | lower bound | gap | captured |\n";
+    s += "|---:|---:|---|---:|---:|---:|---:|---:|\n";
+    for p in &l.points {
+        let passive = p.passive.as_ref().map(|x| x.value);
+        let layout = best_layout(p.static_stiffness);
+        let captured = match (passive, &layout, p.value) {
+            (Some(a), Some((_, v)), Some(limit)) if a > limit => {
+                Some(100.0 * (a - v) / (a - limit))
+            }
+            _ => None,
+        };
+        s += &format!(
+            "| {} | {} | {} | {} | {} | {} | {} | {} |\n",
+            num(Some(p.static_stiffness / 1e3), 1),
+            num(passive, 4),
+            layout.as_ref().map_or("—".to_string(), |(n, _)| md(n)),
+            num(layout.map(|(_, v)| v), 4),
+            num(p.value, 4),
+            num(p.lower_bound, 4),
+            p.gap
+                .map_or("—".to_string(), |g| format!("{:.2} %", 100.0 * g)),
+            captured.map_or("—".to_string(), |c| format!("{c:.0} %")),
+        );
+    }
+    for w in &l.warnings {
+        s += &format!("\n{}\n", md(w));
+    }
+    s
+}
+
 impl ReviewDoc {
     /// report.md.
     pub fn to_markdown(&self) -> String {
@@ -468,6 +524,10 @@ impl ReviewDoc {
 
         if let Some(l) = &self.layouts {
             s += &layouts_markdown(l);
+        }
+
+        if let Some(l) = &self.limit {
+            s += &limit_markdown(l, self.layouts.as_ref());
         }
 
         if let Some(p) = &self.paper {

@@ -126,6 +126,8 @@ pub struct ReviewDoc {
     pub optimum: Option<ReportOptimum>,
     /// The spec's layouts compared at equal static stiffness, when it asks.
     pub layouts: Option<crate::LayoutsDoc>,
+    /// The passive limit over static stiffness, when it asks.
+    pub limit: Option<crate::PassiveLimitDoc>,
     /// The paper checked, when the spec gives one.
     pub paper: Option<String>,
     /// When a claim counts as reproduced: same sign, and within
@@ -240,6 +242,7 @@ impl ReviewedDoc {
                         e
                     }
                     isd_spec::Suspension::Network(n) => format!("{n:.6} (N/m, N·s/m, kg)"),
+                    isd_spec::Suspension::Rational(r) => r.to_string(),
                 };
                 let ball_screw = d.geometry.map(|g| match g.flywheel {
                     Some(f) => format!(
@@ -257,7 +260,7 @@ impl ReviewedDoc {
                 SuspensionDoc {
                     design: d.name.clone(),
                     elements,
-                    static_stiffness: d.network().static_stiffness(),
+                    static_stiffness: d.suspension.static_stiffness(),
                     ball_screw,
                 }
             })
@@ -449,6 +452,8 @@ pub fn report(model: &Model) -> Report {
         .as_ref()
         .map(|l| layout_comparison(model, l));
 
+    let limit = model.report.limit.as_ref().map(|l| limit_study(model, l));
+
     let paper = model.report.paper.as_ref();
     let (claims, consistency, nominal, penalty) = match (paper, reference) {
         (Some(p), Some(k)) => {
@@ -607,6 +612,23 @@ pub fn report(model: &Model) -> Report {
         );
     }
 
+    if let Some(doc) = &limit {
+        add(
+            "limit.svg".into(),
+            format!(
+                "The passive limit over static stiffness ({}), beneath the best spring–damper{}",
+                doc.objective,
+                if layouts.is_some() {
+                    " and each layout's certified optimum"
+                } else {
+                    ""
+                }
+            ),
+            limit_figure(doc, layouts.as_ref()),
+            &mut warnings,
+        );
+    }
+
     let mut summary = summary(
         &designs,
         reference.map(|k| model.designs[k].name.as_str()),
@@ -654,6 +676,7 @@ pub fn report(model: &Model) -> Report {
         designs,
         optimum,
         layouts,
+        limit,
         paper: paper.map(|p| p.title.clone()),
         reproduced_within: paper.map(|_| CriterionDoc {
             points: check::POINTS,
@@ -680,6 +703,18 @@ pub fn report(model: &Model) -> Report {
 /// The paper's nominal inertance checked, when it states one.
 fn nominal(paper: &Paper) -> Option<NominalDoc> {
     paper.nominal.map(|n| NominalDoc::of(NominalCheck::of(n)))
+}
+
+/// The passive limit at each static stiffness of the spec's `report.limit`.
+fn limit_study(model: &Model, l: &isd_spec::ReportLimit) -> crate::PassiveLimitDoc {
+    let study = isd_opt::limit::LimitStudy {
+        levels: l.levels.clone(),
+        designs: isd_opt::limit::Compared::of_model(model),
+        damper: l.dampers.into(),
+        basis: l.basis,
+        ..isd_opt::limit::LimitStudy::new(model.vehicle, model.road, vec![(l.objective, 1.0)])
+    };
+    crate::limit(&model.name, &study.run())
 }
 
 /// The spec's layouts at each static stiffness of its `report.layouts`.
