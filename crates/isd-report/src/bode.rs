@@ -47,6 +47,7 @@ impl FrequencyGrid {
             FrequencyGrid::Log { fmin, fmax, points } => {
                 let (a, b) = (fmin.ln(), fmax.ln());
                 Points::Log {
+                    ends: (*fmin, *fmax),
                     ln_min: a,
                     ln_span: b - a,
                     intervals: (*points - 1) as f64,
@@ -61,8 +62,10 @@ impl FrequencyGrid {
 pub enum Points<'g> {
     /// Exactly these.
     List(&'g [f64]),
-    /// `exp(ln_min + ln_span·i/intervals)`.
+    /// `exp(ln_min + ln_span·i/intervals)`, the ends exactly as asked.
     Log {
+        /// fmin and fmax.
+        ends: (f64, f64),
         /// ln fmin.
         ln_min: f64,
         /// ln fmax − ln fmin.
@@ -78,10 +81,15 @@ impl Points<'_> {
     pub fn at(self, i: usize) -> f64 {
         match self {
             Points::List(f) => f[i],
+            Points::Log { ends, .. } if i == 0 => ends.0,
+            Points::Log {
+                ends, intervals, ..
+            } if i as f64 == intervals => ends.1,
             Points::Log {
                 ln_min,
                 ln_span,
                 intervals,
+                ..
             } => (ln_min + ln_span * i as f64 / intervals).exp(),
         }
     }

@@ -525,7 +525,10 @@ impl Spec {
             .as_ref()
             .map_or_else(|| Ok(Report::default()), |r| r.validate(&designs))?;
         if report.reference.is_none() {
-            report.reference = designs.iter().position(|d| d.suspension.inertance() == 0.0);
+            // a rational admittance may behave as an inerter without one
+            report.reference = designs.iter().position(|d| {
+                d.suspension.inertance() == 0.0 && !matches!(d.suspension, Suspension::Rational(_))
+            });
         }
         Ok(Model {
             name: self.name.clone(),

@@ -142,8 +142,12 @@ impl PoleResidue {
         if dn > dd + 1 {
             return Err(NotPositiveReal::Improper { num: dn, den: dd });
         }
-        // num = (q₀ + q₁ s)·den + rem
+        // both divided by den's leading coefficient: coefficients of any
+        // magnitude (1e-300, 1e300) give the same function
         let lead = den.coeff(dd);
+        let (num, den) = (&num.map(|c| c / lead), &den.map(|c| c / lead));
+        let lead = 1.0;
+        // num = (q₀ + q₁ s)·den + rem
         let q1 = if dn == dd + 1 {
             num.coeff(dn) / lead
         } else {
@@ -416,11 +420,20 @@ impl PoleResidue {
         {
             return Err(NotPositiveReal::NegativeRealPart { omega: w, value: v });
         }
+        if size == 0.0 {
+            // Y = 0: no force at all, passive
+            return Ok(());
+        }
         let delta = 1e-10 * size;
+        // Re Y ≥ 0 is the same for Y/size: the test on numbers of order 1
+        // whatever the admittance's magnitude
+        let root = size.sqrt();
         let crossings = hamiltonian_crossings(
             &StateSpace {
-                d: lossy.d + delta,
-                ..lossy
+                b: lossy.b.iter().map(|b| b / root).collect(),
+                c: lossy.c.iter().map(|c| c / root).collect(),
+                d: lossy.d / size + 1e-10,
+                a: lossy.a,
             },
             1e-8,
         )
@@ -631,6 +644,31 @@ mod tests {
         };
         for d in [50.001667, 50.00167, 50.01] {
             assert_eq!(touching(d).check(), Ok(()), "{d}");
+        }
+        // the test is on Y/|Y|: any magnitude, and Y = 0
+        for r in [1e-300, 5e-324, 1e300] {
+            let y = PoleResidue {
+                residues: vec![c(r, 0.0)],
+                ..maxwell.clone()
+            };
+            assert_eq!(y.check(), Ok(()), "{r}");
+        }
+        let zero = PoleResidue {
+            residues: vec![c(0.0, 0.0)],
+            ..maxwell.clone()
+        };
+        assert_eq!(zero.check(), Ok(()));
+        // k/(s + 10) written with coefficients of any size
+        for scale in [1e-300, 1.0, 1e300] {
+            let y = PoleResidue::from_polynomials(
+                &Poly::new([3e4 * scale]),
+                &Poly::new([10.0 * scale, scale]),
+            )
+            .unwrap();
+            assert!(
+                (y.residues[0].re / 3e4 - 1.0).abs() < 1e-15 && y.poles[0].re == -10.0,
+                "{y:?}"
+            );
         }
         match touching(50.0016).check() {
             Err(NotPositiveReal::NegativeRealPart { value, .. }) => assert!(value < 0.0, "{value}"),

@@ -224,3 +224,41 @@ fn bode_outputs_choose_the_columns() {
         );
     }
 }
+
+/// A logarithmic grid ends exactly where it was asked to, in bode and psd
+/// (an exponential of a logarithm lands 2e-16 off: 0.10000000000000002).
+#[test]
+fn grid_ends_are_exactly_as_asked() {
+    for command in ["bode", "psd"] {
+        for (fmin, fmax) in [("0.1", "100"), ("0.3", "33.3"), ("1e-3", "7")] {
+            let out = isd(&[
+                command,
+                &spec("smith-wang-2004.json"),
+                "--fmin",
+                fmin,
+                "--fmax",
+                fmax,
+                "--points",
+                "7",
+                "--csv",
+            ]);
+            assert!(out.status.success());
+            let text = String::from_utf8_lossy(&out.stdout).into_owned();
+            let column: Vec<&str> = text
+                .lines()
+                .skip(1)
+                .filter(|l| l.starts_with("passive,"))
+                .map(|l| l.split(',').nth(1).unwrap())
+                .collect();
+            assert_eq!(column.len(), 7);
+            assert_eq!(
+                (column[0], column[6]),
+                (
+                    fmin.parse::<f64>().unwrap().to_string().as_str(),
+                    fmax.parse::<f64>().unwrap().to_string().as_str()
+                ),
+                "{command}"
+            );
+        }
+    }
+}

@@ -316,19 +316,26 @@ impl LimitStudy {
             .filter(|d| same_stiffness(d.static_stiffness, ks))
             .map(|d| {
                 let car = QuarterCar::new(&d.vehicle, &d.admittance);
+                // a value with no right digit is none (`isd norms` withholds it too)
+                let rms = |m: Measure| {
+                    car.rms_with_error_bound(m, &self.road)
+                        .and_then(|(v, bound)| {
+                            if bound < 1.0 {
+                                Ok(v)
+                            } else {
+                                Err(Unbounded::NumericallySingular)
+                            }
+                        })
+                };
                 let mut breaks: Vec<Measure> = held
                     .iter()
-                    .filter(|c| {
-                        car.rms(c.measure, &self.road)
-                            .ok()
-                            .is_none_or(|v| v > c.limit)
-                    })
+                    .filter(|c| rms(c.measure).ok().is_none_or(|v| v > c.limit))
                     .map(|c| c.measure)
                     .collect();
                 breaks.dedup();
                 DesignValue {
                     name: d.name.clone(),
-                    value: objective.value(&|m| car.rms(m, &self.road)),
+                    value: objective.value(&rms),
                     breaks,
                     same_vehicle: d.vehicle == self.vehicle,
                 }
