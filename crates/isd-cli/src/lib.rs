@@ -660,13 +660,13 @@ struct SimulateArgs {
 
 /// The road a `simulate` asks for, at the spec's speed.
 fn road_profile(a: &SimulateArgs, speed: f64) -> Result<isd_spec::Profile, Failure> {
-    let generated = |what: &str| -> Result<(), Failure> {
+    // `length`: the road's whole length (a bump's run-up and bump included)
+    let generated = |what: &str, length: f64| -> Result<(), Failure> {
         let ok = |x: f64| x.is_finite() && x > 0.0;
-        if !(ok(a.length) && ok(a.spacing) && a.length / a.spacing <= 1e8 && a.length >= a.spacing)
-        {
+        if !(ok(length) && ok(a.spacing) && length / a.spacing <= 1e8 && length >= a.spacing) {
             return Err(usage(format!(
-                "--road {what}: --length and --spacing must be positive, the length at least one spacing and at most 10⁸ of them (got {:e} and {:e})",
-                a.length, a.spacing
+                "--road {what}: --length and --spacing must be positive, the length at least one spacing and at most 10⁸ of them (got {length:e} and {:e})",
+                a.spacing
             )));
         }
         Ok(())
@@ -680,7 +680,7 @@ fn road_profile(a: &SimulateArgs, speed: f64) -> Result<isd_spec::Profile, Failu
                     "--road: {class:?} is not an ISO 8608 class (A to H)"
                 ))
             })?;
-        generated("iso8608")?;
+        generated("iso8608", a.length)?;
         return Ok(isd_spec::Profile::iso8608(
             class, a.length, a.spacing, speed, a.seed,
         ));
@@ -713,15 +713,18 @@ fn road_profile(a: &SimulateArgs, speed: f64) -> Result<isd_spec::Profile, Failu
         let (Some(h), Some(l)) = (height, length) else {
             return Err(usage("--road bump: needs height=H,length=L (m)".into()));
         };
-        generated("bump")?;
-        return Ok(isd_spec::Profile::bump(
-            h,
-            l,
-            5.0,
-            a.length.max(5.0 + l),
-            a.spacing,
-            speed,
-        ));
+        let total = a.length.max(5.0 + l);
+        generated("bump", total)?;
+        if l < 4.0 * a.spacing {
+            // fewer points across it than a half sine needs: at one or none
+            // it vanishes from the road altogether
+            return Err(usage(format!(
+                "--road bump: length {l:e} m spans fewer than 4 spacings of --spacing {:e} m: give --spacing {:e} or less",
+                a.spacing,
+                l / 4.0
+            )));
+        }
+        return Ok(isd_spec::Profile::bump(h, l, 5.0, total, a.spacing, speed));
     }
     isd_spec::Profile::open_csv(std::path::Path::new(&a.road), speed)
         .map_err(|e| usage(format!("--road: {e}")))

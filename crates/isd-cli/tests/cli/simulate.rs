@@ -278,6 +278,14 @@ fn bad_profiles_are_refused_naming_the_line() {
         ("bump:height=0.1", "needs height=H,length=L"),
         ("bump:height=0.1,length=-1", "length must be positive"),
         ("bump:width=1", "unknown key"),
+        // shorter than the spacing: it would vanish from the road
+        (
+            "bump:height=0.05,length=0.04",
+            "spans fewer than 4 spacings",
+        ),
+        // the bump's own length counts against the cap on points
+        ("bump:height=0.05,length=1e8", "at most 10⁸"),
+        ("bump:height=0.05,length=1e308", "at most 10⁸"),
         ("missing.csv", "missing.csv"),
     ] {
         let out = isd(&["simulate", &spec("example-car.json"), "--road", road]);
