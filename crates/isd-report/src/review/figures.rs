@@ -442,6 +442,82 @@ pub(super) fn limit_figure(
     )
 }
 
+/// The limit's admittance `Y₂(jω)` at each static stiffness, magnitude
+/// (dB re 1 N·s/m) and phase: what a network realising it must do.
+pub(super) fn limit_admittance_figure(
+    doc: &crate::PassiveLimitDoc,
+) -> Result<plots::Figure, String> {
+    let f = frequencies();
+    let complex = |z: &[f64; 2]| num_complex::Complex64::new(z[0], z[1]);
+    let (mut magnitude, mut phase) = (Vec::new(), Vec::new());
+    let labels: Vec<String> = doc
+        .points
+        .iter()
+        .map(|p| format!("{} kN/m", crate::num(p.static_stiffness / 1e3)))
+        .collect();
+    for (p, label) in doc.points.iter().zip(&labels) {
+        let Some(a) = &p.admittance else { continue };
+        let y = isd_tf::PoleResidue {
+            direct: a.direct,
+            inerter: a.inerter,
+            poles: a.poles.iter().map(complex).collect(),
+            residues: a.residues.iter().map(complex).collect(),
+        };
+        let values: Vec<num_complex::Complex64> = f
+            .iter()
+            .map(|&x| {
+                y.eval(num_complex::Complex64::new(
+                    0.0,
+                    2.0 * std::f64::consts::PI * x,
+                ))
+            })
+            .collect();
+        magnitude.push((
+            label.as_str(),
+            f.iter()
+                .zip(&values)
+                .map(|(&x, v)| (x, 20.0 * v.norm().log10()))
+                .collect(),
+        ));
+        phase.push((
+            label.as_str(),
+            f.iter()
+                .zip(&values)
+                .map(|(&x, v)| (x, v.arg().to_degrees()))
+                .collect(),
+        ));
+    }
+    let panels = [
+        Panel {
+            title: "limit admittance: magnitude",
+            x_label: "frequency (Hz)",
+            y_label: "dB re 1 N·s/m",
+            log_x: true,
+            series: series(&magnitude, None),
+            markers: Vec::new(),
+            points: None,
+        },
+        Panel {
+            title: "limit admittance: phase",
+            x_label: "frequency (Hz)",
+            y_label: "degrees",
+            log_x: true,
+            series: series(&phase, None),
+            markers: Vec::new(),
+            points: None,
+        },
+    ];
+    plots::figure(
+        &format!(
+            "{}: the admittance beside the static spring at the limit of {}",
+            doc.spec, doc.objective
+        ),
+        1,
+        2,
+        &panels,
+    )
+}
+
 pub(super) fn pitch_figure(
     model: &Model,
     paper: &Paper,

@@ -627,6 +627,15 @@ pub fn report(model: &Model) -> Report {
             limit_figure(doc, layouts.as_ref()),
             &mut warnings,
         );
+        add(
+            "limit-admittance.svg".into(),
+            format!(
+                "The limit's admittance Y₂(jω) beside the static spring ({}), at each static stiffness",
+                doc.objective
+            ),
+            limit_admittance_figure(doc),
+            &mut warnings,
+        );
     }
 
     let mut summary = summary(
