@@ -447,15 +447,23 @@ impl Network {
                 if series && ys.iter().any(|y| y.num.is_zero()) {
                     return open();
                 }
-                let mut total: Option<Admittance<R>> = None;
+                // Branches with the same denominator are summed first,
+                // wherever they stand: their common factor then cancels
+                // exactly (two identical branches apart in the list would
+                // otherwise meet an accumulated sum and leave a spurious,
+                // undamped mode).
+                let mut groups: Vec<Admittance<R>> = Vec::new();
                 for y in ys {
                     let y = if series { y.inverse() } else { y };
-                    total = Some(match total {
-                        None => y,
-                        Some(acc) => Admittance::sum(&acc, &y),
-                    });
+                    match groups.iter_mut().find(|g| g.den == y.den) {
+                        Some(g) => *g = Admittance::sum(g, &y),
+                        None => groups.push(y),
+                    }
                 }
-                let total = total.unwrap_or_else(open);
+                let total = groups
+                    .into_iter()
+                    .reduce(|acc, y| Admittance::sum(&acc, &y))
+                    .unwrap_or_else(open);
                 if series { total.inverse() } else { total }
             }
         }

@@ -1070,6 +1070,43 @@ proptest! {
     }
 }
 
+/// Every element value of `n` times `k`: the admittance times `k`.
+fn scaled(n: &Network, k: f64) -> Network {
+    match n {
+        Network::Spring(v) => Network::Spring(v * k),
+        Network::Damper(v) => Network::Damper(v * k),
+        Network::Inerter(v) => Network::Inerter(v * k),
+        Network::Parallel(b) => Network::Parallel(b.iter().map(|x| scaled(x, k)).collect()),
+        Network::Series(b) => Network::Series(b.iter().map(|x| scaled(x, k)).collect()),
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(100))]
+
+    /// Two identical branches apart in a parallel list are one branch of
+    /// doubled values (issue 30: `two series(1e4, 10 kg)` beside a damper
+    /// left a spurious undamped mode and an unbounded norm): same
+    /// characteristic degree, same measures.
+    #[test]
+    fn identical_branches_apart_are_one_doubled((v, d) in physical(), x in network()) {
+        let (k, c) = (d.spring, d.damper);
+        // a branch between them whose denominator is its own (springs and
+        // dampers keep a sum's): a Maxwell element
+        let z = Network::Series(vec![Network::Spring(2e4), Network::Damper(500.0)]);
+        let apart = Network::Parallel(vec![x.clone(), z.clone(), x.clone(), Network::Spring(k), Network::Damper(c)]);
+        let one = Network::Parallel(vec![z, scaled(&x, 2.0), Network::Spring(k), Network::Damper(c)]);
+        let (a, b) = (QuarterCar::new(&v, &apart.admittance()), QuarterCar::new(&v, &one.admittance()));
+        prop_assert_eq!(a.characteristic().degree(), b.characteristic().degree(), "{}", apart);
+        for m in Measure::EVERY {
+            match (a.rms(m, &Road::SMITH_WANG), b.rms(m, &Road::SMITH_WANG)) {
+                (Ok(p), Ok(q)) => prop_assert!((p / q - 1.0).abs() < 1e-9, "{m:?}: {p} vs {q} for {apart}"),
+                (p, q) => prop_assert_eq!(p.is_ok(), q.is_ok(), "{:?}: {:?} vs {:?} for {}", m, p, q, apart),
+            }
+        }
+    }
+}
+
 /// The network with leaf `index` (depth-first) set to `value`.
 fn with_leaf(n: &Network, index: usize, value: f64) -> Network {
     fn go(n: &Network, index: usize, value: f64, next: &mut usize) -> Network {
