@@ -35,6 +35,7 @@ mod poly;
 mod quarter_car;
 mod quartic;
 mod ring;
+mod search;
 mod step;
 mod tf;
 
@@ -54,5 +55,6 @@ pub use pole_residue::{NotPositiveReal, PoleResidue, StateSpace, hamiltonian_cro
 pub use poly::Poly;
 pub use quarter_car::{Output, QuarterCar, Signal, UnknownOutput, Vehicle};
 pub use ring::Ring;
+pub use search::golden_section;
 pub use step::{PEAK_OUTPUTS, Peak, StepError, StepInput, StepPeaks, StepResponse};
 pub use tf::{BodePoint, ContinuousPhase, Tf};

@@ -444,7 +444,7 @@ impl PoleResidue {
         // means positive-real to δ.
         for &w in &crossings {
             let (lo, hi) = ((w * 0.9).max(f64::MIN_POSITIVE).ln(), (w * 1.1).ln());
-            let (t, v) = least(lo, hi, &|t: f64| real_at(t.exp()));
+            let (t, v) = crate::golden_section(lo, hi, &|t: f64| real_at(t.exp()));
             let (omega, value) = if real_at(w) < v {
                 (w, real_at(w))
             } else {
@@ -456,25 +456,6 @@ impl PoleResidue {
         }
         Ok(())
     }
-}
-
-/// The least of `f` on `[a, b]` by golden-section search: `(t, f(t))`.
-fn least(mut a: f64, mut b: f64, f: &dyn Fn(f64) -> f64) -> (f64, f64) {
-    let r = 0.5 * (5f64.sqrt() - 1.0);
-    let (mut c, mut d) = (b - r * (b - a), a + r * (b - a));
-    let (mut fc, mut fd) = (f(c), f(d));
-    for _ in 0..60 {
-        if fc < fd {
-            (b, d, fd) = (d, c, fc);
-            c = b - r * (b - a);
-            fc = f(c);
-        } else {
-            (a, c, fc) = (c, d, fd);
-            d = a + r * (b - a);
-            fd = f(d);
-        }
-    }
-    if fc < fd { (c, fc) } else { (d, fd) }
 }
 
 /// The frequencies (rad/s, ≥ 0, ascending) where `Re G(jω) = 0` for
@@ -517,17 +498,22 @@ mod tests {
         Complex64::new(re, im)
     }
 
+    /// A real pole, a complex pair, a damper and an inerter.
+    fn example() -> PoleResidue {
+        PoleResidue {
+            direct: 1.0,
+            inerter: 2.0,
+            poles: vec![c(-3.0, 0.0), c(-1.0, 4.0), c(-1.0, -4.0)],
+            residues: vec![c(5.0, 0.0), c(0.5, 0.25), c(0.5, -0.25)],
+        }
+    }
+
     /// A damper in series with a spring, beside a damper and an inerter:
     /// `Y = 1 + 2s + (k c/(c s + k))`, as poles and residues and as
     /// polynomials, agrees with the network's admittance.
     #[test]
     fn the_polynomials_are_the_sum() {
-        let y = PoleResidue {
-            direct: 1.0,
-            inerter: 2.0,
-            poles: vec![c(-3.0, 0.0), c(-1.0, 4.0), c(-1.0, -4.0)],
-            residues: vec![c(5.0, 0.0), c(0.5, 0.25), c(0.5, -0.25)],
-        };
+        let y = example();
         let a = y.admittance().unwrap();
         for w in [0.1, 1.0, 3.0, 40.0] {
             let s = c(0.0, w);
@@ -554,12 +540,7 @@ mod tests {
     /// Polynomials to poles and residues and back: the same function.
     #[test]
     fn polynomials_round_trip() {
-        let y = PoleResidue {
-            direct: 1.0,
-            inerter: 2.0,
-            poles: vec![c(-3.0, 0.0), c(-1.0, 4.0), c(-1.0, -4.0)],
-            residues: vec![c(5.0, 0.0), c(0.5, 0.25), c(0.5, -0.25)],
-        };
+        let y = example();
         let a = y.admittance().unwrap();
         let back = PoleResidue::from_polynomials(&a.num, &a.den).unwrap();
         assert!((back.direct - 1.0).abs() < 1e-12 && (back.inerter - 2.0).abs() < 1e-12);

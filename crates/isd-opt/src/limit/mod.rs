@@ -502,27 +502,9 @@ fn local_minima(grid: &[f64], f: &dyn Fn(f64) -> f64) -> Vec<(f64, f64)> {
 
 /// The minimum of `f` on `[a, b]` (log-frequency) by golden section:
 /// `(frequency, value)`.
-fn golden(mut a: f64, mut b: f64, f: &dyn Fn(f64) -> f64) -> (f64, f64) {
-    let r = 0.5 * (5f64.sqrt() - 1.0);
-    let (mut c, mut d) = (b - r * (b - a), a + r * (b - a));
-    let (mut fc, mut fd) = (f(c), f(d));
-    for _ in 0..40 {
-        if fc < fd {
-            b = d;
-            d = c;
-            fd = fc;
-            c = b - r * (b - a);
-            fc = f(c);
-        } else {
-            a = c;
-            c = d;
-            fc = fd;
-            d = a + r * (b - a);
-            fd = f(d);
-        }
-    }
-    let t = 0.5 * (a + b);
-    (t.exp(), f(t))
+fn golden(a: f64, b: f64, f: &dyn Fn(f64) -> f64) -> (f64, f64) {
+    let (t, v) = isd_tf::golden_section(a, b, f);
+    (t.exp(), v)
 }
 
 /// Proves `y` positive-real, adding the least damper that makes the
