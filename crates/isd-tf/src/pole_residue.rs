@@ -154,7 +154,14 @@ impl PoleResidue {
             0.0
         };
         let rest = num - &den.shift(1).scale(&q1);
-        let q0 = rest.coeff(dd) / lead;
+        let mut q0 = rest.coeff(dd) / lead;
+        // what the subtraction above cancelled: a direct term within its
+        // rounding is 0 (a network with an inerter and no damper at ∞
+        // gives −2e-12 N·s/m, which would read as not passive)
+        let cancelled = num.coeff(dd).abs() + (q1 * den.coeff(dd.saturating_sub(1))).abs();
+        if q0.abs() <= 64.0 * f64::EPSILON * cancelled {
+            q0 = 0.0;
+        }
         let rem = &rest - &den.scale(&q0);
         // a root within rounding of the imaginary axis is on it (a lossless pole)
         let poles: Vec<Complex64> = den
