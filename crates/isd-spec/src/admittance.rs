@@ -21,11 +21,13 @@ impl AdmittanceSpec {
         let complex = |list: &[[f64; 2]]| -> Vec<Complex64> {
             list.iter().map(|z| Complex64::new(z[0], z[1])).collect()
         };
+        let direct = || non_negative(&field("direct"), self.direct.unwrap_or(0.0));
+        let inerter = || non_negative(&field("inerter"), self.inerter.unwrap_or(0.0));
         let from_poles = match (&self.poles, &self.residues) {
             (Some(p), Some(r)) => Some(
                 PoleResidue {
-                    direct: non_negative(&field("direct"), self.direct.unwrap_or(0.0))?,
-                    inerter: non_negative(&field("inerter"), self.inerter.unwrap_or(0.0))?,
+                    direct: direct()?,
+                    inerter: inerter()?,
                     poles: complex(p),
                     residues: complex(r),
                 }
@@ -82,8 +84,8 @@ impl AdmittanceSpec {
             (Some(y), None) | (None, Some(y)) => y,
             // a damper and an inerter alone: no poles
             (None, None) if self.direct.is_some() || self.inerter.is_some() => PoleResidue {
-                direct: non_negative(&field("direct"), self.direct.unwrap_or(0.0))?,
-                inerter: non_negative(&field("inerter"), self.inerter.unwrap_or(0.0))?,
+                direct: direct()?,
+                inerter: inerter()?,
                 poles: Vec::new(),
                 residues: Vec::new(),
             },

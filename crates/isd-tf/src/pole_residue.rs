@@ -146,15 +146,10 @@ impl PoleResidue {
         // magnitude (1e-300, 1e300) give the same function
         let lead = den.coeff(dd);
         let (num, den) = (&num.map(|c| c / lead), &den.map(|c| c / lead));
-        let lead = 1.0;
         // num = (q₀ + q₁ s)·den + rem
-        let q1 = if dn == dd + 1 {
-            num.coeff(dn) / lead
-        } else {
-            0.0
-        };
+        let q1 = if dn == dd + 1 { num.coeff(dn) } else { 0.0 };
         let rest = num - &den.shift(1).scale(&q1);
-        let mut q0 = rest.coeff(dd) / lead;
+        let mut q0 = rest.coeff(dd);
         // what the subtraction above cancelled: a direct term within its
         // rounding is 0 (a network with an inerter and no damper at ∞
         // gives −2e-12 N·s/m, which would read as not passive)
