@@ -129,8 +129,16 @@ impl Lagrangian<'_> {
         let points = self.points(&DEPTHS, PER_DECADE);
         let mut planner = FftPlanner::new();
         let mu = self.constraint_multipliers(&self.points(&[0.15], 4.0), &mut planner)?;
-        let coarse = self.dual(&self.grid(COARSE), &points, &mu, &mut planner)?;
-        let fine = self.dual(&self.grid(FINE), &points, &mu, &mut planner)?;
+        // the multipliers chosen on the finer grid; the coarser's value at
+        // the same multipliers says how far the discretisation moves it
+        let (fine, lambda) = self.dual(&self.grid(FINE), &points, &mu, None, &mut planner)?;
+        let (coarse, _) = self.dual(
+            &self.grid(COARSE),
+            &points,
+            &mu,
+            Some(&lambda),
+            &mut planner,
+        )?;
         let error = (fine - coarse).abs();
         Some(Bound {
             value: fine - error,
@@ -172,8 +180,8 @@ impl Lagrangian<'_> {
                 let scale = objective / self.constraints[k].1;
                 let mut at = |u: Option<f64>, mu: &mut Vec<f64>| {
                     mu[k] = u.map_or(0.0, |u| scale * 10f64.powf(u));
-                    self.dual(&grid, points, mu, planner)
-                        .unwrap_or(f64::NEG_INFINITY)
+                    self.dual(&grid, points, mu, None, planner)
+                        .map_or(f64::NEG_INFINITY, |d| d.0)
                 };
                 let (mut a, mut b) = (-6.0, 3.0);
                 let r = 0.5 * (5f64.sqrt() - 1.0);
@@ -262,15 +270,17 @@ impl Lagrangian<'_> {
         g
     }
 
-    /// The dual function at the constraints' multipliers `mu`, maximised
-    /// over the points' multipliers.
+    /// The dual function at the constraints' multipliers `mu` and the
+    /// points' multipliers: `fixed`, or those maximising it (by Clarabel);
+    /// with the points' multipliers.
     fn dual(
         &self,
         grid: &Grid,
         points: &[Point],
         mu: &[f64],
+        fixed: Option<&[Multiplier]>,
         planner: &mut FftPlanner<f64>,
-    ) -> Option<f64> {
+    ) -> Option<(f64, Vec<Multiplier>)> {
         let w = self.weights(mu);
         let m = grid.jac.len();
         let (mut phi, mut eta, mut c) = (Vec::with_capacity(m), Vec::with_capacity(m), 0.0);
@@ -330,7 +340,11 @@ impl Lagrangian<'_> {
                 )
             })
             .collect();
-        let qp = conic_qp(n, &gram, &mirror, &linear, c)?;
+        let lambda = match fixed {
+            Some(l) => l.to_vec(),
+            None => conic_qp(n, &gram, &mirror, &linear, c)?,
+        };
+        let qp = lagrangian(&lambda, &gram, &mirror, &linear);
         let held: f64 = self
             .constraints
             .iter()
@@ -338,13 +352,16 @@ impl Lagrangian<'_> {
             .map(|(&(_, x), &u)| u * x)
             .sum();
         let value = c - energy - qp - held;
-        value.is_finite().then_some(value)
+        value.is_finite().then_some((value, lambda))
     }
 }
 
-/// Twice `min Σ t_i + Σ (a_i f_i + b_i e_i) + ¼ (μᴴ G μ + Re λᵀ W λ)` over
-/// `|λ_i| ≤ t_i`, `λ = a + j b`, `μ = λ̄` (≤ 0, zero being feasible): each
-/// point and its mirror with the conjugate multiplier. By Clarabel, each
+/// A point's multiplier `(t, a, b)`, `λ = a + j b`, `|λ| ≤ t`.
+type Multiplier = (f64, f64, f64);
+
+/// The multipliers minimising `Σ t_i + Σ (a_i f_i + b_i e_i) + ¼ (μᴴ G μ +
+/// Re λᵀ W λ)` over `|λ_i| ≤ t_i`, `λ = a + j b`, `μ = λ̄`: each point and
+/// its mirror with the conjugate multiplier. By Clarabel, each
 /// point's variables scaled by `G`'s diagonal and the objective's scale
 /// `c`.
 fn conic_qp(
@@ -353,9 +370,9 @@ fn conic_qp(
     mirror: &dyn Fn(usize, usize) -> C,
     linear: &[(f64, f64)],
     c: f64,
-) -> Option<f64> {
+) -> Option<Vec<Multiplier>> {
     if n == 0 {
-        return Some(0.0);
+        return Some(Vec::new());
     }
     let scale: Vec<f64> = (0..n)
         .map(|i| (0.5 * gram(i, i).re).max(1e-300).sqrt())
@@ -396,6 +413,11 @@ fn conic_qp(
     let settings = DefaultSettingsBuilder::default()
         .verbose(false)
         .max_iter(200)
+        // its KKT system is dense (the kernels couple every point):
+        // faer's supernodal factor is 1.6× QDLDL's here; one thread, as
+        // the levels of a study already run in parallel
+        .direct_solve_method("faer".into())
+        .max_threads(1)
         .build()
         .ok()?;
     let mut solver = DefaultSolver::new(&pm, &q, &a, &b, &cones, settings).ok()?;
@@ -404,16 +426,30 @@ fn conic_qp(
         SolverStatus::Solved | SolverStatus::AlmostSolved => {}
         _ => return None,
     }
-    // the value at the solver's point, pulled into the cones, from the
-    // unscaled terms
+    // the solver's point, pulled into the cones, unscaled
     let x = &solver.solution.x;
-    let lam: Vec<(f64, f64, f64)> = (0..n)
-        .map(|i| {
-            let k = root / scale[i];
-            let (a, b) = (x[3 * i + 1] * k, x[3 * i + 2] * k);
-            ((x[3 * i] * k).max(a.hypot(b)), a, b)
-        })
-        .collect();
+    Some(
+        (0..n)
+            .map(|i| {
+                let k = root / scale[i];
+                let (a, b) = (x[3 * i + 1] * k, x[3 * i + 2] * k);
+                ((x[3 * i] * k).max(a.hypot(b)), a, b)
+            })
+            .collect(),
+    )
+}
+
+/// Twice the minimised quantity of [`conic_qp`] at `lam`, from the exact
+/// kernels (or 0, at `λ = 0`, where that is lower): the dual's value at
+/// any multipliers in the cones is a bound, whatever the solver's
+/// accuracy.
+fn lagrangian(
+    lam: &[Multiplier],
+    gram: &dyn Fn(usize, usize) -> C,
+    mirror: &dyn Fn(usize, usize) -> C,
+    linear: &[(f64, f64)],
+) -> f64 {
+    let n = lam.len();
     let mu: Vec<C> = lam.iter().map(|&(_, a, b)| C::new(a, -b)).collect();
     let mut quad = 0.0;
     for i in 0..n {
@@ -428,7 +464,7 @@ fn conic_qp(
             .zip(linear)
             .map(|(&(t, a, b), &(f, e))| t + a * f + b * e)
             .sum::<f64>();
-    Some(2.0 * value.min(0.0))
+    2.0 * value.min(0.0)
 }
 
 /// The Fourier coefficients `f_k`, `0 ≤ k < M/2`, of samples on the grid

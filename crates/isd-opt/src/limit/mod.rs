@@ -460,11 +460,35 @@ impl LimitProblem {
             if violated.is_empty() || round == ROUNDS {
                 return Ok((solution, round));
             }
-            samples.extend(violated.iter().map(|&w| Sample::new(plant, basis, w)));
+            let added = refinement(&omegas, &violated);
+            samples.extend(added.iter().map(|&w| Sample::new(plant, basis, w)));
+            omegas.extend(added);
+            omegas.sort_by(f64::total_cmp);
             last = Some((solution, round));
         }
         unreachable!("the last round returns")
     }
+}
+
+/// Samples to add for the violations at `violated`: each frequency and
+/// the thirds (in its logarithm) of the gaps to the samples beside it in
+/// `sorted`. Between samples where the cones bind the excursion is a bump
+/// growing with the square of the gap: a ninth of the gap leaves about a
+/// fortieth of it, where the violation alone would leave a quarter.
+fn refinement(sorted: &[f64], violated: &[f64]) -> Vec<f64> {
+    let mut added = Vec::new();
+    for &w in violated {
+        added.push(w);
+        let at = sorted.partition_point(|&s| s < w);
+        let beside = [at.checked_sub(1), Some(at)];
+        for s in beside.into_iter().flatten().filter_map(|i| sorted.get(i)) {
+            if s.is_finite() && *s > 0.0 {
+                let (a, b) = (w.ln(), s.ln());
+                added.extend([1.0 / 3.0, 2.0 / 3.0].map(|f| (a + f * (b - a)).exp()));
+            }
+        }
+    }
+    added
 }
 
 /// `per_decade` points per decade from `lo` to `hi`, both included.
