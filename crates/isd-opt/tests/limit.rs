@@ -174,6 +174,19 @@ fn the_limit_is_below_every_layout() {
             );
             let bound = l.lower_bound.unwrap().value;
             assert!(bound < passive);
+            // the gaps the refined dual points reach on the committed cars
+            // (0.4–0.6 %, 0.6–1.8 %, 1.9–4.1 % measured), with room: a
+            // looser bound is a regression
+            let gap = match m {
+                Measure::TyreLoad => 0.01,
+                Measure::ComfortIso2631 => 0.05,
+                _ => 0.025,
+            };
+            assert!(
+                bound > (1.0 - gap) * l.value,
+                "{m} c_t={tyre_damping}: bound {bound} against the value {}",
+                l.value
+            );
             for r in &level.layouts {
                 if let Ok(o) = &r.optimum {
                     assert!(

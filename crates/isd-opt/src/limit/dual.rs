@@ -62,6 +62,13 @@ const FINE: usize = 1 << 16;
 const PER_DECADE: f64 = 12.0;
 /// Their distances from the axis, as fractions of their frequency.
 const DEPTHS: [f64; 3] = [0.03, 0.15, 0.6];
+/// Rounds of refinement around the points whose multipliers are active
+/// (above `ACTIVE` of the largest; the `REFINED` largest refined): on the
+/// committed cars they bring the gap from 1.2–6.3 % to 0.4–4.1 %, at
+/// about 1–2 s (the programme's size grows with the cube of the points).
+const REFINEMENTS: usize = 2;
+const ACTIVE: f64 = 1e-5;
+const REFINED: usize = 30;
 /// Golden-section steps per constraint multiplier, and sweeps over them
 /// (with fewer points and a coarser grid than the bound's).
 const STEPS: usize = 14;
@@ -69,6 +76,7 @@ const SWEEPS: usize = 2;
 
 /// A point `s` of the right half-plane, where every passive suspension
 /// has `|2g Q(s) − 1| ≤ 1`, `g = Re G(s) > 0`.
+#[derive(Clone, Copy, Debug)]
 struct Point {
     /// `z = (s − ω₀)/(s + ω₀)`.
     z: C,
@@ -126,12 +134,27 @@ impl Lagrangian<'_> {
     /// solution `x` in `basis`; `None` where the spectral factor cannot be
     /// formed or the quadratic programme fails.
     pub(crate) fn bound(&self) -> Option<Bound> {
-        let points = self.points(&DEPTHS, PER_DECADE);
         let mut planner = FftPlanner::new();
         let mu = self.constraint_multipliers(&self.points(&[0.15], 4.0), &mut planner)?;
-        // the multipliers chosen on the finer grid; the coarser's value at
-        // the same multipliers says how far the discretisation moves it
-        let (fine, lambda) = self.dual(&self.grid(FINE), &points, &mu, None, &mut planner)?;
+        // the multipliers chosen on the finer grid, where the active
+        // points are refined; the coarser's value at the same multipliers
+        // says how far the discretisation moves it
+        let grid = self.grid(FINE);
+        let mut points = self.points(&DEPTHS, PER_DECADE);
+        let (mut fine, mut lambda) = self.dual(&grid, &points, &mu, None, &mut planner)?;
+        let mut steps = (10f64.powf(1.0 / PER_DECADE), 10f64.powf(0.25));
+        for _ in 0..REFINEMENTS {
+            steps = (steps.0.sqrt(), steps.1.sqrt());
+            let (mut next, largest) = active(&points, &lambda);
+            next.extend(self.at(beside(&largest, steps)));
+            let Some((value, l)) = self.dual(&grid, &next, &mu, None, &mut planner) else {
+                break;
+            };
+            if !(value > fine) {
+                break;
+            }
+            (fine, lambda, points) = (value, l, next);
+        }
         let (coarse, _) = self.dual(
             &self.grid(COARSE),
             &points,
@@ -209,9 +232,7 @@ impl Lagrangian<'_> {
     /// The points: near the axis at `depths`, `per_decade`, and on the
     /// real axis.
     fn points(&self, depths: &[f64], per_decade: f64) -> Vec<Point> {
-        let plant = self.plant;
-        let w0 = plant.scale;
-        let (w1, w2) = plant.modes();
+        let (w1, w2) = self.plant.modes();
         let log_grid = |lo: f64, hi: f64, per_decade: f64| {
             let n = ((hi / lo).log10() * per_decade).ceil() as usize;
             (0..=n).map(move |k| lo * (hi / lo).powf(k as f64 / n as f64))
@@ -219,7 +240,14 @@ impl Lagrangian<'_> {
         let near = log_grid(w1 / 100.0, w2 * 100.0, per_decade)
             .flat_map(|w| depths.iter().map(move |e| C::new(e * w, w)));
         let real = log_grid(w1 / 1000.0, w2 * 100.0, 4.0).map(|w| C::new(w, 0.0));
-        near.chain(real)
+        self.at(near.chain(real))
+    }
+
+    /// The points at `s` where `Re G(s) > 0`.
+    fn at(&self, s: impl IntoIterator<Item = C>) -> Vec<Point> {
+        let plant = self.plant;
+        let w0 = plant.scale;
+        s.into_iter()
             .filter_map(|s| {
                 let (q0, n, g) = plant.at_point(s);
                 (g.re > 0.0 && g.re.is_finite()).then(|| Point {
@@ -358,6 +386,40 @@ impl Lagrangian<'_> {
 
 /// A point's multiplier `(t, a, b)`, `λ = a + j b`, `|λ| ≤ t`.
 type Multiplier = (f64, f64, f64);
+
+/// The points whose multipliers are above [`ACTIVE`] of the largest, and the
+/// [`REFINED`] of them with the largest.
+fn active(points: &[Point], lambda: &[Multiplier]) -> (Vec<Point>, Vec<Point>) {
+    let top = lambda.iter().map(|l| l.0).fold(0.0, f64::max);
+    let mut kept: Vec<(Point, f64)> = points
+        .iter()
+        .zip(lambda)
+        .filter(|(_, l)| l.0 > ACTIVE * top)
+        .map(|(p, l)| (*p, l.0))
+        .collect();
+    kept.sort_by(|a, b| b.1.total_cmp(&a.1));
+    let all: Vec<Point> = kept.iter().map(|k| k.0).collect();
+    let largest = all.iter().take(REFINED).copied().collect();
+    (all, largest)
+}
+
+/// Points beside `points`: near the axis (`s = (ε + j)ω`) a `steps.0`
+/// in frequency either side, and those three at half the depth `ε`; on
+/// the real axis a `steps.1` either side.
+fn beside(points: &[Point], steps: (f64, f64)) -> Vec<C> {
+    let mut s = Vec::new();
+    for p in points {
+        if p.s.im > 0.0 {
+            let (w, e, h) = (p.s.im, p.s.re / p.s.im, steps.0);
+            s.extend([w * h, w / h].map(|w| C::new(e * w, w)));
+            s.extend([w, w * h, w / h].map(|w| C::new(0.5 * e * w, w)));
+        } else {
+            let h = steps.1;
+            s.extend([p.s.re * h, p.s.re / h].map(|w| C::new(w, 0.0)));
+        }
+    }
+    s
+}
 
 /// The multipliers minimising `Σ t_i + Σ (a_i f_i + b_i e_i) + ¼ (μᴴ G μ +
 /// Re λᵀ W λ)` over `|λ_i| ≤ t_i`, `λ = a + j b`, `μ = λ̄`: each point and
