@@ -56,10 +56,13 @@ impl AdmittanceSpec {
                     Ok(Poly::new(c.iter().rev().copied()))
                 };
                 let (num, den) = (descending(n, "num")?, descending(d, "den")?);
-                Some(
-                    PoleResidue::from_polynomials(&num, &den)
-                        .map_err(|e| Invalid::new(path.clone(), format!("num/den {e}")))?,
-                )
+                Some(PoleResidue::from_polynomials(&num, &den).map_err(|e| {
+                    let key = match e {
+                        NotPositiveReal::Improper { .. } => "num",
+                        _ => "den",
+                    };
+                    Invalid::new(field(key), e.to_string())
+                })?)
             }
             (Some(_), None) => {
                 return Err(Invalid::new(field("den"), "is required with num".into()));
@@ -123,21 +126,27 @@ impl AdmittanceSpec {
                 ),
             ));
         }
-        y.check().map_err(|e| {
-            let location = match e {
-                NotPositiveReal::Unpaired(i)
-                | NotPositiveReal::Repeated(i)
-                | NotPositiveReal::AtZero(i)
-                | NotPositiveReal::Unstable(i, _)
-                | NotPositiveReal::AxisResidue(i, _)
-                    if self.poles.is_some() =>
-                {
-                    format!("{}[{i}]", field("poles"))
-                }
-                NotPositiveReal::Lengths { .. } => field("residues"),
-                _ => path.clone(),
-            };
-            Invalid::new(location, e.to_string())
+        y.check().map_err(|e| match e {
+            NotPositiveReal::Unpaired(i)
+            | NotPositiveReal::Repeated(i)
+            | NotPositiveReal::AtZero(i)
+            | NotPositiveReal::Unstable(i, _)
+            | NotPositiveReal::AxisResidue(i, _)
+                if self.poles.is_some() =>
+            {
+                Invalid::new(format!("{}[{i}]", field("poles")), e.to_string())
+            }
+            // the poles are the roots of den (a common factor of num and
+            // den shows here as a repeated or unstable root)
+            NotPositiveReal::Repeated(_)
+            | NotPositiveReal::AtZero(_)
+            | NotPositiveReal::Unstable(..)
+            | NotPositiveReal::AxisResidue(..) => Invalid::new(
+                field("den"),
+                format!("{e} (the poles are den's roots; cancel any factor num and den share)"),
+            ),
+            NotPositiveReal::Lengths { .. } => Invalid::new(field("residues"), e.to_string()),
+            _ => Invalid::new(path.clone(), e.to_string()),
         })?;
         let polynomial = y
             .beside_spring(spring)
@@ -294,12 +303,22 @@ mod tests {
             ),
             (
                 r#""spring": 1, "admittance": {"num": [1, 0, 0], "den": [1]}"#,
-                format!("{at}.admittance"),
+                format!("{at}.admittance.num"),
                 "degree 2",
             ),
             (
+                r#""spring": 1, "admittance": {"num": [1], "den": [1, -1]}"#,
+                format!("{at}.admittance.den"),
+                "unstable",
+            ),
+            (
+                r#""spring": 1, "admittance": {"num": [1, 1], "den": [1, 2, 1]}"#,
+                format!("{at}.admittance.den"),
+                "share",
+            ),
+            (
                 r#""spring": 1, "admittance": {"num": [1], "den": [0]}"#,
-                format!("{at}.admittance"),
+                format!("{at}.admittance.den"),
                 "zero denominator",
             ),
         ] {
