@@ -120,6 +120,15 @@ pub(crate) fn num(v: f64) -> String {
     }
 }
 
+/// A text table's name column: as wide as the longest of `names`, and at
+/// least `least`, so that every row's numbers line up.
+pub(crate) fn name_width<'a>(names: impl IntoIterator<Item = &'a str>, least: usize) -> usize {
+    names
+        .into_iter()
+        .map(|n| n.chars().count())
+        .fold(least, usize::max)
+}
+
 /// `v` with `decimals` decimals in a table column, in exponent form beyond
 /// 1e9 (bounded width) and below the last decimal shown.
 pub(crate) fn fixed(v: f64, decimals: usize) -> String {

@@ -183,11 +183,7 @@ impl NormsDoc {
             ))
         );
         // the name column as wide as the longest name
-        let width = self
-            .designs
-            .iter()
-            .map(|d| d.design.name.chars().count())
-            .fold(20, usize::max);
+        let width = crate::name_width(self.designs.iter().map(|d| d.design.name.as_str()), 20);
         s += &format!(
             "{:<width$} {:>14} {:>16} {:>14} {:>12} {:>18}\n",
             "design",

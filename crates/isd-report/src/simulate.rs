@@ -409,27 +409,33 @@ impl crate::stream::Streamed for Simulate {
             crate::num(self.profile.length()),
             crate::num(self.profile.duration())
         )?;
+        let width = crate::name_width(self.designs.iter().map(|d| d.name.as_str()), 24);
+        let labels: Vec<String> = self
+            .signals
+            .iter()
+            .map(|n| format!("{} {}", n.name(), n.unit()))
+            .collect();
+        let output = crate::name_width(labels.iter().map(String::as_str), 24);
         writeln!(
             w,
-            "{:<24} {:<24} {:>14} {:>14} {:>10}",
+            "{:<width$} {:<output$} {:>14} {:>14} {:>10}",
             "design", "output", "r.m.s.", "peak", "at s"
         )?;
         for (d, summary) in self.designs.iter().zip(&summaries) {
             let Some(summary) = summary else {
-                writeln!(w, "{:<24} (not simulated)", d.name)?;
+                writeln!(w, "{:<width$} (not simulated)", d.name)?;
                 continue;
             };
-            for (n, o) in self.signals.iter().zip(summary) {
-                let signal = format!("{} {}", n.name(), n.unit());
+            for (signal, o) in labels.iter().zip(summary) {
                 match o {
                     Some(o) => writeln!(
                         w,
-                        "{:<24} {:<24} {:>14.5e} {:>14.5e} {:>10.4}",
+                        "{:<width$} {:<output$} {:>14.5e} {:>14.5e} {:>10.4}",
                         d.name, signal, o.rms, o.peak, o.peak_time
                     )?,
                     None => writeln!(
                         w,
-                        "{:<24} {:<24} (beyond the floating-point range)",
+                        "{:<width$} {:<output$} (beyond the floating-point range)",
                         d.name, signal
                     )?,
                 }

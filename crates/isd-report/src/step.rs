@@ -127,14 +127,15 @@ impl StepDoc {
             crate::num(self.duration),
             crate::num(self.height)
         );
+        let width = crate::name_width(self.designs.iter().map(|d| d.design.name.as_str()), 20);
         s += &format!(
-            "{:<20} {:>12} {:>14} {:>12} {:>14}\n",
+            "{:<width$} {:>12} {:>14} {:>12} {:>14}\n",
             "design", "|zs| mm", "|zs''| m/s²", "|zu| mm", "|zu''| m/s²"
         );
         let f = |v: Option<f64>, scale: f64| v.map_or("-".into(), |v| crate::fixed(v * scale, 4));
         for d in &self.designs {
             s += &format!(
-                "{:<20} {:>12} {:>14} {:>12} {:>14}\n",
+                "{:<width$} {:>12} {:>14} {:>12} {:>14}\n",
                 d.design.name,
                 f(d.peak_sprung_displacement, 1e3),
                 f(d.peak_sprung_acceleration, 1.0),

@@ -181,3 +181,37 @@ fn step_samples_add_the_tyre_force_on_a_damped_tyre() {
     .unwrap();
     assert!(sw.lines().next().unwrap().ends_with(",tyre_load"), "{sw}");
 }
+
+/// The text tables of `norms`, `step` and `simulate` widen their name
+/// column to the longest name (and `simulate` its output column to the
+/// longest output), so that every row's numbers line up under the header:
+/// with right-aligned numbers of fixed width, every row is as long as it.
+#[test]
+fn text_tables_line_up_under_long_names() {
+    let text = r#"{"name": "long", "vehicle": {"sprung_mass": 250.0, "unsprung_mass": 35.0, "tyre_stiffness": 150000.0},
+      "designs": [{"name": "passive", "spring": 50000.0, "damper": 3000.0},
+        {"name": "a design with a very long name indeed, 48 chars", "spring": 50000.0, "damper": 2000.0}],
+      "road": {"roughness": 5e-7, "speed": 25.0}}"#;
+    let file = std::env::temp_dir().join(format!("isd-cli-long-names-{}.json", std::process::id()));
+    std::fs::write(&file, text).unwrap();
+    let path = file.display().to_string();
+    for command in [
+        "norms",
+        "step",
+        "simulate --road bump:height=0.05,length=0.5 --length 20",
+    ] {
+        let mut args: Vec<&str> = command.split(' ').collect();
+        args.insert(1, &path);
+        let out = isd(&args);
+        assert!(out.status.success(), "{command}");
+        let stdout = String::from_utf8(out.stdout).unwrap();
+        let rows: Vec<usize> = stdout
+            .lines()
+            .skip_while(|l| !l.starts_with("design "))
+            .take_while(|l| !l.is_empty())
+            .map(|l| l.chars().count())
+            .collect();
+        assert!(rows.len() >= 3, "{command}: {stdout}");
+        assert!(rows.iter().all(|&n| n == rows[0]), "{command}: {stdout}");
+    }
+}
