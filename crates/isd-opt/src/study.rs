@@ -629,7 +629,8 @@ impl Study {
     /// (the study's own objective is ignored): each point minimises the
     /// first measure subject to the second at most a level, the levels
     /// evenly spaced between the second's certified minimum and its value at
-    /// the first's optimum (the ε-constraint method, every point certified).
+    /// the first's optimum (the ε-constraint method, every point certified);
+    /// the two ends are the single-objective optima.
     /// With a payload every point is robust: its first measure's worst case
     /// over the masses minimised, its second's held below the level
     /// throughout them, and both reported as certified worst cases.
@@ -706,12 +707,13 @@ impl Study {
             .into_par_iter()
             .filter_map(|i| {
                 let level = lo + (hi - lo) * i as f64 / (points - 1) as f64;
-                // The last level is the first measure's own optimum; the
-                // first is held just above the second's certified minimum.
-                let (opt, pitch) = if i == points - 1 {
-                    best_first.clone()
-                } else {
-                    let limit = if i == 0 { lo * (1.0 + 1e-6) } else { level };
+                // The ends are the two single-objective optima, so neither is
+                // lost to a level held at a minimum that only a bound or a
+                // tolerance reaches: the last is the first measure's own
+                // optimum, the first the second's, certified for the first
+                // measure by the bound of the level held just above that
+                // minimum (which the second's optimum meets).
+                let held = |limit: f64| {
                     solve(
                         first,
                         Some(Constraint {
@@ -719,7 +721,26 @@ impl Study {
                             limit,
                         }),
                     )
-                    .ok()?
+                };
+                let (opt, pitch) = if i == points - 1 {
+                    best_first.clone()
+                } else if i == 0 {
+                    let (mut end, pitch) = best_second.clone();
+                    let value = rms(&end, first);
+                    let bound = held(lo * (1.0 + 1e-6)).ok().map(|(o, _)| o);
+                    let certified = bound.as_ref().filter(|o| o.certified);
+                    end.lower_bound = certified
+                        .and_then(|o| o.lower_bound)
+                        .or(best_first.0.lower_bound.filter(|_| best_first.0.certified))
+                        .map(|b| b.min(value));
+                    end.gap = end.lower_bound.map(|b| (value - b) / value);
+                    end.certified = end.lower_bound.is_some();
+                    end.converged = certified.is_some_and(|o| o.converged);
+                    end.weakest = bound.map(|o| o.weakest).unwrap_or_default();
+                    end.value = value;
+                    (end, pitch)
+                } else {
+                    held(level).ok()?
                 };
                 let (pitch, flywheel_mass) = self.screw_of(&opt, pitch);
                 Some(ParetoPoint {

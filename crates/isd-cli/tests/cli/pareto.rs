@@ -173,3 +173,62 @@ fn a_pareto_front_robust_to_payload() {
         String::from_utf8_lossy(&bad.stderr)
     );
 }
+
+/// A front's two ends are the single-objective optima, certified: here the
+/// least tyre load has the inertance on its lower bound, where the level held
+/// just above that minimum used to find no feasible design and the end was
+/// dropped; over a pitch catalogue the first point is the catalogue's least
+/// tyre load.
+#[test]
+fn a_front_keeps_both_certified_ends() {
+    let seed = spec("paper-2022.json");
+    let run = |args: &[&'static str]| {
+        let mut a = vec![seed.as_str(), "--json"];
+        a.extend_from_slice(args);
+        a
+    };
+    for bounds in [
+        &[
+            "--design",
+            "isd",
+            "--inertance",
+            "20:500",
+            "--damper",
+            "100:10000",
+        ][..],
+        &[
+            "--design",
+            "ball-screw",
+            "--pitch-catalogue",
+            "0.005,0.01,0.02,0.04",
+            "--mass",
+            "0.2:3",
+        ][..],
+    ] {
+        let front = json(
+            &[
+                &["pareto"][..],
+                &run(bounds),
+                &["--objectives", "comfort_iso2631,tyre_load", "--points", "3"],
+            ]
+            .concat(),
+        );
+        let points = front["points"].as_array().unwrap();
+        for (objective, end) in [
+            ("tyre_load", &points[0]),
+            ("comfort_iso2631", points.last().unwrap()),
+        ] {
+            let alone =
+                json(&[&["optimise"][..], &run(bounds), &["--objective", objective]].concat());
+            let (want, got) = (
+                alone["value"].as_f64().unwrap(),
+                end[objective].as_f64().unwrap(),
+            );
+            assert!(
+                (got - want).abs() <= 1e-9 * want,
+                "{objective}: {got} vs {want}\n{front}"
+            );
+            assert_eq!(end["certified"], true, "{end}");
+        }
+    }
+}
