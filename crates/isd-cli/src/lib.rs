@@ -796,6 +796,7 @@ fn json<T: serde::Serialize>(doc: &T) -> String {
 
 /// Runs a parsed command line, writing what it prints to `out` (stdout).
 pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
+    output::started();
     let text = match cli.command {
         Command::Norms(n) => {
             let band = match n.band {

@@ -3,19 +3,38 @@
 //! temporary beside it (created exclusively) and renamed over the target only
 //! when complete; a device or FIFO named as output is written into, never
 //! replaced; an output that is one of the inputs is refused, whatever its
-//! spelling (`./spec.json`, a symbolic or a hard link).
+//! spelling (`./spec.json`, a symbolic or a hard link). A temporary holds a
+//! lock while its writer lives, so one left by a killed run is told from a
+//! running one's and removed; a report folder is locked while its files are
+//! renamed in, so concurrent reports never mix.
 
 use crate::Failure;
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, LazyLock, Once};
+use std::time::SystemTime;
 
 /// The last of SIGINT, SIGTERM or SIGHUP caught while a file is written (0: none).
 static SIGNAL: LazyLock<Arc<AtomicUsize>> = LazyLock::new(|| Arc::new(AtomicUsize::new(0)));
 
 /// `true` outside a write: a signal then has its default effect.
 static RELEASED: LazyLock<Arc<AtomicBool>> = LazyLock::new(|| Arc::new(AtomicBool::new(true)));
+
+/// `true` once a caught signal has been turned into a [`Failure`], which
+/// exits 128 + its number; a signal caught but not reported is raised again
+/// when the write ends, so none is swallowed.
+static REPORTED: AtomicBool = AtomicBool::new(false);
+
+/// When this process started writing anything: temporaries modified before
+/// it and unlocked were left by a run that was killed.
+static STARTED: LazyLock<SystemTime> = LazyLock::new(SystemTime::now);
+
+/// Notes the process's start, for telling stale temporaries from those a
+/// concurrent run is writing (call first thing).
+pub fn started() {
+    LazyLock::force(&STARTED);
+}
 
 /// While a file is written: SIGINT, SIGTERM and SIGHUP stop the write at
 /// its next write or check of [`interrupted`], instead of killing the
@@ -42,7 +61,26 @@ fn catch_signals() -> Catching {
 impl Drop for Catching {
     fn drop(&mut self) {
         RELEASED.store(true, Ordering::SeqCst);
+        // Caught after the write's last check (during the final sync or
+        // rename): the default effect now, as if it had come a moment later.
+        if let Some(signal) = interrupted().filter(|_| !REPORTED.load(Ordering::SeqCst)) {
+            // SAFETY: raising a signal of ours; its handler is the default's
+            // emulation now that RELEASED is set.
+            unsafe {
+                libc::raise(signal);
+            }
+        }
     }
+}
+
+/// The failure for a caught signal, `what` saying what was left unwritten.
+fn signalled(what: impl FnOnce() -> String) -> Option<Failure> {
+    let signal = interrupted()?;
+    REPORTED.store(true, Ordering::SeqCst);
+    Some(Failure {
+        status: 128 + signal as u8,
+        message: format!("interrupted by {}: {}", signal_name(signal), what()),
+    })
 }
 
 /// A writer that fails with [`interruption`] once a signal has been caught.
@@ -203,6 +241,12 @@ impl OutputFile {
     pub fn new(path: &Path, inputs: &[&Path], flag: &str) -> Result<Self, Failure> {
         let usage = |message: String| Failure { status: 2, message };
         refuse_input(path, inputs, flag)?;
+        if path.as_os_str().as_encoded_bytes().ends_with(b"/") && !path.is_dir() {
+            return Err(usage(format!(
+                "{flag}: {} ends in / but is no folder: name a file",
+                path.display()
+            )));
+        }
         let sink = match std::fs::metadata(path) {
             Ok(m) if m.is_dir() => {
                 return Err(usage(format!("{flag}: {} is a folder", path.display())));
@@ -255,12 +299,13 @@ impl OutputFile {
     /// Writes the file with `fill`: complete and renamed into place, or not
     /// at all (the temporary removed). A signal while it is written stops
     /// it (every write fails from then on, and nothing is renamed) and the
-    /// command exits 128 + its number.
+    /// command exits 128 + its number. A device or FIFO has no temporary to
+    /// remove: signals keep their default effect there, so a FIFO that no
+    /// reader opens, or one that stops reading, never holds the command.
     pub fn write<T>(
         &self,
         fill: impl FnOnce(&mut dyn Write) -> io::Result<T>,
     ) -> Result<T, Failure> {
-        let _catching = catch_signals();
         let fail = |e: io::Error| self.failure(e);
         match &self.sink {
             Sink::Special => {
@@ -274,6 +319,7 @@ impl OutputFile {
                 Ok(out)
             }
             Sink::Replace { target, dir } => {
+                let _catching = catch_signals();
                 let temp = Temporary::new(target, dir).map_err(fail)?;
                 let mut w = io::BufWriter::with_capacity(
                     1 << 16,
@@ -282,27 +328,19 @@ impl OutputFile {
                 let out = fill(&mut w).map_err(fail)?;
                 w.flush().map_err(fail)?;
                 drop(w);
+                temp.sync().map_err(fail)?;
                 if interrupted().is_some() {
                     return Err(fail(interruption()));
                 }
-                temp.persist().map_err(fail)?;
+                temp.rename().map_err(fail)?;
                 Ok(out)
             }
         }
     }
 
     fn failure(&self, e: io::Error) -> Failure {
-        match interrupted() {
-            Some(signal) => Failure {
-                status: 128 + signal as u8,
-                message: format!(
-                    "interrupted by {}: {} was not written",
-                    signal_name(signal),
-                    self.path.display()
-                ),
-            },
-            None => io_failure(&self.path, e),
-        }
+        signalled(|| format!("{} was not written", self.path.display()))
+            .unwrap_or_else(|| io_failure(&self.path, e))
     }
 }
 
@@ -312,28 +350,81 @@ struct Temporary {
     target: PathBuf,
 }
 
+/// The random part of a temporary's name (tempfile's default length).
+const RANDOM: usize = 6;
+
 impl Temporary {
-    /// An empty temporary `.NAME.XXXXXX.partial` in `dir`, created exclusively.
+    /// An empty temporary `.NAME.XXXXXX.partial` in `dir`, created exclusively
+    /// and locked while it lives; first removes those of the same target
+    /// that an earlier run left (see [`Temporary::stale`]).
     fn new(target: &Path, dir: &Path) -> io::Result<Self> {
         let name = target
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_default();
         // Keep the prefix short: the temporary's name must fit where the target's does.
-        let prefix: String = format!(".{}", name.chars().take(32).collect::<String>());
+        let prefix = format!(".{}.", name.chars().take(32).collect::<String>());
+        Self::stale(dir, &prefix);
         let file = tempfile::Builder::new()
-            .prefix(&format!("{prefix}."))
+            .prefix(&prefix)
             .suffix(".partial")
+            .rand_bytes(RANDOM)
             .tempfile_in(dir)?;
+        // A lock no other process holds (the file is new); failing, the
+        // temporary is only at risk from a cleaner started after it was
+        // modified last, which skips it.
+        let _ = rustix::fs::flock(
+            file.as_file(),
+            rustix::fs::FlockOperation::NonBlockingLockExclusive,
+        );
         Ok(Self {
             file,
             target: target.to_path_buf(),
         })
     }
 
-    /// Flushes to disk, gives the usual permissions (the replaced file's, or
-    /// rw-r--r--) and renames over the target.
-    fn persist(self) -> io::Result<()> {
+    /// Removes this process's owner's temporaries `PREFIX` + 6 characters +
+    /// `.partial` in `dir` that no live writer holds: regular files, not
+    /// modified since this process started, whose lock is free (a killed
+    /// run's, whose lock died with it). Each removal is said on stderr.
+    fn stale(dir: &Path, prefix: &str) {
+        use std::os::unix::fs::MetadataExt;
+        let Ok(entries) = std::fs::read_dir(dir) else {
+            return;
+        };
+        let owner = rustix::process::geteuid().as_raw();
+        for entry in entries.flatten() {
+            let name = entry.file_name();
+            let Some(middle) = name
+                .to_str()
+                .and_then(|n| n.strip_prefix(prefix))
+                .and_then(|n| n.strip_suffix(".partial"))
+            else {
+                continue;
+            };
+            let path = entry.path();
+            let stale = middle.len() == RANDOM
+                && std::fs::symlink_metadata(&path).is_ok_and(|m| {
+                    m.is_file() && m.uid() == owner && m.modified().is_ok_and(|t| t < *STARTED)
+                });
+            let free = || {
+                std::fs::File::open(&path).is_ok_and(|f| {
+                    rustix::fs::flock(&f, rustix::fs::FlockOperation::NonBlockingLockExclusive)
+                        .is_ok()
+                })
+            };
+            if stale && free() && std::fs::remove_file(&path).is_ok() {
+                crate::warn(&format!(
+                    "removed {}, a temporary an earlier run left when it was killed",
+                    path.display()
+                ));
+            }
+        }
+    }
+
+    /// Flushes to disk and gives the usual permissions (the replaced file's,
+    /// or rw-r--r--).
+    fn sync(&self) -> io::Result<()> {
         let file = self.file.as_file();
         file.sync_all()?;
         let permissions = match std::fs::metadata(&self.target) {
@@ -343,9 +434,48 @@ impl Temporary {
                 std::fs::Permissions::from_mode(0o644)
             }
         };
-        file.set_permissions(permissions)?;
+        file.set_permissions(permissions)
+    }
+
+    /// Renames over the target (after [`Temporary::sync`]).
+    fn rename(self) -> io::Result<()> {
         self.file.persist(&self.target).map_err(|e| e.error)?;
         Ok(())
+    }
+}
+
+/// An exclusive lock on a report folder, held while its files are written
+/// and renamed in: a concurrent report into the same folder waits, so the
+/// folder ends as one run's whole output. Waiting, signals still stop it.
+struct FolderLock {
+    _folder: std::fs::File,
+}
+
+impl FolderLock {
+    fn take(dir: &Path, flag: &str) -> Result<Self, Failure> {
+        let folder = std::fs::File::open(dir).map_err(|e| io_failure(dir, e))?;
+        let mut said = false;
+        loop {
+            match rustix::fs::flock(
+                &folder,
+                rustix::fs::FlockOperation::NonBlockingLockExclusive,
+            ) {
+                Ok(()) => return Ok(Self { _folder: folder }),
+                Err(rustix::io::Errno::WOULDBLOCK) => {}
+                Err(e) => return Err(io_failure(dir, e.into())),
+            }
+            if let Some(f) = signalled(|| format!("nothing was written to {}", dir.display())) {
+                return Err(f);
+            }
+            if !said {
+                crate::warn(&format!(
+                    "{flag}: another run is writing to {}; waiting for it to finish",
+                    dir.display()
+                ));
+                said = true;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        }
     }
 }
 
@@ -359,33 +489,50 @@ pub fn write_files(
     inputs: &[&Path],
     flag: &str,
 ) -> Result<(), Failure> {
+    let usage = |message: String| Failure { status: 2, message };
     let _catching = catch_signals();
+    match (std::fs::metadata(dir), std::fs::symlink_metadata(dir)) {
+        (Ok(m), _) if !m.is_dir() => {
+            return Err(usage(format!(
+                "{flag}: {} is a file, not a folder: a report is a folder of files; name a folder (it is created if missing)",
+                dir.display()
+            )));
+        }
+        (Err(e), Ok(_)) if e.kind() == io::ErrorKind::NotFound => {
+            return Err(usage(format!(
+                "{flag}: {} is a symbolic link to a missing folder",
+                dir.display()
+            )));
+        }
+        _ => {}
+    }
     std::fs::create_dir_all(dir).map_err(|e| io_failure(dir, e))?;
     let real = std::fs::canonicalize(dir).map_err(|e| io_failure(dir, e))?;
+    let _lock = FolderLock::take(&real, flag)?;
     let mut temps = Vec::with_capacity(files.len());
     for (name, _) in files {
         let target = dir.join(name);
         refuse_input(&target, inputs, flag)?;
         if let Ok(m) = std::fs::symlink_metadata(&target) {
-            if m.is_dir() {
-                return Err(Failure {
-                    status: 2,
-                    message: format!("{flag}: {} is a folder", target.display()),
-                });
-            }
+            let kind = if m.is_dir() {
+                "a folder"
+            } else if m.is_symlink() {
+                "a symbolic link"
+            } else if !m.is_file() {
+                "a FIFO, device or socket"
+            } else {
+                continue;
+            };
+            return Err(usage(format!(
+                "{flag}: {} is {kind}: a report's files are written whole and renamed into place, \
+                 which would replace it; move it away or choose another folder",
+                target.display()
+            )));
         }
     }
-    // A signal before the last temporary is complete: nothing is renamed.
-    let stopped = || {
-        interrupted().map(|signal| Failure {
-            status: 128 + signal as u8,
-            message: format!(
-                "interrupted by {}: nothing was written to {}",
-                signal_name(signal),
-                dir.display()
-            ),
-        })
-    };
+    // A signal before the last temporary is complete and synced: nothing
+    // is renamed.
+    let stopped = || signalled(|| format!("nothing was written to {}", dir.display()));
     for (name, text) in files {
         if let Some(f) = stopped() {
             return Err(f);
@@ -397,6 +544,7 @@ pub fn write_files(
         w.write_all(text.as_bytes()).map_err(fail)?;
         w.flush().map_err(fail)?;
         drop(w);
+        temp.sync().map_err(fail)?;
         temps.push(temp);
     }
     if let Some(f) = stopped() {
@@ -404,7 +552,7 @@ pub fn write_files(
     }
     for temp in temps {
         let shown = dir.join(temp.target.file_name().unwrap_or_default());
-        temp.persist().map_err(|e| io_failure(&shown, e))?;
+        temp.rename().map_err(|e| io_failure(&shown, e))?;
     }
     Ok(())
 }

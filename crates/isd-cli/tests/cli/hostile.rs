@@ -318,14 +318,28 @@ fn a_report_never_writes_through_a_planted_link_and_names_each_figure_once() {
         .collect();
     let text = min_with(&designs.join(","), "");
     let spec_path = write(dir.path(), "names.json", &text);
+    // the planted link is refused (exit 2), neither written through nor replaced
     let run = isd(&["report", &spec_path, "--out", out.to_str().unwrap()]);
-    assert!(run.status.success(), "{}", stderr(&run));
+    assert_eq!(run.status.code(), Some(2), "{}", stderr(&run));
+    assert!(
+        stderr(&run).contains("report.md is a symbolic link"),
+        "{}",
+        stderr(&run)
+    );
     assert_eq!(std::fs::read_to_string(&victim).unwrap(), "precious\n");
     assert!(
         std::fs::symlink_metadata(out.join("report.md"))
             .unwrap()
-            .is_file()
+            .is_symlink()
     );
+    assert_eq!(
+        std::fs::read_dir(&out).unwrap().count(),
+        1,
+        "nothing else written"
+    );
+    std::fs::remove_file(out.join("report.md")).unwrap();
+    let run = isd(&["report", &spec_path, "--out", out.to_str().unwrap()]);
+    assert!(run.status.success(), "{}", stderr(&run));
     let written = String::from_utf8_lossy(&run.stdout);
     let files: Vec<String> = std::fs::read_dir(&out)
         .unwrap()
@@ -877,4 +891,231 @@ fn a_full_disk_leaves_the_previous_files_as_they_were() {
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+}
+
+/// A FIFO output with no reader, or a reader that stops reading, never holds
+/// the command: SIGTERM, SIGINT and SIGHUP end it at once (they used to be
+/// caught and ignored while open() waited), and the FIFO stays a FIFO.
+#[test]
+#[cfg(unix)]
+fn a_fifo_nobody_reads_never_holds_a_command() {
+    use std::os::unix::fs::FileTypeExt;
+    let dir = tempfile::tempdir().unwrap();
+    let fifo = dir.path().join("out.csv");
+    assert!(
+        Command::new("mkfifo")
+            .arg(&fifo)
+            .status()
+            .unwrap()
+            .success()
+    );
+    let seed = spec("paper-2022.json");
+    let path = fifo.display().to_string();
+    let commands: [Vec<&str>; 2] = [
+        sweep_args(&seed, "0.01:0.04:5", &path),
+        vec![
+            "optimise",
+            &seed,
+            "--design",
+            "isd",
+            "--objective",
+            "tyre_load",
+            "--inertance",
+            "1:100",
+            "--save-spec",
+            &path,
+        ],
+    ];
+    for (args, (signal, status)) in commands
+        .iter()
+        .flat_map(|a| [("-TERM", 143), ("-INT", 130), ("-HUP", 129)].map(|s| (a, s)))
+    {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_isd"))
+            .args(args)
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .unwrap();
+        // long enough to be blocked in open(), whatever the machine
+        std::thread::sleep(std::time::Duration::from_millis(700));
+        let sent = Command::new("kill")
+            .args([signal, &child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(sent.success());
+        let start = std::time::Instant::now();
+        let ended = loop {
+            if let Some(s) = child.try_wait().unwrap() {
+                break Some(s);
+            }
+            if start.elapsed() > std::time::Duration::from_secs(10) {
+                child.kill().unwrap();
+                break None;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        };
+        use std::os::unix::process::ExitStatusExt;
+        let ended = ended.unwrap_or_else(|| panic!("{args:?} ignored {signal}"));
+        // killed by the signal's default action, as the shell reports 128 + it
+        assert_eq!(
+            ended.signal().map(|s| 128 + s),
+            Some(status),
+            "{args:?}: {ended:?}"
+        );
+        assert!(std::fs::metadata(&fifo).unwrap().file_type().is_fifo());
+    }
+}
+
+/// Outputs named in ways that cannot be what the user meant are refused with
+/// exit 2 and what to do, never a file created or "File exists": a file path
+/// ending in `/`, a report folder that is a file or a dangling link, a FIFO
+/// inside a report folder (which would be replaced by a regular file).
+#[test]
+#[cfg(unix)]
+fn outputs_that_cannot_be_meant_are_refused_with_exit_2() {
+    let dir = tempfile::tempdir().unwrap();
+    let seed = spec("paper-2022.json");
+    let at = |name: &str| dir.path().join(name).display().to_string();
+    let slash = format!("{}/", at("newdir"));
+    let run = isd(&sweep_args(&seed, "0.01:0.04:5", &slash));
+    assert_eq!(run.status.code(), Some(2), "{}", stderr(&run));
+    assert!(
+        stderr(&run).contains("ends in / but is no folder"),
+        "{}",
+        stderr(&run)
+    );
+    assert!(!dir.path().join("newdir").exists());
+    let file = write(dir.path(), "afile", "mine\n");
+    std::os::unix::fs::symlink(at("nowhere"), at("dangling")).unwrap();
+    std::fs::create_dir(at("folder")).unwrap();
+    assert!(
+        Command::new("mkfifo")
+            .arg(at("folder/report.md"))
+            .status()
+            .unwrap()
+            .success()
+    );
+    for (out, says) in [
+        (file.clone(), "is a file, not a folder"),
+        (at("dangling"), "symbolic link to a missing folder"),
+        (at("folder"), "report.md is a FIFO"),
+    ] {
+        let run = isd(&["report", &seed, "--out", &out]);
+        assert_eq!(run.status.code(), Some(2), "{out}: {}", stderr(&run));
+        assert!(stderr(&run).contains(says), "{out}: {}", stderr(&run));
+    }
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), "mine\n");
+    assert!(
+        std::fs::symlink_metadata(at("dangling"))
+            .unwrap()
+            .is_symlink()
+    );
+    assert_eq!(std::fs::read_dir(at("folder")).unwrap().count(), 1);
+}
+
+/// A temporary left by a killed run (unlocked, older than the command) is
+/// removed when the same target is written next, and said; one a live
+/// writer holds, or a user's file that only looks like one, is left alone.
+#[test]
+#[cfg(unix)]
+fn stale_temporaries_of_a_killed_run_are_removed_and_said() {
+    let dir = tempfile::tempdir().unwrap();
+    let seed = spec("paper-2022.json");
+    let stale = write(dir.path(), ".grid.csv.Ab3dEf.partial", "left\n");
+    let alike = write(dir.path(), ".grid.csv.longer-name.partial", "mine\n");
+    let held = write(dir.path(), ".grid.csv.Zz9yXw.partial", "live\n");
+    let lock = std::fs::File::open(&held).unwrap();
+    hold_lock(&lock);
+    std::thread::sleep(std::time::Duration::from_millis(20));
+    let run = isd(&sweep_args(
+        &seed,
+        "0.01:0.04:5",
+        &dir.path().join("grid.csv").display().to_string(),
+    ));
+    assert!(run.status.success(), "{}", stderr(&run));
+    assert!(!Path::new(&stale).exists());
+    assert!(
+        stderr(&run).contains(".grid.csv.Ab3dEf.partial, a temporary an earlier run left"),
+        "{}",
+        stderr(&run)
+    );
+    assert_eq!(std::fs::read_to_string(&alike).unwrap(), "mine\n");
+    assert_eq!(std::fs::read_to_string(&held).unwrap(), "live\n");
+    drop(lock);
+}
+
+/// An exclusive advisory lock on `file`, as a live writer holds on its temporary.
+#[cfg(unix)]
+fn hold_lock(file: &std::fs::File) {
+    use std::os::fd::AsRawFd;
+    // SAFETY: flock on a descriptor this test owns.
+    assert_eq!(
+        unsafe { libc::flock(file.as_raw_fd(), libc::LOCK_EX | libc::LOCK_NB) },
+        0
+    );
+}
+
+/// Reports of two specs written into one folder at the same time, twenty
+/// times (without the folder's lock, about one in three mixed): the folder
+/// ends as one run's whole output (report.md, report.json and every figure
+/// they name from the same spec), byte for byte as that spec's report alone.
+#[test]
+#[cfg(unix)]
+fn concurrent_reports_into_one_folder_never_mix() {
+    let dir = tempfile::tempdir().unwrap();
+    // two specs alike but for their damping: the same work, the same file
+    // names (76 of them), so the two runs' renames overlap
+    let specs = [3000, 3100].map(|c| {
+        let designs: Vec<String> = (1..=12)
+            .map(|i| {
+                format!(
+                    r#"{{"name":"d{i}","spring":50000,"damper":{c},"inerter":{{"inertance":{}}}}}"#,
+                    5 * i
+                )
+            })
+            .collect();
+        write(
+            dir.path(),
+            &format!("spec{c}.json"),
+            &min_with(&designs.join(","), ""),
+        )
+    });
+    let alone: Vec<_> = specs
+        .iter()
+        .enumerate()
+        .map(|(i, s)| {
+            let out = dir.path().join(format!("alone{i}"));
+            let run = isd(&["report", s, "--out", out.to_str().unwrap()]);
+            assert!(run.status.success(), "{}", stderr(&run));
+            out
+        })
+        .collect();
+    let shared = dir.path().join("shared");
+    for _ in 0..20 {
+        let runs: Vec<_> = specs
+            .iter()
+            .map(|s| {
+                Command::new(env!("CARGO_BIN_EXE_isd"))
+                    .args(["report", s, "--out", shared.to_str().unwrap()])
+                    .stdout(std::process::Stdio::null())
+                    .stderr(std::process::Stdio::null())
+                    .spawn()
+                    .unwrap()
+            })
+            .collect();
+        for mut r in runs {
+            assert!(r.wait().unwrap().success());
+        }
+        let md = std::fs::read(shared.join("report.md")).unwrap();
+        let whose = alone
+            .iter()
+            .find(|a| std::fs::read(a.join("report.md")).unwrap() == md)
+            .expect("report.md is one spec's");
+        for entry in std::fs::read_dir(whose).unwrap() {
+            let name = entry.unwrap().file_name();
+            let same = std::fs::read(shared.join(&name)).unwrap()
+                == std::fs::read(whose.join(&name)).unwrap();
+            assert!(same, "{name:?} is from the run report.md is from");
+        }
+    }
 }
