@@ -887,7 +887,8 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
         }
         Command::Optimise(a) => {
             let save = a.search.save_target()?;
-            let mut study = a.search.study(a.objective.0.clone())?;
+            let (text, model) = a.search.spec()?;
+            let mut study = a.search.study(&model, a.objective.0.clone())?;
             study.payload = a.payload.payload("optimise")?;
             let result = match study.run() {
                 Err(
@@ -919,8 +920,11 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
                 Some(target) => {
                     let name = format!("{}-optimum", a.search.design);
                     let screw = (result.pitch, result.flywheel_mass);
-                    a.search
-                        .save(target, vec![derived(name, &study, &result.optimum, screw)])?
+                    a.search.save(
+                        target,
+                        &text,
+                        vec![derived(name, &study, &result.optimum, screw)],
+                    )?
                 }
                 None => String::new(),
             };
@@ -945,7 +949,8 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
                 )));
             }
             let save = a.search.save_target()?;
-            let mut study = a.search.study(vec![(first, 1.0)])?;
+            let (text, model) = a.search.spec()?;
+            let mut study = a.search.study(&model, vec![(first, 1.0)])?;
             study.payload = a.payload.payload("pareto")?;
             let front = match study.pareto(first, second, a.points) {
                 Err(
@@ -976,7 +981,7 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
                             derived(name, &study, &p.optimum, (p.pitch, p.flywheel_mass))
                         })
                         .collect();
-                    a.search.save(target, designs)?
+                    a.search.save(target, &text, designs)?
                 }
                 None => String::new(),
             };
@@ -1212,16 +1217,26 @@ impl SearchArgs {
             .transpose()
     }
 
-    /// Writes `designs` (named from `--design`) into a copy of the spec at
-    /// `target`; returns the line that says so.
+    /// The spec's text and the model it gives, read once: what is optimised
+    /// and what `--save-spec` copies are the same, even if the file changes
+    /// meanwhile or is a pipe.
+    fn spec(&self) -> Result<(String, isd_spec::Model), Failure> {
+        let text = isd_spec::read(&self.spec).map_err(|e| usage(e.to_string()))?;
+        let model = isd_spec::parse(&self.spec.display().to_string(), &text)
+            .map_err(|e| usage(e.to_string()))?;
+        Ok((text, model))
+    }
+
+    /// Writes `designs` (named from `--design`) into a copy of the spec's
+    /// `text` at `target`; returns the line that says so.
     fn save(
         &self,
         target: &output::OutputFile,
+        text: &str,
         designs: Vec<isd_spec::Derived>,
     ) -> Result<String, Failure> {
         let file = self.spec.display().to_string();
-        let text = isd_spec::read(&self.spec).map_err(|e| usage(e.to_string()))?;
-        let (spec, names) = isd_spec::derive(&file, &text, &self.design, &designs)
+        let (spec, names) = isd_spec::derive(&file, text, &self.design, &designs)
             .map_err(|e| usage(format!("--save-spec: {e}")))?;
         target.write(|w| w.write_all(spec.as_bytes()))?;
         let quoted: Vec<String> = names.iter().map(|n| format!("{n:?}")).collect();
@@ -1281,10 +1296,13 @@ impl SearchArgs {
         }
     }
 
-    fn study(&self, objective: Vec<(isd_tf::Measure, f64)>) -> Result<isd_opt::Study, Failure> {
+    fn study(
+        &self,
+        model: &isd_spec::Model,
+        objective: Vec<(isd_tf::Measure, f64)>,
+    ) -> Result<isd_opt::Study, Failure> {
         use isd_opt::InerterBounds;
         use isd_tf::Element;
-        let model = isd_spec::load(&self.spec).map_err(|e| usage(e.to_string()))?;
         let (index, design) = find_design(&model, &self.spec, &self.design)?;
         if !(self.tolerance > 0.0 && self.tolerance < 1.0) {
             return Err(usage(format!(

@@ -795,3 +795,64 @@ fn optimise_robust_to_payload() {
     let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(doc["feasible"], false, "{doc}");
 }
+
+/// The spec is read once: read from a pipe (which cannot be read twice),
+/// `--save-spec` still writes the copy with the optimum, the vehicle the one
+/// that was optimised. (It used to read the spec again after optimising:
+/// "EOF while parsing" from a pipe, a newer vehicle beside the old optimum
+/// from a file edited meanwhile.)
+#[test]
+#[cfg(unix)]
+fn save_spec_copies_the_spec_that_was_optimised_even_from_a_pipe() {
+    use std::io::Write;
+    use std::process::{Command, Stdio};
+    let dir = tempfile::tempdir().unwrap();
+    let saved = dir.path().join("saved.json");
+    let text = std::fs::read_to_string(spec("paper-2022.json")).unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_isd"))
+        .args([
+            "optimise",
+            "/dev/stdin",
+            "--design",
+            "isd",
+            "--objective",
+            "tyre_load",
+            "--inertance",
+            "1:100",
+            "--json",
+            "--save-spec",
+            saved.to_str().unwrap(),
+        ])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(text.as_bytes())
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let copy: Value = serde_json::from_str(&std::fs::read_to_string(&saved).unwrap()).unwrap();
+    let original: Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(copy["vehicle"], original["vehicle"]);
+    let optimum = copy["designs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|d| d["name"] == "isd-optimum")
+        .expect("the optimum is saved");
+    let inertance = doc["design"]["inertance"].as_f64().unwrap();
+    assert!(
+        optimum.to_string().contains(&format!("{inertance}")),
+        "{optimum}"
+    );
+}
