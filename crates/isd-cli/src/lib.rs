@@ -7,6 +7,7 @@
 use clap::{Args, Parser, Subcommand};
 use isd_report::FrequencyGrid;
 mod output;
+mod terminal;
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -794,9 +795,41 @@ fn json<T: serde::Serialize>(doc: &T) -> String {
     serde_json::to_string_pretty(doc).expect("documents serialise") + "\n"
 }
 
-/// Runs a parsed command line, writing what it prints to `out` (stdout).
+/// Runs a parsed command line, writing what it prints to `out` (stdout):
+/// text for a terminal escaped (see [`terminal`]), JSON and CSV as they are.
 pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
     output::started();
+    if cli.command.prints_text() {
+        let mut printable = terminal::Printable::new(out);
+        let result = run_command(cli, &mut printable);
+        let finished = printable.finish().map_err(stdout_failure);
+        result.and(finished)
+    } else {
+        run_command(cli, out)
+    }
+}
+
+impl Command {
+    /// `true` when the command prints text for people rather than JSON or
+    /// CSV data (which keep every character as the spec spells it).
+    fn prints_text(&self) -> bool {
+        match self {
+            Command::Report(_) | Command::Sweep(_) | Command::Init(_) => true,
+            Command::Schema => false,
+            Command::Tf(c) | Command::Norms(NormsArgs { common: c, .. }) => !c.json,
+            Command::Step(a) => !(a.common.json || a.csv),
+            Command::Bode(a) => !(a.common.json || a.csv),
+            Command::Psd(a) => !(a.common.json || a.csv),
+            Command::Simulate(a) => !(a.common.json || a.csv),
+            Command::Optimise(a) => !a.search.json,
+            Command::Pareto(a) => !(a.search.json || a.csv),
+            Command::Layouts(a) => !(a.json || a.csv),
+            Command::Limit(a) => !(a.json || a.csv),
+        }
+    }
+}
+
+fn run_command(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
     let text = match cli.command {
         Command::Norms(n) => {
             let band = match n.band {
@@ -1634,5 +1667,6 @@ fn repeated<T: PartialEq>(list: &[T]) -> Option<&T> {
 /// A warning on stderr; a stderr that cannot be written (`2> /dev/full`)
 /// is no reason to fail the command whose result went to stdout.
 pub fn warn(message: &str) {
+    let message = isd_report::printable_lines(message);
     let _ = writeln!(std::io::stderr(), "isd: warning: {message}");
 }

@@ -39,7 +39,8 @@ fn main() -> ExitCode {
         // The reader closed the pipe: it has what it wanted.
         Ok(Err(f)) if f.status == 0 => ExitCode::SUCCESS,
         Ok(Err(f)) => {
-            let _ = writeln!(std::io::stderr(), "isd: {}", f.message);
+            let message = isd_report::printable_lines(&f.message);
+            let _ = writeln!(std::io::stderr(), "isd: {message}");
             ExitCode::from(f.status)
         }
     }

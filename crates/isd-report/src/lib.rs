@@ -120,13 +120,58 @@ pub(crate) fn num(v: f64) -> String {
     }
 }
 
-/// A text table's name column: as wide as the longest of `names`, and at
-/// least `least`, so that every row's numbers line up.
+/// A text table's name column: as wide as the longest of `names` as
+/// [`printable`] shows them, and at least `least`, so that every row's
+/// numbers line up.
 pub(crate) fn name_width<'a>(names: impl IntoIterator<Item = &'a str>, least: usize) -> usize {
     names
         .into_iter()
-        .map(|n| n.chars().count())
+        .map(|n| printable(n).chars().count())
         .fold(least, usize::max)
+}
+
+/// `s` safe to show on a terminal: every control character (new lines and
+/// tabs included, and ESC, which starts a terminal's commands) and every
+/// bidirectional formatting character (U+202E would reverse what follows)
+/// spelled as a Rust escape, `\u{1b}`. Text that has none is borrowed.
+pub fn printable(s: &str) -> std::borrow::Cow<'_, str> {
+    if !s.chars().any(unprintable) {
+        return s.into();
+    }
+    let mut out = String::with_capacity(s.len() + 8);
+    for c in s.chars() {
+        if unprintable(c) {
+            out.push_str(&escaped(c));
+        } else {
+            out.push(c);
+        }
+    }
+    out.into()
+}
+
+/// A control or bidirectional formatting character, which [`printable`]
+/// escapes.
+pub(crate) fn unprintable(c: char) -> bool {
+    c.is_control()
+        || matches!(c, '\u{061c}' | '\u{200e}' | '\u{200f}' | '\u{202a}'..='\u{202e}' | '\u{2066}'..='\u{2069}')
+}
+
+/// `c` as its Rust escape, `\u{202e}`.
+pub(crate) fn escaped(c: char) -> String {
+    format!("\\u{{{:x}}}", c as u32)
+}
+
+/// [`printable`] line by line: the new lines between them kept.
+pub fn printable_lines(s: &str) -> std::borrow::Cow<'_, str> {
+    match printable(s) {
+        std::borrow::Cow::Borrowed(b) => b.into(),
+        std::borrow::Cow::Owned(_) => s
+            .split('\n')
+            .map(printable)
+            .collect::<Vec<_>>()
+            .join("\n")
+            .into(),
+    }
 }
 
 /// `v` with `decimals` decimals in a table column, in exponent form beyond

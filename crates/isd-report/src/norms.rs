@@ -200,7 +200,7 @@ impl NormsDoc {
         for d in &self.designs {
             s += &format!(
                 "{:<width$} {:>14} {:>16} {:>14} {:>12} {:>18}\n",
-                d.design.name,
+                crate::printable(&d.design.name),
                 crate::fixed(d.design.inertance, 3),
                 f(d.comfort, 1.0, 5),
                 f(d.tyre_load, 1.0, 3),

@@ -423,7 +423,7 @@ impl crate::stream::Streamed for Simulate {
         )?;
         for (d, summary) in self.designs.iter().zip(&summaries) {
             let Some(summary) = summary else {
-                writeln!(w, "{:<width$} (not simulated)", d.name)?;
+                writeln!(w, "{:<width$} (not simulated)", crate::printable(&d.name))?;
                 continue;
             };
             for (signal, o) in labels.iter().zip(summary) {
@@ -431,12 +431,17 @@ impl crate::stream::Streamed for Simulate {
                     Some(o) => writeln!(
                         w,
                         "{:<width$} {:<output$} {:>14.5e} {:>14.5e} {:>10.4}",
-                        d.name, signal, o.rms, o.peak, o.peak_time
+                        crate::printable(&d.name),
+                        signal,
+                        o.rms,
+                        o.peak,
+                        o.peak_time
                     )?,
                     None => writeln!(
                         w,
                         "{:<width$} {:<output$} (beyond the floating-point range)",
-                        d.name, signal
+                        crate::printable(&d.name),
+                        signal
                     )?,
                 }
             }

@@ -136,7 +136,7 @@ impl StepDoc {
         for d in &self.designs {
             s += &format!(
                 "{:<width$} {:>12} {:>14} {:>12} {:>14}\n",
-                d.design.name,
+                crate::printable(&d.design.name),
                 f(d.peak_sprung_displacement, 1e3),
                 f(d.peak_sprung_acceleration, 1.0),
                 f(d.peak_unsprung_displacement, 1e3),

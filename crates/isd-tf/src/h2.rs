@@ -693,16 +693,35 @@ pub fn h2_squared_rational(tf: &Tf<MultiPoly>) -> Result<Rational, Unbounded> {
     // spring, of a spring–inerter branch in series free from 0), both
     // determinants have a power of it as a factor in exact arithmetic,
     // which rounding hides from the optimiser's cancellation: the lowest
-    // powers come out as sums that should cancel and leave rounding. The
-    // same expansions in magnitudes bound that rounding, and a lowest power
-    // whose every term (in both) is below it is completed to zero, until a
-    // power with a term above it is left. (Only there: elsewhere the second
-    // expansion would double the time and memory of the largest.)
+    // powers come out as sums that should cancel and leave rounding. So
+    // where a variable at 0 leaves the system lossless (a damper free from 0
+    // in a car with no other damping: the determinant has a factor of it
+    // though no coefficient of the denominator has), seen as a lowest power
+    // of the determinant's that is rounding-sized against its largest
+    // coefficient. The same expansions in magnitudes bound that rounding,
+    // and a lowest power whose every term (in both) is below it is
+    // completed to zero, until a power with a term above it is left. (Only
+    // there: elsewhere the second expansion would double the time and
+    // memory of the largest.)
     let vanishing: Vec<usize> = {
         let factor = |c: &MultiPoly| c.monomial_gcd(c);
         let (low, high) = (factor(&den_s[0]), factor(&den_s[n]));
-        (0..low.len().max(high.len()))
-            .filter(|&i| low.get(i).is_some_and(|&e| e > 0) || high.get(i).is_some_and(|&e| e > 0))
+        let largest = den.max_abs_coeff();
+        let lossless = |i: usize| {
+            den.order_in(i).is_some_and(|k| {
+                den.terms()
+                    .filter(|(m, _)| m.get(i).copied().unwrap_or(0) == k)
+                    .all(|(_, c)| c.abs() <= ROUNDING * largest)
+                    && den.degree_in(i) > u32::from(k)
+            })
+        };
+        let variables = den.terms().map(|(m, _)| m.len()).max().unwrap_or(0);
+        (0..variables.max(low.len()).max(high.len()))
+            .filter(|&i| {
+                low.get(i).is_some_and(|&e| e > 0)
+                    || high.get(i).is_some_and(|&e| e > 0)
+                    || lossless(i)
+            })
             .collect()
     };
     if !vanishing.is_empty() {

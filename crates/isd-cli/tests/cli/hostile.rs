@@ -1119,3 +1119,89 @@ fn concurrent_reports_into_one_folder_never_mix() {
         }
     }
 }
+
+/// Design names with ESC sequences (a terminal's title), a bidi override,
+/// new lines, tabs and C1 controls reach no terminal raw: text output and
+/// messages show them as escapes (`\u{1b}`) and every table row stays one
+/// line; report.md shows bidi overrides as escapes too; JSON keeps the names
+/// exactly as the spec spells them.
+#[test]
+fn control_and_bidi_characters_in_names_never_reach_a_terminal_raw() {
+    let dir = tempfile::tempdir().unwrap();
+    let names = [
+        "evil\u{1b}]0;pwned\u{7}",
+        "rev\u{202e}txt.exe",
+        "new\nline",
+        "tab\tbed\u{9b}",
+        "ok",
+    ];
+    let designs: Vec<String> = names
+        .iter()
+        .map(|n| {
+            format!(
+                r#"{{"name":{},"spring":50000,"damper":3000}}"#,
+                serde_json::to_string(n).unwrap()
+            )
+        })
+        .collect();
+    let path = write(dir.path(), "names.json", &min_with(&designs.join(","), ""));
+    let raw = |text: &str| {
+        text.chars()
+            .any(|c| (c.is_control() && c != '\n') || ('\u{202a}'..='\u{202e}').contains(&c))
+    };
+    for command in [
+        &["norms"][..],
+        &["step"],
+        &["tf"],
+        &["simulate", "--road", "bump:height=0.05,length=0.5"],
+        &["optimise", "--design", "new\nline", "--damper", "1000:5000"],
+    ] {
+        let mut args = vec![command[0], path.as_str()];
+        args.extend_from_slice(&command[1..]);
+        let run = isd(&args);
+        assert!(run.status.success(), "{command:?}: {}", stderr(&run));
+        let (out, err) = (String::from_utf8_lossy(&run.stdout), stderr(&run));
+        assert!(!raw(&out) && !raw(&err), "{command:?}: {out:?} {err:?}");
+        if command[0] != "optimise" && command[0] != "tf" {
+            for n in [
+                "evil\\u{1b}]0;pwned\\u{7}",
+                "rev\\u{202e}txt.exe",
+                "new\\u{a}line",
+                "tab\\u{9}bed\\u{9b}",
+            ] {
+                assert!(
+                    out.lines().any(|l| l.starts_with(n)),
+                    "{command:?}: {n} on its own row\n{out}"
+                );
+            }
+        }
+    }
+    let doc = json(&["norms", &path, "--json"]);
+    let shown: Vec<&str> = doc["designs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|d| d["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(shown, names, "JSON keeps the names");
+    let missing = isd(&[
+        "optimise",
+        &path,
+        "--design",
+        "no\u{1b}[2J",
+        "--damper",
+        "1:2",
+    ]);
+    assert_eq!(missing.status.code(), Some(2));
+    assert!(!raw(&stderr(&missing)), "{:?}", stderr(&missing));
+    let out = dir.path().join("report");
+    let run = isd(&["report", &path, "--out", out.to_str().unwrap()]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    assert!(!raw(&String::from_utf8_lossy(&run.stdout)));
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(
+        !raw(&md.replace('\n', "")),
+        "report.md has no raw control or bidi character"
+    );
+    assert!(md.contains("rev\\u{202e}txt.exe"));
+}

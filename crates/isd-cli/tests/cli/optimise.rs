@@ -856,3 +856,45 @@ fn save_spec_copies_the_spec_that_was_optimised_even_from_a_pipe() {
         "{optimum}"
     );
 }
+
+/// A damper free from exactly 0 in a car with no other damping (the example
+/// car has no tyre damping): at 0 the car is lossless and every measure
+/// infinite, a factor of the H2 determinant that rounding used to hide, so
+/// the search either refused the box ("an element in series near 0") or
+/// ended with lower bound 0 and gap 1. Now it is searched like any other:
+/// the same certified optimum as from 100 N·s/m, for every measure, with and
+/// without an inerter from 0 beside it.
+#[test]
+fn a_damper_free_from_zero_in_an_undamped_car_is_searched_like_any_other() {
+    let car = spec("example-car.json");
+    for objective in ["comfort_iso2631", "comfort", "tyre_load", "travel"] {
+        for inertance in [None, Some("0:250")] {
+            let run = |damper: &str| {
+                let mut a = vec![
+                    "optimise",
+                    car.as_str(),
+                    "--design",
+                    "passive",
+                    "--objective",
+                    objective,
+                    "--damper",
+                    damper,
+                    "--json",
+                ];
+                a.extend(inertance.iter().flat_map(|b| ["--inertance", b]));
+                json(&a)
+            };
+            let (zero, away) = (run("0:8000"), run("100:8000"));
+            let value = |d: &Value| d["value"].as_f64().unwrap();
+            assert!(
+                (value(&zero) - value(&away)).abs() <= 2e-6 * value(&away),
+                "{objective} {inertance:?}: {zero} vs {away}"
+            );
+            assert_eq!(zero["solver"]["certified"], true, "{zero}");
+            assert!(
+                zero["gap"].as_f64().unwrap() <= 1e-6,
+                "{objective} {inertance:?}: {zero}"
+            );
+        }
+    }
+}

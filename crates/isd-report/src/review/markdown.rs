@@ -3,7 +3,8 @@
 use super::*;
 
 /// Text from the spec (names, and messages that quote them) made safe for
-/// markdown: no table cell, line, link or HTML tag can be opened by it.
+/// markdown: no table cell, line, link or HTML tag can be opened by it, and
+/// no bidirectional override can reorder what follows.
 pub(super) fn md(text: &str) -> String {
     let mut out = String::with_capacity(text.len());
     for c in text.chars() {
@@ -16,6 +17,9 @@ pub(super) fn md(text: &str) -> String {
             '>' => out.push_str("&gt;"),
             '\n' | '\r' => out.push(' '),
             c if c.is_control() => out.push(' '),
+            // a bidi override would reverse the rest of the line: shown
+            // as its escape (a backslash before a letter is literal)
+            c if crate::unprintable(c) => out.push_str(&crate::escaped(c)),
             c => out.push(c),
         }
     }
