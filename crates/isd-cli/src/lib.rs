@@ -1667,6 +1667,7 @@ fn repeated<T: PartialEq>(list: &[T]) -> Option<&T> {
 /// A warning on stderr; a stderr that cannot be written (`2> /dev/full`)
 /// is no reason to fail the command whose result went to stdout.
 pub fn warn(message: &str) {
-    let message = isd_report::printable_lines(message);
+    // one line, whatever a name or path in it holds
+    let message = isd_report::printable(message);
     let _ = writeln!(std::io::stderr(), "isd: warning: {message}");
 }

@@ -383,8 +383,8 @@ impl Temporary {
         })
     }
 
-    /// Removes this process's owner's temporaries `PREFIX` + 6 characters +
-    /// `.partial` in `dir` that no live writer holds: regular files, not
+    /// Removes this process's owner's temporaries `PREFIX` + 6 ASCII letters
+    /// or digits + `.partial` in `dir` that no live writer holds: regular files, not
     /// modified since this process started, whose lock is free (a killed
     /// run's, whose lock died with it). Each removal is said on stderr.
     fn stale(dir: &Path, prefix: &str) {
@@ -403,7 +403,9 @@ impl Temporary {
                 continue;
             };
             let path = entry.path();
+            // tempfile's random part: ASCII letters and digits only
             let stale = middle.len() == RANDOM
+                && middle.bytes().all(|b| b.is_ascii_alphanumeric())
                 && std::fs::symlink_metadata(&path).is_ok_and(|m| {
                     m.is_file() && m.uid() == owner && m.modified().is_ok_and(|t| t < *STARTED)
                 });
@@ -491,7 +493,15 @@ pub fn write_files(
 ) -> Result<(), Failure> {
     let usage = |message: String| Failure { status: 2, message };
     let _catching = catch_signals();
-    match (std::fs::metadata(dir), std::fs::symlink_metadata(dir)) {
+    // `regfile/` is checked as `regfile` (the OS would say "File exists")
+    let spelled = dir.as_os_str().as_encoded_bytes();
+    let bare = match spelled.iter().rposition(|&b| b != b'/') {
+        Some(end) if end + 1 < spelled.len() => Path::new(
+            std::str::from_utf8(&spelled[..=end]).map_or(dir.as_os_str(), std::ffi::OsStr::new),
+        ),
+        _ => dir,
+    };
+    match (std::fs::metadata(bare), std::fs::symlink_metadata(bare)) {
         (Ok(m), _) if !m.is_dir() => {
             return Err(usage(format!(
                 "{flag}: {} is a file, not a folder: a report is a folder of files; name a folder (it is created if missing)",

@@ -396,13 +396,15 @@ impl OptimalDesign {
 impl OptimiseDoc {
     /// Plain text for people.
     pub fn to_text(&self) -> String {
-        let opt = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.6}"));
+        // six decimals, in exponent form where they would show nothing or
+        // hundreds of digits (a value of 1e-10 is not 0.000000)
+        let opt = |v: Option<f64>| v.map_or("-".to_string(), |v| crate::fixed(v, 6));
         let mut s = format!(
-            "objective {} ({})\nvalue        {:.6}\nlower bound  {}  (gap {}, {})\npassive      {}  (improvement {} %)\n\
+            "objective {} ({})\nvalue        {}\nlower bound  {}  (gap {}, {})\npassive      {}  (improvement {} %)\n\
              design       {}",
             self.objective,
             self.unit,
-            self.value,
+            crate::fixed(self.value, 6),
             opt(self.lower_bound),
             self.gap.map_or("-".into(), |g| format!("{g:.2e}")),
             if self.solver.certified {
@@ -430,8 +432,10 @@ impl OptimiseDoc {
         if let Some(p) = &self.payload {
             let at = |w: &WorstCaseDoc| {
                 format!(
-                    "{:.6} at sprung mass {:.3} kg, unsprung mass {:.3} kg",
-                    w.value, w.sprung_mass, w.unsprung_mass
+                    "{} at sprung mass {:.3} kg, unsprung mass {:.3} kg",
+                    crate::fixed(w.value, 6),
+                    w.sprung_mass,
+                    w.unsprung_mass
                 )
             };
             s += &format!(
@@ -538,7 +542,7 @@ pub fn pareto(
     let budget: Vec<String> = front
         .iter()
         .filter(|p| !p.optimum.converged)
-        .map(|p| format!("{} = {:.6}", second.name(), p.second))
+        .map(|p| format!("{} = {}", second.name(), crate::fixed(p.second, 6)))
         .collect();
     if !budget.is_empty() {
         warnings.push(format!(

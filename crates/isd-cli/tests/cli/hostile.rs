@@ -997,6 +997,7 @@ fn outputs_that_cannot_be_meant_are_refused_with_exit_2() {
     );
     for (out, says) in [
         (file.clone(), "is a file, not a folder"),
+        (format!("{file}/"), "is a file, not a folder"),
         (at("dangling"), "symbolic link to a missing folder"),
         (at("folder"), "report.md is a FIFO"),
     ] {
@@ -1023,6 +1024,8 @@ fn stale_temporaries_of_a_killed_run_are_removed_and_said() {
     let seed = spec("paper-2022.json");
     let stale = write(dir.path(), ".grid.csv.Ab3dEf.partial", "left\n");
     let alike = write(dir.path(), ".grid.csv.longer-name.partial", "mine\n");
+    // six characters, but not what tempfile names: a user's
+    let odd = write(dir.path(), ".grid.csv.ab-d_f.partial", "mine\n");
     let held = write(dir.path(), ".grid.csv.Zz9yXw.partial", "live\n");
     let lock = std::fs::File::open(&held).unwrap();
     hold_lock(&lock);
@@ -1040,6 +1043,7 @@ fn stale_temporaries_of_a_killed_run_are_removed_and_said() {
         stderr(&run)
     );
     assert_eq!(std::fs::read_to_string(&alike).unwrap(), "mine\n");
+    assert_eq!(std::fs::read_to_string(&odd).unwrap(), "mine\n");
     assert_eq!(std::fs::read_to_string(&held).unwrap(), "live\n");
     drop(lock);
 }
