@@ -25,7 +25,21 @@ fn main() -> ExitCode {
             "isd: internal error: {what}{at} (a bug in isd: please report it with the command line)"
         );
     }));
-    let cli = Cli::parse();
+    // clap's own messages echo the arguments: escaped as isd's are
+    // (help and version go to stdout, exit 0; a usage error to stderr, exit 2)
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            let text = e.render().to_string();
+            let text = isd_report::printable_lines(&text);
+            let _ = if e.use_stderr() {
+                write!(std::io::stderr(), "{text}")
+            } else {
+                write!(std::io::stdout(), "{text}")
+            };
+            return ExitCode::from(e.exit_code().clamp(0, 255) as u8);
+        }
+    };
     let mut stdout = std::io::BufWriter::with_capacity(1 << 16, std::io::stdout().lock());
     let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
         // What was printed goes out before a failure's message.

@@ -419,7 +419,9 @@ impl stream::Streamed for Bode {
             write!(
                 w,
                 "\n{} (inertance {:.3} kg)\n{:>12}",
-                d.name, d.inertance, "f Hz"
+                crate::printable(&d.name),
+                d.inertance,
+                "f Hz"
             )?;
             for name in &self.names {
                 write!(w, " {name:>23}")?;

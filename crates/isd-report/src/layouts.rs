@@ -231,12 +231,15 @@ impl LayoutsDoc {
                         let better = d
                             .improvement_percent
                             .map_or("-".into(), |p| format!("{p:.3} %"));
-                        s += &format!("{:<26} {v:>12.6} {gap:>9} {better:>12}  {n}\n", d.design);
+                        s += &format!(
+                            "{:<26} {v:>12.6} {gap:>9} {better:>12}  {n}\n",
+                            crate::printable(&d.design)
+                        );
                     }
                     _ => {
                         s += &format!(
                             "{:<26} {:>12}  {}\n",
-                            d.design,
+                            crate::printable(&d.design),
                             "-",
                             d.error.as_deref().unwrap_or("")
                         )

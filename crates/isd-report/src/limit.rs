@@ -503,7 +503,7 @@ impl PassiveLimitDoc {
                 let c = d
                     .captured_percent
                     .map_or("-".into(), |c| format!("{c:.1} %"));
-                s += &format!("{:<28} {v:>12} {c:>10}\n", d.name);
+                s += &format!("{:<28} {v:>12} {c:>10}\n", crate::printable(&d.name));
             }
             if let (Some(v), Some(a)) = (p.value, &p.admittance) {
                 let better = p.improvement_percent.map_or(String::new(), |i| {

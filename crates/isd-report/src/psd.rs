@@ -178,7 +178,7 @@ impl stream::Streamed for Psd {
         let at = self.grid.points();
         let mut warnings = Vec::new();
         for d in &self.designs {
-            write!(w, "\n{}\n{:>12}", d.name, "f Hz")?;
+            write!(w, "\n{}\n{:>12}", crate::printable(&d.name), "f Hz")?;
             for (name, _) in COLUMNS {
                 write!(w, " {name:>22}")?;
             }

@@ -167,7 +167,7 @@ impl TfDoc {
         );
         for d in &self.designs {
             let i = &d.design;
-            s += &format!("\n== {} — {}\n", i.name, i.summary());
+            s += &format!("\n== {} — {}\n", crate::printable(&i.name), i.summary());
             if let (Some(p), Some(j)) = (i.pitch, i.flywheel_inertia) {
                 s += &format!(
                     "   ball screw: pitch {} mm, flywheel inertia {:.6e} kg·m²\n",

@@ -1157,6 +1157,9 @@ fn control_and_bidi_characters_in_names_never_reach_a_terminal_raw() {
         &["norms"][..],
         &["step"],
         &["tf"],
+        &["bode", "--points", "3"],
+        &["psd", "--points", "3"],
+        &["layouts", "--objective", "tyre_load"],
         &["simulate", "--road", "bump:height=0.05,length=0.5"],
         &["optimise", "--design", "new\nline", "--damper", "1000:5000"],
     ] {
@@ -1166,7 +1169,7 @@ fn control_and_bidi_characters_in_names_never_reach_a_terminal_raw() {
         assert!(run.status.success(), "{command:?}: {}", stderr(&run));
         let (out, err) = (String::from_utf8_lossy(&run.stdout), stderr(&run));
         assert!(!raw(&out) && !raw(&err), "{command:?}: {out:?} {err:?}");
-        if command[0] != "optimise" && command[0] != "tf" {
+        if ["norms", "step", "simulate", "bode", "psd"].contains(&command[0]) {
             for n in [
                 "evil\\u{1b}]0;pwned\\u{7}",
                 "rev\\u{202e}txt.exe",
@@ -1188,16 +1191,23 @@ fn control_and_bidi_characters_in_names_never_reach_a_terminal_raw() {
         .map(|d| d["name"].as_str().unwrap())
         .collect();
     assert_eq!(shown, names, "JSON keeps the names");
-    let missing = isd(&[
-        "optimise",
-        &path,
-        "--design",
-        "no\u{1b}[2J",
-        "--damper",
-        "1:2",
-    ]);
-    assert_eq!(missing.status.code(), Some(2));
-    assert!(!raw(&stderr(&missing)), "{:?}", stderr(&missing));
+    // isd's own messages, and the argument parser's, which echo arguments
+    for args in [
+        &[
+            "optimise",
+            &path,
+            "--design",
+            "no\u{1b}[2J",
+            "--damper",
+            "1:2",
+        ][..],
+        &["optimise", &path, "--objective", "X\u{202e}\u{7}Y"],
+        &["no\u{1b}]0;t\u{7}such-command"],
+    ] {
+        let refused = isd(args);
+        assert_eq!(refused.status.code(), Some(2), "{args:?}");
+        assert!(!raw(&stderr(&refused)), "{:?}", stderr(&refused));
+    }
     let out = dir.path().join("report");
     let run = isd(&["report", &path, "--out", out.to_str().unwrap()]);
     assert!(run.status.success(), "{}", stderr(&run));
