@@ -608,6 +608,24 @@ impl DesignSpec {
             let mut screws = Vec::new();
             let mut sources = Vec::new();
             let network = network.validate(&path, &mut added_mass, &mut screws)?;
+            // The closed forms all start from the network's admittance as one
+            // polynomial ratio: refused where that has lost its digits.
+            let (error, omega) = network.polynomial_error(
+                &network.admittance(),
+                (0..=140).map(|i| 10f64.powf(-2.0 + i as f64 / 20.0)),
+            );
+            if error > POLYNOMIAL_TOLERANCE {
+                return Err(Invalid::new(
+                    path,
+                    format!(
+                        "cannot be held in double precision: its admittance as one polynomial ratio is wrong \
+                         by {error:.1e} of itself at {:.4} Hz (against the network evaluated branch by branch), \
+                         so every response computed from it would be; merge near-identical branches or use \
+                         fewer elements",
+                        omega / std::f64::consts::TAU
+                    ),
+                ));
+            }
             network_sources(
                 self.network.as_ref().expect("given"),
                 "network",
@@ -752,6 +770,12 @@ fn inerter_sources(spec: &InerterSpec, at: &str) -> Vec<String> {
 /// Most elements (leaves) of one network: far beyond any suspension layout,
 /// and a bound on the polynomial algebra a spec can ask for.
 pub const MAX_NETWORK_ELEMENTS: usize = 64;
+
+/// Largest relative error of a network's admittance as one polynomial ratio
+/// (against its branch-by-branch evaluation, 0.01–10⁵ rad/s) that a spec may
+/// have (the six digits every table prints): everyday networks keep 1e-14,
+/// eight series spring–inerter branches side by side 2e-8, twelve 7e-4.
+const POLYNOMIAL_TOLERANCE: f64 = 1e-6;
 
 impl NetworkSpec {
     /// Number of leaves (springs, dampers, inerters).

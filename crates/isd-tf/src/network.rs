@@ -242,6 +242,53 @@ impl Network {
         })
     }
 
+    /// `Y(jω)` evaluated branch by branch in complex arithmetic, never as one
+    /// polynomial ratio: well-conditioned at any size, the reference
+    /// [`Network::polynomial_error`] checks the polynomial form against.
+    pub fn admittance_at(&self, omega: f64) -> num_complex::Complex64 {
+        use num_complex::Complex64;
+        let s = Complex64::new(0.0, omega);
+        match self {
+            Network::Spring(k) => *k / s,
+            Network::Damper(c) => Complex64::from(*c),
+            Network::Inerter(b) => *b * s,
+            Network::Parallel(list) => list.iter().map(|n| n.admittance_at(omega)).sum(),
+            Network::Series(list) => {
+                1.0 / list
+                    .iter()
+                    .map(|n| 1.0 / n.admittance_at(omega))
+                    .sum::<Complex64>()
+            }
+        }
+    }
+
+    /// The worst relative disagreement of the polynomial form `y` (this
+    /// network's [`Network::admittance`]) with [`Network::admittance_at`]
+    /// over `omegas` (rad/s), and where it is: the digits the polynomial
+    /// form keeps. A large network's coefficients (degree 40 and more) can
+    /// keep none, and every closed form built on them is then wrong.
+    /// Frequencies where either evaluation leaves the floating-point range
+    /// are skipped.
+    pub fn polynomial_error(
+        &self,
+        y: &Admittance,
+        omegas: impl IntoIterator<Item = f64>,
+    ) -> (f64, f64) {
+        let mut worst = (0.0, 0.0);
+        for w in omegas {
+            let exact = self.admittance_at(w);
+            let form = y.num.eval_jw(w) / y.den.eval_jw(w);
+            if !(exact.norm().is_normal() && form.norm().is_finite()) {
+                continue;
+            }
+            let e = (form - exact).norm() / exact.norm();
+            if e > worst.0 {
+                worst = (e, w);
+            }
+        }
+        worst
+    }
+
     /// The number of leaves (elements).
     pub fn leaves(&self) -> usize {
         match self {

@@ -995,6 +995,10 @@ proptest! {
     /// and the H2 measures against quadrature of |T(jω)|².
     #[test]
     fn networks_match_the_direct_solve_and_quadrature((v, _) in physical(), net in network()) {
+        // an everyday network's polynomial form keeps its digits (the spec's
+        // check refuses those that do not)
+        let (error, at) = net.polynomial_error(&net.admittance(), (0..=140).map(|i| 10f64.powf(-2.0 + i as f64 / 20.0)));
+        prop_assert!(error < 1e-10, "{error:e} at {at} rad/s for {net}");
         let car = QuarterCar::new(&v, &net.admittance());
         for o in Output::ALL {
             let tf = car.tf(o);

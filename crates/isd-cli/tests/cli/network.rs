@@ -132,3 +132,45 @@ fn flywheel_mass_carried_by_a_terminal() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("designs[0].inerter.flywheel_mass_on"));
 }
+
+/// A network whose admittance, as one polynomial ratio, has lost its digits
+/// (sixteen or thirty-one distinct series spring–inerter branches beside a
+/// damper: `tf` listed right-half-plane poles of this passive network and
+/// `step` a body peak of 10¹² mm) is refused with exit 2, naming the network
+/// and how wrong its polynomial form is; four such branches still answer,
+/// stable.
+#[test]
+fn a_network_whose_polynomial_form_loses_its_digits_is_refused() {
+    let spec_of = |n: usize| {
+        let branches: Vec<String> = (0..n)
+            .map(|i| {
+                format!(
+                    r#"{{"series":[{{"spring":{}}},{{"inerter":{}}}]}}"#,
+                    1e4 * (1.0 + 0.03 * i as f64),
+                    10.0 * (1.0 + 0.05 * i as f64)
+                )
+            })
+            .collect();
+        format!(
+            r#"{{"name":"big","vehicle":{{"sprung_mass":250,"unsprung_mass":35,"tyre_stiffness":150000}},
+            "designs":[{{"name":"big","network":{{"parallel":[{{"spring":50000}},{{"damper":3000}},{}]}}}}]}}"#,
+            branches.join(",")
+        )
+    };
+    for n in [16, 31] {
+        for command in ["step", "tf", "norms", "bode"] {
+            let (out, _file) = with_spec(command, &spec_of(n));
+            let err = String::from_utf8_lossy(&out.stderr);
+            assert_eq!(out.status.code(), Some(2), "{n} {command}: {err}");
+            assert!(
+                err.contains("designs[0].network cannot be held in double precision"),
+                "{err}"
+            );
+        }
+    }
+    let (out, file) = with_spec("norms", &spec_of(4));
+    assert!(out.status.success());
+    let out = isd(&["tf", &file]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("ζ = ") && !text.contains("ζ = -"), "{text}");
+}
