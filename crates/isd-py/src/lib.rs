@@ -114,7 +114,7 @@ impl Model {
                     let points = tf.bode(f);
                     let gains: Vec<num_complex::Complex64> = f
                         .iter()
-                        .map(|&x| tf.eval_jw(std::f64::consts::TAU * x))
+                        .map(|&x| tf.gain_at_hz(x))
                         .collect();
                     (points, gains)
                 });

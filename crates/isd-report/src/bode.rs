@@ -173,6 +173,8 @@ pub struct Bode {
 struct Zeros {
     zero: stream::Gaps,
     beyond: stream::Gaps,
+    /// Where the complex gain alone is beyond the range (its dB are not).
+    complex: stream::Gaps,
     phase: [Option<(f64, f64)>; stream::GAP_COLUMNS],
 }
 
@@ -180,16 +182,19 @@ impl Findings for Zeros {
     fn merge(&mut self, later: Self) {
         self.zero.merge(later.zero);
         self.beyond.merge(later.beyond);
+        self.complex.merge(later.complex);
     }
 }
 
 impl Zeros {
-    fn warnings(&self, design: &str, names: &[&str], out: &mut Vec<crate::Warning>) {
+    /// The warnings on one design's columns; `complex` when the real and
+    /// imaginary parts are shown.
+    fn warnings(&self, design: &str, names: &[&str], complex: bool, out: &mut Vec<crate::Warning>) {
         let then = "magnitude and phase are null there";
         self.zero.warnings(
             design,
             names,
-            "has |H| = 0 (a transmission zero, or a gain below the floating-point range)",
+            "has |H| = 0 (a transmission zero)",
             then,
             out,
         );
@@ -200,6 +205,15 @@ impl Zeros {
             then,
             out,
         );
+        if complex {
+            self.complex.warnings(
+                design,
+                names,
+                "has a complex gain beyond the floating-point range",
+                "its real and imaginary parts are null there (magnitude and phase are given)",
+                out,
+            );
+        }
     }
 }
 
@@ -276,7 +290,8 @@ impl Bode {
     }
 
     /// Output `k` of `d` at `at`: `None` where `|H|` is 0 or not finite.
-    /// (The gain is `Tf::eval_jw`'s to the bit: numerator over denominator.)
+    /// (The gain is `Tf::eval_jw`'s to the bit, numerator over denominator,
+    /// where that keeps its digits; elsewhere `Tf::rescued`'s.)
     #[inline]
     fn point(d: &Design, k: usize, at: &At, zeros: &mut Zeros) -> Option<Point> {
         let (f, w) = (at.f, at.w);
@@ -285,8 +300,16 @@ impl Bode {
             Some(den) => tf.num.eval_jw(w) / den,
             None => tf.eval_jw(w),
         };
-        let p = BodePoint::from_gain(gain);
+        let plain = BodePoint::from_gain(gain);
+        // the scaled value's gain may itself be beyond the range
+        let (p, gain) = match tf.rescued(f, plain) {
+            Some(p) => (p, p.gain()),
+            None => (plain, gain),
+        };
         if p.magnitude_db.is_finite() {
+            if !(gain.re.is_finite() && gain.im.is_finite()) {
+                zeros.complex.add(k, f);
+            }
             let phase_deg = d.phases[k].as_ref().map_or(p.phase_deg, |c| {
                 let deg = c.deg_after(w, p.phase_deg, zeros.phase[k]);
                 zeros.phase[k] = Some((w, deg));
@@ -350,7 +373,7 @@ impl stream::Streamed for Bode {
                 },
                 stream::to(w),
             )?;
-            zeros.warnings(&d.name, &self.names, &mut warnings);
+            zeros.warnings(&d.name, &self.names, self.options.complex, &mut warnings);
         }
         Ok(warnings)
     }
@@ -398,7 +421,7 @@ impl stream::Streamed for Bode {
                 }
                 w.write_all(b"]\n      }")?;
             }
-            zeros.warnings(&d.name, &self.names, &mut warnings);
+            zeros.warnings(&d.name, &self.names, self.options.complex, &mut warnings);
             w.write_all(b"\n    }")?;
         }
         stream::json_tail(w, self.designs.is_empty(), &warnings)
@@ -418,9 +441,9 @@ impl stream::Streamed for Bode {
         for d in &self.designs {
             write!(
                 w,
-                "\n{} (inertance {:.3} kg)\n{:>12}",
+                "\n{} (inertance {} kg)\n{:>12}",
                 crate::printable(&d.name),
-                d.inertance,
+                crate::Fixed(d.inertance, 3),
                 "f Hz"
             )?;
             for name in &self.names {
@@ -432,18 +455,24 @@ impl stream::Streamed for Bode {
                 |i, s, z| {
                     let f = d.at(at.at(i));
                     // `write!` into a String cannot fail
-                    let _ = write!(s, "{:>12.4}", f.f);
+                    let _ = write!(s, "{:>12}", crate::Fixed(f.f, 4));
                     for k in 0..self.names.len() {
                         let _ = match Self::point(d, k, &f, z) {
-                            Some(p) => write!(s, " {:>12.3} {:>10.2}", p.magnitude_db, p.phase_deg),
-                            None => write!(s, " {:>12} {:>10}", "-inf", "-"),
+                            Some(p) => write!(
+                                s,
+                                " {:>12} {:>10}",
+                                crate::Absolute(p.magnitude_db, 3),
+                                crate::Absolute(p.phase_deg, 2)
+                            ),
+                            // null, with a warning saying why
+                            None => write!(s, " {:>12} {:>10}", "-", "-"),
                         };
                     }
                     s.push('\n');
                 },
                 stream::to(w),
             )?;
-            zeros.warnings(&d.name, &self.names, &mut warnings);
+            zeros.warnings(&d.name, &self.names, self.options.complex, &mut warnings);
         }
         for warning in &warnings {
             write!(w, "\nwarning: {warning}\n")?;

@@ -177,11 +177,43 @@ pub fn printable_lines(s: &str) -> std::borrow::Cow<'_, str> {
 /// `v` with `decimals` decimals in a table column, in exponent form beyond
 /// 1e9 (bounded width) and below the last decimal shown.
 pub(crate) fn fixed(v: f64, decimals: usize) -> String {
+    Fixed(v, decimals).to_string()
+}
+
+/// [`fixed`] without the allocation, right-aligned to the width asked
+/// (`{:>12}`): for rows written by the million.
+pub(crate) struct Fixed(pub f64, pub usize);
+
+/// [`Fixed`] for a quantity read to a fixed absolute precision (dB,
+/// degrees): no exponent below the last decimal (`-0.00`, not `-2.250e-299`).
+pub(crate) struct Absolute(pub f64, pub usize);
+
+/// `v` to `decimals`, right-aligned in `f`'s width, in exponent form from
+/// 1e9 and, when `small` is set, below the last decimal shown.
+fn write_fixed(
+    f: &mut std::fmt::Formatter<'_>,
+    v: f64,
+    decimals: usize,
+    small: bool,
+) -> std::fmt::Result {
+    let width = f.width().unwrap_or(0);
     let a = v.abs();
-    if v == 0.0 || (a < 1e9 && a >= 0.5 * 10f64.powi(-(decimals as i32))) {
-        format!("{v:.decimals$}")
+    if v == 0.0 || (a < 1e9 && (!small || a >= 0.5 * 10f64.powi(-(decimals as i32)))) {
+        write!(f, "{v:>width$.decimals$}")
     } else {
-        format!("{v:.3e}")
+        write!(f, "{v:>width$.3e}")
+    }
+}
+
+impl std::fmt::Display for Fixed {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write_fixed(f, self.0, self.1, true)
+    }
+}
+
+impl std::fmt::Display for Absolute {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write_fixed(f, self.0, self.1, false)
     }
 }
 use serde::Serialize;

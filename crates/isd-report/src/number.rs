@@ -15,6 +15,14 @@ pub fn csv(out: &mut String, v: Option<f64>) {
     }
 }
 
+/// `v` as [`csv`] spells it, for messages (`1e+308`, not 309 digits);
+/// `inf` and `NaN` as Rust spells them.
+pub fn shortest(v: f64) -> String {
+    let mut s = String::new();
+    csv(&mut s, Some(v));
+    if s.is_empty() { v.to_string() } else { s }
+}
+
 /// Appends `v` as a JSON number, spelled as serde_json spells it (`1.0`
 /// stays a float), or `null` for `None` or a non-finite value.
 #[inline]

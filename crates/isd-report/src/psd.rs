@@ -191,7 +191,7 @@ impl stream::Streamed for Psd {
                 self.grid.len(),
                 |i, s, over| {
                     let f = at.at(i);
-                    let _ = write!(s, "{f:>12.4}");
+                    let _ = write!(s, "{:>12}", crate::Fixed(f, 4));
                     for k in 0..COLUMNS.len() {
                         let _ = match self.density(d, k, f, over) {
                             Some(v) => write!(s, " {v:>22.4e}"),

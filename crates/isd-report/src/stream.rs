@@ -56,6 +56,7 @@ impl Gaps {
             let (n, Some(f)) = (self.count[k], self.first[k]) else {
                 continue;
             };
+            let f = crate::number::shortest(f);
             let at = match n {
                 1 => format!("at {f} Hz"),
                 n => format!("at {n} grid frequencies, the first at {f} Hz"),

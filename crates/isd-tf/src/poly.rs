@@ -131,6 +131,41 @@ impl Poly<f64> {
         Complex64::new(even, odd * omega)
     }
 
+    /// `log10 |p(jω)|` and `arg p(jω)` (radians) at `ω = 2π·f_hz`, for any
+    /// finite `f_hz > 0`: the power of `jω` that dominates is factored out
+    /// (the lowest below 1 rad/s, the highest above), so neither an
+    /// underflowed `ω²ᵏ` nor an overflowed `ωⁿ` (nor `ω` itself, beyond
+    /// 2.9e307 Hz) loses it. `None` for the zero polynomial, or where even
+    /// the scaled value leaves the floating-point range (coefficients there).
+    pub fn log_jw(&self, f_hz: f64) -> Option<(f64, f64)> {
+        let c = &self.coeffs;
+        let low = c.iter().position(|&a| a != 0.0)?;
+        let high = c.iter().rposition(|&a| a != 0.0)?;
+        let used = &c[low..=high];
+        let log_w = std::f64::consts::TAU.log10() + f_hz.log10();
+        let (power, value) = if log_w <= 0.0 {
+            // p = (jω)^low · Σ c[low + i] (jω)^i
+            let s = Complex64::new(0.0, std::f64::consts::TAU * f_hz);
+            let v = used
+                .iter()
+                .rev()
+                .fold(Complex64::from(0.0), |v, &a| v * s + a);
+            (low, v)
+        } else {
+            // p = (jω)^high · Σ c[high − i] (1/jω)^i
+            let s = Complex64::new(0.0, -(1.0 / std::f64::consts::TAU) / f_hz);
+            let v = used.iter().fold(Complex64::from(0.0), |v, &a| v * s + a);
+            (high, v)
+        };
+        let m = value.norm();
+        (m.is_finite() && m > 0.0 && log_w.is_finite()).then(|| {
+            (
+                power as f64 * log_w + m.log10(),
+                value.arg() + power as f64 * std::f64::consts::FRAC_PI_2,
+            )
+        })
+    }
+
     /// The derivative `dp/ds`.
     pub fn derivative(&self) -> Self {
         Self::new(

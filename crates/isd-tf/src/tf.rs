@@ -30,14 +30,30 @@ pub struct BodePoint {
 }
 
 impl BodePoint {
+    /// The complex gain of this magnitude and phase (0 where it underflows,
+    /// infinite where it overflows).
+    pub fn gain(&self) -> Complex64 {
+        Complex64::from_polar(
+            10f64.powf(self.magnitude_db / 20.0),
+            self.phase_deg.to_radians(),
+        )
+    }
+
     /// Converts a complex gain.
     pub fn from_gain(h: Complex64) -> Self {
+        let deg = h.arg().to_degrees();
         Self {
             magnitude_db: 10.0 * h.norm_sqr().log10(),
-            phase_deg: h.arg().to_degrees(),
+            // atan2(−0, x < 0) is −180°: the phase is in (−180°, 180°]
+            phase_deg: if deg == -180.0 { 180.0 } else { deg },
         }
     }
 }
+
+/// Angular frequencies (rad/s) where `H(jω)` evaluated as it stands keeps
+/// its digits (no power of `ω` of a quarter car's degree near the
+/// floating-point range's ends); beyond, [`Tf::scaled_bode_at_hz`].
+pub const PLAIN_OMEGA: std::ops::RangeInclusive<f64> = 1e-20..=1e20;
 
 /// The phase of a transfer function as a continuous function of frequency
 /// (python-control's and MATLAB's unwrapped phase). The value is the exact
@@ -190,9 +206,56 @@ impl Tf<f64> {
     }
 
     /// Magnitude (dB) and phase (degrees) at a frequency in hertz
-    /// (python-control's `bode` at one point).
+    /// (python-control's `bode` at one point): `H(jω)` as it stands
+    /// ([`Tf::eval_jw`]) within [`PLAIN_OMEGA`], scaled
+    /// ([`Tf::scaled_bode_at_hz`]) beyond it or where the plain value left
+    /// the floating-point range.
     pub fn bode_at_hz(&self, frequency_hz: f64) -> BodePoint {
-        BodePoint::from_gain(self.eval_jw(2.0 * std::f64::consts::PI * frequency_hz))
+        let omega = std::f64::consts::TAU * frequency_hz;
+        let plain = BodePoint::from_gain(self.eval_jw(omega));
+        self.rescued(frequency_hz, plain).unwrap_or(plain)
+    }
+
+    /// `H(jω)` at `frequency_hz`: [`Tf::eval_jw`] where that keeps its
+    /// digits, else from [`Tf::rescued`]'s magnitude and phase (0 where the
+    /// gain underflows, infinite where it overflows).
+    pub fn gain_at_hz(&self, frequency_hz: f64) -> Complex64 {
+        let gain = self.eval_jw(std::f64::consts::TAU * frequency_hz);
+        match self.rescued(frequency_hz, BodePoint::from_gain(gain)) {
+            Some(p) => p.gain(),
+            None => gain,
+        }
+    }
+
+    /// The scaled [`BodePoint`] at `frequency_hz` where `plain` (`H(jω)`
+    /// evaluated as it stands there) cannot be trusted: outside
+    /// [`PLAIN_OMEGA`], or overflowed within it (an exact `|H| = 0` within
+    /// it is a transmission zero on the grid, and stays). `None` where it
+    /// can, or where the scaled one has no value either.
+    #[inline]
+    pub fn rescued(&self, frequency_hz: f64, plain: BodePoint) -> Option<BodePoint> {
+        let omega = std::f64::consts::TAU * frequency_hz;
+        let m = plain.magnitude_db;
+        if PLAIN_OMEGA.contains(&omega) && (m.is_finite() || m == f64::NEG_INFINITY) {
+            None
+        } else {
+            self.scaled_bode_at_hz(frequency_hz)
+        }
+    }
+
+    /// Magnitude (dB) and phase (degrees, in (−180°, 180°]) at any finite
+    /// frequency above 0 Hz, from numerator and denominator each scaled by
+    /// their dominant power of `jω` ([`Poly::log_jw`]): finite where `H`
+    /// itself underflows (1e-300 Hz: −5 000 dB) or overflows.
+    pub fn scaled_bode_at_hz(&self, frequency_hz: f64) -> Option<BodePoint> {
+        let (n, a) = self.num.log_jw(frequency_hz)?;
+        let (d, b) = self.den.log_jw(frequency_hz)?;
+        let deg = (a - b).to_degrees();
+        let deg = deg - 360.0 * (deg / 360.0).round();
+        Some(BodePoint {
+            magnitude_db: 20.0 * (n - d),
+            phase_deg: if deg <= -180.0 { deg + 360.0 } else { deg },
+        })
     }
 
     /// The continuous phase anchored at `f0_hz` (a grid's first frequency),

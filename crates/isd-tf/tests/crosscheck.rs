@@ -419,6 +419,42 @@ proptest! {
         }
     }
 
+    /// At any frequency from 1e-300 Hz to 1e300 Hz (where `H(jω)` as it
+    /// stands underflows or overflows) `bode_at_hz` is the response the
+    /// roots give, `|a/b|·Π|jω − z|/Π|jω − p|` summed in logarithms, and its
+    /// phase theirs, wrapped; at everyday frequencies the scaled evaluation
+    /// is the plain one.
+    #[test]
+    fn bode_at_extreme_frequencies_is_what_the_roots_give((v, d) in physical(), e in -300.0..300.0f64) {
+        let car = QuarterCar::new(&v, &d.admittance());
+        for o in Output::ALL {
+            let tf = car.tf(o);
+            let (Some(zeros), Some(poles)) = (tf.num.roots(), tf.den.roots()) else { continue };
+            let lead = |p: &isd_tf::Poly| *p.coeffs().last().unwrap();
+            let ratio = lead(&tf.num) / lead(&tf.den);
+            for f in [10f64.powf(e), 1e-300, 1e300] {
+                let w = std::f64::consts::TAU * f;
+                let s = num_complex::Complex64::new(0.0, w);
+                let db = 20.0 * (ratio.abs().log10()
+                    + zeros.iter().map(|z| (s - z).norm().log10()).sum::<f64>()
+                    - poles.iter().map(|p| (s - p).norm().log10()).sum::<f64>());
+                let deg = (if ratio < 0.0 { 180.0 } else { 0.0 })
+                    + zeros.iter().map(|z| (s - z).arg().to_degrees()).sum::<f64>()
+                    - poles.iter().map(|p| (s - p).arg().to_degrees()).sum::<f64>();
+                let b = tf.bode_at_hz(f);
+                prop_assert!((b.magnitude_db - db).abs() <= 1e-9 * db.abs().max(1.0), "{o:?} at {f} Hz: {} dB vs {db}", b.magnitude_db);
+                let turn = (b.phase_deg - deg) / 360.0;
+                prop_assert!((turn - turn.round()).abs() * 360.0 < 1e-6, "{o:?} at {f} Hz: {}° vs {deg}", b.phase_deg);
+                prop_assert!(b.phase_deg > -180.0 && b.phase_deg <= 180.0, "{o:?} at {f} Hz: {}°", b.phase_deg);
+            }
+            for f in [0.01, 1.0, 100.0] {
+                let (plain, scaled) = (tf.bode_at_hz(f), tf.scaled_bode_at_hz(f).unwrap());
+                prop_assert!((plain.magnitude_db - scaled.magnitude_db).abs() < 1e-9 * plain.magnitude_db.abs().max(1.0));
+                prop_assert!((plain.phase_deg - scaled.phase_deg).abs() < 1e-9);
+            }
+        }
+    }
+
     /// Carrying the continuous phase from point to point (where the roots
     /// bound its change below 90°) gives, bit for bit, the phase the sum
     /// over the roots gives at every point alone, on grids from 3 points to

@@ -262,3 +262,48 @@ fn grid_ends_are_exactly_as_asked() {
         }
     }
 }
+
+/// At frequencies where the gain as it stands underflows or overflows
+/// (1e-300 Hz, 1e308 Hz, where even ω = 2πf does) every magnitude and phase
+/// is still given: the asymptotes' slopes are whole multiples of 20 dB per
+/// decade, the first row's phase is in (−180°, 180°], and the text table
+/// has neither `inf` nor hundreds of digits.
+#[test]
+fn bode_at_frequencies_beyond_the_range_of_the_gain_is_given() {
+    let f = "1e-300,1e-299,1e299,1e300,1e308";
+    let doc = json(&[
+        "bode",
+        &spec("paper-2022.json"),
+        "--json",
+        "--frequencies",
+        f,
+    ]);
+    assert_eq!(doc["warnings"], serde_json::json!([]), "{doc}");
+    for d in doc["designs"].as_array().unwrap() {
+        for key in ["sprung_acceleration", "suspension_travel", "tyre_load"] {
+            let db: Vec<f64> = d[key]["magnitude_db"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|v| v.as_f64().unwrap_or_else(|| panic!("{key}: {v}")))
+                .collect();
+            for slope in [db[1] - db[0], db[3] - db[2]] {
+                assert!(
+                    ((slope / 20.0).round() * 20.0 - slope).abs() < 1e-6,
+                    "{key}: {slope} dB per decade"
+                );
+            }
+            let first = d[key]["phase_deg"][0].as_f64().unwrap();
+            assert!(first > -180.0 && first <= 180.0, "{key}: {first}");
+        }
+    }
+    let out = isd(&["bode", &spec("paper-2022.json"), "--frequencies", f]);
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(out.status.success());
+    assert!(!text.contains("inf") && !text.contains("NaN"), "{text}");
+    assert!(
+        text.contains("1.000e308") && text.contains("1.000e-300"),
+        "{text}"
+    );
+    assert!(text.lines().all(|l| l.len() < 200), "{text}");
+}
