@@ -423,22 +423,28 @@ impl Problem {
         let n = free.len();
         let (p, d, constraints) = self.rational_functions(&base, &free)?;
         // Designs are taken only from the slightly smaller set of the limits
-        // less a relative INSIDE: the rational functions (expanded in
+        // less a relative [`inside`]: the rational functions (expanded in
         // floating point) and the numeric closed form agree to ~1e-12 for
         // the plain measures and ~5e-8 for the degree-11 Wk-weighted
         // comfort, so a design on a constraint's boundary in one is never
         // beyond it in the other. The bound uses the limits themselves.
-        let within = |shrink: f64| -> Vec<MultiPoly> {
+        let within = |shrink: &[f64]| -> Vec<MultiPoly> {
             self.constraints
                 .iter()
                 .zip(&constraints)
-                .map(|(c, Rational { num, den })| {
+                .zip(shrink)
+                .map(|((c, Rational { num, den }), shrink)| {
                     let limit = c.limit * shrink;
                     den.clone() * &MultiPoly::constant(limit * limit) - num.clone()
                 })
                 .collect()
         };
-        let (g, inner) = (within(1.0), within(1.0 - INSIDE));
+        let inside: Vec<f64> = self
+            .constraints
+            .iter()
+            .map(|c| 1.0 - inside(c.measure))
+            .collect();
+        let (g, inner) = (within(&vec![1.0; inside.len()]), within(&inside));
         let k = g.len();
         let Some((p, d, mut g, f_scale)) = normalise(p, d, [g, inner].concat(), n) else {
             return Err(OptError::Overflow);
@@ -889,8 +895,20 @@ struct Local<'a> {
 /// Slack allowed on a normalised constraint (its coefficients are of unit size).
 const FEASIBILITY: f64 = 1e-13;
 
-/// Relative margin inside each constraint's limit for the designs reported.
-const INSIDE: f64 = 1e-7;
+/// Relative margin inside a constraint's limit for the designs reported:
+/// ten times the rational functions' disagreement with the closed form
+/// (1e-12 for the plain measures, 5e-8 for ISO 2631 comfort), so that an
+/// optimum on the constraint is its KKT point to about that.
+fn inside(m: Measure) -> f64 {
+    match m {
+        Measure::ComfortIso2631 => 1e-7,
+        _ => 1e-11,
+    }
+}
+
+/// A normalised constraint this close to 0 is held as an equality by the
+/// polish (its working set), with the others met as inequalities.
+const ACTIVE: f64 = 1e-9;
 
 impl<'a> Local<'a> {
     fn new(n: usize, p: &'a MultiPoly, d: &'a MultiPoly, g: &'a [MultiPoly]) -> Self {
@@ -1038,6 +1056,11 @@ impl<'a> Local<'a> {
     /// Projected Newton (Hessian by differences of the exact gradient,
     /// Levenberg damping), with backtracking that keeps the point feasible;
     /// an infeasible start is first restored; `None` when that fails.
+    /// Constraints that block a full step, or lie within [`ACTIVE`] of 0,
+    /// join a working set held as equalities (Newton on the Karush–Kuhn–
+    /// Tucker system, the Lagrangian's Hessian), and leave it when their
+    /// multiplier turns negative: an optimum on a constraint lands on its
+    /// KKT point, not where the first blocked step stopped.
     fn polish(&self, start: &[f64]) -> Option<(Vec<f64>, f64)> {
         let n = start.len();
         let mut t: Vec<f64> = start.iter().map(|x| x.clamp(0.0, 1.0)).collect();
@@ -1046,8 +1069,17 @@ impl<'a> Local<'a> {
         }
         let mut f = self.f(&t);
         let (mut g, mut gp, mut gm) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        let mut working: Vec<usize> = Vec::new();
+        let mut lambda: Vec<f64> = Vec::new();
+        let h = 1e-6;
         for _ in 0..100 {
             self.gradient(&t, &mut g);
+            for (j, c) in self.g.iter().enumerate() {
+                if c.eval(&t) <= ACTIVE && !working.contains(&j) {
+                    working.push(j);
+                    lambda.push(0.0);
+                }
+            }
             // Variables held at a bound the gradient pushes against.
             let free: Vec<usize> = (0..n)
                 .filter(|&i| !((t[i] >= 1.0 && g[i] < 0.0) || (t[i] <= 0.0 && g[i] > 0.0)))
@@ -1055,8 +1087,8 @@ impl<'a> Local<'a> {
             if free.is_empty() {
                 break;
             }
-            let h = 1e-6;
             let k = free.len();
+            // The Lagrangian's Hessian f'' − Σ λⱼ gⱼ'' by differences.
             let mut hess = Mat::<f64>::zeros(k, k);
             for (a, &i) in free.iter().enumerate() {
                 let (mut tp, mut tm) = (t.clone(), t.clone());
@@ -1066,33 +1098,36 @@ impl<'a> Local<'a> {
                 self.gradient(&tm, &mut gm);
                 for (b, &j) in free.iter().enumerate() {
                     hess[(b, a)] = (gp[j] - gm[j]) / (2.0 * h);
+                    for (&c, &l) in working.iter().zip(&lambda) {
+                        let d = &self.dg[c][j];
+                        hess[(b, a)] -= l * (d.eval(&tp) - d.eval(&tm)) / (2.0 * h);
+                    }
                 }
             }
-            let rhs = Mat::<f64>::from_fn(k, 1, |a, _| -g[free[a]]);
             let scale = (0..k).map(|a| hess[(a, a)].abs()).fold(1e-300, f64::max);
-            let mut step = None;
-            for mu in [0.0, 1e-10, 1e-6, 1e-3, 1.0] {
-                let damped = Mat::<f64>::from_fn(k, k, |a, b| {
-                    0.5 * (hess[(a, b)] + hess[(b, a)]) + if a == b { mu * scale } else { 0.0 }
-                });
-                if let Ok(llt) = damped.llt(faer::Side::Lower) {
-                    step = Some(llt.solve(&rhs));
-                    break;
-                }
-            }
-            let dir: Vec<f64> = match step {
-                Some(s) => (0..k).map(|a| s[(a, 0)]).collect(),
-                None => (0..k).map(|a| rhs[(a, 0)]).collect(),
+            let (dir, multipliers) = match self.kkt_step(&t, &g, &free, &hess, scale, &working) {
+                Some(step) => step,
+                None => (
+                    (0..k).map(|a| -g[free[a]]).collect(),
+                    vec![0.0; working.len()],
+                ),
             };
             let mut alpha = 1.0;
             let mut moved = false;
+            let mut blocked = Vec::new();
             while alpha > 1e-14 {
                 let mut trial = t.clone();
                 for (a, &i) in free.iter().enumerate() {
                     trial[i] = (t[i] + alpha * dir[a]).clamp(0.0, 1.0);
                 }
                 let ft = self.f(&trial);
-                if ft < f && self.feasible(&trial) {
+                let feasible = self.feasible(&trial);
+                if alpha == 1.0 && !feasible {
+                    blocked = (0..self.g.len())
+                        .filter(|&j| self.g[j].eval(&trial) < -FEASIBILITY && !working.contains(&j))
+                        .collect();
+                }
+                if ft < f && feasible {
                     let change = trial
                         .iter()
                         .zip(&t)
@@ -1105,11 +1140,75 @@ impl<'a> Local<'a> {
                 }
                 alpha *= 0.5;
             }
-            if !moved {
+            // A constraint whose multiplier is negative leaves the working set.
+            let keep: Vec<bool> = multipliers.iter().map(|&l| l >= 0.0).collect();
+            let left = keep.iter().any(|k| !k);
+            let (mut w, mut l) = (Vec::new(), Vec::new());
+            for ((&j, &m), keep) in working.iter().zip(&multipliers).zip(keep) {
+                if keep {
+                    w.push(j);
+                    l.push(m);
+                }
+            }
+            (working, lambda) = (w, l);
+            let joined = !blocked.is_empty();
+            for j in blocked {
+                working.push(j);
+                lambda.push(0.0);
+            }
+            if !moved && !joined && !left {
                 break;
             }
         }
         Some((t, f))
+    }
+
+    /// The Newton step over `free` with the `working` constraints held as
+    /// equalities (their linearisation reaching [`FEASIBILITY`] above 0, so
+    /// that rounding leaves them met), and their multipliers:
+    /// `[H Aᵀ; A 0][d; −λ] = [−∇f; ε − g]`, Levenberg-damped until it solves.
+    fn kkt_step(
+        &self,
+        t: &[f64],
+        grad: &[f64],
+        free: &[usize],
+        hess: &Mat<f64>,
+        scale: f64,
+        working: &[usize],
+    ) -> Option<(Vec<f64>, Vec<f64>)> {
+        let (k, m) = (free.len(), working.len());
+        let a = |r: usize, c: usize| self.dg[working[r]][free[c]].eval(t);
+        let rhs = Mat::<f64>::from_fn(k + m, 1, |r, _| {
+            if r < k {
+                -grad[free[r]]
+            } else {
+                FEASIBILITY - self.g[working[r - k]].eval(t)
+            }
+        });
+        for mu in [0.0, 1e-10, 1e-6, 1e-3, 1.0] {
+            let system = Mat::<f64>::from_fn(k + m, k + m, |r, c| match (r < k, c < k) {
+                (true, true) => {
+                    0.5 * (hess[(r, c)] + hess[(c, r)]) + if r == c { mu * scale } else { 0.0 }
+                }
+                (true, false) => a(c - k, r),
+                (false, true) => a(r - k, c),
+                (false, false) => 0.0,
+            });
+            let x = if m == 0 {
+                match system.llt(faer::Side::Lower) {
+                    Ok(llt) => llt.solve(&rhs),
+                    Err(_) => continue,
+                }
+            } else {
+                system.partial_piv_lu().solve(&rhs)
+            };
+            let x: Vec<f64> = (0..k + m).map(|r| x[(r, 0)]).collect();
+            if x.iter().all(|v| v.is_finite()) {
+                // the second block is −λ
+                return Some((x[..k].to_vec(), x[k..].iter().map(|l| -l).collect()));
+            }
+        }
+        None
     }
 }
 

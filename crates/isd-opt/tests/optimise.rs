@@ -970,3 +970,78 @@ fn isd_layout_against_a_scan(
     prop_assert!((rms_of(v, &opt.design, m) / opt.value - 1.0).abs() < 1e-9);
     Ok(opt)
 }
+
+/// The optimum on an active constraint is its KKT point: comfort over
+/// damper and inertance with the travel held (Smith & Wang's car, spring
+/// 60 kN/m, and the seed car's damped tyre) against an independent
+/// search along the constraint — for each inertance the damper that puts
+/// the travel on its limit by bisection, then golden sections over the
+/// inertance — to 1e-10 in value (the certified search used to stop where
+/// its first blocked step did: 1.825754303 where 1.825754127 is exact).
+#[test]
+fn an_optimum_on_an_active_constraint_is_its_kkt_point() {
+    let seed = Vehicle {
+        sprung_mass: 118.0,
+        unsprung_mass: 30.0,
+        tyre_stiffness: 2e5,
+        tyre_damping: 2000.0,
+    };
+    for (car, objective) in [(SMITH_WANG, Measure::Comfort), (seed, Measure::TyreLoad)] {
+        let at = |c: f64, b: f64| ParallelIsd {
+            spring: 60e3,
+            damper: c,
+            inertance: b,
+        };
+        // travel falls as the damper grows: the damper on the limit
+        let on_limit = |b: f64, limit: f64| {
+            let (mut lo, mut hi) = (100.0, 20_000.0);
+            for _ in 0..200 {
+                let mid = 0.5 * (lo + hi);
+                if rms(&car, &at(mid, b), Measure::Travel) > limit {
+                    lo = mid
+                } else {
+                    hi = mid
+                }
+            }
+            hi
+        };
+        let mut p = problem(
+            car,
+            at(1000.0, 0.0),
+            vec![
+                Variable {
+                    leaf: ParallelIsd::DAMPER,
+                    min: 100.0,
+                    max: 20_000.0,
+                },
+                Variable {
+                    leaf: ParallelIsd::INERTER,
+                    min: 0.0,
+                    max: 500.0,
+                },
+            ],
+            objective,
+        );
+        // nine tenths of the travel at the free optimum: active
+        let free = p.solve(&Options::default()).unwrap();
+        let limit = 0.9 * rms_of(&car, &free.design, Measure::Travel);
+        let (b, exact) = scan_min(0.0, 500.0, |b| {
+            rms(&car, &at(on_limit(b, limit), b), objective)
+        });
+        p.constraints = vec![Constraint {
+            measure: Measure::Travel,
+            limit,
+        }];
+        let opt = p.solve(&Options::default()).unwrap();
+        assert!(opt.constraint_values[0] <= limit, "{limit}: {opt:?}");
+        assert!(
+            opt.constraint_values[0] >= limit * (1.0 - 1e-9),
+            "not on the constraint: {opt:?}"
+        );
+        assert!(
+            (opt.value - exact).abs() <= 1e-10 * exact,
+            "{} vs {exact} (inertance {b})",
+            opt.value
+        );
+    }
+}

@@ -21,7 +21,7 @@
 //! machine.
 
 use super::{
-    Free, INSIDE, Objective, OptError, Optimum, Options, Problem, denominator_scale,
+    Free, Objective, OptError, Optimum, Options, Problem, denominator_scale, inside,
     unit_coefficients,
 };
 use crate::branch::{Incumbent, Search};
@@ -451,7 +451,7 @@ fn unit_denominator(p: MultiPoly, d: MultiPoly, mid: &[f64]) -> Option<(MultiPol
 
 /// The master's incumbent: the design with the least largest objective
 /// over the masses, every constraint met at each (with the margin
-/// [`INSIDE`]), from the closed form.
+/// [`inside`]), from the closed form.
 struct Largest<'a> {
     problem: &'a Problem,
     base: &'a Network,
@@ -478,7 +478,7 @@ impl Incumbent for Largest<'_> {
                 .constraints
                 .iter()
                 .zip(&c)
-                .all(|(k, &x)| x <= k.limit * (1.0 - INSIDE));
+                .all(|(k, &x)| x <= k.limit * (1.0 - inside(k.measure)));
             if !met {
                 return;
             }
