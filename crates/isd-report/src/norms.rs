@@ -96,7 +96,7 @@ pub fn norms(model: &Model, band: Option<(f64, f64)>) -> NormsDoc {
                 let (value, bound) = match value {
                     Ok(Some(v)) => v,
                     Ok(None) => {
-                        warnings.push(crate::Warning::about(&d.name, format!("band-limited {} not computed: repeated poles (no closed form is attempted)",
+                        warnings.push(crate::Warning::about(&d.name, format!("band-limited {} not computed: its integrand leaves the floating-point range",
                             m.name()
                         )));
                         return None;

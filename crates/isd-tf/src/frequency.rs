@@ -132,13 +132,103 @@ pub fn hinf_peak(tf: &Tf) -> Result<HinfPeak, Unbounded> {
 /// Relative separation below which two poles count as repeated.
 const CLUSTERED: f64 = 1e-7;
 
+/// A pole whose real part is below this fraction of its modulus lies on
+/// the imaginary axis (an undamped mode, its roots found to rounding).
+const AXIS: f64 = 1e-9;
+
+/// `(1/π) ∫_{ω₁}^{ω₂} |T(jω)|² dω` by adaptive Gauss–Kronrod (7–15) on
+/// each decade of the band (from 1e-12 rad/s when it starts at 0), to
+/// 1e-13 of each piece: for bands where the closed form has no partial
+/// fractions (repeated poles, undamped modes outside the band). `None`
+/// where the integrand leaves the floating-point range.
+pub fn band_quadrature(tf: &Tf, omega_lo: f64, omega_hi: f64) -> Option<f64> {
+    let f = |w: f64| tf.eval_jw(w).norm_sqr();
+    let mut cuts = vec![omega_lo];
+    let mut at = if omega_lo > 0.0 {
+        omega_lo
+    } else {
+        omega_hi.min(1e-12)
+    };
+    if omega_lo == 0.0 && at < omega_hi {
+        cuts.push(at);
+    }
+    while at * 10.0 < omega_hi {
+        at *= 10.0;
+        cuts.push(at);
+    }
+    cuts.push(omega_hi);
+    // a first estimate sets the absolute floor (rounding near a zero of T
+    // never meets a relative test)
+    let coarse: f64 = cuts
+        .windows(2)
+        .map(|w| gauss_kronrod(&f, w[0], w[1], 0.0, 0))
+        .sum();
+    let floor = 1e-15 * coarse.abs();
+    let total: f64 = cuts
+        .windows(2)
+        .map(|w| gauss_kronrod(&f, w[0], w[1], floor, 30))
+        .sum();
+    total.is_finite().then_some(total.max(0.0) / PI)
+}
+
+/// Adaptive Gauss–Kronrod (7–15) of `f` on `[a, b]`, halving where the two
+/// rules differ by more than 1e-13 of the estimate and by more than
+/// `floor`, at most `depth` times.
+fn gauss_kronrod(f: &dyn Fn(f64) -> f64, a: f64, b: f64, floor: f64, depth: u32) -> f64 {
+    const XK: [f64; 7] = [
+        0.991455371120812639,
+        0.949107912342758525,
+        0.864864423359769073,
+        0.741531185599394440,
+        0.586087235467691130,
+        0.405845151377397167,
+        0.207784955007898468,
+    ];
+    const WK: [f64; 8] = [
+        0.022935322010529225,
+        0.063092092629978553,
+        0.104790010322250184,
+        0.140653259715525919,
+        0.169004726639267903,
+        0.190350578064785410,
+        0.204432940075298892,
+        0.209482141084727828,
+    ];
+    const WG: [f64; 4] = [
+        0.129484966168869693,
+        0.279705391489276668,
+        0.381830050505118945,
+        0.417959183673469388,
+    ];
+    let (c, h) = (0.5 * (a + b), 0.5 * (b - a));
+    let fc = f(c);
+    let (mut k, mut g) = (WK[7] * fc, WG[3] * fc);
+    for (i, x) in XK.iter().enumerate() {
+        let pair = f(c - h * x) + f(c + h * x);
+        k += WK[i] * pair;
+        if i % 2 == 1 {
+            g += WG[i / 2] * pair;
+        }
+    }
+    let (k, g) = (k * h, g * h);
+    let error = (k - g).abs();
+    if error <= 1e-13 * k.abs() || error <= floor || depth == 0 || !k.is_finite() {
+        k
+    } else {
+        gauss_kronrod(f, a, c, floor, depth - 1) + gauss_kronrod(f, c, b, floor, depth - 1)
+    }
+}
+
 /// `(1/π) ∫_{ω₁}^{ω₂} |T(jω)|² dω` in closed form, for stable proper `T`
 /// with simple poles: the partial fractions `T(s)T(−s) = d₀² + Σ_k r_k
 /// [1/(s − p_k) − 1/(s + p_k)]`, `r_k = Res_{p_k}T · T(−p_k)`, integrate to
 /// logarithms, `∫ dω/(jω − p) = −j·log(jω − p)` (continuous for `Re p < 0`).
-/// `Err(Unbounded::NotAsymptoticallyStable)` for an unstable `T`; `None`
-/// inside when poles are repeated to within 1e-7 (no closed form is
-/// attempted then).
+/// Where no closed form applies but the integral is finite — poles
+/// repeated to within 1e-7, or undamped modes (poles on the imaginary
+/// axis) outside the band — by adaptive Gauss–Kronrod quadrature
+/// ([`band_quadrature`]). `Err(Unbounded::NotAsymptoticallyStable)` for a
+/// pole right of the axis, or on it within the band; `None` inside when
+/// even the quadrature has no finite value.
 pub fn band_h2_squared(tf: &Tf, omega_lo: f64, omega_hi: f64) -> Result<Option<f64>, Unbounded> {
     if tf.overflows() {
         return Err(Unbounded::Overflow);
@@ -149,16 +239,33 @@ pub fn band_h2_squared(tf: &Tf, omega_lo: f64, omega_hi: f64) -> Result<Option<f
     if dn > dd {
         return Err(Unbounded::Improper);
     }
-    stability(tf.den.coeffs())?;
+    let stable = stability(tf.den.coeffs());
     let Some(poles) = tf.den.roots() else {
+        stable?;
         return Ok(None);
     };
+    if let Err(why) = stable {
+        // Undamped modes outside the band leave the band's integral finite.
+        let on_axis = |p: &Complex64| p.re.abs() <= AXIS * p.norm();
+        let outside = |p: &Complex64| {
+            let w = p.im.abs();
+            w < omega_lo * (1.0 - AXIS.sqrt()) || w > omega_hi * (1.0 + AXIS.sqrt())
+        };
+        return if poles
+            .iter()
+            .all(|p| if on_axis(p) { outside(p) } else { p.re < 0.0 })
+        {
+            Ok(band_quadrature(tf, omega_lo, omega_hi))
+        } else {
+            Err(why)
+        };
+    }
     for (i, p) in poles.iter().enumerate() {
         if poles[..i]
             .iter()
             .any(|q| (p - q).norm() <= CLUSTERED * p.norm().max(q.norm()))
         {
-            return Ok(None);
+            return Ok(band_quadrature(tf, omega_lo, omega_hi));
         }
     }
     let lead = tf.den.coeffs()[dd];
@@ -199,7 +306,7 @@ pub fn band_h2_squared(tf: &Tf, omega_lo: f64, omega_hi: f64) -> Result<Option<f
 impl Road {
     /// r.m.s. of an output with velocity transfer function `tf` counting
     /// only frequencies in `[f_lo, f_hi]` Hz; finite for a biproper `tf`
-    /// too. `Ok(None)` when `tf` has repeated poles (see [`band_h2_squared`]).
+    /// too. `Ok(None)` when even quadrature has no finite value (see [`band_h2_squared`]).
     pub fn band_rms(&self, tf: &Tf, f_lo: f64, f_hi: f64) -> Result<Option<f64>, Unbounded> {
         let h2 = band_h2_squared(tf, 2.0 * PI * f_lo, 2.0 * PI * f_hi)?;
         Ok(h2.map(|h| self.rms_factor() * h.sqrt()))

@@ -41,7 +41,7 @@ mod tf;
 
 pub use compiled::{CompileError, MAX_VARS, RmsFunctions};
 pub use forced::ForcedResponse;
-pub use frequency::{HinfPeak, band_h2_squared, hinf_peak};
+pub use frequency::{HinfPeak, band_h2_squared, band_quadrature, hinf_peak};
 pub use h2::{
     H2Solver, ILL_CONDITIONED, MAX_ORDER, Road, Unbounded, determinant, h2_squared,
     h2_squared_rational, is_hurwitz,

@@ -994,7 +994,40 @@ proptest! {
                 let all = band_h2_squared(&tf, 0.0, 1e12).unwrap().unwrap();
                 prop_assert!((all / h2 - 1.0).abs() < 1e-6, "{o:?}: {all} vs {h2}");
             }
+            // the quadrature the closed form falls back on, against it
+            let alone = band_quadrature(&tf, two_pi * lo, two_pi * (lo + width)).unwrap();
+            prop_assert!((alone / band - 1.0).abs() < 1e-10, "{o:?}: {alone} vs {band}");
         }
+    }
+
+    /// An undamped design (no damper, no tyre damping: two modes on the
+    /// imaginary axis) has a finite r.m.s. over a band that holds neither
+    /// mode — below the body's, between the two, above the wheel's — equal
+    /// to the quadrature of the equations of motion solved directly; over
+    /// a band holding a mode it is unbounded.
+    #[test]
+    fn an_undamped_design_has_a_finite_band_value_between_its_modes((v, d) in physical(), spread in 0.1..0.9f64) {
+        let v = Vehicle { tyre_damping: 0.0, ..v };
+        let undamped = ParallelIsd { damper: 0.0, ..d };
+        let car = QuarterCar::new(&v, &undamped.admittance());
+        let poles = car.velocity_tf(Output::SuspensionTravel).den.roots().unwrap();
+        let mut modes: Vec<f64> = poles.iter().map(|p| p.im.abs()).filter(|w| *w > 0.0).collect();
+        modes.sort_by(f64::total_cmp);
+        modes.dedup_by(|a, b| (*a / *b - 1.0).abs() < 1e-9);
+        prop_assume!(modes.len() == 2 && modes[1] > 1.5 * modes[0]);
+        let (w1, w2) = (modes[0], modes[1]);
+        let gap = |a: f64, b: f64| (a * (b / a).powf(0.5 * (1.0 - spread)), a * (b / a).powf(0.5 * (1.0 + spread)));
+        for (lo, hi) in [gap(0.01 * w1, w1), gap(w1, w2), gap(w2, 100.0 * w2)] {
+            for o in [Output::BodyAcceleration, Output::SuspensionTravel, Output::TyreLoad] {
+                let tf = car.velocity_tf(o);
+                let value = band_h2_squared(&tf, lo, hi).unwrap().unwrap();
+                let f = |w: f64| (direct_output(&v, &undamped, o, Complex64::new(0.0, w)) / Complex64::new(0.0, w)).norm_sqr();
+                let quad = gk15(&f, lo, hi, 1e-14 * value, 40) / std::f64::consts::PI;
+                prop_assert!((value / quad - 1.0).abs() < 1e-9, "{o:?} over {lo}–{hi} rad/s: {value} vs {quad}");
+            }
+        }
+        let tf = car.velocity_tf(Output::SuspensionTravel);
+        prop_assert_eq!(band_h2_squared(&tf, 0.5 * w1, 2.0 * w1), Err(Unbounded::NotAsymptoticallyStable));
     }
 }
 

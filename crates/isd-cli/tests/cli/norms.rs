@@ -193,3 +193,64 @@ fn measures_beyond_double_precision_are_withheld() {
             .any(|w| w.contains("too ill-conditioned for double precision"))
     );
 }
+
+/// An undamped design (no damper, no tyre damping) has a finite r.m.s. over
+/// a band that holds neither of its modes (1.94 and 12.08 Hz): each measure
+/// the band's integral of `isd psd` on a fine grid (an independent route:
+/// the gains, not the partial fractions); over a band holding a mode it is
+/// unbounded, null with a warning.
+#[test]
+fn an_undamped_design_has_band_values_between_its_modes() {
+    let text = r#"{"name":"u","vehicle":{"sprung_mass":250,"unsprung_mass":35,"tyre_stiffness":150000},
+      "designs":[{"name":"undamped","spring":50000,"damper":0}]}"#;
+    let (_, path) = with_spec("norms", text);
+    let n = 20001;
+    let psd = json(&[
+        "psd",
+        &path,
+        "--json",
+        "--fmin",
+        "0.5",
+        "--fmax",
+        "1.5",
+        "--points",
+        &n.to_string(),
+    ]);
+    let d = &psd["designs"][0];
+    let f: Vec<f64> = d["frequency_hz"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    let norms = json(&["norms", &path, "--json", "--band", "0.5:1.5"]);
+    for (key, column, scale) in [
+        ("comfort", "sprung_acceleration", 1.0),
+        ("tyre_load", "tyre_load", 1.0),
+        ("travel", "suspension_travel", 1.0),
+        ("comfort_iso2631", "comfort_iso2631", 1.0),
+    ] {
+        let p: Vec<f64> = d[column]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
+        let integral: f64 = (1..n)
+            .map(|i| 0.5 * (p[i] + p[i - 1]) * (f[i] - f[i - 1]))
+            .sum();
+        let want = scale * integral.sqrt();
+        let got = norms["designs"][0][key]
+            .as_f64()
+            .unwrap_or_else(|| panic!("{key}: {norms}"));
+        assert!((got / want - 1.0).abs() < 1e-6, "{key}: {got} vs {want}");
+    }
+    let across = json(&["norms", &path, "--json", "--band", "1.5:3"]);
+    assert!(across["designs"][0]["comfort"].is_null(), "{across}");
+    assert!(
+        across["warnings"]
+            .to_string()
+            .contains("comfort is unbounded"),
+        "{across}"
+    );
+}
