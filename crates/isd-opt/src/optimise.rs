@@ -1121,10 +1121,13 @@ impl<'a> Local<'a> {
                     trial[i] = (t[i] + alpha * dir[a]).clamp(0.0, 1.0);
                 }
                 let ft = self.f(&trial);
-                let feasible = self.feasible(&trial);
+                // no constraint may fall below min(its value here, 0): the
+                // slack FEASIBILITY (2e-11 of a measure, more than the
+                // margin inside) is for the starts only
+                let feasible = self.g.iter().all(|c| c.eval(&trial) >= c.eval(&t).min(0.0));
                 if alpha == 1.0 && !feasible {
                     blocked = (0..self.g.len())
-                        .filter(|&j| self.g[j].eval(&trial) < -FEASIBILITY && !working.contains(&j))
+                        .filter(|&j| self.g[j].eval(&trial) < 0.0 && !working.contains(&j))
                         .collect();
                 }
                 if ft < f && feasible {

@@ -655,7 +655,7 @@ impl Study {
                         .map(|o| (o, pitch))
                 })
                 .collect();
-            let mut best: Option<(Optimum, Option<Interval>)> = None;
+            let mut reached: Vec<(Optimum, Option<Interval>)> = Vec::new();
             let mut error = None;
             // Over several boxes the bound is the least of theirs: what a
             // box certified infeasible leaves out holds; any other failure
@@ -669,9 +669,7 @@ impl Study {
                         certified &= o.certified;
                         converged &= o.converged;
                         counted += o.boxes;
-                        if best.as_ref().is_none_or(|b| o.value < b.0.value) {
-                            best = Some((o, pitch));
-                        }
+                        reached.push((o, pitch));
                     }
                     Err(e) => {
                         certified &= e == OptError::Infeasible;
@@ -679,6 +677,15 @@ impl Study {
                     }
                 }
             }
+            // Of the pitches that reach the best value (to 1e-9), the
+            // lightest flywheel, as `optimise` chooses (ties are common: the
+            // mass is free, so two pitches often reach one inertance).
+            let least = reached.iter().map(|r| r.0.value).fold(f64::INFINITY, f64::min);
+            let mass = |r: &(Optimum, Option<Interval>)| self.screw_of(&r.0, r.1).1.unwrap_or(0.0);
+            let mut best = reached
+                .into_iter()
+                .filter(|r| r.0.value <= least * (1.0 + 1e-9))
+                .min_by(|a, b| mass(a).total_cmp(&mass(b)));
             if let Some((o, _)) = best.as_mut().filter(|_| boxes_searched > 1) {
                 o.lower_bound = bound;
                 o.gap = bound.map(|b| (o.value - b) / o.value);

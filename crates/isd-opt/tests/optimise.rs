@@ -1045,3 +1045,51 @@ fn an_optimum_on_an_active_constraint_is_its_kkt_point() {
         );
     }
 }
+
+/// Two constraints active at once stay met by the closed form, not only by
+/// the rational functions (travel and tyre load were 4e-12 and 7e-12 over
+/// their limits where a polish step used the starts' slack).
+#[test]
+fn two_active_constraints_are_both_met() {
+    let mut p = problem(
+        SMITH_WANG,
+        ParallelIsd {
+            spring: 50e3,
+            damper: 1000.0,
+            inertance: 0.0,
+        },
+        vec![
+            Variable {
+                leaf: ParallelIsd::SPRING,
+                min: 20e3,
+                max: 80e3,
+            },
+            Variable {
+                leaf: ParallelIsd::DAMPER,
+                min: 500.0,
+                max: 10_000.0,
+            },
+            Variable {
+                leaf: ParallelIsd::INERTER,
+                min: 0.0,
+                max: 500.0,
+            },
+        ],
+        Measure::Comfort,
+    );
+    p.constraints = vec![
+        Constraint {
+            measure: Measure::Travel,
+            limit: 0.0045,
+        },
+        Constraint {
+            measure: Measure::TyreLoad,
+            limit: 472.0,
+        },
+    ];
+    let opt = p.solve(&Options::default()).unwrap();
+    for (c, &x) in p.constraints.iter().zip(&opt.constraint_values) {
+        assert!(x <= c.limit && x >= c.limit * (1.0 - 1e-9), "{c:?}: {x}");
+        assert_eq!(x, rms_of(&SMITH_WANG, &opt.design, c.measure));
+    }
+}

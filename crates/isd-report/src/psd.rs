@@ -7,7 +7,6 @@ use crate::number;
 use crate::stream::{self, Findings};
 use isd_spec::Model;
 use isd_tf::{Measure, Output, Tf};
-use std::f64::consts::TAU;
 use std::io::{self, Write};
 
 /// The spectra, in column order: the six outputs ([`Output::ALL`]) and the
@@ -74,7 +73,7 @@ impl Psd {
     /// Column `k` of `d` at `f` Hz: `None` where it is not a finite number.
     #[inline]
     fn density(&self, d: &Design, k: usize, f: f64, over: &mut stream::Gaps) -> Option<f64> {
-        let v = self.factor * d.tfs[k].eval_jw(TAU * f).norm_sqr();
+        let v = self.factor * d.tfs[k].gain_at_hz(f).norm_sqr();
         if v.is_finite() {
             Some(v)
         } else {

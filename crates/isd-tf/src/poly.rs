@@ -138,31 +138,50 @@ impl Poly<f64> {
     /// 2.9e307 Hz) loses it. `None` for the zero polynomial, or where even
     /// the scaled value leaves the floating-point range (coefficients there).
     pub fn log_jw(&self, f_hz: f64) -> Option<(f64, f64)> {
-        let c = &self.coeffs;
-        let low = c.iter().position(|&a| a != 0.0)?;
-        let high = c.iter().rposition(|&a| a != 0.0)?;
-        let used = &c[low..=high];
-        let log_w = std::f64::consts::TAU.log10() + f_hz.log10();
-        let (power, value) = if log_w <= 0.0 {
-            // p = (jω)^low · Σ c[low + i] (jω)^i
-            let s = Complex64::new(0.0, std::f64::consts::TAU * f_hz);
-            let v = used
-                .iter()
-                .rev()
-                .fold(Complex64::from(0.0), |v, &a| v * s + a);
-            (low, v)
-        } else {
-            // p = (jω)^high · Σ c[high − i] (1/jω)^i
-            let s = Complex64::new(0.0, -(1.0 / std::f64::consts::TAU) / f_hz);
-            let v = used.iter().fold(Complex64::from(0.0), |v, &a| v * s + a);
-            (high, v)
-        };
+        let (log_w, power, value, _) = self.scaled_jw(f_hz)?;
         let m = value.norm();
         (m.is_finite() && m > 0.0 && log_w.is_finite()).then(|| {
             (
                 power as f64 * log_w + m.log10(),
                 value.arg() + power as f64 * std::f64::consts::FRAC_PI_2,
             )
+        })
+    }
+
+    /// `log10 |p(jω)| − log10 Σ|aᵢ|ωⁱ`: how much of its terms' size the
+    /// value keeps (about −16 where they cancel to rounding: a zero of `p`
+    /// on the axis, as far as double precision can tell). `None` as
+    /// [`Poly::log_jw`].
+    pub fn kept_jw(&self, f_hz: f64) -> Option<f64> {
+        let (_, _, value, terms) = self.scaled_jw(f_hz)?;
+        (terms > 0.0 && terms.is_finite()).then(|| value.norm().log10() - terms.log10())
+    }
+
+    /// `p(jω)` divided by its dominant power of `jω`, with that power, `log10
+    /// ω` and the same division of `Σ|aᵢ|ωⁱ`.
+    fn scaled_jw(&self, f_hz: f64) -> Option<(f64, usize, Complex64, f64)> {
+        let c = &self.coeffs;
+        let low = c.iter().position(|&a| a != 0.0)?;
+        let high = c.iter().rposition(|&a| a != 0.0)?;
+        let used = &c[low..=high];
+        let log_w = std::f64::consts::TAU.log10() + f_hz.log10();
+        Some(if log_w <= 0.0 {
+            // p = (jω)^low · Σ c[low + i] (jω)^i
+            let w = std::f64::consts::TAU * f_hz;
+            let s = Complex64::new(0.0, w);
+            let v = used
+                .iter()
+                .rev()
+                .fold(Complex64::from(0.0), |v, &a| v * s + a);
+            let t = used.iter().rev().fold(0.0, |t, &a| t * w + a.abs());
+            (log_w, low, v, t)
+        } else {
+            // p = (jω)^high · Σ c[high − i] (1/jω)^i
+            let u = (1.0 / std::f64::consts::TAU) / f_hz;
+            let s = Complex64::new(0.0, -u);
+            let v = used.iter().fold(Complex64::from(0.0), |v, &a| v * s + a);
+            let t = used.iter().fold(0.0, |t, &a| t * u + a.abs());
+            (log_w, high, v, t)
         })
     }
 

@@ -55,6 +55,10 @@ impl BodePoint {
 /// floating-point range's ends); beyond, [`Tf::scaled_bode_at_hz`].
 pub const PLAIN_OMEGA: std::ops::RangeInclusive<f64> = 1e-20..=1e20;
 
+/// A numerator that keeps less than this (log10) of its terms' size at a
+/// frequency has a zero there to double precision ([`Poly::kept_jw`]).
+const ZERO_KEPT: f64 = -13.0;
+
 /// The phase of a transfer function as a continuous function of frequency
 /// (python-control's and MATLAB's unwrapped phase). The value is the exact
 /// `arg H(jω)` plus the whole turns that `arg(a/b) + Σ arg(jω − zₖ) −
@@ -107,7 +111,20 @@ impl ContinuousPhase {
         if !ratio.is_finite() || ratio == 0.0 {
             return None;
         }
-        let (zeros, poles) = (tf.num.roots()?, tf.den.roots()?);
+        // A root right of the axis by rounding only (an undamped mode's,
+        // 1e-61 where 0 is exact) is on it: its phase steps as the damped
+        // system's limit does (−180° for a pole), not the other way.
+        let on_axis = |mut r: Complex64| {
+            if r.re > 0.0 && r.re <= 1e-9 * r.norm() {
+                r.re = 0.0;
+            }
+            r
+        };
+        let roots = |p: &Poly| {
+            p.roots()
+                .map(|r| r.into_iter().map(on_axis).collect::<Vec<_>>())
+        };
+        let (zeros, poles) = (roots(&tf.num)?, roots(&tf.den)?);
         let rate = zeros
             .iter()
             .chain(&poles)
@@ -219,8 +236,14 @@ impl Tf<f64> {
     /// `H(jω)` at `frequency_hz`: [`Tf::eval_jw`] where that keeps its
     /// digits, else from [`Tf::rescued`]'s magnitude and phase (0 where the
     /// gain underflows, infinite where it overflows).
+    #[inline]
     pub fn gain_at_hz(&self, frequency_hz: f64) -> Complex64 {
-        let gain = self.eval_jw(std::f64::consts::TAU * frequency_hz);
+        let omega = std::f64::consts::TAU * frequency_hz;
+        let gain = self.eval_jw(omega);
+        let n = gain.norm_sqr();
+        if PLAIN_OMEGA.contains(&omega) && n.is_finite() && n > 0.0 {
+            return gain;
+        }
         match self.rescued(frequency_hz, BodePoint::from_gain(gain)) {
             Some(p) => p.gain(),
             None => gain,
@@ -229,17 +252,20 @@ impl Tf<f64> {
 
     /// The scaled [`BodePoint`] at `frequency_hz` where `plain` (`H(jω)`
     /// evaluated as it stands there) cannot be trusted: outside
-    /// [`PLAIN_OMEGA`], or overflowed within it (an exact `|H| = 0` within
-    /// it is a transmission zero on the grid, and stays). `None` where it
-    /// can, or where the scaled one has no value either.
+    /// [`PLAIN_OMEGA`], overflowed within it, or 0 there by underflow (an
+    /// `|H| = 0` whose numerator's terms cancel to their rounding is a
+    /// transmission zero on the grid, and stays). `None` where it can, or
+    /// where the scaled one has no value either.
     #[inline]
     pub fn rescued(&self, frequency_hz: f64, plain: BodePoint) -> Option<BodePoint> {
         let omega = std::f64::consts::TAU * frequency_hz;
         let m = plain.magnitude_db;
-        if PLAIN_OMEGA.contains(&omega) && (m.is_finite() || m == f64::NEG_INFINITY) {
-            None
-        } else {
+        if !PLAIN_OMEGA.contains(&omega) || !(m.is_finite() || m == f64::NEG_INFINITY) {
             self.scaled_bode_at_hz(frequency_hz)
+        } else if m == f64::NEG_INFINITY && self.num.kept_jw(frequency_hz)? > ZERO_KEPT {
+            self.scaled_bode_at_hz(frequency_hz)
+        } else {
+            None
         }
     }
 

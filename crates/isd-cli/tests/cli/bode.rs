@@ -307,3 +307,57 @@ fn bode_at_frequencies_beyond_the_range_of_the_gain_is_given() {
     );
     assert!(text.lines().all(|l| l.len() < 200), "{text}");
 }
+
+/// An undamped design's phase steps by −180° at each mode, as the damped
+/// designs' limit does (a root right of the axis by rounding stepped it
+/// +180°); a gain that underflows to 0 on an ordinary frequency (elements
+/// near 1e±300) is given, not called a transmission zero; `psd` at
+/// frequencies where a density underflows gives 0, not null.
+#[test]
+fn undamped_modes_turn_the_phase_down_and_underflow_is_not_a_zero() {
+    let text = r#"{"name":"zd","vehicle":{"sprung_mass":250,"unsprung_mass":35,"tyre_stiffness":150000},
+      "designs":[{"name":"undamped","spring":50000,"damper":0},
+                 {"name":"extreme","network":{"parallel":[{"spring":1e300},{"damper":1e-300}]}}]}"#;
+    let (_, path) = with_spec("bode", text);
+    let doc = json(&[
+        "bode",
+        &path,
+        "--json",
+        "--frequencies",
+        "1,3,11,13,1e308",
+        "--outputs",
+        "sprung_displacement",
+    ]);
+    let phase: Vec<f64> = doc["designs"][0]["sprung_displacement"]["phase_deg"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    assert_eq!(phase, [0.0, -180.0, -180.0, -360.0, -360.0], "{doc}");
+    let doc = json(&[
+        "bode",
+        &path,
+        "--json",
+        "--frequencies",
+        "1e-11,1e-10",
+        "--outputs",
+        "suspension_travel",
+    ]);
+    assert_eq!(doc["warnings"], serde_json::json!([]), "{doc}");
+    let db = &doc["designs"][1]["suspension_travel"]["magnitude_db"];
+    let slope = db[1].as_f64().unwrap() - db[0].as_f64().unwrap();
+    assert!(
+        (slope - 20.0 * (slope / 20.0).round()).abs() < 1e-6,
+        "{doc}"
+    );
+    let psd = json(&[
+        "psd",
+        &spec("smith-wang-2004.json"),
+        "--json",
+        "--frequencies",
+        "1,1e308",
+    ]);
+    assert_eq!(psd["designs"][0]["tyre_load"][1], 0.0, "{psd}");
+    assert_eq!(psd["warnings"], serde_json::json!([]), "{psd}");
+}
