@@ -680,7 +680,10 @@ impl Study {
             // Of the pitches that reach the best value (to 1e-9), the
             // lightest flywheel, as `optimise` chooses (ties are common: the
             // mass is free, so two pitches often reach one inertance).
-            let least = reached.iter().map(|r| r.0.value).fold(f64::INFINITY, f64::min);
+            let least = reached
+                .iter()
+                .map(|r| r.0.value)
+                .fold(f64::INFINITY, f64::min);
             let mass = |r: &(Optimum, Option<Interval>)| self.screw_of(&r.0, r.1).1.unwrap_or(0.0);
             let mut best = reached
                 .into_iter()

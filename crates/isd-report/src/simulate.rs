@@ -70,7 +70,13 @@ impl Running {
             self.sum = weight + self.sum * r * r;
             (self.peak, self.peak_time, self.inverse) = (a, t, 1.0 / a);
         } else {
-            let r = a * self.inverse;
+            // 1/peak overflows for a subnormal peak (heights of 5e-324 m:
+            // 0·∞ was taken for a value beyond the range)
+            let r = if self.inverse.is_finite() {
+                a * self.inverse
+            } else {
+                a / self.peak
+            };
             self.sum += weight * r * r;
         }
     }

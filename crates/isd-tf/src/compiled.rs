@@ -281,7 +281,12 @@ impl RmsFunctions {
         while n > 1 && delta[n - 1] == 0.0 {
             n -= 1;
         }
-        let stable = if delta[0] == 0.0 {
+        // A parameter or coefficient beyond the range (an inertance
+        // (2π/p)²·I_f overflowing at a pitch of 5e-324 m) is said so, not
+        // taken for instability.
+        let stable = if x.iter().chain(&delta[..n]).any(|v| !v.is_finite()) {
+            Err(Unbounded::Overflow)
+        } else if delta[0] == 0.0 {
             Err(Unbounded::PoleAtOrigin)
         } else if is_hurwitz(&delta[..n]) {
             Ok(())

@@ -364,3 +364,50 @@ fn a_road_beyond_the_floating_point_range_is_reported_as_such() {
         .unwrap();
     assert!(peak > 1e299 && peak.is_finite());
 }
+
+/// Heights at the bottom of the range (5e-324 m, subnormal) give values,
+/// not "beyond the floating-point range" (the running r.m.s. divided by its
+/// peak as 1/peak overflowed); heights of 1e-300 m give 1e-300 times the
+/// response to 1 m, the simulation being linear.
+#[test]
+fn a_road_at_the_bottom_of_the_range_is_driven_like_any_other() {
+    let dir = tempfile::tempdir().unwrap();
+    let road = dir.path().join("road.csv");
+    let seed = spec("paper-2022.json");
+    let summary = |height: &str| {
+        std::fs::write(
+            &road,
+            format!("time,height\n0,0\n0.01,{height}\n0.02,0\n0.03,{height}\n"),
+        )
+        .unwrap();
+        json(&[
+            "simulate",
+            &seed,
+            "--road",
+            road.to_str().unwrap(),
+            "--json",
+        ])
+    };
+    let tiny = summary("5e-324");
+    assert_eq!(tiny["warnings"], serde_json::json!([]), "{tiny}");
+    for d in tiny["designs"].as_array().unwrap() {
+        for (name, s) in d["summary"].as_object().unwrap() {
+            assert!(s["rms"].as_f64().is_some(), "{name}: {s}");
+        }
+    }
+    let (small, unit) = (summary("1e-300"), summary("1"));
+    for (a, b) in small["designs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(unit["designs"].as_array().unwrap())
+    {
+        for (name, s) in a["summary"].as_object().unwrap() {
+            let (x, y) = (
+                s["rms"].as_f64().unwrap(),
+                b["summary"][name]["rms"].as_f64().unwrap(),
+            );
+            assert!((x / (1e-300 * y) - 1.0).abs() < 1e-12, "{name}: {x} vs {y}");
+        }
+    }
+}

@@ -253,3 +253,30 @@ fn a_large_file_is_written_whole() {
         .collect();
     assert_eq!(names, ["grid.csv"]);
 }
+
+/// A pitch so small that the inertance (2π/p)²·I_f overflows is said to be
+/// beyond the floating-point range, not taken for an unstable design.
+#[test]
+fn an_overflowing_inertance_is_named_as_such() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("grid.csv");
+    let run = isd(&[
+        "sweep",
+        &spec("paper-2022.json"),
+        "--design",
+        "ball-screw",
+        "--pitch",
+        "5e-324:1e-323:2",
+        "--mass",
+        "1:2:2",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(run.status.success());
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(
+        stderr.contains("exceeds the floating-point range")
+            && !stderr.contains("not asymptotically stable"),
+        "{stderr}"
+    );
+}
