@@ -82,7 +82,17 @@ impl Objective {
             Objective::Measure(m) => m.name().to_string(),
             Objective::Weighted(terms) => terms
                 .iter()
-                .map(|t| format!("{}*{}", t.weight, t.measure.name()))
+                .map(|t| {
+                    // as written, with an exponent where `{}` would spell
+                    // hundreds of digits (a weight of 1e-300)
+                    let w = t.weight;
+                    match w.abs() {
+                        a if a == 0.0 || (1e-5..1e16).contains(&a) => {
+                            format!("{w}*{}", t.measure.name())
+                        }
+                        _ => format!("{w:e}*{}", t.measure.name()),
+                    }
+                })
                 .collect::<Vec<_>>()
                 .join("+"),
         }

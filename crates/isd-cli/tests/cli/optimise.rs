@@ -898,3 +898,20 @@ fn a_damper_free_from_zero_in_an_undamped_car_is_searched_like_any_other() {
         }
     }
 }
+
+/// A weight of 1e-300 is named in exponent form, not with 300 digits.
+#[test]
+fn a_tiny_weight_is_named_in_exponent_form() {
+    let out = isd(&[
+        "optimise",
+        &spec("smith-wang-2004.json"),
+        "--design",
+        "parallel-inerter",
+        "--objective",
+        "comfort:1e-300,tyre_load:0.5",
+        "--inertance",
+        "0:500",
+    ]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success() && text.starts_with("objective 1e-300*comfort+0.5*tyre_load"), "{text}");
+}
