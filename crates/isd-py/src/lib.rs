@@ -4,13 +4,15 @@
 //! wraps these functions in the API a python-control user expects.
 
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1};
-use pyo3::exceptions::{PyKeyError, PyValueError};
+use pyo3::exceptions::{PyKeyError, PyMemoryError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rayon::prelude::*;
 
+// Named `isd.SpecError`, where the package exports it: an instance pickles
+// (a worker's error reaches the parent of a multiprocessing pool).
 pyo3::create_exception!(
-    _isd,
+    isd,
     SpecError,
     PyValueError,
     "A spec that does not validate: `file`, `path` (the field, e.g. `designs[1].inerter.pitch`) and `message`, as the CLI says them."
@@ -36,6 +38,51 @@ fn spec_error(py: Python<'_>, e: isd_spec::SpecError) -> PyErr {
 #[pyclass(frozen, module = "isd")]
 struct Model {
     model: isd_spec::Model,
+    /// The spec's text, as validated: what a pickled model is rebuilt from.
+    text: String,
+}
+
+/// `MemoryError` unless `bytes` can be allocated now: the arrays a call is
+/// about to fill, asked for up front, so that a size beyond the machine
+/// raises instead of aborting the interpreter mid-way.
+fn reserve(what: &str, bytes: usize) -> PyResult<()> {
+    let mut probe: Vec<u8> = Vec::new();
+    probe.try_reserve_exact(bytes).map_err(|_| {
+        PyMemoryError::new_err(format!(
+            "{what} needs {:.1} GB of memory, which cannot be allocated: ask for fewer points",
+            bytes as f64 / 1e9
+        ))
+    })
+}
+
+/// `f()` on a thread of its own while this one waits with the GIL released,
+/// answering signals every 50 ms (Ctrl-C raises `KeyboardInterrupt` at
+/// once; the abandoned work runs to its end unseen): a spec on a FIFO
+/// nobody writes, or a long command, never holds the interpreter.
+fn interruptible<T: Send + 'static>(
+    py: Python<'_>,
+    f: impl FnOnce() -> T + Send + 'static,
+) -> PyResult<T> {
+    use std::sync::mpsc::{RecvTimeoutError, channel};
+    let (tx, rx) = channel();
+    std::thread::spawn(move || {
+        let _ = tx.send(f());
+    });
+    let mut rx = rx;
+    loop {
+        // the receiver moves through the GIL-free section and back
+        let (got, back) = py.detach(move || (rx.recv_timeout(std::time::Duration::from_millis(50)), rx));
+        rx = back;
+        match got {
+            Ok(value) => return Ok(value),
+            Err(RecvTimeoutError::Timeout) => py.check_signals()?,
+            Err(RecvTimeoutError::Disconnected) => {
+                return Err(pyo3::exceptions::PyRuntimeError::new_err(
+                    "isd's worker thread ended without an answer",
+                ));
+            }
+        }
+    }
 }
 
 /// The output named `name`, or a `KeyError` listing the six.
@@ -64,6 +111,14 @@ impl Model {
     fn name(&self) -> &str {
         &self.model.name
     }
+
+    /// The spec's text, as validated (what `pickle` and `copy` rebuild
+    /// the model from).
+    #[getter]
+    fn text(&self) -> &str {
+        &self.text
+    }
+
 
     /// The speed of the spec's road (m/s).
     #[getter]
@@ -104,6 +159,9 @@ impl Model {
                 "frequencies must be positive and finite (got {x})"
             )));
         }
+        // per design and output: dB, degrees and a complex gain per frequency
+        let designs = self.model.designs.len();
+        reserve("bode", f.len().saturating_mul(designs * 6 * 32).saturating_mul(2))?;
         let out = PyDict::new(py);
         for d in &self.model.designs {
             let car = self.car(d);
@@ -152,6 +210,8 @@ impl Model {
         }
         let out = PyDict::new(py);
         let signals = self.model.vehicle.time_signals();
+        let designs = self.model.designs.len();
+        reserve("step", t.len().saturating_mul(designs * signals.len() * 8).saturating_mul(2))?;
         for d in &self.model.designs {
             let car = self.car(d);
             let step = self.model.step;
@@ -210,6 +270,8 @@ impl Model {
             )));
         }
         let signals = self.model.vehicle.time_signals();
+        let designs = self.model.designs.len();
+        reserve("simulate", t.len().saturating_mul(designs * signals.len() * 8).saturating_mul(2))?;
         let out = PyDict::new(py);
         for d in &self.model.designs {
             let car = self.car(d);
@@ -261,27 +323,31 @@ impl Model {
 /// Reads and validates a spec file.
 #[pyfunction]
 fn load_path(py: Python<'_>, path: std::path::PathBuf) -> PyResult<Model> {
-    isd_spec::load(&path)
-        .map(|model| Model { model })
-        .map_err(|e| spec_error(py, e))
+    let file = path.display().to_string();
+    let text = interruptible(py, move || isd_spec::read(&path))?.map_err(|e| spec_error(py, e))?;
+    load_text(py, &text, &file)
 }
 
 /// Validates a spec given as JSON text; `file` names it in errors.
 #[pyfunction]
 fn load_text(py: Python<'_>, text: &str, file: &str) -> PyResult<Model> {
     isd_spec::parse(file, text)
-        .map(|model| Model { model })
+        .map(|model| Model {
+            model,
+            text: text.to_string(),
+        })
         .map_err(|e| spec_error(py, e))
 }
 
 /// Runs the `isd` command line `argv` (without the program name) in this
-/// process, the GIL released: `(exit status, what it printed, the error
-/// message)`; a refused request may print a document too (an infeasible
-/// optimisation's, with `"feasible": false`).
+/// process, the GIL released and Ctrl-C answered ([`interruptible`]):
+/// `(exit status, what it printed, the error message)`; a refused request
+/// may print a document too (an infeasible optimisation's, with
+/// `"feasible": false`).
 #[pyfunction]
-fn run(py: Python<'_>, argv: Vec<String>) -> (u8, String, String) {
+fn run(py: Python<'_>, argv: Vec<String>) -> PyResult<(u8, String, String)> {
     use clap::Parser;
-    py.detach(|| {
+    interruptible(py, move || {
         let cli = match isd_cli::Cli::try_parse_from(std::iter::once("isd".to_string()).chain(argv))
         {
             Ok(cli) => cli,
@@ -390,6 +456,8 @@ fn norms_grid<'py>(
     }
     let n = k.len();
     let width = measures.len();
+    // the values and codes here, and numpy's masked copies of them
+    reserve("norms_grid", n.saturating_mul(width * 9).saturating_mul(3))?;
     let (values, codes) = py
         .detach(|| {
             let f = RmsFunctions::with_measures(&vehicle, &base, &leaves, &road, &measures)?;
@@ -431,6 +499,21 @@ fn norms_grid<'py>(
     ))
 }
 
+/// The flags of the `isd` subcommand `command` (`["design",
+/// "objective", …]`, without dashes): what keyword options it takes.
+#[pyfunction]
+fn flags(command: &str) -> PyResult<Vec<String>> {
+    use clap::CommandFactory;
+    let cli = isd_cli::Cli::command();
+    let sub = cli
+        .find_subcommand(command)
+        .ok_or_else(|| PyValueError::new_err(format!("no isd command {command:?}")))?;
+    Ok(sub
+        .get_arguments()
+        .filter_map(|a| a.get_long().map(str::to_string))
+        .collect())
+}
+
 /// The compiled module.
 #[pymodule]
 fn _isd(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -444,6 +527,7 @@ fn _isd(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(load_path, m)?)?;
     m.add_function(wrap_pyfunction!(load_text, m)?)?;
     m.add_function(wrap_pyfunction!(run, m)?)?;
+    m.add_function(wrap_pyfunction!(flags, m)?)?;
     m.add_function(wrap_pyfunction!(norms_grid, m)?)?;
     Ok(())
 }

@@ -518,3 +518,96 @@ def test_limit_keywords():
     with pytest.raises(isd.CommandError) as e:
         isd.limit(os.path.join(SPECS, "smith-wang-2004.json"), objective="travel")
     assert e.value.status == 2 and "stiffer damper" in str(e.value)
+
+
+def test_errors_and_models_survive_pickling():
+    """What a multiprocessing pool sends back and forth: a CommandError
+    keeps its status and document, a SpecError its file, path and message
+    (it is isd.SpecError, importable), a Model its spec."""
+    import copy
+    import pickle
+
+    path = os.path.join(SPECS, "smith-wang-2004.json")
+    with pytest.raises(isd.CommandError) as e:
+        isd.optimise(path, "passive", objective="comfort", damper=(500, 5000), constraint=["travel<=1e-9"])
+    back = pickle.loads(pickle.dumps(e.value))
+    assert type(back) is isd.CommandError and str(back) == str(e.value)
+    assert back.status == 2 and back.document == e.value.document
+    spec = random_spec(False, False)
+    spec["designs"][0]["spring"] = -1.0
+    with pytest.raises(isd.SpecError) as s:
+        isd.load(spec)
+    back = pickle.loads(pickle.dumps(s.value))
+    assert type(back) is isd.SpecError and isd.SpecError.__module__ == "isd"
+    assert (back.file, back.path, back.message) == (s.value.file, s.value.path, s.value.message)
+    assert not back.path.endswith(":")
+    model = isd.load(path)
+    for twin in (pickle.loads(pickle.dumps(model)), copy.deepcopy(model), copy.copy(model)):
+        assert twin.designs == model.designs and twin.norms() == model.norms()
+
+
+def test_keywords_are_checked_as_python_checks_them():
+    path = os.path.join(SPECS, "smith-wang-2004.json")
+    for bad in (None, False, (0, 100)):
+        with pytest.raises(TypeError, match="inertnace"):
+            isd.optimise(path, "passive", damper=(500, 5000), inertnace=bad)
+    with pytest.raises(ValueError, match="save_spec"):
+        isd.optimise(path, "passive", damper=(500, 5000), **{"save-spec": "x.json"})
+    with pytest.raises(ValueError, match="whole number"):
+        isd.layouts(path, static_stiffness=(40000, 60000, 2.7))
+    with pytest.raises(ValueError, match="min, max, n"):
+        isd.limit(path, static_stiffness=(40000, 60000))
+    with pytest.raises(ValueError, match="road: missing"):
+        isd.norms_grid({"sprung_mass": 250, "unsprung_mass": 35, "tyre_stiffness": 1.5e5}, 5e4, 3e3, 0.0, road={})
+    one = isd.norms_grid({"sprung_mass": 250, "unsprung_mass": 35, "tyre_stiffness": 1.5e5}, 5e4, 3e3, 0.0, measures="comfort")
+    assert list(one) == ["comfort"]
+    spec = random_spec(False, False)
+    spec["designs"][0]["name"] = "-soft"
+    spec["designs"][0]["spring"] = np.float64(spec["designs"][0]["spring"])
+    doc = isd.optimise(spec, "-soft", damper=(500, 5000))
+    assert doc["feasible"]
+    spec["designs"][0]["damper"] = float("nan")
+    with pytest.raises(ValueError, match=r"designs\[0\]\.damper"):
+        isd.load(spec)
+
+
+def test_warnings_point_at_the_callers_line():
+    spec = random_spec(False, False)
+    spec["designs"][0]["damper"] = 0.0
+    model = isd.load(spec)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        model.norms()
+        isd.pareto(os.path.join(SPECS, "smith-wang-2004.json"), "passive", ["comfort", "tyre_load"],
+                   damper=(500, 5000), inertance=(0, 250), points=6)
+    assert caught and all(w.filename == __file__ for w in caught), [(w.filename, str(w.message)) for w in caught]
+
+
+def test_sizes_beyond_the_machine_raise_memory_error():
+    model = isd.load(os.path.join(SPECS, "smith-wang-2004.json"))
+    f = np.linspace(1.0, 2.0, 30_000_000)
+    with pytest.raises(MemoryError, match="bode"):
+        model.bode(f)
+    del f
+    t = np.linspace(0.0, 1.0, 200_000_000)
+    with pytest.raises(MemoryError, match="step"):
+        model.step(t)
+
+
+def test_a_spec_on_a_fifo_nobody_writes_leaves_other_threads_running(tmp_path):
+    """Loading blocks only the caller: the GIL is released while it waits
+    (and Ctrl-C is answered every 50 ms)."""
+    import threading
+    import time
+
+    fifo = tmp_path / "spec.json"
+    os.mkfifo(fifo)
+    threading.Thread(target=lambda: isd.load(fifo), daemon=True).start()
+    start = time.monotonic()
+    count = 0
+    while time.monotonic() - start < 0.5:
+        count += 1
+    assert count > 1000
+    # a writer ends the wait
+    with open(fifo, "w") as w:
+        json.dump(random_spec(False, False), w)

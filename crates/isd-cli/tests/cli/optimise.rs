@@ -913,5 +913,8 @@ fn a_tiny_weight_is_named_in_exponent_form() {
         "0:500",
     ]);
     let text = String::from_utf8_lossy(&out.stdout);
-    assert!(out.status.success() && text.starts_with("objective 1e-300*comfort+0.5*tyre_load"), "{text}");
+    assert!(
+        out.status.success() && text.starts_with("objective 1e-300*comfort+0.5*tyre_load"),
+        "{text}"
+    );
 }

@@ -17,9 +17,11 @@ with an :class:`IsdWarning` saying why, never NaN or a huge number.
 
 from __future__ import annotations
 
+import functools
 import json
 import math
 import os
+import sys
 import warnings
 from typing import Any, Dict, Iterable, Mapping, Optional, Sequence, Tuple, Union
 
@@ -69,10 +71,23 @@ class CommandError(ValueError):
         self.status = status
         self.document = document
 
+    def __reduce__(self):
+        # all three arguments, so that a pool worker's error reaches its parent
+        return (CommandError, (str(self), self.status, self.document))
+
+
+def _warn(message: str) -> None:
+    """An :class:`IsdWarning` attributed to the first caller outside this
+    package (the user's line, however deep the call)."""
+    level, frame = 2, sys._getframe(1)  # stacklevel 2 is _warn's caller
+    while frame is not None and frame.f_code.co_filename == __file__:
+        level, frame = level + 1, frame.f_back
+    warnings.warn(message, IsdWarning, stacklevel=level)
+
 
 def _warn_all(messages: Iterable[str]) -> None:
     for m in messages:
-        warnings.warn(m, IsdWarning, stacklevel=3)
+        _warn(m)
 
 
 class Model:
@@ -84,6 +99,11 @@ class Model:
 
     def __repr__(self) -> str:
         return f"<isd.Model {self.name!r}: {len(self.designs)} designs>"
+
+    def __reduce__(self):
+        # rebuilt from the text that was validated (not the file, which may
+        # have changed since): pickle, copy and deepcopy
+        return (_rebuild, (self._m.text, self._source))
 
     @property
     def name(self) -> str:
@@ -132,7 +152,7 @@ class Model:
         out = self._m.step(_vector(t, "t"))
         for name, value in list(out.items()):
             if isinstance(value, str):
-                warnings.warn(f"design {name!r}: step response not computed: {value}", IsdWarning, stacklevel=2)
+                _warn(f"design {name!r}: step response not computed: {value}")
                 out[name] = None
         return out
 
@@ -153,17 +173,13 @@ class Model:
         out = self._m.simulate(_vector(time, "time"), _vector(height, "height"))
         for name, value in list(out.items()):
             if isinstance(value, str):
-                warnings.warn(f"design {name!r}: not simulated: {value}", IsdWarning, stacklevel=2)
+                _warn(f"design {name!r}: not simulated: {value}")
                 out[name] = None
                 continue
             for signal, column in value.items():
                 if not np.all(np.isfinite(column)):
-                    warnings.warn(
-                        f"design {name!r}: {signal} leaves the floating-point range on this road: "
-                        "masked where it does",
-                        IsdWarning,
-                        stacklevel=2,
-                    )
+                    _warn(f"design {name!r}: {signal} leaves the floating-point range on this road: "
+                        "masked where it does")
                     value[signal] = np.ma.masked_invalid(column)
         return out
 
@@ -183,6 +199,25 @@ class Model:
         return control.tf(*self.tf(design, output))
 
 
+def _rebuild(text: str, source: str) -> Model:
+    return Model(_isd.load_text(text, source), source)
+
+
+def _plain(value, path: str):
+    """``value`` with numpy scalars and arrays as Python numbers and lists,
+    every number finite: a ``ValueError`` names the first field that is not
+    (as ``designs[0].spring``), which JSON could not carry."""
+    if isinstance(value, Mapping):
+        return {k: _plain(v, f"{path}.{k}" if path else str(k)) for k, v in value.items()}
+    if isinstance(value, (list, tuple, np.ndarray)):
+        return [_plain(v, f"{path}[{i}]") for i, v in enumerate(list(value))]
+    if isinstance(value, np.generic):
+        value = value.item()
+    if isinstance(value, float) and not math.isfinite(value):
+        raise ValueError(f"<dict>: {path}: {value} is not a finite number")
+    return value
+
+
 def _vector(x, name: str) -> np.ndarray:
     a = np.ascontiguousarray(np.asarray(x, dtype=np.float64))
     if a.ndim != 1:
@@ -195,7 +230,7 @@ def load(spec: Union[str, os.PathLike, Mapping[str, Any]]) -> Model:
     that does not validate raises :class:`SpecError` naming the field by
     its path (a dict is called ``<dict>`` in the message)."""
     if isinstance(spec, Mapping):
-        return Model(_isd.load_text(json.dumps(spec), "<dict>"), "<dict>")
+        return Model(_isd.load_text(json.dumps(_plain(spec, "")), "<dict>"), "<dict>")
     return Model(_isd.load_path(os.fspath(spec)), os.fspath(spec))
 
 
@@ -224,10 +259,15 @@ def norms_grid(
     unknown = set(vehicle) - allowed
     if unknown:
         raise ValueError(f"vehicle: unknown keys {sorted(unknown)} (allowed: {sorted(allowed)})")
-    road = dict(road or {"roughness": 5e-7, "speed": 25.0})
+    road = dict({"roughness": 5e-7, "speed": 25.0} if road is None else road)
     unknown = set(road) - {"roughness", "speed"}
     if unknown:
         raise ValueError(f"road: unknown keys {sorted(unknown)} (allowed: roughness, speed)")
+    missing = {"roughness", "speed"} - set(road)
+    if missing:
+        raise ValueError(f"road: missing keys {sorted(missing)} (give roughness and speed, or no road for Smith & Wang's)")
+    if isinstance(measures, str):
+        measures = [measures]
     k, c, b = np.broadcast_arrays(
         np.asarray(spring, dtype=np.float64),
         np.asarray(damper, dtype=np.float64),
@@ -254,40 +294,63 @@ def norms_grid(
                 n = int(np.count_nonzero(why == code))
                 text, infinite = reasons[code - 1] if code <= len(reasons) else ("not computed", False)
                 state = "unbounded" if infinite else "not computed"
-                warnings.warn(
-                    f"{name} is {state} at {n} of {why.size} designs (masked): {text}",
-                    IsdWarning,
-                    stacklevel=2,
-                )
+                _warn(f"{name} is {state} at {n} of {why.size} designs (masked): {text}")
         out[name] = np.ma.masked_array(values[:, j].reshape(shape), mask=missing.reshape(shape))
     return out
 
 
+@functools.lru_cache(maxsize=None)
+def _flags(command: str) -> frozenset:
+    return frozenset(_isd.flags(command))
+
+
+def _static_stiffness(value):
+    """``static_stiffness``: a number, or ``(min, max, n)`` with a whole ``n``."""
+    if not isinstance(value, tuple):
+        return value
+    if len(value) != 3:
+        raise ValueError(f"static_stiffness: give a number or (min, max, n) (got {value!r})")
+    lo, hi, n = value
+    if isinstance(n, bool) or not float(n).is_integer():
+        raise ValueError(f"static_stiffness: the number of levels must be a whole number (got {n!r})")
+    return f"{lo}:{hi}:{int(n)}"
+
+
 def _argv(command: str, spec, options: Mapping[str, Any], extra: Sequence[str] = ()) -> list:
     """The command line of ``command`` with keyword options: ``damper=(500,
-    5000)`` is ``--damper 500:5000``, a list repeats the flag,
-    ``pitch_catalogue=[...]`` is comma separated, ``True`` is a bare flag."""
+    5000)`` is ``--damper=500:5000``, a list repeats the flag,
+    ``pitch_catalogue=[...]`` is comma separated, ``True`` is a bare flag,
+    ``None`` and ``False`` leave it out. Every keyword must be one of the
+    command's flags (a misspelt one raises ``TypeError``, even as ``None``);
+    values go after ``=``, so a design named ``-soft`` is not a flag."""
     argv = [command, os.fspath(spec)]
+    flags = _flags(command)
     for key, value in options.items():
+        name = key.replace("_", "-")
+        if name not in flags or name == "json":
+            raise TypeError(
+                f"{command}() got an unexpected keyword argument {key!r} "
+                f"(isd {command} takes {', '.join(sorted(f.replace('-', '_') for f in flags - {'json'}))})"
+            )
+        if name == "save-spec" and command != "limit":
+            raise ValueError("save_spec writes a file: use the isd command for it")
         if value is None or value is False:
             continue
-        flag = "--" + key.replace("_", "-")
-        if key.replace("-", "_") == "save_spec" and command != "limit":
-            raise ValueError("save_spec writes a file: use the isd command for it")
+        flag = "--" + name
         if value is True:
             argv.append(flag)
         elif key in ("pitch_catalogue", "objectives", "measures", "outputs"):
-            argv += [flag, ",".join(str(v) for v in value)]
+            items = [value] if isinstance(value, str) else list(value)
+            argv.append(f"{flag}={','.join(str(v) for v in items)}")
         elif isinstance(value, tuple):
-            argv += [flag, ":".join(str(v) for v in value)]
+            argv.append(f"{flag}={':'.join(str(v) for v in value)}")
         elif isinstance(value, dict):
             # objective={"comfort": 1, "tyre_load": 2}
-            argv += [flag, ",".join(f"{m}:{w}" for m, w in value.items())]
-        elif isinstance(value, (list,)):
-            for v in value:
-                argv += [flag, str(v)]
+            argv.append(f"{flag}={','.join(f'{m}:{w}' for m, w in value.items())}")
+        elif isinstance(value, list):
+            argv += [f"{flag}={v}" for v in value]
         else:
-            argv += [flag, str(value)]
+            argv.append(f"{flag}={value}")
     return argv + list(extra)
 
 
@@ -338,9 +401,8 @@ def pareto(spec, design: str, objectives: Sequence[str], **options) -> dict:
 def layouts(spec, **options) -> dict:
     """``isd layouts SPEC`` (``objective``, ``static_stiffness=(min, max,
     n)``, ``springs``, ``dampers``, ``inerters``): its JSON document."""
-    if "static_stiffness" in options and isinstance(options["static_stiffness"], tuple):
-        lo, hi, n = options["static_stiffness"]
-        options = {**options, "static_stiffness": f"{lo}:{hi}:{int(n)}"}
+    if "static_stiffness" in options:
+        options = {**options, "static_stiffness": _static_stiffness(options["static_stiffness"])}
     return _command("layouts", spec, options)
 
 
@@ -359,7 +421,6 @@ def limit(spec, **options) -> dict:
     writes a copy of the spec with each point's reduced admittance as a
     design, which :func:`load` and every :class:`Model` method take
     (``to_control`` too)."""
-    if isinstance(options.get("static_stiffness"), tuple):
-        lo, hi, n = options["static_stiffness"]
-        options = {**options, "static_stiffness": f"{lo}:{hi}:{int(n)}"}
+    if "static_stiffness" in options:
+        options = {**options, "static_stiffness": _static_stiffness(options["static_stiffness"])}
     return _command("limit", spec, options)
