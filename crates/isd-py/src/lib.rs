@@ -71,7 +71,8 @@ fn interruptible<T: Send + 'static>(
     let mut rx = rx;
     loop {
         // the receiver moves through the GIL-free section and back
-        let (got, back) = py.detach(move || (rx.recv_timeout(std::time::Duration::from_millis(50)), rx));
+        let (got, back) =
+            py.detach(move || (rx.recv_timeout(std::time::Duration::from_millis(50)), rx));
         rx = back;
         match got {
             Ok(value) => return Ok(value),
@@ -119,7 +120,6 @@ impl Model {
         &self.text
     }
 
-
     /// The speed of the spec's road (m/s).
     #[getter]
     fn road_speed(&self) -> f64 {
@@ -161,7 +161,10 @@ impl Model {
         }
         // per design and output: dB, degrees and a complex gain per frequency
         let designs = self.model.designs.len();
-        reserve("bode", f.len().saturating_mul(designs * 6 * 32).saturating_mul(2))?;
+        reserve(
+            "bode",
+            f.len().saturating_mul(designs * 6 * 32).saturating_mul(2),
+        )?;
         let out = PyDict::new(py);
         for d in &self.model.designs {
             let car = self.car(d);
@@ -170,10 +173,8 @@ impl Model {
                 let tf = car.tf(o);
                 let (points, gains) = py.detach(|| {
                     let points = tf.bode(f);
-                    let gains: Vec<num_complex::Complex64> = f
-                        .iter()
-                        .map(|&x| tf.gain_at_hz(x))
-                        .collect();
+                    let gains: Vec<num_complex::Complex64> =
+                        f.iter().map(|&x| tf.gain_at_hz(x)).collect();
                     (points, gains)
                 });
                 let entry = PyDict::new(py);
@@ -211,7 +212,12 @@ impl Model {
         let out = PyDict::new(py);
         let signals = self.model.vehicle.time_signals();
         let designs = self.model.designs.len();
-        reserve("step", t.len().saturating_mul(designs * signals.len() * 8).saturating_mul(2))?;
+        reserve(
+            "step",
+            t.len()
+                .saturating_mul(designs * signals.len() * 8)
+                .saturating_mul(2),
+        )?;
         for d in &self.model.designs {
             let car = self.car(d);
             let step = self.model.step;
@@ -271,7 +277,12 @@ impl Model {
         }
         let signals = self.model.vehicle.time_signals();
         let designs = self.model.designs.len();
-        reserve("simulate", t.len().saturating_mul(designs * signals.len() * 8).saturating_mul(2))?;
+        reserve(
+            "simulate",
+            t.len()
+                .saturating_mul(designs * signals.len() * 8)
+                .saturating_mul(2),
+        )?;
         let out = PyDict::new(py);
         for d in &self.model.designs {
             let car = self.car(d);
