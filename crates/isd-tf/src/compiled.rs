@@ -77,6 +77,32 @@ impl CompiledPoly {
         Self { groups, terms }
     }
 
+    /// The value and `Σ|term|` (the scale of its rounding error: the value
+    /// is within `terms · ε · Σ|term|` of exact, whatever cancels).
+    #[inline]
+    fn eval_with_scale(&self, pw: &Powers) -> (f64, f64) {
+        let p = &pw.0;
+        let mask = MAX_VARS * POWERS - 1;
+        let (mut total, mut scale) = (0.0, 0.0);
+        let mut start = 0;
+        for &(prefix, end) in &self.groups {
+            let end = end as usize;
+            let (mut sum, mut abs) = (0.0, 0.0);
+            for &(c, i) in &self.terms[start..end] {
+                let t = c * p[i as usize & mask];
+                sum += t;
+                abs += t.abs();
+            }
+            let product = p[prefix[0] as usize & mask]
+                * p[prefix[1] as usize & mask]
+                * p[prefix[2] as usize & mask];
+            total += sum * product;
+            scale += abs * product.abs();
+            start = end;
+        }
+        (total, scale)
+    }
+
     #[inline]
     fn eval(&self, pw: &Powers) -> f64 {
         let p = &pw.0;
@@ -98,6 +124,10 @@ impl CompiledPoly {
         total
     }
 }
+
+/// Largest bound on the relative rounding error of a compiled rational's
+/// value before the design's own closed form is used instead.
+const COMPILED_TOLERANCE: f64 = 1e-6;
 
 /// How one measure is evaluated.
 #[derive(Clone, Debug, PartialEq)]
@@ -268,8 +298,20 @@ impl RmsFunctions {
         self.forms.iter().map(|(m, _)| *m)
     }
 
+    /// `measure` of the design at `x` by its own closed form, withheld
+    /// (numerically singular) where that bounds its own error above 1e-6.
+    fn closed_form(&self, x: &[f64], measure: Measure) -> Result<f64, Unbounded> {
+        let car = QuarterCar::new(&self.vehicle, &self.design(x).admittance());
+        match car.rms_with_error_bound(measure, &self.road)? {
+            (value, bound) if bound <= COMPILED_TOLERANCE => Ok(value),
+            _ => Err(Unbounded::NumericallySingular),
+        }
+    }
+
     /// The compiled measures at `x` (one value per variable): the same
-    /// values as [`QuarterCar::rms`], from the compiled rational functions.
+    /// values as [`QuarterCar::rms`], from the compiled rational functions
+    /// where their rounding keeps six digits, else from the design's own
+    /// closed form.
     pub fn eval(&self, x: &[f64]) -> MeasureValues {
         let mut pw = Powers([1.0; MAX_VARS * POWERS]);
         pw.fill(x, self.max_power);
@@ -293,23 +335,34 @@ impl RmsFunctions {
         } else {
             Err(Unbounded::NotAsymptoticallyStable)
         };
-        let mut dens = [0.0; Measure::EVERY.len()];
+        let mut dens = [(0.0, 0.0); Measure::EVERY.len()];
         if stable.is_ok() {
             for (d, c) in dens.iter_mut().zip(&self.dens) {
-                *d = c.eval(&pw);
+                *d = c.eval_with_scale(&pw);
             }
         }
         let mut values = MeasureValues::default();
         for (m, form) in &self.forms {
             let value = stable.and_then(|()| match form {
-                Form::Rational(num, den) => Unbounded::check((num.eval(&pw) / dens[*den]).sqrt()),
+                Form::Rational(num, den) => {
+                    let ((n, n_scale), (d, d_scale)) = (num.eval_with_scale(&pw), dens[*den]);
+                    // where numerator or denominator cancel past 1e-6 of
+                    // themselves in rounding (a damper of 1e-6 N·s/m under
+                    // an inerter: ISO 2631 comfort 1669 where it is 39 166),
+                    // the design's own closed form, which bounds its error
+                    let lost = num.terms.len().max(self.dens[*den].terms.len()) as f64
+                        * f64::EPSILON
+                        * (n_scale / n.abs() + d_scale / d.abs());
+                    if lost <= COMPILED_TOLERANCE {
+                        Unbounded::check((n / d).sqrt())
+                    } else {
+                        self.closed_form(x, *m)
+                    }
+                }
                 Form::Feedthrough(lead) if lead.eval(&pw) != 0.0 => {
                     Err(Unbounded::DirectFeedthrough)
                 }
-                Form::Feedthrough(_) => {
-                    let car = QuarterCar::new(&self.vehicle, &self.design(x).admittance());
-                    car.rms(*m, &self.road)
-                }
+                Form::Feedthrough(_) => self.closed_form(x, *m),
             });
             values.set(*m, value);
         }

@@ -550,6 +550,34 @@ proptest! {
 }
 
 proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    /// Nearly undamped designs (dampers down to 1e-6 N·s/m under an
+    /// inerter), where the compiled rationals of (k, c, b) cancel past their
+    /// digits: every value they give is the design's own closed form to
+    /// 1e-6 where that is sure of itself, or withheld.
+    #[test]
+    fn compiled_functions_never_lose_their_digits_unseen(
+        (v, d) in physical(),
+        damper in -6.0..3.0f64,
+        inertance in 1.0..500.0f64,
+    ) {
+        let d = ParallelIsd { damper: 10f64.powf(damper), inertance, ..d };
+        let base = ParallelIsd { spring: 1.0, damper: 1.0, inertance: 1.0 }.network();
+        let f = RmsFunctions::with_measures(&v, &base, &[0, 1, 2], &Road::SMITH_WANG, &Measure::EVERY).unwrap();
+        let got = f.eval(&[d.spring, d.damper, d.inertance]);
+        let car = QuarterCar::new(&v, &d.admittance());
+        for m in Measure::EVERY {
+            if let (Ok(a), Ok((b, bound))) = (got.get(m).unwrap(), car.rms_with_error_bound(m, &Road::SMITH_WANG)) {
+                if bound <= ILL_CONDITIONED {
+                    prop_assert!((a - b).abs() <= 1e-6 * b, "{m:?} of {d:?}: {a} vs {b}");
+                }
+            }
+        }
+    }
+}
+
+proptest! {
     #![proptest_config(ProptestConfig::with_cases(100))]
 
     /// Closed-form H2 equals adaptive quadrature of |T(jω)|² computed from
