@@ -1163,9 +1163,11 @@ proptest! {
             }
         }
         for m in Measure::EVERY {
-            if let Ok(r) = reference.rms(m, &Road::SMITH_WANG) {
-                let c = car.rms(m, &Road::SMITH_WANG).unwrap();
-                prop_assert!((c / r - 1.0).abs() < 1e-9, "{m:?}: {c} vs {r} for {net}");
+            // to 1e-9, or to what the two closed forms bound their own errors
+            // by (the degree-11 Wk-weighted comfort keeps fewer digits)
+            if let Ok((r, rb)) = reference.rms_with_error_bound(m, &Road::SMITH_WANG) {
+                let (c, cb) = car.rms_with_error_bound(m, &Road::SMITH_WANG).unwrap();
+                prop_assert!((c / r - 1.0).abs() < 1e-9 + 10.0 * (rb + cb), "{m:?}: {c} vs {r} for {net}");
             }
         }
     }
