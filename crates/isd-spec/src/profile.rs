@@ -91,6 +91,19 @@ impl fmt::Display for ProfileError {
 impl std::error::Error for ProfileError {}
 
 /// Why a pass over a CSV profile stopped.
+/// Longest line a road profile may have (bytes): two numbers and a comma
+/// need under 60; a longer one is not a profile (or is a file of NULs).
+const MAX_LINE: usize = 4096;
+
+/// `s` quoted for a message, its first 60 characters at most (a line of a
+/// file that is not a profile can be megabytes long).
+fn shown(s: &str) -> String {
+    match s.char_indices().nth(60) {
+        Some((end, _)) => format!("{:?}…", &s[..end]),
+        None => format!("{s:?}"),
+    }
+}
+
 enum Stop {
     /// The file is not a profile (or is no longer the one checked).
     Bad(ProfileError),
@@ -354,16 +367,29 @@ impl Profile {
         let mut next_line = |line: &mut String| -> Result<Option<usize>, Stop> {
             loop {
                 line.clear();
-                if reader.read_line(line).map_err(|e| match e.kind() {
-                    io::ErrorKind::InvalidData => {
-                        Stop::Bad(self.error(number + 1, "is not UTF-8 text".into()))
-                    }
-                    _ => Stop::Io(e),
-                })? == 0
+                let limit = (MAX_LINE + 1) as u64;
+                if io::Read::take(&mut reader, limit)
+                    .read_line(line)
+                    .map_err(|e| match e.kind() {
+                        io::ErrorKind::InvalidData => {
+                            Stop::Bad(self.error(number + 1, "is not UTF-8 text".into()))
+                        }
+                        _ => Stop::Io(e),
+                    })?
+                    == 0
                 {
                     return Ok(None);
                 }
                 number += 1;
+                if line.len() > MAX_LINE {
+                    return Err(Stop::Bad(self.error(
+                        number,
+                        format!(
+                            "is longer than {MAX_LINE} bytes ({}): not a line of a road profile",
+                            shown(line)
+                        ),
+                    )));
+                }
                 if !line.trim().is_empty() {
                     return Ok(Some(number));
                 }
@@ -382,7 +408,8 @@ impl Profile {
                 return Err(Stop::Bad(self.error(
                     h,
                     format!(
-                        "the header is {other:?}: it must be `distance,height` (m, m) or `time,height` (s, m)"
+                        "the header is {}: it must be `distance,height` (m, m) or `time,height` (s, m)",
+                        shown(other)
                     ),
                 )));
             }
@@ -419,12 +446,16 @@ impl Profile {
         let mut fields = line.split(',').map(str::trim);
         let (Some(x), Some(y), None) = (fields.next(), fields.next(), fields.next()) else {
             return Err(bad(format!(
-                "{line:?} is not two numbers separated by a comma"
+                "{} is not two numbers separated by a comma",
+                shown(line)
             )));
         };
         let number = |s: &str, what: &str| match s.parse::<f64>() {
             Ok(v) if v.is_finite() => Ok(v),
-            _ => Err(bad(format!("the {what} {s:?} is not a finite number"))),
+            _ => Err(bad(format!(
+                "the {what} {} is not a finite number",
+                shown(s)
+            ))),
         };
         let along = if by_time { "time" } else { "distance" };
         let (x, height) = (number(x, along)?, number(y, "height")?);

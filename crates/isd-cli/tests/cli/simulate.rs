@@ -257,7 +257,26 @@ fn bad_profiles_are_refused_naming_the_line() {
             "line 3: \"1;0\" is not two numbers",
         ),
         ("time,height\n0,0\n1,0,2\n", "line 3"),
-    ] {
+    ]
+    .into_iter()
+    .map(|(t, n)| (t.to_string(), n))
+    // a file of NULs, a header of 10⁵ characters: refused at 4096 bytes a
+    // line, quoted to 60 characters (the message quoted megabytes)
+    .chain([
+        (
+            format!("time,height\n{}\n", "\0".repeat(100_000)),
+            "line 2: is longer than 4096 bytes",
+        ),
+        (
+            format!("{}\n0,0\n1,0\n", "x".repeat(100_000)),
+            "line 1: is longer than 4096 bytes",
+        ),
+        (
+            format!("{}\n0,0\n1,0\n", "x".repeat(100)),
+            "the header is \"xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx\"…",
+        ),
+    ]) {
+        let text = text.as_str();
         let road = dir.path().join("road.csv");
         std::fs::write(&road, text).unwrap();
         let out = isd(&[
@@ -269,7 +288,7 @@ fn bad_profiles_are_refused_naming_the_line() {
         assert_eq!(out.status.code(), Some(2), "{text:?}");
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(
-            err.contains(needle) && err.contains("road.csv"),
+            err.contains(needle) && err.contains("road.csv") && err.len() < 400,
             "{text:?}: {err}"
         );
     }
