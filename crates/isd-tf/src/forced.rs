@@ -7,9 +7,14 @@
 //! `tₖ` (0 after the last), is `r(t₀)` plus ramps `Δσₖ·(t − tₖ)₊`. With the
 //! unit-ramp response `R(τ) = A + B·τ + Σᵢ cᵢ e^{pᵢτ}` (`B = H(0)`,
 //! `A = H′(0)`, `cᵢ = N(pᵢ)/(pᵢ² Δ′(pᵢ))`), the output at `tₙ⁺` is
-//! `B·r(tₙ) + A·σₙ + Re Σᵢ cᵢ zᵢ(n)` with `zᵢ(n) = e^{pᵢ(tₙ − tₙ₋₁)} zᵢ(n−1) + Δσₙ`:
-//! a few complex multiply–adds per point, the sum over earlier ramps
-//! carried by `zᵢ` (the car at rest, in static equilibrium on `r(t₀)`).
+//! `B·r(tₙ) + A·σₙ + Re Σᵢ cᵢ zᵢ(n)` with `zᵢ(n) = e^{pᵢ(tₙ − tₙ₋₁)} zᵢ(n−1) + Δσₙ`.
+//! Carried as `wᵢ = zᵢ − σₙ`, that is `B·r(tₙ) + E·σₙ + Re Σᵢ cᵢ wᵢ(n)` with
+//! `wᵢ(n) = e^{pᵢh} wᵢ(n−1) + σₙ₋₁·(e^{pᵢh} − 1)` and `E = A + Re Σᵢ cᵢ = R(0⁺)`
+//! (0 unless `H` is improper by one, then the ratio of leading
+//! coefficients, exact): no slope is added and taken away again, so a
+//! segment of 1e-15 s (slope 1e13 m/s) or a step of 1e-11 s loses no
+//! digits, `e^{pᵢh} − 1` computed as such. A few complex multiply–adds per
+//! point, the car at rest, in static equilibrium on `r(t₀)`.
 
 use crate::quarter_car::QuarterCar;
 use crate::step::{StepError, check_separation};
@@ -21,58 +26,76 @@ use num_complex::Complex64;
 pub struct ForcedResponse {
     /// The roots of `Δ` on or above the real axis (one of each pair).
     poles: Vec<Complex64>,
-    /// Per output: `(B, A)`.
+    /// Per output: `(B, E)`.
     gains: Vec<(f64, f64)>,
     /// The real and imaginary parts of every `cᵢ`, pole after pole (each
     /// pole's weights of all outputs side by side, so that one pole's
     /// contribution to every output is one vectorised multiply–add).
     weights_re: Vec<f64>,
     weights_im: Vec<f64>,
-    /// `zᵢ`, and the last knot's time and slope (`None` before the first).
-    z: Vec<Complex64>,
+    /// `wᵢ`, and the last knot's time and slope (`None` before the first).
+    w: Vec<Complex64>,
     last: Option<(f64, f64)>,
     /// The exponentials of the steps: see [`Exponentials`].
     step: Exponentials,
 }
 
-/// `e^{pᵢh}` for the step `h` between two points, found without calling
-/// `exp` again while the spacing repeats: evenly spaced points differ in
-/// their last bits once divided by a speed or printed and read back, so
-/// the step `h` is mostly a base step `h₀` plus a rounding-level `δ`, where
-/// `e^{pᵢh} = e^{pᵢh₀}·(1 + u + u²/2)`, `u = pᵢδ`, exact to rounding while
-/// `|pᵢδ| ≤ 1e-8` (the next term is below 2e-25).
+/// `e^{pᵢh}` and `e^{pᵢh} − 1` for the step `h` between two points, found
+/// without calling `exp` again while the spacing repeats: evenly spaced
+/// points differ in their last bits once divided by a speed or printed and
+/// read back, so the step `h` is mostly a base step `h₀` plus a
+/// rounding-level `δ`, where `e^{pᵢh} = e^{pᵢh₀}·(1 + g)` and `e^{pᵢh} − 1 =
+/// (e^{pᵢh₀} − 1) + e^{pᵢh₀}·g`, `g = u + u²/2`, `u = pᵢδ`, exact to rounding
+/// while `|pᵢδ| ≤ 1e-8` (the next term is below 2e-25).
 #[derive(Clone, Debug)]
 struct Exponentials {
-    /// `h₀` and `e^{pᵢh₀}` (no base before the first step).
-    base: (f64, Vec<Complex64>),
+    /// `h₀`, `e^{pᵢh₀}` and `e^{pᵢh₀} − 1` (no base before the first step).
+    base: (f64, Vec<(Complex64, Complex64)>),
     /// The last step and its exponentials.
-    last: (f64, Vec<Complex64>),
+    last: (f64, Vec<(Complex64, Complex64)>),
     /// `max |pᵢ|`.
     largest: f64,
+}
+
+/// `(e^z, e^z − 1)`, the second without cancellation for small `|z|`:
+/// `Re = expm1(x)·cos y − 2 sin²(y/2)`, `Im = eˣ sin y`.
+fn exp_and_expm1(z: Complex64) -> (Complex64, Complex64) {
+    let (x, y) = (z.re, z.im);
+    let (sin, cos) = y.sin_cos();
+    let ex = x.exp();
+    let half = (0.5 * y).sin();
+    (
+        Complex64::new(ex * cos, ex * sin),
+        Complex64::new(x.exp_m1() * cos - 2.0 * half * half, ex * sin),
+    )
 }
 
 impl Exponentials {
     fn new(poles: &[Complex64]) -> Self {
         Self {
             base: (f64::NAN, Vec::new()),
-            last: (f64::NAN, vec![Complex64::new(0.0, 0.0); poles.len()]),
+            last: (
+                f64::NAN,
+                vec![(Complex64::new(0.0, 0.0), Complex64::new(0.0, 0.0)); poles.len()],
+            ),
             largest: poles.iter().map(|p| p.norm()).fold(0.0, f64::max),
         }
     }
 
-    /// `e^{pᵢh}` for every pole.
+    /// `(e^{pᵢh}, e^{pᵢh} − 1)` for every pole.
     #[inline]
-    fn of(&mut self, h: f64, poles: &[Complex64]) -> &[Complex64] {
+    fn of(&mut self, h: f64, poles: &[Complex64]) -> &[(Complex64, Complex64)] {
         if h != self.last.0 {
             let delta = h - self.base.0;
             let near = delta.abs() * self.largest <= 1e-8;
             if self.base.1.is_empty() || !near {
-                self.base = (h, poles.iter().map(|p| (p * h).exp()).collect());
+                self.base = (h, poles.iter().map(|p| exp_and_expm1(p * h)).collect());
                 self.last.1.copy_from_slice(&self.base.1);
             } else {
-                for ((e, b), p) in self.last.1.iter_mut().zip(&self.base.1).zip(poles) {
+                for ((e, (b, bm1)), p) in self.last.1.iter_mut().zip(&self.base.1).zip(poles) {
                     let u = p * delta;
-                    *e = b * (1.0 + u * (1.0 + 0.5 * u));
+                    let g = u * (1.0 + 0.5 * u);
+                    *e = (b * (1.0 + g), bm1 + b * g);
                 }
             }
             self.last.0 = h;
@@ -110,10 +133,14 @@ impl QuarterCar {
             if tf.num.coeffs().len() > delta.coeffs().len() + 1 {
                 return Err(StepError::Improper);
             }
-            let (n0, n1) = (tf.num.eval(0.0), tf.num.derivative().eval(0.0));
-            let (d0, d1) = (delta.eval(0.0), d.eval(0.0));
-            let b = n0 / d0;
-            let a = (n1 * d0 - n0 * d1) / (d0 * d0);
+            let b = tf.num.eval(0.0) / delta.eval(0.0);
+            // E = R(0⁺) = lim H(s)/s: the leading ratio where H is improper by one
+            let lead = |p: &crate::poly::Poly| p.coeffs().last().copied().unwrap_or(0.0);
+            let a = if tf.num.coeffs().len() == delta.coeffs().len() + 1 {
+                lead(&tf.num) / lead(&delta)
+            } else {
+                0.0
+            };
             for (i, &p) in poles.iter().enumerate() {
                 let c = weight(&p) * tf.num.eval_complex(p) / (p * p * d.eval_complex(p));
                 if !c.is_finite() {
@@ -127,7 +154,7 @@ impl QuarterCar {
             gains.push((b, a));
         }
         Ok(ForcedResponse {
-            z: vec![Complex64::new(0.0, 0.0); poles.len()],
+            w: vec![Complex64::new(0.0, 0.0); poles.len()],
             step: Exponentials::new(&poles),
             poles,
             gains,
@@ -145,25 +172,18 @@ impl ForcedResponse {
     /// output).
     #[inline]
     pub fn next(&mut self, t: f64, height: f64, slope: f64, y: &mut [f64]) {
-        let change = match self.last {
-            None => slope,
-            Some((t0, s0)) => {
-                let h = t - t0;
-                for (z, e) in self.z.iter_mut().zip(self.step.of(h, &self.poles)) {
-                    *z *= e;
-                }
-                slope - s0
+        if let Some((t0, s0)) = self.last {
+            let h = t - t0;
+            for (w, (e, em1)) in self.w.iter_mut().zip(self.step.of(h, &self.poles)) {
+                *w = *w * e + em1 * s0;
             }
-        };
-        for z in &mut self.z {
-            z.re += change;
         }
         self.last = Some((t, slope));
         let n = self.gains.len();
         let y = &mut y[..n];
         y.fill(0.0);
         for ((z, re), im) in self
-            .z
+            .w
             .iter()
             .zip(self.weights_re.chunks_exact(n))
             .zip(self.weights_im.chunks_exact(n))

@@ -86,3 +86,52 @@ fn a_car_without_damping_is_refused() {
         Err(StepError::NotAsymptoticallyStable)
     ));
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(100))]
+
+    /// Knots added on a straight segment leave the road, and so the
+    /// response, as it was: 2 000 knots 1e-11 s apart on a ramp give, at
+    /// its end and a second later, what its two ends alone give (the
+    /// recurrence added each slope and took it away again, losing digits
+    /// at every knot); and a rise over 1e-15 s (a slope of 1e13 m/s) is the
+    /// step with that rise time, to 1e-9 of each signal's size.
+    #[test]
+    fn short_segments_lose_no_digits((v, d) in physical(), h in 0.01..0.2f64) {
+        let car = QuarterCar::new(&v, &d.admittance());
+        let signals = v.time_signals();
+        let n = signals.len();
+        let tfs: Vec<Tf> = signals.iter().map(|&s| car.signal_tf(s)).collect();
+        let Ok(start) = car.forced_response(&tfs) else { return Ok(()) };
+        let (dt, knots) = (1e-11, 2000);
+        let span = dt * knots as f64;
+        let run = |times: &[f64]| {
+            let mut forced = start.clone();
+            let mut y = vec![0.0; n];
+            for &t in times {
+                let slope = if t < span { h / span } else { 0.0 };
+                forced.next(t, h * (t / span).min(1.0), slope, &mut y);
+            }
+            y
+        };
+        let fine: Vec<f64> = (0..=knots).map(|k| k as f64 * dt).chain([span + 1.0]).collect();
+        let (a, b) = (run(&fine), run(&[0.0, span, span + 1.0]));
+        for k in 0..n {
+            prop_assert!((a[k] - b[k]).abs() <= 1e-9 * b[k].abs().max(h * 1e-6), "{:?}: {} vs {}", signals[k], a[k], b[k]);
+        }
+        let rise = 1e-15;
+        let step = StepInput { height: h, duration: 3.0, rise_time: rise };
+        let Ok(reference) = car.step_response(&signals, &step) else { return Ok(()) };
+        let mut forced = start.clone();
+        let mut y = vec![0.0; n];
+        forced.next(0.0, 0.0, h / rise, &mut y);
+        forced.next(rise, h, 0.0, &mut y);
+        for t in [0.1, 1.0, 3.0] {
+            forced.next(t, h, 0.0, &mut y);
+            let want = reference.eval(t);
+            for k in 0..n {
+                prop_assert!((y[k] - want[k]).abs() <= 1e-9 * want[k].abs().max(h * 1e-3), "{:?} at {t}: {} vs {}", signals[k], y[k], want[k]);
+            }
+        }
+    }
+}
