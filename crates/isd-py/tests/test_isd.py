@@ -567,8 +567,17 @@ def test_keywords_are_checked_as_python_checks_them():
     doc = isd.optimise(spec, "-soft", damper=(500, 5000))
     assert doc["feasible"]
     spec["designs"][0]["damper"] = float("nan")
-    with pytest.raises(ValueError, match=r"designs\[0\]\.damper"):
+    with pytest.raises(isd.SpecError, match=r"designs\[0\]\.damper") as e:
         isd.load(spec)
+    assert e.value.path == "designs[0].damper"
+    with pytest.raises(isd.SpecError, match=r"designs\[0\]\.damper"):
+        isd.optimise(spec, "-soft", damper=(500, 5000))
+    spec["designs"][0]["damper"] = np.array(1000.0)
+    assert isd.load(spec).designs == ["-soft"]
+    with pytest.raises(TypeError, match="csv"):
+        isd.pareto(path, "passive", ["comfort", "tyre_load"], points=3, csv=True)
+    front = isd.pareto(path, "passive", "comfort,tyre_load", points=2, damper=(500, 5000))
+    assert front["objectives"] == ["comfort", "tyre_load"]
 
 
 def test_warnings_point_at_the_callers_line():

@@ -339,8 +339,8 @@ impl crate::stream::Streamed for Simulate {
         for o in &self.signals {
             s.push_str(&format!(", \"{}\": \"{}\"", o.name(), o.unit()));
         }
-        s.push_str("},\n  \"points\": ");
-        number::json(&mut s, Some(self.profile.len() as f64));
+        // a count, spelled as one (`3`, not `3.0`)
+        s.push_str(&format!("}},\n  \"points\": {}", self.profile.len()));
         s.push_str(",\n  \"designs\": [");
         w.write_all(s.as_bytes())?;
         for (j, (d, summary)) in self.designs.iter().zip(&summaries).enumerate() {

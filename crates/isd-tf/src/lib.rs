@@ -57,4 +57,4 @@ pub use quarter_car::{Output, QuarterCar, Signal, UnknownOutput, Vehicle};
 pub use ring::Ring;
 pub use search::golden_section;
 pub use step::{PEAK_OUTPUTS, Peak, StepError, StepInput, StepPeaks, StepResponse};
-pub use tf::{BodePoint, ContinuousPhase, Tf};
+pub use tf::{BodePoint, ContinuousPhase, Tf, on_axis};

@@ -58,13 +58,16 @@ impl QuarterCar {
             .iter()
             .filter(|z| z.im >= 0.0)
             .map(|&z| {
+                // an undamped mode's pole on the axis, not 1e-61 right of it
+                let z = crate::tf::on_axis(z);
                 let w = z.norm();
                 let ratio = p.eval_complex(z).norm() / a.eval_complex(z).norm();
                 Mode {
                     pole: z,
                     natural_frequency_hz: w / (2.0 * PI),
                     damped_frequency_hz: z.im / (2.0 * PI),
-                    damping_ratio: if w > 0.0 { -z.re / w } else { 1.0 },
+                    // (+ 0.0: an undamped mode's ζ is 0, not −0)
+                    damping_ratio: if w > 0.0 { -z.re / w + 0.0 } else { 1.0 },
                     body_to_wheel_ratio: ratio,
                 }
             })

@@ -55,6 +55,17 @@ impl BodePoint {
 /// floating-point range's ends); beyond, [`Tf::scaled_bode_at_hz`].
 pub const PLAIN_OMEGA: std::ops::RangeInclusive<f64> = 1e-20..=1e20;
 
+/// `r` with a real part right of the imaginary axis by rounding only
+/// (below 1e-9 of its modulus: an undamped mode's root, found 1e-61 off
+/// where 0 is exact) set to 0: on the axis, where a passive car's roots
+/// can be and right of it, where they cannot.
+pub fn on_axis(mut r: Complex64) -> Complex64 {
+    if r.re > 0.0 && r.re <= 1e-9 * r.norm() {
+        r.re = 0.0;
+    }
+    r
+}
+
 /// A numerator that keeps less than this (log10) of its terms' size at a
 /// frequency has a zero there to double precision ([`Poly::kept_jw`]).
 const ZERO_KEPT: f64 = -13.0;
@@ -111,15 +122,8 @@ impl ContinuousPhase {
         if !ratio.is_finite() || ratio == 0.0 {
             return None;
         }
-        // A root right of the axis by rounding only (an undamped mode's,
-        // 1e-61 where 0 is exact) is on it: its phase steps as the damped
-        // system's limit does (−180° for a pole), not the other way.
-        let on_axis = |mut r: Complex64| {
-            if r.re > 0.0 && r.re <= 1e-9 * r.norm() {
-                r.re = 0.0;
-            }
-            r
-        };
+        // its phase steps as the damped system's limit does (−180° for a
+        // pole on the axis), not the other way
         let roots = |p: &Poly| {
             p.roots()
                 .map(|r| r.into_iter().map(on_axis).collect::<Vec<_>>())

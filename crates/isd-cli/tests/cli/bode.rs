@@ -335,6 +335,15 @@ fn undamped_modes_turn_the_phase_down_and_underflow_is_not_a_zero() {
         .map(|v| v.as_f64().unwrap())
         .collect();
     assert_eq!(phase, [0.0, -180.0, -180.0, -360.0, -360.0], "{doc}");
+    // its modes on the axis, ζ = 0 (not a pole 1e-61 right of it, ζ = −0)
+    let tf = json(&["tf", &path, "--json"]);
+    for mode in tf["designs"][0]["modes"]["all"].as_array().unwrap() {
+        assert!(
+            mode["pole_re"] == 0.0 && mode["damping_ratio"] == 0.0,
+            "{mode}"
+        );
+        assert!(mode["damping_ratio"].as_f64().unwrap().is_sign_positive());
+    }
     let doc = json(&[
         "bode",
         &path,

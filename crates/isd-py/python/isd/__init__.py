@@ -72,8 +72,9 @@ class CommandError(ValueError):
         self.document = document
 
     def __reduce__(self):
-        # all three arguments, so that a pool worker's error reaches its parent
-        return (CommandError, (str(self), self.status, self.document))
+        # all three arguments and any others set, so that a pool worker's
+        # error reaches its parent whole
+        return (type(self), (str(self), self.status, self.document), self.__dict__)
 
 
 def _warn(message: str) -> None:
@@ -205,16 +206,20 @@ def _rebuild(text: str, source: str) -> Model:
 
 def _plain(value, path: str):
     """``value`` with numpy scalars and arrays as Python numbers and lists,
-    every number finite: a ``ValueError`` names the first field that is not
-    (as ``designs[0].spring``), which JSON could not carry."""
+    every number finite: a :class:`SpecError` names the first field that is
+    not (as ``designs[0].spring``), which JSON could not carry."""
     if isinstance(value, Mapping):
         return {k: _plain(v, f"{path}.{k}" if path else str(k)) for k, v in value.items()}
+    if isinstance(value, np.ndarray) and value.ndim == 0:
+        value = value.item()
     if isinstance(value, (list, tuple, np.ndarray)):
         return [_plain(v, f"{path}[{i}]") for i, v in enumerate(list(value))]
     if isinstance(value, np.generic):
         value = value.item()
     if isinstance(value, float) and not math.isfinite(value):
-        raise ValueError(f"<dict>: {path}: {value} is not a finite number")
+        error = SpecError(f"<dict>: {path}: {value} is not a finite number")
+        error.file, error.path, error.message = "<dict>", path, f"{value} is not a finite number"
+        raise error
     return value
 
 
@@ -327,10 +332,11 @@ def _argv(command: str, spec, options: Mapping[str, Any], extra: Sequence[str] =
     flags = _flags(command)
     for key, value in options.items():
         name = key.replace("_", "-")
-        if name not in flags or name == "json":
+        # --json is how this module reads the answer; --csv cannot be
+        if name not in flags or name in ("json", "csv"):
             raise TypeError(
                 f"{command}() got an unexpected keyword argument {key!r} "
-                f"(isd {command} takes {', '.join(sorted(f.replace('-', '_') for f in flags - {'json'}))})"
+                f"(isd {command} takes {', '.join(sorted(f.replace('-', '_') for f in flags - {'json', 'csv'}))})"
             )
         if name == "save-spec" and command != "limit":
             raise ValueError("save_spec writes a file: use the isd command for it")
@@ -361,7 +367,7 @@ def _command(command: str, spec, options: Mapping[str, Any]) -> dict:
         with tempfile.TemporaryDirectory() as d:
             path = os.path.join(d, "spec.json")
             with open(path, "w", encoding="utf-8") as f:
-                json.dump(spec, f)
+                json.dump(_plain(spec, ""), f)
             try:
                 return _command(command, path, options)
             except CommandError as e:
@@ -395,6 +401,8 @@ def pareto(spec, design: str, objectives: Sequence[str], **options) -> dict:
     and/or ``unsprung_mass=(30, 40)``, every point's measures then its
     worst cases): its JSON document as a dict (``points``: value, bound and
     design of each; ``payload``)."""
+    if isinstance(objectives, str):
+        objectives = objectives.split(",")
     return _command("pareto", spec, {"design": design, "objectives": list(objectives), **options})
 
 
