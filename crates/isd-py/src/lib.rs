@@ -55,6 +55,50 @@ fn reserve(what: &str, bytes: usize) -> PyResult<()> {
     })
 }
 
+/// `f(cancel)` on a scoped thread while this one waits with the GIL
+/// released, answering signals every 50 ms: on Ctrl-C `cancel` is set, `f`
+/// (which checks it every block of points) stops, and `KeyboardInterrupt`
+/// is raised — for work that borrows the caller's arrays.
+fn cancellable<T: Send>(
+    py: Python<'_>,
+    f: impl FnOnce(&std::sync::atomic::AtomicBool) -> T + Send,
+) -> PyResult<T> {
+    use std::sync::atomic::{AtomicBool, Ordering};
+    use std::sync::mpsc::{RecvTimeoutError, channel};
+    let cancel = AtomicBool::new(false);
+    let (tx, rx) = channel();
+    std::thread::scope(|scope| {
+        let cancel = &cancel;
+        scope.spawn(move || {
+            let _ = tx.send(f(cancel));
+        });
+        let mut rx = rx;
+        loop {
+            let (got, back) =
+                py.detach(move || (rx.recv_timeout(std::time::Duration::from_millis(50)), rx));
+            rx = back;
+            match got {
+                Ok(value) => return Ok(value),
+                Err(RecvTimeoutError::Timeout) => {
+                    if let Err(e) = py.check_signals() {
+                        cancel.store(true, Ordering::Relaxed);
+                        // the worker stops at its next block; the scope joins it
+                        return Err(e);
+                    }
+                }
+                Err(RecvTimeoutError::Disconnected) => {
+                    return Err(pyo3::exceptions::PyRuntimeError::new_err(
+                        "isd's worker thread ended without an answer",
+                    ));
+                }
+            }
+        }
+    })
+}
+
+/// Points between checks of a cancellation flag.
+const BLOCK: usize = 1 << 16;
+
 /// `f()` on a thread of its own while this one waits with the GIL released,
 /// answering signals every 50 ms (Ctrl-C raises `KeyboardInterrupt` at
 /// once; the abandoned work runs to its end unseen): a spec on a FIFO
@@ -221,21 +265,27 @@ impl Model {
         for d in &self.model.designs {
             let car = self.car(d);
             let step = self.model.step;
-            let response = py.detach(|| {
-                car.step_response(&signals, &step).map(|r| {
+            let signals = &signals;
+            let response = cancellable(py, |cancel| {
+                car.step_response(signals, &step).map(|r| {
                     let mut columns: Vec<Vec<f64>> = (0..signals.len())
                         .map(|_| Vec::with_capacity(t.len()))
                         .collect();
                     let mut y = vec![0.0; signals.len()];
-                    for &x in t {
-                        r.eval_into(x, &mut y);
-                        for (c, &v) in columns.iter_mut().zip(&y) {
-                            c.push(v);
+                    for block in t.chunks(BLOCK) {
+                        if cancel.load(std::sync::atomic::Ordering::Relaxed) {
+                            break;
+                        }
+                        for &x in block {
+                            r.eval_into(x, &mut y);
+                            for (c, &v) in columns.iter_mut().zip(&y) {
+                                c.push(v);
+                            }
                         }
                     }
                     columns
                 })
-            });
+            })?;
             match response {
                 Ok(columns) => {
                     let per = PyDict::new(py);
@@ -286,7 +336,8 @@ impl Model {
         let out = PyDict::new(py);
         for d in &self.model.designs {
             let car = self.car(d);
-            let columns = py.detach(|| {
+            let signals = &signals;
+            let columns = cancellable(py, |cancel| {
                 let tfs: Vec<isd_tf::Tf> = signals.iter().map(|&s| car.signal_tf(s)).collect();
                 car.forced_response(&tfs).map(|mut forced| {
                     let mut columns: Vec<Vec<f64>> = (0..tfs.len())
@@ -294,6 +345,9 @@ impl Model {
                         .collect();
                     let mut y = vec![0.0; tfs.len()];
                     for i in 0..t.len() {
+                        if i % BLOCK == 0 && cancel.load(std::sync::atomic::Ordering::Relaxed) {
+                            break;
+                        }
                         let slope = if i + 1 < t.len() {
                             (h[i + 1] - h[i]) / (t[i + 1] - t[i])
                         } else {
@@ -306,7 +360,7 @@ impl Model {
                     }
                     columns
                 })
-            });
+            })?;
             match columns {
                 Ok(columns) => {
                     let per = PyDict::new(py);

@@ -620,3 +620,28 @@ def test_a_spec_on_a_fifo_nobody_writes_leaves_other_threads_running(tmp_path):
     # a writer ends the wait
     with open(fifo, "w") as w:
         json.dump(random_spec(False, False), w)
+
+
+def test_a_long_simulate_answers_ctrl_c():
+    """Ctrl-C stops a long Model.simulate within a block of points (it
+    answered only when the whole road was driven)."""
+    import signal
+    import threading
+    import time
+
+    spec = random_spec(False, True)
+    model = isd.load(spec)
+    n = 10_000_000
+    time_ = np.linspace(0.0, 100.0, n)
+    height = 0.01 * np.sin(time_)
+    sent = []
+    timer = threading.Timer(0.3, lambda: (sent.append(time.monotonic()), os.kill(os.getpid(), signal.SIGINT)))
+    timer.start()
+    try:
+        model.simulate(height, time=time_)
+    except KeyboardInterrupt:
+        assert sent and time.monotonic() - sent[0] < 0.5
+        return
+    finally:
+        timer.cancel()
+    pytest.skip("this machine drove 10⁷ points before the signal came")
