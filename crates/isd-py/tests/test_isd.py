@@ -629,19 +629,30 @@ def test_a_long_simulate_answers_ctrl_c():
     import threading
     import time
 
-    spec = random_spec(False, True)
-    model = isd.load(spec)
+    model = isd.load(random_spec(False, True))
     n = 10_000_000
     time_ = np.linspace(0.0, 100.0, n)
     height = 0.01 * np.sin(time_)
-    sent = []
+    sent, armed = [], [True]
+
+    def handler(signum, frame):
+        # a signal after the call (a race with cancel) must not escape
+        if armed[0]:
+            raise KeyboardInterrupt
+
+    previous = signal.signal(signal.SIGINT, handler)
     timer = threading.Timer(0.3, lambda: (sent.append(time.monotonic()), os.kill(os.getpid(), signal.SIGINT)))
     timer.start()
     try:
         model.simulate(height, time=time_)
+        interrupted = False
     except KeyboardInterrupt:
-        assert sent and time.monotonic() - sent[0] < 0.5
-        return
+        interrupted, answered = True, time.monotonic()
     finally:
+        armed[0] = False
         timer.cancel()
-    pytest.skip("this machine drove 10⁷ points before the signal came")
+        timer.join()
+        signal.signal(signal.SIGINT, previous)
+    if not interrupted:
+        pytest.skip("this machine drove 10⁷ points before the signal came")
+    assert sent and answered - sent[0] < 0.5
