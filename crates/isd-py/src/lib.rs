@@ -564,18 +564,26 @@ fn norms_grid<'py>(
     ))
 }
 
-/// The flags of the `isd` subcommand `command` (`["design",
-/// "objective", …]`, without dashes): what keyword options it takes.
+/// The flags of the `isd` subcommand `command`, without dashes, each with
+/// what it takes: `"switch"` (no value), `"value"` (one) or `"repeat"`
+/// (one per use, repeatable): what keyword options it takes, and how.
 #[pyfunction]
-fn flags(command: &str) -> PyResult<Vec<String>> {
-    use clap::CommandFactory;
+fn flags(command: &str) -> PyResult<Vec<(String, &'static str)>> {
+    use clap::{ArgAction, CommandFactory};
     let cli = isd_cli::Cli::command();
     let sub = cli
         .find_subcommand(command)
         .ok_or_else(|| PyValueError::new_err(format!("no isd command {command:?}")))?;
     Ok(sub
         .get_arguments()
-        .filter_map(|a| a.get_long().map(str::to_string))
+        .filter_map(|a| {
+            let kind = match a.get_action() {
+                ArgAction::Append => "repeat",
+                action if action.takes_values() => "value",
+                _ => "switch",
+            };
+            a.get_long().map(|long| (long.to_string(), kind))
+        })
         .collect())
 }
 

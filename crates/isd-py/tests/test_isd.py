@@ -576,6 +576,11 @@ def test_keywords_are_checked_as_python_checks_them():
     assert isd.load(spec).designs == ["-soft"]
     with pytest.raises(TypeError, match="csv"):
         isd.pareto(path, "passive", ["comfort", "tyre_load"], points=3, csv=True)
+    with pytest.raises(TypeError, match="takes a value"):
+        isd.optimise(path, "passive", damper=(500, 5000), tolerance=True)
+    two = isd.optimise(path, "passive", damper=(500, 5000), inertance=(0, 300),
+                       constraint=("travel<=0.01", "tyre_load<=1000"))
+    assert [c["measure"] for c in two["constraints"]] == ["travel", "tyre_load"]
     front = isd.pareto(path, "passive", "comfort,tyre_load", points=2, damper=(500, 5000))
     assert front["objectives"] == ["comfort", "tyre_load"]
 

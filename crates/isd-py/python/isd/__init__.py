@@ -305,8 +305,9 @@ def norms_grid(
 
 
 @functools.lru_cache(maxsize=None)
-def _flags(command: str) -> frozenset:
-    return frozenset(_isd.flags(command))
+def _flags(command: str) -> Dict[str, str]:
+    """The command's flags and what each takes: "switch", "value" or "repeat"."""
+    return dict(_isd.flags(command))
 
 
 def _static_stiffness(value):
@@ -336,8 +337,15 @@ def _argv(command: str, spec, options: Mapping[str, Any], extra: Sequence[str] =
         if name not in flags or name in ("json", "csv"):
             raise TypeError(
                 f"{command}() got an unexpected keyword argument {key!r} "
-                f"(isd {command} takes {', '.join(sorted(f.replace('-', '_') for f in flags - {'json', 'csv'}))})"
+                f"(isd {command} takes {', '.join(sorted(f.replace('-', '_') for f in set(flags) - {'json', 'csv'}))})"
             )
+        kind = flags[name]
+        if kind == "switch" and not isinstance(value, bool) and value is not None:
+            raise TypeError(f"{command}(): {key} is a switch: give True or False (got {value!r})")
+        if kind != "switch" and isinstance(value, bool) and value is not False:
+            raise TypeError(f"{command}(): {key} takes a value, not {value!r}")
+        if kind == "repeat" and isinstance(value, tuple):
+            value = list(value)
         if name == "save-spec" and command != "limit":
             raise ValueError("save_spec writes a file: use the isd command for it")
         if value is None or value is False:
