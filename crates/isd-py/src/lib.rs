@@ -55,63 +55,15 @@ fn reserve(what: &str, bytes: usize) -> PyResult<()> {
     })
 }
 
-/// `f(cancel)` on a scoped thread while this one waits with the GIL
-/// released, answering signals every 50 ms: on Ctrl-C `cancel` is set, `f`
-/// (which checks it every block of points) stops, and `KeyboardInterrupt`
-/// is raised — for work that borrows the caller's arrays.
-fn cancellable<T: Send>(
+/// The answer a worker thread sends on `rx`, waited for with the GIL
+/// released and signals answered every 50 ms; on a signal's exception,
+/// `interrupted()` is called (to stop the worker) and the exception raised.
+fn answer<T: Send>(
     py: Python<'_>,
-    f: impl FnOnce(&std::sync::atomic::AtomicBool) -> T + Send,
+    rx: std::sync::mpsc::Receiver<T>,
+    interrupted: impl FnOnce(),
 ) -> PyResult<T> {
-    use std::sync::atomic::{AtomicBool, Ordering};
-    use std::sync::mpsc::{RecvTimeoutError, channel};
-    let cancel = AtomicBool::new(false);
-    let (tx, rx) = channel();
-    std::thread::scope(|scope| {
-        let cancel = &cancel;
-        scope.spawn(move || {
-            let _ = tx.send(f(cancel));
-        });
-        let mut rx = rx;
-        loop {
-            let (got, back) =
-                py.detach(move || (rx.recv_timeout(std::time::Duration::from_millis(50)), rx));
-            rx = back;
-            match got {
-                Ok(value) => return Ok(value),
-                Err(RecvTimeoutError::Timeout) => {
-                    if let Err(e) = py.check_signals() {
-                        cancel.store(true, Ordering::Relaxed);
-                        // the worker stops at its next block; the scope joins it
-                        return Err(e);
-                    }
-                }
-                Err(RecvTimeoutError::Disconnected) => {
-                    return Err(pyo3::exceptions::PyRuntimeError::new_err(
-                        "isd's worker thread ended without an answer",
-                    ));
-                }
-            }
-        }
-    })
-}
-
-/// Points between checks of a cancellation flag.
-const BLOCK: usize = 1 << 16;
-
-/// `f()` on a thread of its own while this one waits with the GIL released,
-/// answering signals every 50 ms (Ctrl-C raises `KeyboardInterrupt` at
-/// once; the abandoned work runs to its end unseen): a spec on a FIFO
-/// nobody writes, or a long command, never holds the interpreter.
-fn interruptible<T: Send + 'static>(
-    py: Python<'_>,
-    f: impl FnOnce() -> T + Send + 'static,
-) -> PyResult<T> {
-    use std::sync::mpsc::{RecvTimeoutError, channel};
-    let (tx, rx) = channel();
-    std::thread::spawn(move || {
-        let _ = tx.send(f());
-    });
+    use std::sync::mpsc::RecvTimeoutError;
     let mut rx = rx;
     loop {
         // the receiver moves through the GIL-free section and back
@@ -120,7 +72,12 @@ fn interruptible<T: Send + 'static>(
         rx = back;
         match got {
             Ok(value) => return Ok(value),
-            Err(RecvTimeoutError::Timeout) => py.check_signals()?,
+            Err(RecvTimeoutError::Timeout) => {
+                if let Err(e) = py.check_signals() {
+                    interrupted();
+                    return Err(e);
+                }
+            }
             Err(RecvTimeoutError::Disconnected) => {
                 return Err(pyo3::exceptions::PyRuntimeError::new_err(
                     "isd's worker thread ended without an answer",
@@ -128,6 +85,45 @@ fn interruptible<T: Send + 'static>(
             }
         }
     }
+}
+
+/// `f(cancel)` on a scoped thread while this one waits ([`answer`]): on
+/// Ctrl-C `cancel` is set, `f` (which checks it every block of points)
+/// stops, and `KeyboardInterrupt` is raised — for work that borrows the
+/// caller's arrays.
+fn cancellable<T: Send>(
+    py: Python<'_>,
+    f: impl FnOnce(&std::sync::atomic::AtomicBool) -> T + Send,
+) -> PyResult<T> {
+    use std::sync::atomic::{AtomicBool, Ordering};
+    let cancel = AtomicBool::new(false);
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::scope(|scope| {
+        let cancel = &cancel;
+        scope.spawn(move || {
+            let _ = tx.send(f(cancel));
+        });
+        // the worker stops at its next block; the scope joins it
+        answer(py, rx, || cancel.store(true, Ordering::Relaxed))
+    })
+}
+
+/// Points between checks of a cancellation flag.
+const BLOCK: usize = 1 << 16;
+
+/// `f()` on a thread of its own while this one waits ([`answer`]): Ctrl-C
+/// raises `KeyboardInterrupt` at once, the abandoned work running to its
+/// end unseen; a spec on a FIFO nobody writes, or a long command, never
+/// holds the interpreter.
+fn interruptible<T: Send + 'static>(
+    py: Python<'_>,
+    f: impl FnOnce() -> T + Send + 'static,
+) -> PyResult<T> {
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let _ = tx.send(f());
+    });
+    answer(py, rx, || ())
 }
 
 /// The output named `name`, or a `KeyError` listing the six.
