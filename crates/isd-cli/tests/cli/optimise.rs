@@ -804,13 +804,11 @@ fn optimise_robust_to_payload() {
 #[test]
 #[cfg(unix)]
 fn save_spec_copies_the_spec_that_was_optimised_even_from_a_pipe() {
-    use std::io::Write;
-    use std::process::{Command, Stdio};
     let dir = tempfile::tempdir().unwrap();
     let saved = dir.path().join("saved.json");
     let text = std::fs::read_to_string(spec("paper-2022.json")).unwrap();
-    let mut child = Command::new(env!("CARGO_BIN_EXE_isd"))
-        .args([
+    let out = isd_fed(
+        &[
             "optimise",
             "/dev/stdin",
             "--design",
@@ -822,19 +820,9 @@ fn save_spec_copies_the_spec_that_was_optimised_even_from_a_pipe() {
             "--json",
             "--save-spec",
             saved.to_str().unwrap(),
-        ])
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(text.as_bytes())
-        .unwrap();
-    let out = child.wait_with_output().unwrap();
+        ],
+        text.as_bytes(),
+    );
     assert!(
         out.status.success(),
         "{}",

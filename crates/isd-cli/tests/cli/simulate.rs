@@ -201,8 +201,6 @@ fn a_saved_road_reads_back_to_the_same_response() {
 /// pipe on stdin) is read once and held: both give the same document.
 #[test]
 fn a_road_on_a_pipe_is_read_once() {
-    use std::io::Write;
-    use std::process::{Command, Stdio};
     let dir = tempfile::tempdir().unwrap();
     let road = dir.path().join("road.csv");
     let mut text = String::from("time,height\n");
@@ -220,19 +218,10 @@ fn a_road_on_a_pipe_is_read_once() {
         "--json",
     ]);
     assert!(from_file.status.success());
-    let mut child = Command::new(env!("CARGO_BIN_EXE_isd"))
-        .args(["simulate", &example, "--road", "/dev/stdin", "--json"])
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .spawn()
-        .unwrap();
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(text.as_bytes())
-        .unwrap();
-    let from_pipe = child.wait_with_output().unwrap();
+    let from_pipe = isd_fed(
+        &["simulate", &example, "--road", "/dev/stdin", "--json"],
+        text.as_bytes(),
+    );
     assert!(from_pipe.status.success());
     assert_eq!(from_pipe.stdout, from_file.stdout);
 }

@@ -19,6 +19,21 @@ pub fn isd(args: &[&str]) -> Output {
         .expect("isd runs")
 }
 
+/// `isd args` with `input` written to its standard input (a pipe, read
+/// once), stdout and stderr captured.
+pub fn isd_fed(args: &[&str], input: &[u8]) -> Output {
+    use std::io::Write;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_isd"))
+        .args(args)
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("isd runs");
+    child.stdin.take().unwrap().write_all(input).unwrap();
+    child.wait_with_output().expect("isd ends")
+}
+
 pub fn json(args: &[&str]) -> Value {
     let out = isd(args);
     assert!(
